@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.25)
+project(airhunt VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(AIRHUNT_WERROR "Treat warnings as errors" OFF)
+option(AIRHUNT_BUILD_TESTS "Build the unit tests" ON)
+option(AIRHUNT_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+set(AIRHUNT_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined or thread")
+
+include(cmake/AirhuntTargets.cmake)
+
+# Third-party dependencies: Debian packages only (scripts/install-deps).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Version information baked into the binary (`airhunt version`).
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE AIRHUNT_GIT_SHA
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT AIRHUNT_GIT_SHA)
+  set(AIRHUNT_GIT_SHA "unknown")
+endif()
+configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/airhunt/core/version.hpp @ONLY)
+
+set(AIRHUNT_SOURCE_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data")
+
+if(AIRHUNT_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(AIRHUNT_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Modules, in dependency order. A module joins the build once its folder has a CMakeLists.txt;
+# its tests and benchmarks join with it.
+set(AIRHUNT_MODULES core sop world sim map perception reasoning planning mission bench replay)
+set(AIRHUNT_PRESENT_MODULES "")
+foreach(module IN LISTS AIRHUNT_MODULES)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/src/airhunt/${module}/CMakeLists.txt)
+    add_subdirectory(src/airhunt/${module})
+    list(APPEND AIRHUNT_PRESENT_MODULES ${module})
+  endif()
+endforeach()
+
+add_subdirectory(apps/airhunt)
+
+foreach(module IN LISTS AIRHUNT_PRESENT_MODULES)
+  if(AIRHUNT_BUILD_TESTS AND EXISTS ${CMAKE_SOURCE_DIR}/tests/${module}/CMakeLists.txt)
+    add_subdirectory(tests/${module})
+  endif()
+  if(AIRHUNT_BUILD_BENCHMARKS AND EXISTS ${CMAKE_SOURCE_DIR}/benchmarks/${module}/CMakeLists.txt)
+    add_subdirectory(benchmarks/${module})
+  endif()
+endforeach()
+if(AIRHUNT_BUILD_TESTS AND EXISTS ${CMAKE_SOURCE_DIR}/tests/apps/CMakeLists.txt)
+  add_subdirectory(tests/apps)
+endif()

@@ -1,0 +1,54 @@
+# AirHunt top-level entry points. `make demo` and `make test` work on a fresh Debian machine:
+# each installs what is missing (scripts/install-deps, apt-get only), builds, and runs.
+#   make demo    build and run the main job
+#   make test    build and run every test, then the unit tests again under ASan+UBSan
+#   make bench   build and run the benchmarks (SOP table over ../shared/data/sop, micro-benchmarks)
+#   make build   configure and build (Release, warnings as errors)
+JOBS ?= $(shell nproc)
+MAKEFLAGS += --no-print-directory
+BUILD_DIR ?= build
+ASAN_DIR ?= build-asan
+TSAN_DIR ?= build-tsan
+CMAKE_FLAGS ?=
+
+.PHONY: all deps build demo test test-fast test-asan test-tsan bench clean
+
+all: build
+
+deps:
+	@scripts/install-deps
+
+build: deps
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DAIRHUNT_WERROR=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+demo: build
+	$(BUILD_DIR)/bin/airhunt demo
+
+test-fast: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 600
+
+# Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (Debug + -O1 keeps it quick).
+test-asan: deps
+	@cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1 -g" -DAIRHUNT_WERROR=ON \
+	  -DAIRHUNT_SANITIZE=address,undefined -DAIRHUNT_BUILD_BENCHMARKS=OFF $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(ASAN_DIR) -j $(JOBS)
+	cd $(ASAN_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS) -L unit --timeout 900
+
+# Concurrency tests under ThreadSanitizer (runs once tests labelled `concurrency` exist).
+test-tsan: deps
+	@cmake -S . -B $(TSAN_DIR) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1 -g" -DAIRHUNT_WERROR=ON \
+	  -DAIRHUNT_SANITIZE=thread -DAIRHUNT_BUILD_BENCHMARKS=OFF $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(TSAN_DIR) -j $(JOBS)
+	cd $(TSAN_DIR) && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -j $(JOBS) -L concurrency \
+	  --no-tests=ignore --timeout 900
+
+test: test-fast test-asan test-tsan
+
+bench: build
+	$(BUILD_DIR)/bin/airhunt sop bench ../shared/data/sop --time-limit 1 --large-time-limit 10
+	@for b in $(BUILD_DIR)/benchmarks/*/bench_*; do [ -x "$$b" ] && "$$b" --benchmark_min_time=0.2 || true; done
+
+clean:
+	rm -rf $(BUILD_DIR) $(ASAN_DIR) $(TSAN_DIR)

@@ -1,0 +1,33 @@
+#pragma once
+/// @file
+/// How sub-commands plug into `airhunt` (one file per sub-command, COLMAP/CLI11 style): each file
+/// defines `void AddXCommand(CLI::App& app, Action* action)`, which declares its flags on a new
+/// sub-command and, when that sub-command is chosen, stores the function to run in `*action`.
+/// Commands are thin: flags and files in, library call, results out (stdout), logs to stderr.
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+#include "airhunt/core/status.hpp"
+
+namespace airhunt::app {
+
+using Action = std::function<int()>;
+
+/// Exit codes of the command-line contract (DESIGN.md §7).
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitBadInput = 2;
+
+/// 2 for errors in what the user gave (bad file, bad key, missing file), 1 otherwise.
+int ExitCodeFor(const Status& status);
+/// Prints "airhunt: <message>" to stderr and returns ExitCodeFor(status).
+int ReportError(const Status& status);
+
+void AddVersionCommand(CLI::App& app, Action* action);
+void AddSopCommand(CLI::App& app, Action* action);
+void AddDemoCommand(CLI::App& app, Action* action);
+
+}  // namespace airhunt::app

@@ -1,0 +1,66 @@
+// The `airhunt` command line. Sub-commands live one per file (see command.hpp).
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "airhunt/core/logging.hpp"
+#include "command.hpp"
+
+namespace airhunt::app {
+
+int ExitCodeFor(const Status& status) {
+  switch (status.code()) {
+    case StatusCode::kOk: return kExitOk;
+    case StatusCode::kInvalidArgument:
+    case StatusCode::kParseError:
+    case StatusCode::kNotFound: return kExitBadInput;
+    default: return kExitFailure;
+  }
+}
+
+int ReportError(const Status& status) {
+  std::fprintf(stderr, "airhunt: %s\n", status.ToString().c_str());
+  return ExitCodeFor(status);
+}
+
+}  // namespace airhunt::app
+
+int main(int argc, char** argv) {
+  using namespace airhunt::app;
+  CLI::App app{"AirHunt: find an object described in plain language with a drone, in simulation or for real.\n"
+               "Run `airhunt help` for the list of commands, `airhunt COMMAND --help` for one."};
+  app.set_help_flag("-h,--help", "Print this help and exit");
+  app.require_subcommand(0, 1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off (logs go to stderr)")
+      ->capture_default_str();
+
+  Action action;
+  CLI::App* help = app.add_subcommand("help", "Print the list of commands");
+  help->callback([&] { action = [&] { std::cout << app.help(); return kExitOk; }; });
+  AddVersionCommand(app, &action);
+  AddSopCommand(app, &action);
+  AddDemoCommand(app, &action);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+  if (const airhunt::Status s = airhunt::SetupLogging(log_level); !s.ok()) return ReportError(s);
+  if (!action) {
+    std::cout << app.help();
+    return kExitOk;
+  }
+  try {
+    return action();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "airhunt: unexpected error: %s\n", e.what());
+    return kExitFailure;
+  }
+}

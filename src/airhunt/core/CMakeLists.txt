@@ -1,0 +1,4 @@
+airhunt_module(NAME core
+  SOURCES status.cpp clock.cpp rng.cpp options.cpp logging.cpp
+  DEPS Eigen3::Eigen spdlog::spdlog fmt::fmt
+  PRIVATE_LIBS yaml-cpp)
