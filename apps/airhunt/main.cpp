@@ -39,7 +39,13 @@ int main(int argc, char** argv) {
 
   Action action;
   CLI::App* help = app.add_subcommand("help", "Print the list of commands");
-  help->callback([&] { action = [&] { std::cout << app.help(); return kExitOk; }; });
+  help->callback([&] {
+    action = [&] {
+      // app.help() would describe the chosen sub-command (`help` itself); format the top level.
+      std::cout << app.get_formatter()->make_help(&app, "airhunt", CLI::AppFormatMode::Normal);
+      return kExitOk;
+    };
+  });
   AddVersionCommand(app, &action);
   AddSopCommand(app, &action);
   AddDemoCommand(app, &action);

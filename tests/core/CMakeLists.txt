@@ -1,0 +1,5 @@
+airhunt_test(NAME core_status SOURCES status_test.cpp DEPS airhunt::core)
+airhunt_test(NAME core_clock SOURCES clock_test.cpp DEPS airhunt::core)
+airhunt_test(NAME core_rng SOURCES rng_test.cpp DEPS airhunt::core)
+airhunt_test(NAME core_options SOURCES options_test.cpp DEPS airhunt::core)
+airhunt_test(NAME core_geometry SOURCES geometry_test.cpp DEPS airhunt::core)

@@ -1,0 +1,184 @@
+#include "airhunt/core/options.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+namespace airhunt {
+namespace {
+
+using ::testing::HasSubstr;
+
+enum class Mode { kFast, kCareful };
+
+struct InnerOptions {
+  double hit_probability = 0.7;
+  std::vector<double> radii_m = {2.0, 4.0};
+};
+
+struct DemoOptions {
+  double voxel_size_m = 0.25;
+  int max_iterations = 100;
+  std::uint64_t seed = 1;
+  bool verbose = false;
+  std::string name = "demo";
+  std::vector<std::string> categories = {"car"};
+  Mode mode = Mode::kFast;
+  InnerOptions inner;
+};
+
+void VisitFields(FieldVisitor& v, InnerOptions& o) {
+  v.Field("hit_probability", &o.hit_probability, "probability of a hit");
+  v.Field("radii_m", &o.radii_m, "ring radii [m]");
+}
+
+void VisitFields(FieldVisitor& v, DemoOptions& o) {
+  v.Field("voxel_size_m", &o.voxel_size_m, "edge of a voxel [m]");
+  v.Field("max_iterations", &o.max_iterations);
+  v.Field("seed", &o.seed);
+  v.Field("verbose", &o.verbose);
+  v.Field("name", &o.name);
+  v.Field("categories", &o.categories);
+  v.Enum("mode", &o.mode, {{"fast", Mode::kFast}, {"careful", Mode::kCareful}});
+  v.Section("inner", &o.inner, "nested options");
+}
+
+TEST(LoadOptionsFromYaml, OverwritesOnlyGivenFields) {
+  DemoOptions dut;
+  const Status s = LoadOptionsFromYaml(
+      "voxel_size_m: 0.5\nmode: careful\ninner:\n  radii_m: [1, 2, 3]\ncategories: [boat, tent]\n", "t.yaml",
+      &dut);
+  ASSERT_TRUE(s.ok()) << s.ToString();
+  EXPECT_EQ(dut.voxel_size_m, 0.5);
+  EXPECT_EQ(dut.mode, Mode::kCareful);
+  EXPECT_EQ(dut.inner.radii_m, (std::vector<double>{1, 2, 3}));
+  EXPECT_EQ(dut.categories, (std::vector<std::string>{"boat", "tent"}));
+  EXPECT_EQ(dut.max_iterations, 100);
+  EXPECT_EQ(dut.inner.hit_probability, 0.7);
+}
+
+TEST(LoadOptionsFromYaml, EmptyDocumentKeepsDefaults) {
+  DemoOptions dut;
+  ASSERT_TRUE(LoadOptionsFromYaml("", "empty.yaml", &dut).ok());
+  EXPECT_EQ(dut.voxel_size_m, 0.25);
+}
+
+TEST(LoadOptionsFromYaml, UnknownKeyNamesPathAndLine) {
+  DemoOptions dut;
+  const Status s = LoadOptionsFromYaml("voxel_size_m: 0.5\ninner:\n  hit_prob: 0.9\n", "cfg.yaml", &dut);
+  ASSERT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(s.message(), HasSubstr("cfg.yaml: key 'inner.hit_prob' (line 3): unknown key"));
+  EXPECT_THAT(s.message(), HasSubstr("hit_probability"));
+}
+
+TEST(LoadOptionsFromYaml, WrongTypeNamesPathLineAndValue) {
+  DemoOptions dut;
+  const Status s = LoadOptionsFromYaml("max_iterations: 3.5\n", "cfg.yaml", &dut);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr("key 'max_iterations' (line 1): expected an integer, got '3.5'"));
+  EXPECT_EQ(dut.max_iterations, 100);
+}
+
+TEST(LoadOptionsFromYaml, RejectsNegativeUnsignedAndBadBool) {
+  DemoOptions dut;
+  EXPECT_THAT(LoadOptionsFromYaml("seed: -4\n", "", &dut).message(),
+              HasSubstr("expected a non-negative integer, got '-4'"));
+  EXPECT_THAT(LoadOptionsFromYaml("verbose: maybe\n", "", &dut).message(), HasSubstr("expected a boolean"));
+}
+
+TEST(LoadOptionsFromYaml, RejectsBadEnumListingChoices) {
+  DemoOptions dut;
+  const Status s = LoadOptionsFromYaml("mode: reckless\n", "c.yaml", &dut);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr("key 'mode' (line 1): 'reckless' is not one of: fast, careful"));
+}
+
+TEST(LoadOptionsFromYaml, RejectsBadListElementWithIndex) {
+  DemoOptions dut;
+  const Status s = LoadOptionsFromYaml("inner:\n  radii_m: [1, x, 3]\n", "c.yaml", &dut);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr("key 'inner.radii_m[1]' (line 2): expected a list of numbers, got 'x'"));
+}
+
+TEST(LoadOptionsFromYaml, SectionThatIsNotAMappingIsAnError) {
+  DemoOptions dut;
+  const Status s = LoadOptionsFromYaml("inner: 3\n", "c.yaml", &dut);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr("key 'inner' (line 1): expected a mapping of options"));
+}
+
+TEST(LoadOptionsFromYaml, SyntaxErrorGivesLine) {
+  DemoOptions dut;
+  const Status s = LoadOptionsFromYaml("a: 1\nb: [1, 2\n", "bad.yaml", &dut);
+  EXPECT_EQ(s.code(), StatusCode::kParseError);
+  EXPECT_THAT(s.message(), HasSubstr("bad.yaml: YAML syntax error at line"));
+}
+
+TEST(LoadOptionsFromYaml, ReadsOneTopLevelSection) {
+  DemoOptions dut;
+  const Status s = LoadOptionsFromYaml("other: {x: 1}\ndemo:\n  max_iterations: 7\n", "all.yaml", &dut, "demo");
+  ASSERT_TRUE(s.ok()) << s.ToString();
+  EXPECT_EQ(dut.max_iterations, 7);
+  const Status bad = LoadOptionsFromYaml("demo:\n  nope: 1\n", "all.yaml", &dut, "demo");
+  EXPECT_THAT(bad.message(), HasSubstr("key 'demo.nope' (line 2): unknown key"));
+}
+
+TEST(DumpOptionsToYaml, RoundTripsEveryField) {
+  DemoOptions original;
+  original.voxel_size_m = 0.1 + 0.2;  // not exactly representable in short decimal
+  original.max_iterations = -5;
+  original.seed = 18446744073709551615ULL;
+  original.verbose = true;
+  original.name = "with: colon";
+  original.categories = {"a b", "c"};
+  original.mode = Mode::kCareful;
+  original.inner.radii_m = {};
+  const std::string yaml = DumpOptionsToYaml(original);
+  EXPECT_THAT(yaml, HasSubstr("# edge of a voxel [m]"));
+  DemoOptions dut;
+  const Status s = LoadOptionsFromYaml(yaml, "dump", &dut);
+  ASSERT_TRUE(s.ok()) << s.ToString() << "\n" << yaml;
+  EXPECT_EQ(dut.voxel_size_m, original.voxel_size_m);
+  EXPECT_EQ(dut.max_iterations, -5);
+  EXPECT_EQ(dut.seed, original.seed);
+  EXPECT_TRUE(dut.verbose);
+  EXPECT_EQ(dut.name, "with: colon");
+  EXPECT_EQ(dut.categories, original.categories);
+  EXPECT_EQ(dut.mode, Mode::kCareful);
+  EXPECT_TRUE(dut.inner.radii_m.empty());
+}
+
+TEST(HashOptions, ChangesWithAnyField) {
+  const DemoOptions a;
+  DemoOptions b;
+  EXPECT_EQ(HashOptions(a), HashOptions(b));
+  b.inner.hit_probability = 0.71;
+  EXPECT_NE(HashOptions(a), HashOptions(b));
+  DemoOptions c;
+  c.mode = Mode::kCareful;
+  EXPECT_NE(HashOptions(a), HashOptions(c));
+}
+
+TEST(LoadOptionsFromYamlFile, MissingFileIsNotFound) {
+  DemoOptions dut;
+  const Status s = LoadOptionsFromYamlFile("/nonexistent/airhunt.yaml", &dut);
+  EXPECT_EQ(s.code(), StatusCode::kNotFound);
+  EXPECT_THAT(s.message(), HasSubstr("/nonexistent/airhunt.yaml"));
+}
+
+TEST(LoadOptionsFromYamlFile, ReadsFile) {
+  const std::string path = ::testing::TempDir() + "/airhunt_options_test.yaml";
+  {
+    std::ofstream out(path);
+    out << "name: from-file\n";
+  }
+  DemoOptions dut;
+  ASSERT_TRUE(LoadOptionsFromYamlFile(path, &dut).ok());
+  EXPECT_EQ(dut.name, "from-file");
+  std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace airhunt
