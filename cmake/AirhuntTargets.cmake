@@ -37,6 +37,21 @@ function(airhunt_test)
     AIRHUNT_DATA_DIR="${AIRHUNT_SOURCE_DATA_DIR}"
     AIRHUNT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(test_${T_NAME} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  foreach(label IN LISTS T_LABELS)
+    set_property(GLOBAL APPEND PROPERTY AIRHUNT_TESTS_${label} test_${T_NAME})
+  endforeach()
+endfunction()
+
+# Aggregate targets `tests_unit`, `tests_concurrency`, `tests_integration`: build only the test
+# executables with that label (the sanitizer passes build just what they run).
+function(airhunt_add_test_group_targets)
+  foreach(label unit concurrency integration)
+    get_property(targets GLOBAL PROPERTY AIRHUNT_TESTS_${label})
+    add_custom_target(tests_${label})
+    if(targets)
+      add_dependencies(tests_${label} ${targets})
+    endif()
+  endforeach()
 endfunction()
 
 # airhunt_benchmark(NAME sop_solver SOURCES solver_benchmark.cpp DEPS airhunt::sop)
