@@ -1,5 +1,220 @@
-// Placeholder until the SOP module lands (replaced in the same session).
+// `airhunt sop solve FILE.sop` and `airhunt sop bench DIR`: the SOP solver on TSPLIB files.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "airhunt/core/clock.hpp"
+#include "airhunt/core/logging.hpp"
+#include "airhunt/core/options.hpp"
+#include "airhunt/sop/best_known.hpp"
+#include "airhunt/sop/solver.hpp"
+#include "airhunt/sop/tsplib.hpp"
 #include "command.hpp"
+
 namespace airhunt::app {
-void AddSopCommand(CLI::App&, Action*) {}
+namespace {
+
+// Integral costs as JSON integers (no "2125.0"), others as doubles.
+nlohmann::json CostJson(double cost) {
+  if (!std::isfinite(cost)) return nullptr;
+  if (cost == std::floor(cost) && std::abs(cost) < 9.0e15) return static_cast<std::int64_t>(cost);
+  return cost;
+}
+
+struct SolveFlags {
+  std::string file;
+  double time_limit_s = -1.0;
+  std::int64_t seed = -1;
+  bool json = false;
+  std::string config;
+};
+
+Status LoadOptions(const std::string& config, double time_limit_s, std::int64_t seed, sop::SopOptions* options) {
+  if (!config.empty()) AIRHUNT_RETURN_IF_ERROR(LoadOptionsFromYamlFile(config, options));
+  if (time_limit_s >= 0.0) options->time_limit_s = time_limit_s;
+  if (seed >= 0) options->seed = static_cast<std::uint64_t>(seed);
+  if (const std::string why = options->Validate(); !why.empty()) {
+    return InvalidArgument((config.empty() ? std::string("options") : "config '" + config + "'") + ": " + why);
+  }
+  return Status::Ok();
+}
+
+int RunSolve(const SolveFlags& flags) {
+  sop::SopOptions options;
+  if (Status s = LoadOptions(flags.config, flags.time_limit_s, flags.seed, &options); !s.ok()) return ReportError(s);
+  Result<sop::SopProblem> problem = sop::ReadSopFile(flags.file);
+  if (!problem.ok()) return ReportError(problem.status());
+  const SteadyClock clock;
+  Result<sop::SopResult> solved = sop::SolveSop(*problem, options, clock);
+  if (!solved.ok()) return ReportError(solved.status());
+  const sop::SopResult& r = *solved;
+  if (flags.json) {
+    nlohmann::json out;
+    out["status"] = sop::SopStatusName(r.status);
+    out["cost"] = CostJson(r.cost);
+    out["tour"] = r.order;
+    out["proven_optimal"] = r.proven_optimal;
+    out["n"] = problem->size();
+    out["time_ms"] = r.elapsed_s * 1000.0;
+    out["algorithm"] = sop::SopAlgorithmName(r.algorithm);
+    out["iterations"] = r.iterations;
+    out["message"] = r.message;
+    out["file"] = flags.file;
+    std::cout << out.dump() << "\n";
+  } else {
+    std::cout << "file:      " << flags.file << " (n = " << problem->size() << ")\n";
+    std::cout << "status:    " << sop::SopStatusName(r.status) << (r.proven_optimal ? " (proven)" : "") << "\n";
+    if (r.status == sop::SopStatus::kInfeasible) {
+      std::cout << "reason:    " << r.message << "\n";
+    } else if (!r.order.empty()) {
+      std::cout << "cost:      " << sop::FormatCost(r.cost) << "\n";
+      std::cout << "tour:     ";
+      for (int v : r.order) std::cout << ' ' << v;
+      std::cout << "\n";
+    }
+    std::printf("time:      %.1f ms (%s, %lld iterations)\n", r.elapsed_s * 1000.0,
+                sop::SopAlgorithmName(r.algorithm), static_cast<long long>(r.iterations));
+  }
+  return r.order.empty() ? kExitFailure : kExitOk;
+}
+
+struct BenchFlags {
+  std::string dir;
+  double time_limit_s = 1.0;
+  double large_time_limit_s = 10.0;
+  std::int64_t seed = 1;
+  bool json = false;
+  std::string config;
+};
+
+int RunBench(const BenchFlags& flags) {
+  namespace fs = std::filesystem;
+  sop::SopOptions base;
+  if (Status s = LoadOptions(flags.config, flags.time_limit_s, flags.seed, &base); !s.ok()) return ReportError(s);
+  if (!(flags.large_time_limit_s > 0.0)) {
+    return ReportError(InvalidArgument("--large-time-limit must be > 0, got " + std::to_string(flags.large_time_limit_s)));
+  }
+  if (!(flags.time_limit_s > 0.0)) {
+    return ReportError(InvalidArgument("--time-limit must be > 0, got " + std::to_string(flags.time_limit_s)));
+  }
+  std::error_code ec;
+  if (!fs::is_directory(flags.dir, ec)) return ReportError(NotFound("benchmark directory '" + flags.dir + "' not found"));
+  const std::string table_path = (fs::path(flags.dir) / "BEST_KNOWN.tsv").string();
+  Result<std::map<std::string, sop::BestKnown>> best = sop::ReadBestKnownTable(table_path);
+  if (!best.ok()) return ReportError(best.status());
+
+  struct Entry {
+    std::string name;
+    std::string path;
+    sop::SopProblem problem;
+  };
+  std::vector<Entry> entries;
+  for (const auto& item : fs::directory_iterator(flags.dir)) {
+    if (item.path().extension() != ".sop") continue;
+    Result<sop::SopProblem> p = sop::ReadSopFile(item.path().string());
+    if (!p.ok()) return ReportError(p.status());
+    entries.push_back({item.path().stem().string(), item.path().string(), std::move(p).value()});
+  }
+  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+    return a.problem.size() != b.problem.size() ? a.problem.size() < b.problem.size() : a.name < b.name;
+  });
+  if (entries.empty()) return ReportError(NotFound("no .sop files in '" + flags.dir + "'"));
+
+  const SteadyClock clock;
+  nlohmann::json rows = nlohmann::json::array();
+  int small_total = 0, small_ok = 0, large_total = 0, large_ok = 0, proven = 0;
+  if (!flags.json) {
+    std::printf("%-10s %4s %9s %9s %8s %8s %6s %-6s %s\n", "instance", "n", "cost", "best", "gap%", "time_s",
+                "proven", "target", "algorithm");
+    std::fflush(stdout);
+  }
+  for (const Entry& e : entries) {
+    const int n = e.problem.size();
+    const bool small = n <= 100;
+    sop::SopOptions options = base;
+    options.time_limit_s = small ? flags.time_limit_s : flags.large_time_limit_s;
+    Result<sop::SopResult> solved = sop::SolveSop(e.problem, options, clock);
+    if (!solved.ok()) return ReportError(solved.status());
+    const sop::SopResult& r = *solved;
+    const auto it = best->find(e.name);
+    const bool has_best = it != best->end();
+    const double bks = has_best ? it->second.cost : NAN;
+    const double gap = has_best && bks > 0 ? 100.0 * (r.cost - bks) / bks : (has_best && r.cost == bks ? 0.0 : NAN);
+    const double target = small ? 0.5 : 3.0;
+    const bool meets = has_best && std::isfinite(r.cost) && gap <= target + 1e-9;
+    if (has_best && it->second.n != n) {
+      Logger().warn("{}: n = {} in the file but {} in BEST_KNOWN.tsv", e.name, n, it->second.n);
+    }
+    (small ? small_total : large_total) += 1;
+    (small ? small_ok : large_ok) += meets ? 1 : 0;
+    proven += r.proven_optimal ? 1 : 0;
+    if (flags.json) {
+      rows.push_back({{"instance", e.name}, {"n", n}, {"status", sop::SopStatusName(r.status)},
+                      {"cost", CostJson(r.cost)}, {"best_known", has_best ? CostJson(bks) : nlohmann::json(nullptr)},
+                      {"gap_percent", std::isfinite(gap) ? nlohmann::json(gap) : nlohmann::json(nullptr)},
+                      {"time_s", r.elapsed_s}, {"proven_optimal", r.proven_optimal}, {"meets_target", meets},
+                      {"algorithm", sop::SopAlgorithmName(r.algorithm)}, {"iterations", r.iterations}});
+    } else {
+      std::printf("%-10s %4d %9s %9s %8.3f %8.3f %6s %-6s %s\n", e.name.c_str(), n, sop::FormatCost(r.cost).c_str(),
+                  has_best ? sop::FormatCost(bks).c_str() : "?", gap, r.elapsed_s, r.proven_optimal ? "yes" : "no",
+                  meets ? "ok" : "MISS", sop::SopAlgorithmName(r.algorithm));
+      std::fflush(stdout);
+    }
+  }
+  if (flags.json) {
+    nlohmann::json out;
+    out["instances"] = rows;
+    out["summary"] = {{"small_meeting_target", small_ok}, {"small_total", small_total},
+                      {"large_meeting_target", large_ok}, {"large_total", large_total},
+                      {"proven_optimal", proven}, {"time_limit_s", flags.time_limit_s},
+                      {"large_time_limit_s", flags.large_time_limit_s}};
+    std::cout << out.dump() << "\n";
+  } else {
+    std::printf("summary: %d/%d meet the target (n <= 100: %d/%d within 0.5%% in %gs; n > 100: %d/%d within 3%% in %gs); "
+                "%d proven optimal\n",
+                small_ok + large_ok, small_total + large_total, small_ok, small_total, flags.time_limit_s, large_ok,
+                large_total, flags.large_time_limit_s, proven);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddSopCommand(CLI::App& app, Action* action) {
+  CLI::App* sop = app.add_subcommand("sop", "Sequential Ordering Problem solver (TSPLIB .sop files)");
+  sop->require_subcommand(1);
+
+  auto solve_flags = std::make_shared<SolveFlags>();
+  CLI::App* solve = sop->add_subcommand(
+      "solve", "Solve one .sop file. Exit 0 with a tour, 1 when none exists (cyclic precedence) or none was "
+               "found in time, 2 for a bad file or option.");
+  solve->add_option("file", solve_flags->file, "TSPLIB .sop file")->required();
+  solve->add_option("--time-limit", solve_flags->time_limit_s, "time budget [s] (default 1, or the config's)");
+  solve->add_option("--seed", solve_flags->seed, "random seed of the heuristic");
+  solve->add_flag("--json", solve_flags->json, "print one JSON object on stdout");
+  solve->add_option("--config", solve_flags->config, "YAML file with SopOptions fields");
+  solve->callback([action, solve_flags] { *action = [solve_flags] { return RunSolve(*solve_flags); }; });
+
+  auto bench_flags = std::make_shared<BenchFlags>();
+  CLI::App* bench = sop->add_subcommand(
+      "bench", "Solve every .sop file in DIR and compare with DIR/BEST_KNOWN.tsv (targets: gap <= 0.5% for "
+               "n <= 100, <= 3% for larger)");
+  bench->add_option("dir", bench_flags->dir, "directory with .sop files and BEST_KNOWN.tsv")->required();
+  bench->add_option("--time-limit", bench_flags->time_limit_s, "time budget per instance with n <= 100 [s]")
+      ->capture_default_str();
+  bench->add_option("--large-time-limit", bench_flags->large_time_limit_s, "time budget per larger instance [s]")
+      ->capture_default_str();
+  bench->add_option("--seed", bench_flags->seed, "random seed")->capture_default_str();
+  bench->add_flag("--json", bench_flags->json, "print one JSON object on stdout");
+  bench->add_option("--config", bench_flags->config, "YAML file with SopOptions fields");
+  bench->callback([action, bench_flags] { *action = [bench_flags] { return RunBench(*bench_flags); }; });
+}
+
 }  // namespace airhunt::app

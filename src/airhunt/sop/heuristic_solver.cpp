@@ -1,0 +1,200 @@
+#include "airhunt/sop/heuristic_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "airhunt/sop/exact_solver.hpp"
+#include "airhunt/sop/local_search.hpp"
+
+namespace airhunt::sop {
+
+std::string HeuristicOptions::Validate() const {
+  std::ostringstream os;
+  if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) {
+    os << "time_limit_s must be >= 0 and finite, got " << time_limit_s;
+  } else if (max_iterations < 0) {
+    os << "max_iterations must be >= 0, got " << max_iterations;
+  } else if (time_limit_s == 0.0 && max_iterations == 0) {
+    os << "either time_limit_s or max_iterations must be > 0 (both are 0)";
+  } else if (greedy_starts < 1) {
+    os << "greedy_starts must be >= 1, got " << greedy_starts;
+  } else if (!(greedy_noise >= 0.0 && greedy_noise <= 1.0)) {
+    os << "greedy_noise must be in [0, 1], got " << greedy_noise;
+  } else if (beam_max_width < 0) {
+    os << "beam_max_width must be >= 0, got " << beam_max_width;
+  } else if (!(beam_time_fraction >= 0.0 && beam_time_fraction <= 1.0)) {
+    os << "beam_time_fraction must be in [0, 1], got " << beam_time_fraction;
+  } else if (perturbation_swaps < 1) {
+    os << "perturbation_swaps must be >= 1, got " << perturbation_swaps;
+  } else if (perturbation_max_segment < 1) {
+    os << "perturbation_max_segment must be >= 1, got " << perturbation_max_segment;
+  } else if (!(accept_worse_fraction >= 0.0 && accept_worse_fraction < 1.0)) {
+    os << "accept_worse_fraction must be in [0, 1), got " << accept_worse_fraction;
+  } else if (restart_after_iterations < 1) {
+    os << "restart_after_iterations must be >= 1, got " << restart_after_iterations;
+  }
+  return os.str();
+}
+
+void VisitFields(FieldVisitor& v, HeuristicOptions& o) {
+  v.Field("time_limit_s", &o.time_limit_s, "wall-time budget [s]; 0 = none");
+  v.Field("max_iterations", &o.max_iterations, "iterated-local-search iterations; 0 = no limit");
+  v.Field("seed", &o.seed, "random seed");
+  v.Field("greedy_starts", &o.greedy_starts, "randomised greedy constructions");
+  v.Field("greedy_noise", &o.greedy_noise, "probability of a non-cheapest greedy step");
+  v.Field("beam_max_width", &o.beam_max_width, "largest restricted-DP width; 0 = no beam construction");
+  v.Field("beam_time_fraction", &o.beam_time_fraction, "share of the time budget for beam constructions");
+  v.Field("perturbation_swaps", &o.perturbation_swaps, "random segment swaps per perturbation");
+  v.Field("perturbation_max_segment", &o.perturbation_max_segment, "longest segment a perturbation moves");
+  v.Field("accept_worse_fraction", &o.accept_worse_fraction, "accept a worse local optimum within this fraction");
+  v.Field("restart_after_iterations", &o.restart_after_iterations,
+          "iterations without improvement before returning to the best order");
+}
+
+std::vector<int> GreedyOrder(const SopProblem& problem, Rng* rng, double noise) {
+  const int n = problem.size();
+  if (!problem.IsFeasible()) return {};
+  std::vector<int> order;
+  order.reserve(n);
+  order.push_back(0);
+  if (n == 1) return order;
+  std::vector<int> missing(n);
+  for (int v = 0; v < n; ++v) missing[v] = static_cast<int>(problem.ImmediatePredecessors(v).size());
+  std::vector<int> ready;
+  const auto visit = [&](int v) {
+    for (int s : problem.ImmediateSuccessors(v)) {
+      if (--missing[s] == 0 && s != n - 1) ready.push_back(s);
+    }
+  };
+  visit(0);
+  int last = 0;
+  while (!ready.empty()) {
+    // The three cheapest ready nodes (by arc cost from `last`, ties by id for determinism).
+    int pick[3] = {-1, -1, -1};
+    const auto better = [&](int a, int b) {
+      const double ca = problem.cost(last, ready[a]);
+      const double cb = problem.cost(last, ready[b]);
+      return ca < cb || (ca == cb && ready[a] < ready[b]);
+    };
+    for (int r = 0; r < static_cast<int>(ready.size()); ++r) {
+      if (pick[0] < 0 || better(r, pick[0])) {
+        pick[2] = pick[1];
+        pick[1] = pick[0];
+        pick[0] = r;
+      } else if (pick[1] < 0 || better(r, pick[1])) {
+        pick[2] = pick[1];
+        pick[1] = r;
+      } else if (pick[2] < 0 || better(r, pick[2])) {
+        pick[2] = r;
+      }
+    }
+    int chosen = pick[0];
+    if (rng != nullptr && noise > 0.0 && rng->Bernoulli(noise)) {
+      const int alternatives = (pick[1] >= 0 ? 1 : 0) + (pick[2] >= 0 ? 1 : 0);
+      if (alternatives > 0) chosen = pick[1 + static_cast<int>(rng->UniformInt(0, alternatives - 1))];
+    }
+    const int v = ready[chosen];
+    ready[chosen] = ready.back();
+    ready.pop_back();
+    order.push_back(v);
+    visit(v);
+    last = v;
+  }
+  order.push_back(n - 1);
+  return order;
+}
+
+HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOptions& options, const Clock& clock,
+                                  const std::vector<int>* initial) {
+  HeuristicResult result;
+  if (!problem.IsFeasible()) return result;
+  const int n = problem.size();
+  const double start_s = clock.NowSeconds();
+  const Deadline deadline = options.time_limit_s > 0.0 ? Deadline(clock, options.time_limit_s) : Deadline();
+  const auto remaining_s = [&] { return options.time_limit_s - (clock.NowSeconds() - start_s); };
+  if (n <= 3) {
+    result.order.resize(n);
+    for (int v = 0; v < n; ++v) result.order[v] = v;
+    result.cost = OrderCost(problem, result.order);
+    result.construction_cost = result.cost;
+    result.found = true;
+    return result;
+  }
+  Rng rng(options.seed);
+  Sop3Exchange ls(problem);
+  const auto consider = [&](const std::vector<int>& order) {
+    if (order.empty()) return;
+    ls.SetOrder(order);
+    result.improving_moves += ls.Optimize(deadline);
+    const double c = ls.RecomputeCost();
+    if (!result.found || c < result.cost) {
+      result.found = true;
+      result.cost = c;
+      result.order = ls.order();
+    }
+  };
+  consider(GreedyOrder(problem));
+  if (initial != nullptr) consider(*initial);
+  for (int s = 1; s < options.greedy_starts && !deadline.Expired(); ++s) {
+    consider(GreedyOrder(problem, &rng, options.greedy_noise));
+  }
+  // Restricted DP with widening widths: strong on densely constrained instances, where few
+  // sets are precedence-closed; each width gets what is left of the beam's share of the budget.
+  if (options.beam_max_width > 0) {
+    const double beam_end_s = options.time_limit_s * options.beam_time_fraction;
+    for (int width = 64; width <= options.beam_max_width; width *= 8) {
+      if (deadline.Expired()) break;
+      Deadline beam_deadline;
+      if (options.time_limit_s > 0.0) {
+        const double left = beam_end_s - (clock.NowSeconds() - start_s);
+        if (left <= 0.0) break;
+        beam_deadline = Deadline(clock, left);
+      }
+      std::vector<int> order = SolveSopBeam(problem, width, beam_deadline);
+      if (order.empty()) break;
+      consider(order);
+    }
+  }
+  result.construction_cost = result.cost;
+  (void)remaining_s;
+
+  // Iterated local search.
+  ls.Restore(result.order, result.cost);
+  std::vector<int> current = result.order;
+  double current_cost = result.cost;
+  int since_improvement = 0;
+  const double eps = 1e-12 * (1.0 + std::abs(result.cost));
+  while (true) {
+    if (options.max_iterations > 0 && result.iterations >= options.max_iterations) break;
+    if (deadline.Expired()) break;
+    ++result.iterations;
+    for (int s = 0; s < options.perturbation_swaps; ++s) (void)ls.RandomSwap(rng, options.perturbation_max_segment);
+    result.improving_moves += ls.Optimize(deadline);
+    const double c = ls.cost();
+    if (c < result.cost - eps) {
+      const double exact = ls.RecomputeCost();
+      result.cost = exact;
+      result.order = ls.order();
+      since_improvement = 0;
+    } else {
+      ++since_improvement;
+    }
+    if (c <= current_cost * (1.0 + options.accept_worse_fraction) + eps) {
+      current = ls.order();
+      current_cost = ls.cost();
+    } else {
+      ls.Restore(current, current_cost);
+    }
+    if (since_improvement >= options.restart_after_iterations) {
+      current = result.order;
+      current_cost = result.cost;
+      ls.Restore(current, current_cost);
+      since_improvement = 0;
+    }
+  }
+  result.cost = OrderCost(problem, result.order);
+  return result;
+}
+
+}  // namespace airhunt::sop

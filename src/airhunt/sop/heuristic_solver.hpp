@@ -1,0 +1,68 @@
+#pragma once
+/// @file
+/// Heuristic SOP solver for instances too large for the exact DP: precedence-aware construction
+/// (randomised greedy nearest-feasible-node starts and a restricted DP / beam search), then iterated
+/// local search: SOP-3-exchange to a local optimum, a perturbation of a few random feasible segment
+/// swaps, and an acceptance test; the search returns to the best order after a run of iterations
+/// without improvement. Deterministic for a seed when only the iteration limit stops it.
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "airhunt/core/clock.hpp"
+#include "airhunt/core/options.hpp"
+#include "airhunt/core/rng.hpp"
+#include "airhunt/sop/problem.hpp"
+
+namespace airhunt::sop {
+
+/// Settings of the heuristic. Values the literature leaves open were tuned on the TSPLIB SOP set.
+struct HeuristicOptions {
+  /// Wall-time budget [s] (measured on the injected clock); 0 = no time limit.
+  double time_limit_s = 1.0;
+  /// ILS iterations (perturbation + local search); 0 = no limit. One of the two limits must be set.
+  std::int64_t max_iterations = 0;
+  std::uint64_t seed = 1;
+  /// Randomised greedy constructions (each followed by local search); the best one seeds the ILS.
+  int greedy_starts = 4;
+  /// Probability of taking the 2nd or 3rd cheapest feasible node instead of the cheapest in a
+  /// randomised greedy start.
+  double greedy_noise = 0.1;
+  /// Restricted-DP construction: widths 64, 512, 4096, ... up to this, while time allows; 0 = off.
+  int beam_max_width = 4096;
+  /// Share of the time budget the beam constructions may use.
+  double beam_time_fraction = 0.25;
+  /// Random feasible segment swaps per perturbation.
+  int perturbation_swaps = 3;
+  /// Longest segment a perturbation swap moves.
+  int perturbation_max_segment = 10;
+  /// A worse local optimum is accepted when its cost is below current * (1 + this).
+  double accept_worse_fraction = 0.0;
+  /// Return to the best order after this many iterations without improving it.
+  int restart_after_iterations = 2000;
+
+  [[nodiscard]] std::string Validate() const;
+};
+
+void VisitFields(FieldVisitor& v, HeuristicOptions& o);
+
+struct HeuristicResult {
+  bool found = false;  ///< false only when the problem is infeasible or the deadline passed at once
+  double cost = std::numeric_limits<double>::infinity();
+  std::vector<int> order;
+  std::int64_t iterations = 0;       ///< ILS iterations run
+  std::int64_t improving_moves = 0;  ///< local-search moves applied
+  double construction_cost = std::numeric_limits<double>::infinity();  ///< best start after local search
+};
+
+/// Runs the heuristic. `initial` (optional, feasible) is used as an extra start.
+[[nodiscard]] HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOptions& options,
+                                                const Clock& clock, const std::vector<int>* initial = nullptr);
+
+/// Greedy nearest feasible node: from the start, repeatedly go to the cheapest node whose
+/// predecessors are all visited (with probability `noise`, to the 2nd or 3rd cheapest instead).
+[[nodiscard]] std::vector<int> GreedyOrder(const SopProblem& problem, Rng* rng = nullptr, double noise = 0.0);
+
+}  // namespace airhunt::sop

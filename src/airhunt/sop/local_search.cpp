@@ -1,0 +1,168 @@
+#include "airhunt/sop/local_search.hpp"
+
+#include <algorithm>
+
+namespace airhunt::sop {
+namespace {
+// Moves must gain more than this (relative to the path cost) to count, so rounding noise of
+// double costs cannot make the search cycle.
+constexpr double kRelativeEpsilon = 1e-12;
+}  // namespace
+
+Sop3Exchange::Sop3Exchange(const SopProblem& problem)
+    : problem_(problem), n_(problem.size()), costs_(problem.costs().data()) {
+  AIRHUNT_CHECK(problem.IsFeasible());
+  mark_.assign(n_, 0);
+  queued_.assign(n_, 0);
+  position_.assign(n_, 0);
+}
+
+void Sop3Exchange::SetOrder(const std::vector<int>& order) {
+  AIRHUNT_CHECK(CheckOrder(problem_, order).ok());
+  order_ = order;
+  for (int p = 0; p < n_; ++p) position_[order_[p]] = p;
+  cost_ = OrderCost(problem_, order_);
+  queue_.clear();
+  queue_head_ = 0;
+  std::fill(queued_.begin(), queued_.end(), 0);
+  for (int p = 0; p < n_; ++p) Push(p);
+}
+
+void Sop3Exchange::Restore(const std::vector<int>& order, double cost) {
+  order_ = order;
+  for (int p = 0; p < n_; ++p) position_[order_[p]] = p;
+  cost_ = cost;
+  for (std::size_t q = queue_head_; q < queue_.size(); ++q) queued_[queue_[q]] = 0;
+  queue_.clear();
+  queue_head_ = 0;
+}
+
+double Sop3Exchange::RecomputeCost() {
+  cost_ = OrderCost(problem_, order_);
+  return cost_;
+}
+
+void Sop3Exchange::Push(int position) {
+  if (position < 0 || position >= n_) return;
+  const int v = order_[position];
+  if (queued_[v]) return;
+  queued_[v] = 1;
+  queue_.push_back(v);
+}
+
+void Sop3Exchange::ApplySwap(int i, int j, int k) {
+  const double delta = c(order_[i - 1], order_[j + 1]) + c(order_[k], order_[i]) + c(order_[j], order_[k + 1]) -
+                       c(order_[i - 1], order_[i]) - c(order_[j], order_[j + 1]) - c(order_[k], order_[k + 1]);
+  std::rotate(order_.begin() + i, order_.begin() + j + 1, order_.begin() + k + 1);
+  for (int p = i; p <= k; ++p) position_[order_[p]] = p;
+  cost_ += delta;
+  const int r_len = k - j;
+  for (int p : {i - 2, i - 1, i, i + r_len - 1, i + r_len, k, k + 1}) Push(p);
+}
+
+// Anchor h: the removed arcs are (o[h], o[h+1]), (o[j], o[j+1]), (o[k], o[k+1]) with L = o[h+1..j].
+bool Sop3Exchange::SearchForward(int h) {
+  const int i = h + 1;
+  if (i > n_ - 3) return false;
+  const int* o = order_.data();
+  const int a = o[h];
+  const int first_l = o[i];
+  const double c_a_first = c(a, first_l);
+  const double eps = kRelativeEpsilon * (1.0 + cost_);
+  ++stamp_;
+  for (int j = i; j <= n_ - 3; ++j) {
+    const int last_l = o[j];
+    for (int x : problem_.ImmediateSuccessors(last_l)) mark_[x] = stamp_;
+    const int first_r = o[j + 1];
+    if (mark_[first_r] == stamp_) continue;
+    const double part = c(a, first_r) - c_a_first - c(last_l, first_r);
+    for (int k = j + 1; k <= n_ - 2; ++k) {
+      const int y = o[k];
+      if (mark_[y] == stamp_) break;
+      const int b = o[k + 1];
+      const double delta = part + c(y, first_l) + c(last_l, b) - c(y, b);
+      if (delta < -eps) {
+        ApplySwap(i, j, k);
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+// Anchor e: the removed arcs are (o[k], o[e]) with k = e-1, R = o[j+1..k], L = o[i..j].
+bool Sop3Exchange::SearchBackward(int e) {
+  const int k = e - 1;
+  if (k < 2) return false;
+  const int* o = order_.data();
+  const int b = o[e];
+  const int last_r = o[k];
+  const double c_last_b = c(last_r, b);
+  const double eps = kRelativeEpsilon * (1.0 + cost_);
+  ++stamp_;
+  for (int j = k - 1; j >= 1; --j) {
+    const int first_r = o[j + 1];
+    for (int x : problem_.ImmediatePredecessors(first_r)) mark_[x] = stamp_;
+    const int last_l = o[j];
+    if (mark_[last_l] == stamp_) continue;
+    const double part = c(last_l, b) - c_last_b - c(last_l, first_r);
+    for (int i = j; i >= 1; --i) {
+      const int x = o[i];
+      if (mark_[x] == stamp_) break;
+      const int a = o[i - 1];
+      const double delta = part + c(a, first_r) + c(last_r, x) - c(a, x);
+      if (delta < -eps) {
+        ApplySwap(i, j, k);
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+std::int64_t Sop3Exchange::Optimize(const Deadline& deadline) {
+  std::int64_t moves = 0;
+  std::int64_t searched = 0;
+  while (queue_head_ < queue_.size()) {
+    if ((++searched & 63) == 0 && deadline.Expired()) break;
+    const int v = queue_[queue_head_++];
+    queued_[v] = 0;
+    const int p = position_[v];
+    if (SearchForward(p) || SearchBackward(p)) {
+      ++moves;
+      Push(position_[v]);
+    }
+    if (queue_head_ > 4096 && queue_head_ * 2 > queue_.size()) {
+      queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(queue_head_));
+      queue_head_ = 0;
+    }
+  }
+  if (queue_head_ >= queue_.size()) {
+    queue_.clear();
+    queue_head_ = 0;
+  }
+  return moves;
+}
+
+bool Sop3Exchange::RandomSwap(Rng& rng, int max_segment) {
+  if (n_ < 4) return false;
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    const int i = static_cast<int>(rng.UniformInt(1, n_ - 3));
+    const int len_l = static_cast<int>(rng.UniformInt(1, std::max(1, max_segment)));
+    const int j_max = std::min(n_ - 3, i + len_l - 1);
+    ++stamp_;
+    for (int j = i; j <= j_max; ++j) {
+      for (int x : problem_.ImmediateSuccessors(order_[j])) mark_[x] = stamp_;
+    }
+    const int j = j_max;
+    int k_max = j;
+    while (k_max + 1 <= n_ - 2 && k_max - j < max_segment && mark_[order_[k_max + 1]] != stamp_) ++k_max;
+    if (k_max == j) continue;
+    const int k = static_cast<int>(rng.UniformInt(j + 1, k_max));
+    ApplySwap(i, j, k);
+    return true;
+  }
+  return false;
+}
+
+}  // namespace airhunt::sop

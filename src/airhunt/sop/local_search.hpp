@@ -1,0 +1,68 @@
+#pragma once
+/// @file
+/// SOP-3-exchange local search (Gambardella & Dorigo 2000) on a feasible order.
+///
+/// A move swaps two adjacent segments L = order[i..j] and R = order[j+1..k] (a path-preserving
+/// 3-opt move; with |L| = 1 or |R| = 1 it is an Or-opt insertion). Its cost change needs six arc
+/// costs, O(1). Feasibility is checked with the labelling idea of Gambardella & Dorigo: while L
+/// grows, the immediate successors of its nodes are labelled with the current search stamp; R may
+/// grow only until it meets a labelled node, because a labelled node in R would be moved before one
+/// of its predecessors. Checking immediate (transitively reduced) successors is enough because the
+/// order is feasible before the move. Searches run forward (fixing the arc leaving order[i-1]) and
+/// backward (fixing the arc entering order[k+1]), driven by a queue of "don't look" nodes: only
+/// nodes next to recently changed arcs are searched again.
+
+#include <cstdint>
+#include <vector>
+
+#include "airhunt/core/clock.hpp"
+#include "airhunt/core/rng.hpp"
+#include "airhunt/sop/problem.hpp"
+
+namespace airhunt::sop {
+
+class Sop3Exchange {
+ public:
+  /// `problem` must be feasible and outlive this object.
+  explicit Sop3Exchange(const SopProblem& problem);
+
+  /// Sets the current order (must be feasible: checked with AIRHUNT_CHECK) and marks every node
+  /// for searching.
+  void SetOrder(const std::vector<int>& order);
+  /// Sets the order and its cost without checks and with an empty search queue (for going back
+  /// to a remembered local optimum).
+  void Restore(const std::vector<int>& order, double cost);
+  /// Applies improving moves (first improvement) until no queued node yields one or the deadline
+  /// passes. Returns the number of moves applied.
+  std::int64_t Optimize(const Deadline& deadline);
+  /// Applies one random feasible segment swap with |L|, |R| <= max_segment; marks its surroundings
+  /// for searching. Returns false when no feasible swap was found in a few tries.
+  bool RandomSwap(Rng& rng, int max_segment);
+  /// Swaps order[i..j] and order[j+1..k] (1 <= i <= j < k <= n-2); the caller guarantees feasibility.
+  void ApplySwap(int i, int j, int k);
+
+  [[nodiscard]] const std::vector<int>& order() const { return order_; }
+  [[nodiscard]] double cost() const { return cost_; }
+  /// Cost recomputed from scratch (drift-free; Optimize keeps cost() within rounding of it).
+  [[nodiscard]] double RecomputeCost();
+
+ private:
+  bool SearchForward(int h);
+  bool SearchBackward(int e);
+  void Push(int position);
+  [[nodiscard]] double c(int a, int b) const { return costs_[static_cast<std::size_t>(a) * n_ + b]; }
+
+  const SopProblem& problem_;
+  int n_;
+  const double* costs_;
+  std::vector<int> order_;
+  std::vector<int> position_;
+  std::vector<std::uint32_t> mark_;
+  std::uint32_t stamp_ = 0;
+  std::vector<int> queue_;
+  std::vector<char> queued_;
+  std::size_t queue_head_ = 0;
+  double cost_ = 0.0;
+};
+
+}  // namespace airhunt::sop
