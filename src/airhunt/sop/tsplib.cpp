@@ -3,6 +3,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -217,6 +218,11 @@ Result<SopProblem> Parser::Run() {
 
 std::string FormatCost(double value) {
   char buffer[64];
+  // Integral values as plain integers (to_chars' shortest form would write 1e+06).
+  if (std::isfinite(value) && value == std::floor(value) && std::abs(value) < 1e15) {
+    std::snprintf(buffer, sizeof(buffer), "%.0f", value);
+    return buffer;
+  }
   const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof(buffer), value);
   if (ec != std::errc()) return "nan";
   return std::string(buffer, ptr);

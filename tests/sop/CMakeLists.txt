@@ -1,0 +1,7 @@
+airhunt_test(NAME sop_problem SOURCES problem_test.cpp DEPS airhunt::sop)
+airhunt_test(NAME sop_tsplib SOURCES tsplib_test.cpp DEPS airhunt::sop)
+airhunt_test(NAME sop_exact_solver SOURCES exact_solver_test.cpp DEPS airhunt::sop)
+airhunt_test(NAME sop_local_search SOURCES local_search_test.cpp DEPS airhunt::sop)
+airhunt_test(NAME sop_heuristic_solver SOURCES heuristic_solver_test.cpp DEPS airhunt::sop)
+airhunt_test(NAME sop_solver SOURCES solver_test.cpp DEPS airhunt::sop)
+airhunt_test(NAME sop_best_known SOURCES best_known_test.cpp DEPS airhunt::sop)

@@ -1,0 +1,116 @@
+#include "airhunt/sop/heuristic_solver.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "airhunt/core/clock.hpp"
+#include "airhunt/sop/tsplib.hpp"
+#include "test_util.hpp"
+
+namespace airhunt::sop {
+namespace {
+
+HeuristicOptions IterationLimited(std::int64_t iterations, std::uint64_t seed = 1) {
+  HeuristicOptions options;
+  options.time_limit_s = 0.0;
+  options.max_iterations = iterations;
+  options.seed = seed;
+  return options;
+}
+
+TEST(GreedyOrderTest, IsFeasibleOnRandomAndTsplibInstances) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const SopProblem problem = testing::RandomProblem(15, 0.05 * static_cast<double>(seed % 8), seed);
+    const std::vector<int> order = GreedyOrder(problem);
+    testing::ExpectValidOrder(problem, order, OrderCost(problem, order));
+    Rng rng(seed);
+    const std::vector<int> noisy = GreedyOrder(problem, &rng, 0.5);
+    testing::ExpectValidOrder(problem, noisy, OrderCost(problem, noisy));
+  }
+  const SopProblem rbg = ReadSopFile(testing::DataDir() + "/rbg109a.sop").value();
+  const std::vector<int> order = GreedyOrder(rbg);
+  testing::ExpectValidOrder(rbg, order, OrderCost(rbg, order));
+}
+
+TEST(HeuristicSolverTest, FindsBruteForceOptimaOfSmallRandomInstances) {
+  SimClock clock;  // never advances: only the iteration limit stops the search
+  int optimal = 0;
+  int total = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const int n = 5 + static_cast<int>(seed % 6);  // 5..10
+    const SopProblem problem = testing::RandomProblem(n, 0.05 * static_cast<double>(seed % 7), seed);
+    HeuristicOptions options = IterationLimited(300, seed);
+    options.beam_max_width = 0;  // the beam alone would be exact at this size: test the ILS
+    options.greedy_starts = 1;
+    const HeuristicResult dut = SolveSopHeuristic(problem, options, clock);
+    ASSERT_TRUE(dut.found);
+    testing::ExpectValidOrder(problem, dut.order, dut.cost);
+    const double optimum = testing::BruteForceOptimum(problem);
+    EXPECT_GE(dut.cost, optimum);
+    optimal += dut.cost == optimum ? 1 : 0;
+    ++total;
+  }
+  // ILS with 300 iterations on n <= 10 should essentially always be optimal.
+  EXPECT_GE(optimal, total - 1);
+}
+
+TEST(HeuristicSolverTest, IsDeterministicForASeedWithAnIterationLimit) {
+  const SopProblem problem = ReadSopFile(testing::DataDir() + "/ft53.1.sop").value();
+  SimClock clock;
+  const HeuristicResult a = SolveSopHeuristic(problem, IterationLimited(200, 7), clock);
+  const HeuristicResult b = SolveSopHeuristic(problem, IterationLimited(200, 7), clock);
+  EXPECT_EQ(a.order, b.order);
+  EXPECT_EQ(a.cost, b.cost);
+  EXPECT_EQ(a.iterations, 200);
+  testing::ExpectValidOrder(problem, a.order, a.cost);
+  EXPECT_GE(a.cost, 7531);  // published optimum
+}
+
+TEST(HeuristicSolverTest, StopsAtTheTimeLimitOnTheInjectedClock) {
+  // A clock that advances on every reading: the time limit must end the search by itself.
+  class TickingClock final : public Clock {
+   public:
+    double NowSeconds() const override { return now_ += 1e-4; }
+
+   private:
+    mutable double now_ = 0.0;
+  };
+  const SopProblem problem = ReadSopFile(testing::DataDir() + "/ry48p.1.sop").value();
+  TickingClock clock;
+  HeuristicOptions options;
+  options.time_limit_s = 0.5;
+  const HeuristicResult dut = SolveSopHeuristic(problem, options, clock);
+  ASSERT_TRUE(dut.found);
+  EXPECT_GT(dut.iterations, 0);
+  EXPECT_LT(dut.iterations, 5000);  // each iteration reads the clock at least once
+  testing::ExpectValidOrder(problem, dut.order, dut.cost);
+}
+
+TEST(HeuristicSolverTest, UsesAGivenInitialOrder) {
+  const SopProblem problem = testing::RandomProblem(30, 0.05, 9);
+  SimClock clock;
+  const std::vector<int> initial = GreedyOrder(problem);
+  const HeuristicResult dut = SolveSopHeuristic(problem, IterationLimited(10), clock, &initial);
+  ASSERT_TRUE(dut.found);
+  EXPECT_LE(dut.cost, OrderCost(problem, initial));
+}
+
+TEST(HeuristicSolverTest, InfeasibleProblemFindsNothing) {
+  const SopProblem problem = SopProblem::Create(5, std::vector<double>(25, 1.0), {{1, 2}, {2, 1}}).value();
+  SimClock clock;
+  EXPECT_FALSE(SolveSopHeuristic(problem, IterationLimited(5), clock).found);
+}
+
+TEST(HeuristicOptionsTest, ValidateQuotesTheBadValue) {
+  HeuristicOptions options;
+  EXPECT_EQ(options.Validate(), "");
+  options.time_limit_s = 0.0;
+  options.max_iterations = 0;
+  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("either time_limit_s or max_iterations"));
+  options = HeuristicOptions{};
+  options.greedy_noise = 1.5;
+  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("1.5"));
+}
+
+}  // namespace
+}  // namespace airhunt::sop

@@ -1,0 +1,71 @@
+#include "airhunt/sop/local_search.hpp"
+
+#include <gtest/gtest.h>
+
+#include "airhunt/sop/heuristic_solver.hpp"
+#include "airhunt/sop/tsplib.hpp"
+#include "test_util.hpp"
+
+namespace airhunt::sop {
+namespace {
+
+// True when some feasible swap of adjacent segments lowers the cost (exhaustive check that uses
+// only the precedence list, not the labelling of the code under test).
+bool HasImprovingSwap(const SopProblem& p, const std::vector<int>& order) {
+  const int n = p.size();
+  const double base = OrderCost(p, order);
+  for (int i = 1; i <= n - 3; ++i) {
+    for (int j = i; j <= n - 3; ++j) {
+      for (int k = j + 1; k <= n - 2; ++k) {
+        std::vector<int> moved = order;
+        std::rotate(moved.begin() + i, moved.begin() + j + 1, moved.begin() + k + 1);
+        std::vector<int> pos(n);
+        for (int q = 0; q < n; ++q) pos[moved[q]] = q;
+        bool ok = true;
+        for (const Precedence& pr : p.precedences()) ok = ok && pos[pr.before] < pos[pr.after];
+        if (ok && OrderCost(p, moved) < base - 1e-9) return true;
+      }
+    }
+  }
+  return false;
+}
+
+TEST(Sop3ExchangeTest, ReachesALocalOptimumOfTheSwapNeighbourhood) {
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const int n = 6 + static_cast<int>(seed % 10);
+    const SopProblem problem = testing::RandomProblem(n, 0.05 * static_cast<double>(seed % 7), seed);
+    const std::vector<int> start = GreedyOrder(problem);
+    Sop3Exchange dut(problem);
+    dut.SetOrder(start);
+    dut.Optimize(Deadline());
+    testing::ExpectValidOrder(problem, dut.order(), dut.cost());
+    EXPECT_LE(dut.cost(), OrderCost(problem, start));
+    EXPECT_FALSE(HasImprovingSwap(problem, dut.order())) << "seed " << seed;
+  }
+}
+
+TEST(Sop3ExchangeTest, RandomSwapsKeepTheOrderFeasibleAndTheCostExact) {
+  const SopProblem problem = ReadSopFile(testing::DataDir() + "/rbg048a.sop").value();
+  Sop3Exchange dut(problem);
+  dut.SetOrder(GreedyOrder(problem));
+  Rng rng(11);
+  for (int k = 0; k < 300; ++k) {
+    ASSERT_TRUE(dut.RandomSwap(rng, 8));
+    ASSERT_TRUE(CheckOrder(problem, dut.order()).ok()) << CheckOrder(problem, dut.order()).message();
+  }
+  EXPECT_EQ(dut.cost(), OrderCost(problem, dut.order()));
+  dut.Optimize(Deadline());
+  testing::ExpectValidOrder(problem, dut.order(), dut.cost());
+}
+
+TEST(Sop3ExchangeTest, ApplySwapMovesSegmentsAndUpdatesCost) {
+  const SopProblem problem = testing::RandomProblem(8, 0.0, 4);
+  Sop3Exchange dut(problem);
+  dut.SetOrder({0, 1, 2, 3, 4, 5, 6, 7});
+  dut.ApplySwap(2, 3, 5);
+  EXPECT_EQ(dut.order(), std::vector<int>({0, 1, 4, 5, 2, 3, 6, 7}));
+  EXPECT_DOUBLE_EQ(dut.cost(), OrderCost(problem, dut.order()));
+}
+
+}  // namespace
+}  // namespace airhunt::sop

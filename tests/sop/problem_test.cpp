@@ -1,0 +1,104 @@
+#include "airhunt/sop/problem.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace airhunt::sop {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::vector<double> Zeros(int n) { return std::vector<double>(static_cast<std::size_t>(n) * n, 0.0); }
+
+TEST(SopProblemTest, RejectsBadSizes) {
+  EXPECT_EQ(SopProblem::Create(0, {}, {}).status().code(), StatusCode::kInvalidArgument);
+  const Status s = SopProblem::Create(3, std::vector<double>(8, 0.0), {}).status();
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(s.message(), HasSubstr("expected n*n = 9"));
+}
+
+TEST(SopProblemTest, RejectsNegativeNanAndInfiniteCosts) {
+  for (double bad : {-1.0, -0.5, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    std::vector<double> costs = Zeros(3);
+    costs[1 * 3 + 2] = bad;
+    const Status s = SopProblem::Create(3, costs, {}).status();
+    EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << bad;
+    EXPECT_THAT(s.message(), HasSubstr("cost(1, 2)"));
+  }
+}
+
+TEST(SopProblemTest, RejectsOutOfRangePrecedence) {
+  const Status s = SopProblem::Create(4, Zeros(4), {{1, 2}, {2, 4}}).status();
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(s.message(), HasSubstr("precedence #1 (2 before 4)"));
+  EXPECT_EQ(SopProblem::Create(4, Zeros(4), {{-1, 2}}).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(SopProblemTest, ClosesPrecedenceTransitivelyWithImplicitStartAndEnd) {
+  const SopProblem dut = SopProblem::Create(6, Zeros(6), {{1, 2}, {2, 3}}).value();
+  ASSERT_TRUE(dut.IsFeasible());
+  EXPECT_TRUE(dut.MustPrecede(1, 3));
+  EXPECT_TRUE(dut.MustPrecede(0, 4));
+  EXPECT_TRUE(dut.MustPrecede(4, 5));
+  EXPECT_FALSE(dut.MustPrecede(3, 1));
+  EXPECT_FALSE(dut.MustPrecede(1, 4));
+  EXPECT_FALSE(dut.ArcAllowed(3, 1));
+  EXPECT_TRUE(dut.ArcAllowed(1, 3));
+  // Reduction: 1 is the only immediate predecessor of 2, 2 the only one of 3.
+  EXPECT_EQ(dut.ImmediatePredecessors(3), std::vector<int>({2}));
+  EXPECT_EQ(dut.ImmediatePredecessors(1), std::vector<int>({0}));
+  // Closed pairs: 0 before 1..5 (5), 1..4 before 5 (4), 1<2, 2<3, 1<3 (3).
+  EXPECT_EQ(dut.ClosedPrecedenceCount(), 12);
+}
+
+TEST(SopProblemTest, ReportsCycleWithItsNodes) {
+  const SopProblem dut = SopProblem::Create(7, Zeros(7), {{1, 2}, {3, 5}, {5, 3}}).value();
+  EXPECT_FALSE(dut.IsFeasible());
+  EXPECT_EQ(dut.InfeasibilityReason(), "precedence cycle 3 -> 5 -> 3");
+}
+
+TEST(SopProblemTest, ReportsLongerCycleAndSelfLoop) {
+  const SopProblem three = SopProblem::Create(6, Zeros(6), {{2, 4}, {4, 1}, {1, 2}}).value();
+  EXPECT_EQ(three.InfeasibilityReason(), "precedence cycle 1 -> 2 -> 4 -> 1");
+  const SopProblem self = SopProblem::Create(4, Zeros(4), {{2, 2}}).value();
+  EXPECT_EQ(self.InfeasibilityReason(), "precedence cycle 2 -> 2");
+}
+
+TEST(SopProblemTest, NodeBeforeStartIsACycleThroughTheStart) {
+  const SopProblem dut = SopProblem::Create(4, Zeros(4), {{2, 0}}).value();
+  EXPECT_FALSE(dut.IsFeasible());
+  EXPECT_EQ(dut.InfeasibilityReason(), "precedence cycle 0 -> 2 -> 0");
+}
+
+TEST(SopProblemTest, CheckOrderAcceptsFeasibleAndNamesViolations) {
+  const SopProblem dut = SopProblem::Create(5, Zeros(5), {{3, 1}}).value();
+  EXPECT_TRUE(CheckOrder(dut, {0, 3, 1, 2, 4}).ok());
+  EXPECT_THAT(CheckOrder(dut, {0, 1, 3, 2, 4}).message(), HasSubstr("node 3 must come before node 1"));
+  EXPECT_THAT(CheckOrder(dut, {0, 3, 1, 4, 2}).message(), HasSubstr("does not end at node 4"));
+  EXPECT_THAT(CheckOrder(dut, {3, 0, 1, 2, 4}).message(), HasSubstr("does not start at node 0"));
+  EXPECT_THAT(CheckOrder(dut, {0, 3, 3, 2, 4}).message(), HasSubstr("appears twice"));
+  EXPECT_THAT(CheckOrder(dut, {0, 3, 1, 4}).message(), HasSubstr("expected 5"));
+  EXPECT_THAT(CheckOrder(dut, {0, 3, 9, 2, 4}).message(), HasSubstr("out of range"));
+}
+
+TEST(SopProblemTest, OrderCostSumsArcsWithoutClosingArc) {
+  std::vector<double> costs = Zeros(3);
+  costs[0 * 3 + 1] = 1.5;
+  costs[1 * 3 + 2] = 2.25;
+  costs[2 * 3 + 0] = 100.0;
+  const SopProblem dut = SopProblem::Create(3, costs, {}).value();
+  EXPECT_DOUBLE_EQ(OrderCost(dut, {0, 1, 2}), 3.75);
+  EXPECT_DOUBLE_EQ(dut.cost(2, 0), 100.0);
+}
+
+TEST(SopProblemTest, SingleNodeProblemIsFeasible) {
+  const SopProblem dut = SopProblem::Create(1, {0.0}, {}).value();
+  EXPECT_TRUE(dut.IsFeasible());
+  EXPECT_TRUE(CheckOrder(dut, {0}).ok());
+}
+
+}  // namespace
+}  // namespace airhunt::sop
