@@ -176,7 +176,7 @@ DpOutcome RunLayeredDp(const SopProblem& problem, const DpConfig& config, const 
     auto next = std::make_unique<Layer>(W);
     const bool last_layer = depth + 1 == inner;
     for (int s = 0; s < current->set_count(); ++s) {
-      if ((s & 255) == 0) {
+      if ((s & 15) == 0) {
         if (deadline.Expired()) {
           out.status = ExactStatus::kTimeLimit;
           return out;

@@ -35,13 +35,15 @@ struct HeuristicOptions {
   /// Share of the time budget the beam constructions may use.
   double beam_time_fraction = 0.25;
   /// Random feasible segment swaps per perturbation.
-  int perturbation_swaps = 3;
+  int perturbation_swaps = 2;
   /// Longest segment a perturbation swap moves.
   int perturbation_max_segment = 10;
-  /// A worse local optimum is accepted when its cost is below current * (1 + this).
-  double accept_worse_fraction = 0.0;
+  /// A worse local optimum is accepted when its cost is below current * (1 + this). Accepting
+  /// slightly worse orders lets the search leave deep basins on weakly constrained instances
+  /// (kro124p, ft70: 0.01 reached the best-known values where 0 stalled at +4..6 %).
+  double accept_worse_fraction = 0.01;
   /// Return to the best order after this many iterations without improving it.
-  int restart_after_iterations = 2000;
+  int restart_after_iterations = 1000;
 
   [[nodiscard]] std::string Validate() const;
 };

@@ -17,6 +17,8 @@ std::string SopOptions::Validate() const {
     os << "exact_max_nodes must be >= 0, got " << exact_max_nodes;
   } else if (!(exact_time_fraction >= 0.0 && exact_time_fraction < 1.0)) {
     os << "exact_time_fraction must be in [0, 1), got " << exact_time_fraction;
+  } else if (!(exact_min_precedence_density >= 0.0 && exact_min_precedence_density <= 1.0)) {
+    os << "exact_min_precedence_density must be in [0, 1], got " << exact_min_precedence_density;
   } else if (!(memory_limit_mb > 0.0)) {
     os << "memory_limit_mb must be > 0, got " << memory_limit_mb;
   } else {
@@ -36,6 +38,8 @@ void VisitFields(FieldVisitor& v, SopOptions& o) {
   v.Field("exact_max_nodes", &o.exact_max_nodes, "instances up to this size go to the exact DP first");
   v.Field("exact_time_fraction", &o.exact_time_fraction,
           "share of the budget for the bounded exact DP after the heuristic (larger instances)");
+  v.Field("exact_min_precedence_density", &o.exact_min_precedence_density,
+          "run that exact phase only when this share of node pairs is ordered by precedence");
   v.Field("memory_limit_mb", &o.memory_limit_mb, "memory cap of the exact DP [MiB]");
   v.Section("heuristic", &o.heuristic, "heuristic tuning");
 }
@@ -99,7 +103,10 @@ Result<SopResult> SolveSop(const SopProblem& problem, const SopOptions& options,
   HeuristicOptions heuristic = options.heuristic;
   heuristic.seed = options.seed;
   heuristic.max_iterations = options.max_iterations;
-  const bool exact_after = timed && options.exact_time_fraction > 0.0 && n > options.exact_max_nodes;
+  const double pairs = 0.5 * static_cast<double>(n) * static_cast<double>(n - 1);
+  const double density = pairs > 0.0 ? static_cast<double>(problem.ClosedPrecedenceCount()) / pairs : 1.0;
+  const bool exact_after = timed && options.exact_time_fraction > 0.0 && n > options.exact_max_nodes &&
+                           density >= options.exact_min_precedence_density;
   if (timed) {
     const double share = exact_after ? 1.0 - options.exact_time_fraction : 1.0;
     // At least a sliver, so the construction always runs and yields a feasible order.

@@ -5,7 +5,8 @@
 /// Strategy: when n <= exact_max_nodes the exact DP runs first with the whole budget (it proves
 /// n <= 18 instances optimal in milliseconds); if it gives up (time or memory) the heuristic uses
 /// what is left. Larger instances run the heuristic on (1 - exact_time_fraction) of the budget and
-/// then the exact DP, pruned by the heuristic's cost, on the rest: on densely constrained instances
+/// then the exact DP, pruned by the heuristic's cost, on the rest (when the precedence relation is
+/// dense, see exact_min_precedence_density; otherwise the heuristic gets it all): on such instances
 /// that often proves the heuristic's order optimal or finds the optimum. The exact phase of large
 /// instances needs a time limit (with time_limit_s = 0 it is skipped, so iteration-limited runs
 /// stay deterministic and bounded).
@@ -35,6 +36,11 @@ struct SopOptions {
   int exact_max_nodes = 20;
   /// Share of the budget the bounded exact DP gets after the heuristic on larger instances; 0 = never.
   double exact_time_fraction = 0.2;
+  /// ... but only when at least this fraction of the n(n-1)/2 node pairs is ordered by precedence:
+  /// only densely constrained instances have few enough precedence-closed sets for the DP to
+  /// finish (all TSPLIB instances the DP proves have a density of 0.44 or more; weakly constrained
+  /// ones are better served by giving the heuristic the whole budget).
+  double exact_min_precedence_density = 0.4;
   /// Memory cap of the exact DP tables [MiB].
   double memory_limit_mb = 1024.0;
   /// Heuristic tuning (its time_limit_s, max_iterations and seed are set from the fields above).
