@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   AddVersionCommand(app, &action);
   AddSopCommand(app, &action);
   AddDemoCommand(app, &action);
+  AddWorldCommand(app, &action);
 
   try {
     app.parse(argc, argv);

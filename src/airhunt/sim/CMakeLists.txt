@@ -1,0 +1,4 @@
+airhunt_module(NAME sim
+  SOURCES camera.cpp lidar.cpp dynamics.cpp collision.cpp episode.cpp
+  DEPS airhunt::core airhunt::world
+  PRIVATE_LIBS fmt::fmt)

@@ -1,0 +1,62 @@
+#include "airhunt/sim/dynamics.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace airhunt::sim {
+
+std::string DroneOptions::Validate() const {
+  if (!(v_max_mps > 0.0)) return fmt::format("v_max_mps = {} must be > 0", v_max_mps);
+  if (!(a_max_mps2 > 0.0)) return fmt::format("a_max_mps2 = {} must be > 0", a_max_mps2);
+  if (!(yaw_rate_max_radps > 0.0)) return fmt::format("yaw_rate_max_radps = {} must be > 0", yaw_rate_max_radps);
+  if (!(rate_hz >= 10.0 && rate_hz <= 10000.0)) return fmt::format("rate_hz = {} must be in [10, 10000]", rate_hz);
+  if (!(kp_position > 0.0 && kp_velocity > 0.0 && kp_yaw > 0.0)) {
+    return fmt::format("gains kp_position = {}, kp_velocity = {}, kp_yaw = {} must be > 0", kp_position, kp_velocity,
+                       kp_yaw);
+  }
+  if (!(radius_m > 0.0 && radius_m < 5.0)) return fmt::format("radius_m = {} must be in (0, 5)", radius_m);
+  return "";
+}
+
+void VisitFields(FieldVisitor& v, DroneOptions& o) {
+  v.Field("v_max_mps", &o.v_max_mps, "speed limit [m/s]");
+  v.Field("a_max_mps2", &o.a_max_mps2, "acceleration limit [m/s^2]");
+  v.Field("yaw_rate_max_radps", &o.yaw_rate_max_radps, "yaw rate limit [rad/s]");
+  v.Field("rate_hz", &o.rate_hz, "physics step rate [Hz]");
+  v.Field("kp_position", &o.kp_position, "position gain [1/s]");
+  v.Field("kp_velocity", &o.kp_velocity, "velocity gain [1/s]");
+  v.Field("kp_yaw", &o.kp_yaw, "yaw gain [1/s]");
+  v.Field("radius_m", &o.radius_m, "collision sphere radius [m]");
+}
+
+namespace {
+Vec3d ClampNorm(const Vec3d& v, double max_norm) {
+  const double n = v.norm();
+  return n > max_norm ? Vec3d(v * (max_norm / n)) : v;
+}
+}  // namespace
+
+DroneState StepDrone(const DroneState& s, const DroneReference& ref, const DroneOptions& o) {
+  if (const std::string why = o.Validate(); !why.empty()) throw std::invalid_argument("drone options: " + why);
+  const double dt = 1.0 / o.rate_hz;
+  DroneState next = s;
+  const Vec3d v_des = ClampNorm(ref.v_W + o.kp_position * (ref.p_W - s.p_W), o.v_max_mps);
+  // Never ask for more than the acceleration that reaches v_des within this step (no chatter).
+  Vec3d a = ref.a_W + o.kp_velocity * (v_des - s.v_W);
+  a = ClampNorm(a, o.a_max_mps2);
+  Vec3d v = s.v_W + a * dt;
+  v = ClampNorm(v, o.v_max_mps);
+  next.a_W = (v - s.v_W) / dt;
+  next.p_W = s.p_W + 0.5 * (s.v_W + v) * dt;
+  next.v_W = v;
+  const double yaw_rate = std::clamp(o.kp_yaw * WrapAngle(ref.yaw_rad - s.yaw_rad), -o.yaw_rate_max_radps,
+                                     o.yaw_rate_max_radps);
+  next.yaw_rate_radps = yaw_rate;
+  next.yaw_rad = WrapAngle(s.yaw_rad + yaw_rate * dt);
+  next.t_s = s.t_s + dt;
+  return next;
+}
+
+}  // namespace airhunt::sim

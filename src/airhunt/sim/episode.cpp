@@ -1,0 +1,63 @@
+#include "airhunt/sim/episode.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace airhunt::sim {
+
+double DistanceToObject(const Vec3d& p_W, const world::SceneObject& object) {
+  const Aabb b = object.Bounds();
+  const Vec3d q = p_W.cwiseMax(b.min).cwiseMin(b.max);
+  return (p_W - q).norm();
+}
+
+std::string SpawnOptions::Validate() const {
+  if (!(altitude_m > 0.0)) return fmt::format("altitude_m = {} must be > 0", altitude_m);
+  if (!(min_distance_to_target_m >= 0.0 && max_distance_to_target_m > min_distance_to_target_m)) {
+    return fmt::format("distance band [{}, {}] m must be non-negative and increasing", min_distance_to_target_m,
+                       max_distance_to_target_m);
+  }
+  if (!(clearance_m >= 0.0)) return fmt::format("clearance_m = {} must be >= 0", clearance_m);
+  if (max_attempts < 1) return fmt::format("max_attempts = {} must be >= 1", max_attempts);
+  return "";
+}
+
+void VisitFields(FieldVisitor& v, SpawnOptions& o) {
+  v.Field("altitude_m", &o.altitude_m, "spawn height above ground [m]");
+  v.Field("min_distance_to_target_m", &o.min_distance_to_target_m, "closest horizontal distance to the target [m]");
+  v.Field("max_distance_to_target_m", &o.max_distance_to_target_m, "farthest horizontal distance to the target [m]");
+  v.Field("clearance_m", &o.clearance_m, "free radius around the spawn [m]");
+  v.Field("max_attempts", &o.max_attempts, "sampling attempts before giving up");
+}
+
+Result<PoseYaw> FindSpawnPose(const world::Scene& scene, const world::RayCaster& caster,
+                              const world::SceneObject& target, const SpawnOptions& o, Rng& rng) {
+  if (const std::string why = o.Validate(); !why.empty()) return InvalidArgument("spawn options: " + why);
+  const auto& fv = scene.flight_volume;
+  const float z_top = static_cast<float>(fv.max_altitude_m + 100.0);
+  for (int attempt = 0; attempt < o.max_attempts; ++attempt) {
+    const double r = std::sqrt(rng.Uniform(o.min_distance_to_target_m * o.min_distance_to_target_m,
+                                           o.max_distance_to_target_m * o.max_distance_to_target_m));
+    const double a = rng.Uniform(-kPi, kPi);
+    const double yaw = rng.Uniform(-kPi, kPi);
+    const Vec2d xy(target.p_W.x() + r * std::cos(a), target.p_W.y() + r * std::sin(a));
+    world::Ray down;
+    down.origin_W = Vec3f(static_cast<float>(xy.x()), static_cast<float>(xy.y()), z_top);
+    down.direction_W = -Vec3f::UnitZ();
+    const world::RayHit ground = caster.Cast(down);
+    if (!ground.hit || world::IsObjectLabel(ground.label)) continue;
+    const auto cls = static_cast<world::SurfaceClass>(ground.label);
+    if (!world::InfoOf(cls).is_ground || cls == world::SurfaceClass::kRoof || cls == world::SurfaceClass::kWater) continue;
+    const Vec3d p(xy.x(), xy.y(), ground.point_W.z() + o.altitude_m);
+    if (!fv.Contains(p)) continue;
+    if (caster.Closest(p.cast<float>(), static_cast<float>(o.clearance_m))) continue;
+    return PoseYaw{p, yaw};
+  }
+  return Infeasible(fmt::format("no free spawn pose {}-{} m from target {} ({}) after {} attempts",
+                                o.min_distance_to_target_m, o.max_distance_to_target_m, target.instance_id,
+                                target.Describe(), o.max_attempts));
+}
+
+}  // namespace airhunt::sim
