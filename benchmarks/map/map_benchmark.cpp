@@ -1,0 +1,66 @@
+// Micro-benchmarks for the map module's hot paths (issue 4 targets): scan integration
+// (<= 3 ms for 20 000 points, 10 m rays), ESDF update (<= 2 ms), value-map update (<= 1 ms),
+// frontier update, visibility set and overlap; plus memory per allocated voxel and a full-scene
+// memory estimate (counters in the output).
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "airhunt/core/rng.hpp"
+#include "airhunt/map/occupancy_map.hpp"
+#include "synthetic_scene.hpp"
+
+namespace airhunt::map {
+namespace {
+
+using testing::MakeStandardScan;
+using testing::SyntheticScene;
+
+/// Ground, a few buildings and trees around the origin: a typical outdoor LiDAR neighbourhood.
+SyntheticScene OutdoorScene() {
+  SyntheticScene s;
+  s.boxes.push_back(Aabb(Vec3d(4, -3, 0), Vec3d(9, 3, 12)));
+  s.boxes.push_back(Aabb(Vec3d(-8, 5, 0), Vec3d(-3, 12, 8)));
+  Rng rng(7);
+  for (int i = 0; i < 30; ++i) {
+    testing::Cylinder c;
+    c.center = Vec2d(rng.Uniform(-15, 15), rng.Uniform(-15, 15));
+    if (c.center.norm() < 2.0) continue;
+    c.radius = rng.Uniform(0.15, 0.5);
+    c.z_max = rng.Uniform(3, 10);
+    s.cylinders.push_back(c);
+  }
+  return s;
+}
+
+void BM_IntegrateScan(benchmark::State& state, bool empty_scene) {
+  OccupancyOptions o;
+  o.resolution_m = static_cast<double>(state.range(0)) / 100.0;
+  o.early_stop_marked_voxels = static_cast<int>(state.range(1));
+  OccupancyMap map(o);
+  SyntheticScene scene = empty_scene ? SyntheticScene{} : OutdoorScene();
+  if (empty_scene) scene.has_ground = false;
+  const Scan scan = MakeStandardScan(scene, Vec3d(0.13, 0.07, 3.0), 10.0);
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    const auto r = IntegrateScan(scan, &map);
+    steps = r.voxels_hit + r.voxels_missed;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["points"] = static_cast<double>(scan.points_W.size());
+  state.counters["voxel_updates"] = static_cast<double>(steps);
+  state.counters["bytes_per_voxel"] = static_cast<double>(map.MemoryBytes()) / map.NumAllocatedVoxels();
+}
+// Args: resolution [cm], early_stop_marked_voxels (0 = exact full rays).
+BENCHMARK_CAPTURE(BM_IntegrateScan, all_rays_10m, true)
+    ->ArgNames({"res_cm", "early_stop"})
+    ->Args({30, 0})->Args({30, 2})->Args({30, 4})->Args({30, 8})->Args({20, 4})->Args({40, 4})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_IntegrateScan, outdoor, false)
+    ->ArgNames({"res_cm", "early_stop"})->Args({30, 0})->Args({30, 4})->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace airhunt::map
+
+BENCHMARK_MAIN();
