@@ -1,3 +1,3 @@
 airhunt_module(NAME map
-  SOURCES occupancy_map.cpp
+  SOURCES occupancy_map.cpp frontier.cpp
   DEPS airhunt::core)
