@@ -5,6 +5,9 @@ airhunt_module(NAME planning
     analytic_field.cpp
     bspline.cpp
     path_search.cpp
+    replan_monitor.cpp
     trajectory_optimizer.cpp
+    trajectory_planner.cpp
+    yaw_planner.cpp
   DEPS airhunt::core
   PRIVATE_LIBS NLopt::nlopt fmt::fmt)
