@@ -15,9 +15,7 @@ std::string PathSearchOptions::Validate() const {
   if (!(heuristic_weight >= 1.0)) return fmt::format("heuristic_weight must be >= 1, got {}", heuristic_weight);
   if (max_expansions < 1) return fmt::format("max_expansions must be >= 1, got {}", max_expansions);
   if (!(time_budget_s >= 0.0)) return fmt::format("time_budget_s must be >= 0, got {}", time_budget_s);
-  if (!(line_of_sight_step_fraction > 0.0 && line_of_sight_step_fraction <= 1.0)) {
-    return fmt::format("line_of_sight_step_fraction must be in (0, 1], got {}", line_of_sight_step_fraction);
-  }
+  if (!(line_of_sight_step_m > 0.0)) return fmt::format("line_of_sight_step_m must be > 0, got {}", line_of_sight_step_m);
   if (!(search_margin_m >= 0.0)) return fmt::format("search_margin_m must be >= 0, got {}", search_margin_m);
   return "";
 }
@@ -30,8 +28,7 @@ void VisitFields(FieldVisitor& v, PathSearchOptions& o) {
   v.Field("heuristic_weight", &o.heuristic_weight, "A* heuristic inflation (1 = optimal)");
   v.Field("max_expansions", &o.max_expansions, "node expansion budget");
   v.Field("time_budget_s", &o.time_budget_s, "search time budget [s] (0 = none)");
-  v.Field("line_of_sight_step_fraction", &o.line_of_sight_step_fraction,
-          "segment check step as a fraction of resolution_m");
+  v.Field("line_of_sight_step_m", &o.line_of_sight_step_m, "segment check step [m], finer than the map voxels");
   v.Field("shorten_path", &o.shorten_path, "prune the voxel path by line of sight");
   v.Field("search_margin_m", &o.search_margin_m, "search box margin around start and goal [m]");
   v.Field("allow_occupied_start", &o.allow_occupied_start, "accept a start inside the inflated margin");
@@ -194,7 +191,11 @@ PathSearchResult SearchPath(const OccupancyQuery& map, const Vec3d& start_W, con
           const double g = top.g + res * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz));
           auto it = nodes.find(nk);
           if (it != nodes.end() && (it->second.closed || it->second.g <= g)) continue;
-          if (it == nodes.end() && nk != goal_key && !IsTraversable(map, center(n), policy)) {
+          // The map may be finer than the search grid: check the whole edge, not only its end.
+          if (it == nodes.end() && nk != goal_key &&
+              (!IsTraversable(map, center(n), policy) ||
+               (res > options.line_of_sight_step_m &&
+                !SegmentIsTraversable(map, center(c), center(n), options.line_of_sight_step_m, policy)))) {
             nodes[nk] = {0.0, -1, true};  // blocked: remember so it is tested once
             continue;
           }
@@ -218,8 +219,7 @@ PathSearchResult SearchPath(const OccupancyQuery& map, const Vec3d& start_W, con
   std::reverse(raw.begin(), raw.end());
   raw.push_back(goal_W);
   result.raw_path_W = raw;
-  const double step = options.line_of_sight_step_fraction * res;
-  result.path_W = options.shorten_path ? ShortenPath(map, raw, step, policy) : raw;
+  result.path_W = options.shorten_path ? ShortenPath(map, raw, options.line_of_sight_step_m, policy) : raw;
   result.length_m = PathLength(result.path_W);
   result.status = PathSearchStatus::kOk;
   result.total_time_s = total.ElapsedSeconds();
@@ -230,8 +230,7 @@ PathSearchResult SearchPathGoalDirected(const OccupancyQuery& map, const Vec3d& 
                                         const PathSearchOptions& options, const Clock& clock) {
   const Stopwatch total(clock);
   if (options.Validate().empty() &&
-      SegmentIsTraversable(map, start_W, goal_W, options.line_of_sight_step_fraction * options.resolution_m,
-                           options.unknown_policy)) {
+      SegmentIsTraversable(map, start_W, goal_W, options.line_of_sight_step_m, options.unknown_policy)) {
     PathSearchResult r;
     r.status = PathSearchStatus::kOk;
     r.straight_line = true;

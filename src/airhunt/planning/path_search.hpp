@@ -31,8 +31,9 @@ struct PathSearchOptions {
   int max_expansions = 200000;
   /// Wall/sim-time budget in seconds on the injected clock (0 = none).
   double time_budget_s = 0.0;
-  /// Step used when checking straight segments for line of sight, as a fraction of resolution_m.
-  double line_of_sight_step_fraction = 0.5;
+  /// Step used when checking straight segments (graph edges, line of sight). It must be finer
+  /// than the map's voxels, which can be finer than the search grid: 0.1 m resolves 0.2 m voxels.
+  double line_of_sight_step_m = 0.1;
   /// Shorten the raw voxel path by line-of-sight pruning.
   bool shorten_path = true;
   /// Extra margin (m) of the search box around the start and goal; the box is also clipped to the

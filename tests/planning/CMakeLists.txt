@@ -1,0 +1,7 @@
+airhunt_test(NAME planning_bspline SOURCES bspline_test.cpp DEPS airhunt::planning)
+airhunt_test(NAME planning_analytic_field SOURCES analytic_field_test.cpp DEPS airhunt::planning)
+airhunt_test(NAME planning_path_search SOURCES path_search_test.cpp DEPS airhunt::planning)
+airhunt_test(NAME planning_trajectory_optimizer SOURCES trajectory_optimizer_test.cpp DEPS airhunt::planning)
+airhunt_test(NAME planning_yaw_planner SOURCES yaw_planner_test.cpp DEPS airhunt::planning)
+airhunt_test(NAME planning_replan_monitor SOURCES replan_monitor_test.cpp DEPS airhunt::planning)
+airhunt_test(NAME planning_trajectory_planner SOURCES trajectory_planner_test.cpp DEPS airhunt::planning)

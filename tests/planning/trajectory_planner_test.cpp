@@ -1,0 +1,117 @@
+#include "airhunt/planning/trajectory_planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include "airhunt/planning/analytic_field.hpp"
+#include "airhunt/planning/replan_monitor.hpp"
+
+namespace airhunt::planning {
+namespace {
+
+struct World {
+  AnalyticDistanceField field;
+  std::unique_ptr<VoxelGridOccupancy> map;
+};
+
+World Clutter(std::uint64_t seed) {
+  World w;
+  ClutterFieldOptions o;
+  o.keep_clear_points_xyz = {0, 0, 1.5, 10, 0, 1.5};
+  Rng rng(seed);
+  w.field = MakeClutterField(o, &rng);
+  w.map = std::make_unique<VoxelGridOccupancy>(w.field, Aabb(Vec3d(-3, -6, 0), Vec3d(13, 6, 6)), 0.25, 0.7);
+  return w;
+}
+
+TEST(TrajectoryPlannerTest, PlansThenReplansContinuouslyWhenAnObstacleAppears) {
+  World w = Clutter(5);
+  SimClock clock;
+  const TrajectoryPlannerOptions options;
+  TrajectoryRequest request;
+  request.start.p_W = Vec3d(0, 0, 1.5);
+  request.goal_W = Vec3d(10, 0, 1.5);
+  request.goal_yaw_rad = 1.0;
+  const PlannedTrajectory first = PlanTrajectory(request, *w.map, w.field, options, clock);
+  ASSERT_TRUE(first.ok()) << first.message;
+  EXPECT_FALSE(first.yaw.empty());
+  EXPECT_NEAR(first.yaw.Yaw(first.yaw.Duration()), 1.0, 1e-9);
+
+  // A pole appears on the remaining trajectory; the monitor sees it and the replan avoids it.
+  const double t_now = 0.3 * first.position.Duration();
+  const Vec3d ahead = first.position.Position(t_now + 1.5);
+  AnalyticDistanceField updated = w.field;
+  updated.AddCylinder(ahead.head<2>(), -1, 8, 0.15);
+  const VoxelGridOccupancy updated_map(updated, Aabb(Vec3d(-3, -6, 0), Vec3d(13, 6, 6)), 0.25, 0.7);
+  ReplanMonitorState state;
+  HandlePlanSuccess(0.0, &state);
+  ReplanTickInput tick;
+  tick.now_s = t_now;
+  tick.trajectory = &first.position;
+  tick.trajectory_time_s = t_now;
+  tick.latest_field = &updated;
+  const ReplanDecision decision = DecideReplan(ReplanMonitorOptions(), tick, &state);
+  ASSERT_TRUE(decision.replan);
+  EXPECT_EQ(decision.reason, ReplanReason::kPredictedCollision);
+
+  TrajectoryRequest replan = request;
+  replan.start = first.position.StateAt(t_now);
+  replan.start_yaw_rad = first.yaw.Yaw(t_now);
+  replan.previous = &first.position;
+  replan.previous_time_s = t_now;
+  const PlannedTrajectory second = PlanTrajectory(replan, updated_map, updated, options, clock);
+  ASSERT_TRUE(second.ok()) << second.message;
+  // The warm start through the new pole fails the check, so the front end ran.
+  EXPECT_TRUE(second.search.ok()) << second.search.message;
+  const KinematicState s0 = second.position.StateAt(0.0);
+  EXPECT_LT((s0.p_W - replan.start.p_W).norm(), 1e-9);
+  EXPECT_LT((s0.v_W - replan.start.v_W).norm(), 1e-9);
+  EXPECT_LT((s0.a_W - replan.start.a_W).norm(), 1e-9);
+  EXPECT_NEAR(AngleDistance(second.yaw.Yaw(0.0), replan.start_yaw_rad), 0.0, 1e-9);
+  for (double t = 0; t <= second.position.Duration(); t += 0.01) {
+    ASSERT_GE(updated.Distance(second.position.Position(t), nullptr), options.optimizer.safety_margin_m) << t;
+  }
+}
+
+TEST(TrajectoryPlannerTest, WarmStartSkipsTheSearchWhenNothingChanged) {
+  World w = Clutter(8);
+  SimClock clock;
+  const TrajectoryPlannerOptions options;
+  TrajectoryRequest request;
+  request.start.p_W = Vec3d(0, 0, 1.5);
+  request.goal_W = Vec3d(10, 0, 1.5);
+  const PlannedTrajectory first = PlanTrajectory(request, *w.map, w.field, options, clock);
+  ASSERT_TRUE(first.ok()) << first.message;
+  request.start = first.position.StateAt(2.0);
+  request.previous = &first.position;
+  request.previous_time_s = 2.0;
+  const PlannedTrajectory second = PlanTrajectory(request, *w.map, w.field, options, clock);
+  ASSERT_TRUE(second.ok()) << second.message;
+  EXPECT_TRUE(second.optimization.warm_started);
+  EXPECT_EQ(second.search.expansions, 0);
+}
+
+TEST(TrajectoryPlannerTest, NoPathIsAStatusNotACrash) {
+  AnalyticDistanceField field;
+  field.AddBox(Aabb(Vec3d(4, -10, -1), Vec3d(5, 10, 10)));  // wall filling the whole map section
+  const VoxelGridOccupancy map(field, Aabb(Vec3d(-1, -5, 0), Vec3d(10, 5, 5)), 0.25, 0.5);
+  SimClock clock;
+  TrajectoryRequest request;
+  request.start.p_W = Vec3d(0, 0, 2);
+  request.goal_W = Vec3d(8, 0, 2);
+  request.goal_directed = true;
+  const PlannedTrajectory dut = PlanTrajectory(request, map, field, TrajectoryPlannerOptions(), clock);
+  EXPECT_EQ(dut.status, PlanStatus::kNoPath);
+  EXPECT_NE(dut.message.find("no_path"), std::string::npos) << dut.message;
+}
+
+TEST(TrajectoryPlannerOptionsTest, NestedSectionsLoadFromYaml) {
+  TrajectoryPlannerOptions o;
+  ASSERT_TRUE(LoadOptionsFromYaml("optimizer:\n  max_velocity_m_s: 1.0\nyaw:\n  mode: towards_goal\n", "p.yaml", &o).ok());
+  EXPECT_EQ(o.optimizer.max_velocity_m_s, 1.0);
+  EXPECT_EQ(o.yaw.mode, YawMode::kTowardsGoal);
+  o.search.max_expansions = 0;
+  EXPECT_NE(o.Validate().find("search.max_expansions"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace airhunt::planning
