@@ -1,0 +1,13 @@
+find_package(NLopt REQUIRED)
+
+airhunt_module(NAME planning
+  SOURCES
+    analytic_field.cpp
+    bspline.cpp
+    path_search.cpp
+    replan_monitor.cpp
+    trajectory_optimizer.cpp
+    trajectory_planner.cpp
+    yaw_planner.cpp
+  DEPS airhunt::core
+  PRIVATE_LIBS NLopt::nlopt fmt::fmt)
