@@ -1,0 +1,243 @@
+#include "airhunt/reasoning/dispatcher.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include "airhunt/core/logging.hpp"
+#include "airhunt/reasoning/answer_parser.hpp"
+
+namespace airhunt::reasoning {
+namespace {
+
+using nlohmann::json;
+
+json SummariseRequest(const VlmRequest& request) {
+  json s;
+  s["task"] = VlmTaskName(TaskOf(request));
+  s["instruction"] = InstructionOf(request);
+  if (const auto* r0 = std::get_if<Task0Request>(&request)) {
+    s["k"] = r0->k;
+  } else if (const auto* r1 = std::get_if<Task1Request>(&request)) {
+    json ids = json::array();
+    for (const Keyframe& k : r1->keyframes) ids.push_back(k.id);
+    s["keyframe_ids"] = std::move(ids);
+  } else if (const auto* r2 = std::get_if<Task2Request>(&request)) {
+    json ids = json::array();
+    json candidates = json::array();
+    for (const TaskKeyframe& k : r2->keyframes) {
+      ids.push_back(k.keyframe.id);
+      json per = json::array();
+      for (const CandidateObject& c : k.candidates) per.push_back({{"id", c.id}, {"category", c.category}});
+      candidates.push_back(std::move(per));
+    }
+    s["keyframe_ids"] = std::move(ids);
+    s["candidates"] = std::move(candidates);
+  }
+  return s;
+}
+
+bool DeliveredBefore(const VlmAnswer& a, const VlmAnswer& b) {
+  if (a.receive_time_s != b.receive_time_s) return a.receive_time_s < b.receive_time_s;
+  return a.ticket < b.ticket;
+}
+
+}  // namespace
+
+const char* QueryStatusName(QueryStatus status) {
+  switch (status) {
+    case QueryStatus::kOk: return "ok";
+    case QueryStatus::kFailed: return "failed";
+    case QueryStatus::kInvalidAnswer: return "invalid_answer";
+    case QueryStatus::kBudgetExhausted: return "budget_exhausted";
+  }
+  return "unknown";
+}
+
+json AnswerValueToJson(const VlmAnswerValue& value) {
+  if (const auto* a0 = std::get_if<Task0Answer>(&value)) return {{"categories", a0->categories}};
+  if (const auto* a1 = std::get_if<Task1Answer>(&value)) return {{"values", a1->values}};
+  if (const auto* a2 = std::get_if<Task2Answer>(&value)) {
+    json j = {{"found", a2->found}, {"reason", a2->reason}};
+    if (a2->found) {
+      j["keyframe_index"] = a2->keyframe_index;
+      j["object_id"] = a2->object_id;
+    }
+    return j;
+  }
+  return nullptr;
+}
+
+json ToJson(const QueryLogRecord& record) {
+  const VlmAnswer& a = record.answer;
+  json j;
+  j["ticket"] = a.ticket.id;
+  j["task"] = VlmTaskName(a.task);
+  j["status"] = QueryStatusName(a.status);
+  j["error"] = a.error.ok() ? "" : a.error.ToString();
+  j["send_time_s"] = a.send_time_s;
+  j["receive_time_s"] = a.receive_time_s;
+  j["latency_s"] = a.receive_time_s - a.send_time_s;
+  j["usage"] = {{"attempts", a.usage.attempts},
+                {"http_status", a.usage.http_status},
+                {"prompt_tokens", a.usage.prompt_tokens},
+                {"completion_tokens", a.usage.completion_tokens},
+                {"total_tokens", a.usage.total_tokens},
+                {"call_latency_s", a.usage.latency_s},
+                {"request_bytes", a.usage.request_bytes}};
+  j["raw_text"] = a.raw_text;
+  j["answer"] = AnswerValueToJson(a.value);
+  j["request"] = record.request_summary;
+  return j;
+}
+
+std::string DispatcherOptions::Validate() const {
+  if (query_budget < 0) return "query_budget = " + std::to_string(query_budget) + ": must be >= 0";
+  if (worker_threads < 1 || worker_threads > 64) {
+    return "worker_threads = " + std::to_string(worker_threads) + ": must be in [1, 64]";
+  }
+  return "";
+}
+
+void VisitFields(FieldVisitor& v, DispatcherOptions& o) {
+  v.Field("query_budget", &o.query_budget, "VLM queries accepted per episode (paper: 50)");
+  v.Field("worker_threads", &o.worker_threads, "threads running a blocking (HTTP) back end");
+}
+
+VlmDispatcher::VlmDispatcher(std::unique_ptr<VlmBackend> backend, const Clock& clock, DispatcherOptions options)
+    : backend_(std::move(backend)), clock_(&clock), options_(options) {
+  if (!backend_) throw std::invalid_argument("VlmDispatcher: backend is null");
+  if (const std::string why = options_.Validate(); !why.empty()) {
+    throw std::invalid_argument("DispatcherOptions: " + why);
+  }
+  if (backend_->IsBlocking()) {
+    workers_.reserve(static_cast<std::size_t>(options_.worker_threads));
+    for (int i = 0; i < options_.worker_threads; ++i) {
+      workers_.emplace_back([this](std::stop_token stop) { WorkerLoop(stop); });
+    }
+  }
+}
+
+VlmDispatcher::~VlmDispatcher() {
+  for (std::jthread& w : workers_) w.request_stop();
+  workers_.clear();  // joins; in-flight calls see the stop request and return promptly
+}
+
+Ticket VlmDispatcher::Submit(VlmRequest request, double now_s) {
+  if (Status s = ValidateRequest(request); !s.ok()) throw std::invalid_argument(s.ToString());
+  const Ticket ticket{next_ticket_++};
+  summaries_[ticket.id] = SummariseRequest(request);
+  if (queries_used_ >= options_.query_budget) {
+    VlmAnswer refused;
+    refused.ticket = ticket;
+    refused.task = TaskOf(request);
+    refused.status = QueryStatus::kBudgetExhausted;
+    refused.error = Status(StatusCode::kInfeasible, "query budget of " + std::to_string(options_.query_budget) +
+                                                        " VLM queries is used up");
+    refused.send_time_s = now_s;
+    refused.receive_time_s = now_s;
+    held_.push_back(std::move(refused));
+    return ticket;
+  }
+  ++queries_used_;
+  Job job{ticket, std::move(request), now_s};
+  if (!backend_->IsBlocking()) {
+    BackendReply reply = backend_->Answer(job.request, now_s, std::stop_token{});
+    const double receive_s = reply.receive_time_s.value_or(now_s);
+    AIRHUNT_CHECK(receive_s >= now_s);  // a simulated answer cannot arrive before it was asked
+    held_.push_back(Complete(job, std::move(reply), receive_s));
+    return ticket;
+  }
+  {
+    std::lock_guard lock(mutex_);
+    jobs_.push_back(std::move(job));
+  }
+  jobs_cv_.notify_one();
+  return ticket;
+}
+
+std::vector<VlmAnswer> VlmDispatcher::Poll(double now_s) {
+  std::vector<VlmAnswer> out;
+  {
+    std::lock_guard lock(mutex_);
+    out.swap(completed_);
+  }
+  const auto due = std::stable_partition(held_.begin(), held_.end(),
+                                         [now_s](const VlmAnswer& a) { return a.receive_time_s <= now_s; });
+  std::move(held_.begin(), due, std::back_inserter(out));
+  held_.erase(held_.begin(), due);
+  std::sort(out.begin(), out.end(), DeliveredBefore);
+  for (const VlmAnswer& a : out) {
+    const auto it = summaries_.find(a.ticket.id);
+    AIRHUNT_CHECK(it != summaries_.end());
+    log_.push_back(QueryLogRecord{a, std::move(it->second)});
+    summaries_.erase(it);
+    if (!a.ok()) {
+      Logger().warn("vlm {} ticket {}: {}: {}", VlmTaskName(a.task), a.ticket.id, QueryStatusName(a.status),
+                    a.error.message());
+    }
+  }
+  return out;
+}
+
+std::optional<double> VlmDispatcher::NextDeliveryTime() const {
+  std::optional<double> next;
+  for (const VlmAnswer& a : held_) {
+    if (!next || a.receive_time_s < *next) next = a.receive_time_s;
+  }
+  return next;
+}
+
+bool VlmDispatcher::WaitForReady(double max_wait_s) {
+  std::unique_lock lock(mutex_);
+  ready_cv_.wait_for(lock, std::chrono::duration<double>(std::max(0.0, max_wait_s)),
+                     [this] { return !completed_.empty(); });
+  return !completed_.empty() || !held_.empty();
+}
+
+void VlmDispatcher::WorkerLoop(const std::stop_token& stop) {
+  while (true) {
+    Job job;
+    {
+      std::unique_lock lock(mutex_);
+      if (!jobs_cv_.wait(lock, stop, [this] { return !jobs_.empty(); })) return;  // stop requested
+      job = std::move(jobs_.front());
+      jobs_.pop_front();
+    }
+    BackendReply reply = backend_->Answer(job.request, job.send_time_s, stop);
+    if (stop.stop_requested()) return;  // shutting down: nobody will poll this answer
+    // Parsing runs here, off the owner thread; the receive time is when the reply was complete.
+    VlmAnswer answer = Complete(job, std::move(reply), std::max(job.send_time_s, clock_->NowSeconds()));
+    {
+      std::lock_guard lock(mutex_);
+      completed_.push_back(std::move(answer));
+    }
+    ready_cv_.notify_all();
+  }
+}
+
+VlmAnswer VlmDispatcher::Complete(const Job& job, BackendReply reply, double receive_time_s) const {
+  VlmAnswer a;
+  a.ticket = job.ticket;
+  a.task = TaskOf(job.request);
+  a.send_time_s = job.send_time_s;
+  a.receive_time_s = receive_time_s;
+  a.usage = reply.usage;
+  a.raw_text = std::move(reply.raw_text);
+  if (!reply.status.ok()) {
+    a.status = QueryStatus::kFailed;
+    a.error = reply.status;
+    return a;
+  }
+  Result<VlmAnswerValue> parsed = ParseAnswer(a.raw_text, job.request);
+  if (!parsed.ok()) {
+    a.status = QueryStatus::kInvalidAnswer;
+    a.error = parsed.status();
+    return a;
+  }
+  a.status = QueryStatus::kOk;
+  a.value = std::move(parsed).value();
+  return a;
+}
+
+}  // namespace airhunt::reasoning
