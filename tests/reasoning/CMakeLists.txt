@@ -1,0 +1,11 @@
+# cpp-httplib (fake VLM server in tests): Debian ships it compiled with OpenSSL, zlib and brotli
+# support, and the header's class layout depends on those defines, so take them from its
+# pkg-config file rather than including the header bare.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+
+airhunt_test(NAME reasoning_vlm_types SOURCES vlm_types_test.cpp DEPS airhunt::reasoning)
+airhunt_test(NAME reasoning_prompt_template SOURCES prompt_template_test.cpp DEPS airhunt::reasoning)
+airhunt_test(NAME reasoning_answer_parser SOURCES answer_parser_test.cpp DEPS airhunt::reasoning)
+airhunt_test(NAME reasoning_image_codec SOURCES image_codec_test.cpp DEPS airhunt::reasoning)
+airhunt_test(NAME reasoning_openai_client SOURCES openai_client_test.cpp DEPS airhunt::reasoning PkgConfig::CPPHTTPLIB)
