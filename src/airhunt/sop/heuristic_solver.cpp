@@ -29,8 +29,8 @@ std::string HeuristicOptions::Validate() const {
     os << "perturbation_swaps must be >= 1, got " << perturbation_swaps;
   } else if (perturbation_max_segment < 1) {
     os << "perturbation_max_segment must be >= 1, got " << perturbation_max_segment;
-  } else if (!(accept_worse_fraction >= 0.0 && accept_worse_fraction < 1.0)) {
-    os << "accept_worse_fraction must be in [0, 1), got " << accept_worse_fraction;
+  } else if (!(accept_worse_arcs >= 0.0 && std::isfinite(accept_worse_arcs))) {
+    os << "accept_worse_arcs must be >= 0 and finite, got " << accept_worse_arcs;
   } else if (restart_after_iterations < 1) {
     os << "restart_after_iterations must be >= 1, got " << restart_after_iterations;
   }
@@ -45,9 +45,11 @@ void VisitFields(FieldVisitor& v, HeuristicOptions& o) {
   v.Field("greedy_noise", &o.greedy_noise, "probability of a non-cheapest greedy step");
   v.Field("beam_max_width", &o.beam_max_width, "largest restricted-DP width; 0 = no beam construction");
   v.Field("beam_time_fraction", &o.beam_time_fraction, "share of the time budget for beam constructions");
+  v.Field("reversal_moves", &o.reversal_moves, "also try segment reversals (2-opt) in the local search");
   v.Field("perturbation_swaps", &o.perturbation_swaps, "random segment swaps per perturbation");
   v.Field("perturbation_max_segment", &o.perturbation_max_segment, "longest segment a perturbation moves");
-  v.Field("accept_worse_fraction", &o.accept_worse_fraction, "accept a worse local optimum within this fraction");
+  v.Field("accept_worse_arcs", &o.accept_worse_arcs,
+          "accept a worse local optimum within this many average arc costs of the current one");
   v.Field("restart_after_iterations", &o.restart_after_iterations,
           "iterations without improvement before returning to the best order");
 }
@@ -122,7 +124,7 @@ HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOpti
     return result;
   }
   Rng rng(options.seed);
-  Sop3Exchange ls(problem);
+  Sop3Exchange ls(problem, options.reversal_moves);
   const auto consider = [&](const std::vector<int>& order) {
     if (order.empty()) return;
     ls.SetOrder(order);
@@ -180,7 +182,8 @@ HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOpti
     } else {
       ++since_improvement;
     }
-    if (c <= current_cost * (1.0 + options.accept_worse_fraction) + eps) {
+    const double slack = options.accept_worse_arcs * current_cost / static_cast<double>(n - 1);
+    if (c <= current_cost + slack + eps) {
       current = ls.order();
       current_cost = ls.cost();
     } else {

@@ -34,14 +34,17 @@ struct HeuristicOptions {
   int beam_max_width = 4096;
   /// Share of the time budget the beam constructions may use.
   double beam_time_fraction = 0.25;
+  /// Also try segment reversals (2-opt) in the local search (see local_search.hpp).
+  bool reversal_moves = true;
   /// Random feasible segment swaps per perturbation.
   int perturbation_swaps = 2;
   /// Longest segment a perturbation swap moves.
   int perturbation_max_segment = 10;
-  /// A worse local optimum is accepted when its cost is below current * (1 + this). Accepting
-  /// slightly worse orders lets the search leave deep basins on weakly constrained instances
-  /// (kro124p, ft70: 0.01 reached the best-known values where 0 stalled at +4..6 %).
-  double accept_worse_fraction = 0.01;
+  /// A worse local optimum is accepted when its cost exceeds the current one by less than this
+  /// many average arcs (current cost / (n - 1)). Accepting slightly worse orders lets the search
+  /// leave deep basins; measuring the slack in arcs keeps it comparable across instances whose
+  /// total costs differ by orders of magnitude. Tuned on TSPLIB (0 stalled at +4..6 % on kro124p).
+  double accept_worse_arcs = 1.0;
   /// Return to the best order after this many iterations without improving it.
   int restart_after_iterations = 1000;
 

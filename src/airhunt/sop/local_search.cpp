@@ -9,8 +9,8 @@ namespace {
 constexpr double kRelativeEpsilon = 1e-12;
 }  // namespace
 
-Sop3Exchange::Sop3Exchange(const SopProblem& problem)
-    : problem_(problem), n_(problem.size()), costs_(problem.costs().data()) {
+Sop3Exchange::Sop3Exchange(const SopProblem& problem, bool reversals)
+    : problem_(problem), reversals_(reversals), n_(problem.size()), costs_(problem.costs().data()) {
   AIRHUNT_CHECK(problem.IsFeasible());
   mark_.assign(n_, 0);
   queued_.assign(n_, 0);
@@ -58,6 +58,42 @@ void Sop3Exchange::ApplySwap(int i, int j, int k) {
   cost_ += delta;
   const int r_len = k - j;
   for (int p : {i - 2, i - 1, i, i + r_len - 1, i + r_len, k, k + 1}) Push(p);
+}
+
+void Sop3Exchange::ApplyReversal(int i, int k, double delta) {
+  std::reverse(order_.begin() + i, order_.begin() + k + 1);
+  for (int p = i; p <= k; ++p) position_[order_[p]] = p;
+  cost_ += delta;
+  for (int p : {i - 2, i - 1, i, k - 1, k, k + 1}) Push(p);
+}
+
+// Anchor h: reverse o[h+1..k]. Removed arcs (o[h], o[h+1]) and (o[k], o[k+1]); the inner arcs
+// change direction (forward and reverse sums grow with k).
+bool Sop3Exchange::SearchReversal(int h) {
+  const int i = h + 1;
+  if (i > n_ - 3) return false;
+  const int* o = order_.data();
+  const int a = o[h];
+  const int first = o[i];
+  const double eps = kRelativeEpsilon * (1.0 + cost_);
+  ++stamp_;
+  for (int x : problem_.ImmediateSuccessors(first)) mark_[x] = stamp_;
+  double forward = 0.0;
+  double backward = 0.0;
+  for (int k = i + 1; k <= n_ - 2; ++k) {
+    const int y = o[k];
+    if (mark_[y] == stamp_) break;  // y has a predecessor inside the segment
+    forward += c(o[k - 1], y);
+    backward += c(y, o[k - 1]);
+    const int b = o[k + 1];
+    const double delta = c(a, y) + c(first, b) - c(a, first) - c(y, b) + backward - forward;
+    if (delta < -eps) {
+      ApplyReversal(i, k, delta);
+      return true;
+    }
+    for (int x : problem_.ImmediateSuccessors(y)) mark_[x] = stamp_;
+  }
+  return false;
 }
 
 // Anchor h: the removed arcs are (o[h], o[h+1]), (o[j], o[j+1]), (o[k], o[k+1]) with L = o[h+1..j].
@@ -128,7 +164,7 @@ std::int64_t Sop3Exchange::Optimize(const Deadline& deadline) {
     const int v = queue_[queue_head_++];
     queued_[v] = 0;
     const int p = position_[v];
-    if (SearchForward(p) || SearchBackward(p)) {
+    if (SearchForward(p) || SearchBackward(p) || (reversals_ && SearchReversal(p))) {
       ++moves;
       Push(position_[v]);
     }

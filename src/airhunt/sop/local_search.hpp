@@ -11,6 +11,11 @@
 /// order is feasible before the move. Searches run forward (fixing the arc leaving order[i-1]) and
 /// backward (fixing the arc entering order[k+1]), driven by a queue of "don't look" nodes: only
 /// nodes next to recently changed arcs are searched again.
+///
+/// A second move type reverses a segment order[i..k] (2-opt). It is feasible only when no two nodes
+/// of the segment are ordered by precedence (checked with the same labelling as the segment grows);
+/// its cost change is kept up to date incrementally while the segment grows. It matters on
+/// (nearly) symmetric, weakly constrained instances such as prob.42 / prob.100.
 
 #include <cstdint>
 #include <vector>
@@ -24,7 +29,7 @@ namespace airhunt::sop {
 class Sop3Exchange {
  public:
   /// `problem` must be feasible and outlive this object.
-  explicit Sop3Exchange(const SopProblem& problem);
+  explicit Sop3Exchange(const SopProblem& problem, bool reversals = true);
 
   /// Sets the current order (must be feasible: checked with AIRHUNT_CHECK) and marks every node
   /// for searching.
@@ -40,6 +45,9 @@ class Sop3Exchange {
   bool RandomSwap(Rng& rng, int max_segment);
   /// Swaps order[i..j] and order[j+1..k] (1 <= i <= j < k <= n-2); the caller guarantees feasibility.
   void ApplySwap(int i, int j, int k);
+  /// Reverses order[i..k] (1 <= i < k <= n-2); `delta` is the cost change; the caller guarantees
+  /// feasibility.
+  void ApplyReversal(int i, int k, double delta);
 
   [[nodiscard]] const std::vector<int>& order() const { return order_; }
   [[nodiscard]] double cost() const { return cost_; }
@@ -49,10 +57,12 @@ class Sop3Exchange {
  private:
   bool SearchForward(int h);
   bool SearchBackward(int e);
+  bool SearchReversal(int h);
   void Push(int position);
   [[nodiscard]] double c(int a, int b) const { return costs_[static_cast<std::size_t>(a) * n_ + b]; }
 
   const SopProblem& problem_;
+  bool reversals_;
   int n_;
   const double* costs_;
   std::vector<int> order_;
