@@ -30,25 +30,33 @@ nlohmann::json CostJson(double cost) {
 
 struct SolveFlags {
   std::string file;
-  double time_limit_s = -1.0;
-  std::int64_t seed = -1;
+  double time_limit_s = 1.0;
+  bool time_limit_given = false;
+  std::uint64_t seed = 1;
+  bool seed_given = false;
   bool json = false;
   std::string config;
 };
 
-Status LoadOptions(const std::string& config, double time_limit_s, std::int64_t seed, sop::SopOptions* options) {
+// Config file first, then the flags that were given on the command line.
+Status LoadOptions(const std::string& config, const double* time_limit_s, const std::uint64_t* seed,
+                   sop::SopOptions* options) {
   if (!config.empty()) AIRHUNT_RETURN_IF_ERROR(LoadOptionsFromYamlFile(config, options));
-  if (time_limit_s >= 0.0) options->time_limit_s = time_limit_s;
-  if (seed >= 0) options->seed = static_cast<std::uint64_t>(seed);
+  if (time_limit_s != nullptr) options->time_limit_s = *time_limit_s;
+  if (seed != nullptr) options->seed = *seed;
   if (const std::string why = options->Validate(); !why.empty()) {
-    return InvalidArgument((config.empty() ? std::string("options") : "config '" + config + "'") + ": " + why);
+    return InvalidArgument((config.empty() ? std::string("options") : "options (config '" + config + "' and flags)") + ": " + why);
   }
   return Status::Ok();
 }
 
 int RunSolve(const SolveFlags& flags) {
   sop::SopOptions options;
-  if (Status s = LoadOptions(flags.config, flags.time_limit_s, flags.seed, &options); !s.ok()) return ReportError(s);
+  if (Status s = LoadOptions(flags.config, flags.time_limit_given ? &flags.time_limit_s : nullptr,
+                             flags.seed_given ? &flags.seed : nullptr, &options);
+      !s.ok()) {
+    return ReportError(s);
+  }
   Result<sop::SopProblem> problem = sop::ReadSopFile(flags.file);
   if (!problem.ok()) return ReportError(problem.status());
   const SteadyClock clock;
@@ -89,7 +97,7 @@ struct BenchFlags {
   std::string dir;
   double time_limit_s = 1.0;
   double large_time_limit_s = 10.0;
-  std::int64_t seed = 1;
+  std::uint64_t seed = 1;
   bool json = false;
   std::string config;
 };
@@ -97,7 +105,7 @@ struct BenchFlags {
 int RunBench(const BenchFlags& flags) {
   namespace fs = std::filesystem;
   sop::SopOptions base;
-  if (Status s = LoadOptions(flags.config, flags.time_limit_s, flags.seed, &base); !s.ok()) return ReportError(s);
+  if (Status s = LoadOptions(flags.config, &flags.time_limit_s, &flags.seed, &base); !s.ok()) return ReportError(s);
   if (!(flags.large_time_limit_s > 0.0)) {
     return ReportError(InvalidArgument("--large-time-limit must be > 0, got " + std::to_string(flags.large_time_limit_s)));
   }
@@ -196,11 +204,16 @@ void AddSopCommand(CLI::App& app, Action* action) {
       "solve", "Solve one .sop file. Exit 0 with a tour, 1 when none exists (cyclic precedence) or none was "
                "found in time, 2 for a bad file or option.");
   solve->add_option("file", solve_flags->file, "TSPLIB .sop file")->required();
-  solve->add_option("--time-limit", solve_flags->time_limit_s, "time budget [s] (default 1, or the config's)");
-  solve->add_option("--seed", solve_flags->seed, "random seed of the heuristic");
+  CLI::Option* time_limit =
+      solve->add_option("--time-limit", solve_flags->time_limit_s, "time budget [s] (default 1, or the config's)");
+  CLI::Option* seed = solve->add_option("--seed", solve_flags->seed, "random seed of the heuristic");
   solve->add_flag("--json", solve_flags->json, "print one JSON object on stdout");
   solve->add_option("--config", solve_flags->config, "YAML file with SopOptions fields");
-  solve->callback([action, solve_flags] { *action = [solve_flags] { return RunSolve(*solve_flags); }; });
+  solve->callback([action, solve_flags, time_limit, seed] {
+    solve_flags->time_limit_given = time_limit->count() > 0;
+    solve_flags->seed_given = seed->count() > 0;
+    *action = [solve_flags] { return RunSolve(*solve_flags); };
+  });
 
   auto bench_flags = std::make_shared<BenchFlags>();
   CLI::App* bench = sop->add_subcommand(

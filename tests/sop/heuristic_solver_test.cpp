@@ -15,6 +15,7 @@ HeuristicOptions IterationLimited(std::int64_t iterations, std::uint64_t seed = 
   options.time_limit_s = 0.0;
   options.max_iterations = iterations;
   options.seed = seed;
+  options.beam_max_width = 512;  // keeps the untimed beam construction quick (also under ASan)
   return options;
 }
 

@@ -52,6 +52,7 @@ TEST(SolveSopTest, LargerInstanceUsesTheHeuristicDeterministically) {
   options.time_limit_s = 0.0;
   options.max_iterations = 100;
   options.seed = 3;
+  options.heuristic.beam_max_width = 512;
   const SopResult a = SolveSop(problem, options, clock).value();
   const SopResult b = SolveSop(problem, options, clock).value();
   EXPECT_EQ(a.status, SopStatus::kFeasible);

@@ -25,6 +25,8 @@ std::string HeuristicOptions::Validate() const {
     os << "beam_max_width must be >= 0, got " << beam_max_width;
   } else if (!(beam_time_fraction >= 0.0 && beam_time_fraction <= 1.0)) {
     os << "beam_time_fraction must be in [0, 1], got " << beam_time_fraction;
+  } else if (max_segment_length < 0) {
+    os << "max_segment_length must be >= 0, got " << max_segment_length;
   } else if (perturbation_swaps < 1) {
     os << "perturbation_swaps must be >= 1, got " << perturbation_swaps;
   } else if (perturbation_max_segment < 1) {
@@ -46,6 +48,8 @@ void VisitFields(FieldVisitor& v, HeuristicOptions& o) {
   v.Field("beam_max_width", &o.beam_max_width, "largest restricted-DP width; 0 = no beam construction");
   v.Field("beam_time_fraction", &o.beam_time_fraction, "share of the time budget for beam constructions");
   v.Field("reversal_moves", &o.reversal_moves, "also try segment reversals (2-opt) in the local search");
+  v.Field("max_segment_length", &o.max_segment_length, "longest segment the local search swaps; 0 = no limit");
+  v.Field("gain_filter", &o.gain_filter, "swap search only where the new arc at the anchor is cheaper");
   v.Field("perturbation_swaps", &o.perturbation_swaps, "random segment swaps per perturbation");
   v.Field("perturbation_max_segment", &o.perturbation_max_segment, "longest segment a perturbation moves");
   v.Field("accept_worse_arcs", &o.accept_worse_arcs,
@@ -124,7 +128,7 @@ HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOpti
     return result;
   }
   Rng rng(options.seed);
-  Sop3Exchange ls(problem, options.reversal_moves);
+  Sop3Exchange ls(problem, options.reversal_moves, options.max_segment_length, options.gain_filter);
   const auto consider = [&](const std::vector<int>& order) {
     if (order.empty()) return;
     ls.SetOrder(order);

@@ -36,6 +36,10 @@ struct HeuristicOptions {
   double beam_time_fraction = 0.25;
   /// Also try segment reversals (2-opt) in the local search (see local_search.hpp).
   bool reversal_moves = true;
+  /// Longest segment the local search swaps (0 = no limit).
+  int max_segment_length = 0;
+  /// Swap search only where the new arc at the anchor is cheaper (see local_search.hpp).
+  bool gain_filter = false;
   /// Random feasible segment swaps per perturbation.
   int perturbation_swaps = 2;
   /// Longest segment a perturbation swap moves.

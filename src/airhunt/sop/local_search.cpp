@@ -9,8 +9,8 @@ namespace {
 constexpr double kRelativeEpsilon = 1e-12;
 }  // namespace
 
-Sop3Exchange::Sop3Exchange(const SopProblem& problem, bool reversals)
-    : problem_(problem), reversals_(reversals), n_(problem.size()), costs_(problem.costs().data()) {
+Sop3Exchange::Sop3Exchange(const SopProblem& problem, bool reversals, int max_segment, bool gain_filter)
+    : problem_(problem), reversals_(reversals), gain_filter_(gain_filter), max_segment_(max_segment > 0 ? max_segment : problem.size()), n_(problem.size()), costs_(problem.costs().data()) {
   AIRHUNT_CHECK(problem.IsFeasible());
   mark_.assign(n_, 0);
   queued_.assign(n_, 0);
@@ -106,13 +106,21 @@ bool Sop3Exchange::SearchForward(int h) {
   const double c_a_first = c(a, first_l);
   const double eps = kRelativeEpsilon * (1.0 + cost_);
   ++stamp_;
-  for (int j = i; j <= n_ - 3; ++j) {
+  const int j_end = std::min(n_ - 3, i + max_segment_ - 1);
+  for (int j = i; j <= j_end; ++j) {
     const int last_l = o[j];
     for (int x : problem_.ImmediateSuccessors(last_l)) mark_[x] = stamp_;
     const int first_r = o[j + 1];
     if (mark_[first_r] == stamp_) continue;
+    const double gain_at_a = c_a_first - c(a, first_r);
+    // Gain criterion (as in Lin-Kernighan): look only at moves whose new arc out of the anchor is
+    // cheaper than the old one. Every improving move has a positive gain at its first or last
+    // exchanged arc pair or in the middle one, so with the backward search (which applies the
+    // same test at its anchor) only moves whose gain sits in the middle pair alone are skipped.
+    if (gain_filter_ && gain_at_a <= 0.0) continue;
     const double part = c(a, first_r) - c_a_first - c(last_l, first_r);
-    for (int k = j + 1; k <= n_ - 2; ++k) {
+    const int k_end = std::min(n_ - 2, j + max_segment_);
+    for (int k = j + 1; k <= k_end; ++k) {
       const int y = o[k];
       if (mark_[y] == stamp_) break;
       const int b = o[k + 1];
@@ -136,13 +144,16 @@ bool Sop3Exchange::SearchBackward(int e) {
   const double c_last_b = c(last_r, b);
   const double eps = kRelativeEpsilon * (1.0 + cost_);
   ++stamp_;
-  for (int j = k - 1; j >= 1; --j) {
+  const int j_begin = std::max(1, k - max_segment_);
+  for (int j = k - 1; j >= j_begin; --j) {
     const int first_r = o[j + 1];
     for (int x : problem_.ImmediatePredecessors(first_r)) mark_[x] = stamp_;
     const int last_l = o[j];
     if (mark_[last_l] == stamp_) continue;
+    if (gain_filter_ && c_last_b - c(last_l, b) <= 0.0) continue;
     const double part = c(last_l, b) - c_last_b - c(last_l, first_r);
-    for (int i = j; i >= 1; --i) {
+    const int i_begin = std::max(1, j - max_segment_ + 1);
+    for (int i = j; i >= i_begin; --i) {
       const int x = o[i];
       if (mark_[x] == stamp_) break;
       const int a = o[i - 1];

@@ -29,7 +29,12 @@ namespace airhunt::sop {
 class Sop3Exchange {
  public:
   /// `problem` must be feasible and outlive this object.
-  explicit Sop3Exchange(const SopProblem& problem, bool reversals = true);
+  /// `max_segment` (0 = no limit) caps |L| and |R| in the swap search: fewer, more local moves,
+  /// but each search costs O(max_segment^2) instead of O(n^2).
+  /// `gain_filter` restricts the swap search to moves whose new arc at the search anchor is cheaper
+  /// than the old one (much faster; misses moves whose only gain is in the middle arc pair).
+  explicit Sop3Exchange(const SopProblem& problem, bool reversals = true, int max_segment = 0,
+                        bool gain_filter = false);
 
   /// Sets the current order (must be feasible: checked with AIRHUNT_CHECK) and marks every node
   /// for searching.
@@ -63,6 +68,8 @@ class Sop3Exchange {
 
   const SopProblem& problem_;
   bool reversals_;
+  bool gain_filter_;
+  int max_segment_;
   int n_;
   const double* costs_;
   std::vector<int> order_;
