@@ -294,6 +294,103 @@ DpOutcome RunLayeredDp(const SopProblem& problem, const DpConfig& config, const 
   return out;
 }
 
+// Held-Karp over bitmasks of the inner nodes for small instances: a flat array indexed by
+// (set, last) is several times faster than the hashed layers when most sets are reachable.
+// Sets are visited in increasing numeric order, so every subset comes before its supersets.
+constexpr int kArrayDpMaxInner = 18;
+
+DpOutcome RunArrayDp(const SopProblem& problem, const DpConfig& config, const Deadline& deadline) {
+  DpOutcome out;
+  const int n = problem.size();
+  const int m = n - 2;
+  const int end = n - 1;
+  const std::size_t sets = std::size_t{1} << m;
+  const double bytes = static_cast<double>(sets) * m * sizeof(double);
+  out.peak_bytes = bytes;
+  if (bytes > config.memory_limit_bytes) {
+    out.status = ExactStatus::kMemoryLimit;
+    return out;
+  }
+  std::vector<std::uint32_t> pred_mask(m, 0);  // inner predecessors of inner node v+1
+  for (int v = 0; v < m; ++v) {
+    for (int u = 0; u < m; ++u) {
+      if (problem.MustPrecede(u + 1, v + 1)) pred_mask[v] |= 1U << u;
+    }
+  }
+  std::vector<double> dp(sets * m, kInf);
+  const auto at = [&](std::size_t set, int v) -> double& { return dp[set * m + v]; };
+  for (int v = 0; v < m; ++v) {
+    if (pred_mask[v] == 0) at(std::size_t{1} << v, v) = problem.cost(0, v + 1);
+  }
+  for (std::size_t set = 1; set < sets; ++set) {
+    if ((set & 1023) == 0 && deadline.Expired()) {
+      out.status = ExactStatus::kTimeLimit;
+      return out;
+    }
+    const auto s32 = static_cast<std::uint32_t>(set);
+    for (std::uint32_t lasts = s32; lasts != 0; lasts &= lasts - 1) {
+      const int v = std::countr_zero(lasts);
+      const double g = at(set, v);
+      if (g == kInf) continue;
+      const double* row = &problem.costs()[static_cast<std::size_t>(v + 1) * n + 1];
+      for (std::uint32_t free = ~s32 & static_cast<std::uint32_t>(sets - 1); free != 0; free &= free - 1) {
+        const int u = std::countr_zero(free);
+        if ((pred_mask[u] & ~s32) != 0) continue;
+        double& slot = at(set | (std::size_t{1} << u), u);
+        const double c = g + row[u];
+        if (c < slot) slot = c;
+      }
+    }
+  }
+  out.states = static_cast<std::int64_t>(sets) * m;
+  const std::size_t full = sets - 1;
+  double best = kInf;
+  int last = -1;
+  for (int v = 0; v < m; ++v) {
+    const double c = at(full, v) + problem.cost(v + 1, end);
+    if (c < best) {
+      best = c;
+      last = v;
+    }
+  }
+  if (last < 0) {
+    out.status = ExactStatus::kInfeasible;  // cannot happen for a feasible problem
+    return out;
+  }
+  const bool bounded = std::isfinite(config.upper_bound);
+  if (bounded && best >= config.upper_bound - std::abs(config.upper_bound) * config.prune_relative_tolerance) {
+    out.status = ExactStatus::kBoundIsOptimal;
+    return out;
+  }
+  // Walk back: the predecessor p of v in set S is one whose dp value plus the arc reproduces dp[S][v]
+  // (the same floating-point expression that produced it).
+  std::vector<int> order(n);
+  order[0] = 0;
+  order[n - 1] = end;
+  std::size_t set = full;
+  int v = last;
+  for (int pos = m; pos >= 1; --pos) {
+    order[pos] = v + 1;
+    const std::size_t prev = set & ~(std::size_t{1} << v);
+    if (prev == 0) break;
+    int found = -1;
+    for (std::uint32_t cand = static_cast<std::uint32_t>(prev); cand != 0; cand &= cand - 1) {
+      const int p = std::countr_zero(cand);
+      if (at(prev, p) != kInf && at(prev, p) + problem.cost(p + 1, v + 1) == at(set, v)) {
+        found = p;
+        break;
+      }
+    }
+    AIRHUNT_CHECK(found >= 0);
+    set = prev;
+    v = found;
+  }
+  out.order = std::move(order);
+  out.cost = OrderCost(problem, out.order);
+  out.status = ExactStatus::kOptimal;
+  return out;
+}
+
 }  // namespace
 
 std::string ExactOptions::Validate() const {
@@ -323,7 +420,8 @@ ExactResult SolveSopExact(const SopProblem& problem, const ExactOptions& options
   config.memory_limit_bytes = options.memory_limit_mb * 1024.0 * 1024.0;
   config.prune_relative_tolerance = options.prune_relative_tolerance;
   config.upper_bound = upper_bound;
-  DpOutcome dp = RunLayeredDp(problem, config, deadline);
+  const bool small = problem.IsFeasible() && problem.size() > 2 && problem.size() - 2 <= kArrayDpMaxInner;
+  DpOutcome dp = small ? RunArrayDp(problem, config, deadline) : RunLayeredDp(problem, config, deadline);
   ExactResult result;
   result.status = dp.status;
   result.cost = dp.cost;
