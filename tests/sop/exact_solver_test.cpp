@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "airhunt/core/clock.hpp"
+#include "airhunt/core/options.hpp"
 #include "airhunt/sop/tsplib.hpp"
 #include "test_util.hpp"
 
@@ -98,6 +99,22 @@ TEST(ExactSolverTest, ValidateQuotesBadValues) {
   EXPECT_EQ(options.Validate(), "");
   options.memory_limit_mb = -3;
   EXPECT_NE(options.Validate().find("-3"), std::string::npos);
+}
+
+TEST(ExactSolverTest, OptionsLoadFromYaml) {
+  ExactOptions options;
+  ASSERT_TRUE(LoadOptionsFromYaml("memory_limit_mb: 64\n", "x.yaml", &options).ok());
+  EXPECT_EQ(options.memory_limit_mb, 64.0);
+  EXPECT_FALSE(LoadOptionsFromYaml("memory_mb: 64\n", "x.yaml", &options).ok());
+}
+
+TEST(ExactSolverTest, LayeredDpMatchesKnownOptimumOfDenseInstance) {
+  // p43.4 (n = 44) is beyond the array DP; the layered DP proves the published optimum 83005.
+  const SopProblem problem = ReadSopFile(testing::DataDir() + "/p43.4.sop").value();
+  const ExactResult dut = SolveSopExact(problem, ExactOptions{}, Deadline(), 83005 + 1);
+  ASSERT_EQ(dut.status, ExactStatus::kOptimal);
+  EXPECT_EQ(dut.cost, 83005);
+  testing::ExpectValidOrder(problem, dut.order, dut.cost);
 }
 
 TEST(BeamSearchTest, ReturnsFeasibleOrdersNoBetterThanTheOptimum) {

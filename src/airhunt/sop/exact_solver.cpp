@@ -403,6 +403,11 @@ std::string ExactOptions::Validate() const {
   return os.str();
 }
 
+void VisitFields(FieldVisitor& v, ExactOptions& o) {
+  v.Field("memory_limit_mb", &o.memory_limit_mb, "memory cap of the DP tables [MiB]");
+  v.Field("prune_relative_tolerance", &o.prune_relative_tolerance, "relative tolerance of bound pruning");
+}
+
 const char* ExactStatusName(ExactStatus status) {
   switch (status) {
     case ExactStatus::kOptimal: return "optimal";

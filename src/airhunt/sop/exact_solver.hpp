@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "airhunt/core/clock.hpp"
+#include "airhunt/core/options.hpp"
 #include "airhunt/sop/problem.hpp"
 
 namespace airhunt::sop {
@@ -37,6 +38,8 @@ struct ExactOptions {
   /// "" when valid, else what is wrong.
   [[nodiscard]] std::string Validate() const;
 };
+
+void VisitFields(FieldVisitor& v, ExactOptions& o);
 
 enum class ExactStatus {
   kOptimal,            ///< `order` is a proven optimal path

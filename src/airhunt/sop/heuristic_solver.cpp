@@ -118,7 +118,6 @@ HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOpti
   const int n = problem.size();
   const double start_s = clock.NowSeconds();
   const Deadline deadline = options.time_limit_s > 0.0 ? Deadline(clock, options.time_limit_s) : Deadline();
-  const auto remaining_s = [&] { return options.time_limit_s - (clock.NowSeconds() - start_s); };
   if (n <= 3) {
     result.order.resize(n);
     for (int v = 0; v < n; ++v) result.order[v] = v;
@@ -163,7 +162,6 @@ HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOpti
     }
   }
   result.construction_cost = result.cost;
-  (void)remaining_s;
 
   // Iterated local search.
   ls.Restore(result.order, result.cost);
