@@ -25,12 +25,14 @@ std::string HeuristicOptions::Validate() const {
     os << "beam_max_width must be >= 0, got " << beam_max_width;
   } else if (!(beam_time_fraction >= 0.0 && beam_time_fraction <= 1.0)) {
     os << "beam_time_fraction must be in [0, 1], got " << beam_time_fraction;
+  } else if (max_segment_length < 0) {
+    os << "max_segment_length must be >= 0, got " << max_segment_length;
   } else if (perturbation_swaps < 1) {
     os << "perturbation_swaps must be >= 1, got " << perturbation_swaps;
   } else if (perturbation_max_segment < 1) {
     os << "perturbation_max_segment must be >= 1, got " << perturbation_max_segment;
-  } else if (!(accept_worse_fraction >= 0.0 && accept_worse_fraction < 1.0)) {
-    os << "accept_worse_fraction must be in [0, 1), got " << accept_worse_fraction;
+  } else if (!(accept_worse_arcs >= 0.0 && std::isfinite(accept_worse_arcs))) {
+    os << "accept_worse_arcs must be >= 0 and finite, got " << accept_worse_arcs;
   } else if (restart_after_iterations < 1) {
     os << "restart_after_iterations must be >= 1, got " << restart_after_iterations;
   }
@@ -45,9 +47,13 @@ void VisitFields(FieldVisitor& v, HeuristicOptions& o) {
   v.Field("greedy_noise", &o.greedy_noise, "probability of a non-cheapest greedy step");
   v.Field("beam_max_width", &o.beam_max_width, "largest restricted-DP width; 0 = no beam construction");
   v.Field("beam_time_fraction", &o.beam_time_fraction, "share of the time budget for beam constructions");
+  v.Field("reversal_moves", &o.reversal_moves, "also try segment reversals (2-opt) in the local search");
+  v.Field("max_segment_length", &o.max_segment_length, "longest segment the local search swaps; 0 = no limit");
+  v.Field("gain_filter", &o.gain_filter, "swap search only where the new arc at the anchor is cheaper");
   v.Field("perturbation_swaps", &o.perturbation_swaps, "random segment swaps per perturbation");
   v.Field("perturbation_max_segment", &o.perturbation_max_segment, "longest segment a perturbation moves");
-  v.Field("accept_worse_fraction", &o.accept_worse_fraction, "accept a worse local optimum within this fraction");
+  v.Field("accept_worse_arcs", &o.accept_worse_arcs,
+          "accept a worse local optimum within this many average arc costs of the current one");
   v.Field("restart_after_iterations", &o.restart_after_iterations,
           "iterations without improvement before returning to the best order");
 }
@@ -112,7 +118,6 @@ HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOpti
   const int n = problem.size();
   const double start_s = clock.NowSeconds();
   const Deadline deadline = options.time_limit_s > 0.0 ? Deadline(clock, options.time_limit_s) : Deadline();
-  const auto remaining_s = [&] { return options.time_limit_s - (clock.NowSeconds() - start_s); };
   if (n <= 3) {
     result.order.resize(n);
     for (int v = 0; v < n; ++v) result.order[v] = v;
@@ -122,7 +127,7 @@ HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOpti
     return result;
   }
   Rng rng(options.seed);
-  Sop3Exchange ls(problem);
+  Sop3Exchange ls(problem, options.reversal_moves, options.max_segment_length, options.gain_filter);
   const auto consider = [&](const std::vector<int>& order) {
     if (order.empty()) return;
     ls.SetOrder(order);
@@ -157,7 +162,6 @@ HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOpti
     }
   }
   result.construction_cost = result.cost;
-  (void)remaining_s;
 
   // Iterated local search.
   ls.Restore(result.order, result.cost);
@@ -180,7 +184,8 @@ HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOpti
     } else {
       ++since_improvement;
     }
-    if (c <= current_cost * (1.0 + options.accept_worse_fraction) + eps) {
+    const double slack = options.accept_worse_arcs * current_cost / static_cast<double>(n - 1);
+    if (c <= current_cost + slack + eps) {
       current = ls.order();
       current_cost = ls.cost();
     } else {
