@@ -425,7 +425,7 @@ void BuildVenice(Layout& L) {
     for (std::size_t k = 0; k + 1 < cross.size(); k += 2) {
       const double lo = cross[k] + 8.0, hi = cross[k + 1] - 8.0;
       if (hi - lo < 10.0) continue;
-      const int n = rg.Bernoulli(0.4) ? 2 : 1;
+      const int n = rg.Bernoulli(0.6) ? 1 : 0;
       for (int b = 0; b < n; ++b) {
         const double t = rg.Uniform(lo, hi);
         const double span = c.half_w + 2.5;

@@ -334,7 +334,7 @@ void Layout::AddObjectMesh(const SceneObject& o) {
       AddPrism(m, o.p_W, 0.04, 0.85 * H, 4, metal);
       AddPyramid(m, local(0, 0, 0.72 * H), 0.5 * std::min(L, W) * std::sqrt(2.0), 0.28 * H, 4, main);
       break;
-    case ObjectShape::kCone: AddPyramid(m, o.p_W, 0.5 * std::min(L, W), H, 4, main); break;
+    case ObjectShape::kCone: AddPyramid(m, o.p_W, 0.5 * std::min(L, W), H, 4, main, false); break;
     case ObjectShape::kTable: {
       AddBox(m, local(0, 0, 0.85 * H), o.yaw_rad, Vec3d(L, W, 0.15 * H), main);
       for (int k = 0; k < 4; ++k) {
@@ -537,7 +537,7 @@ void Layout::PlaceQuotas(const std::vector<Quota>& quotas, double default_area_m
       const Vec2d at(primary.p_W.x(), primary.p_W.y());
       const CategoryInfo& info = CategoryInfoOf(*cat);
       const double u = rd.Uniform01();
-      if (u < 0.45) {
+      if (u < 0.45 && CountNonEmpty(info.colours) > 1) {
         PlaceObject(*cat, rd, &at, 30.0, &primary, DistractorKind::kOtherColour);
       } else if (u < 0.65 && CountNonEmpty(info.types) > 1) {
         PlaceObject(*cat, rd, &at, 30.0, &primary, DistractorKind::kOtherType);

@@ -78,7 +78,8 @@ void AddPrism(Mesh* mesh, const Vec3d& base_W, double radius_m, double height_m,
   }
 }
 
-void AddPyramid(Mesh* mesh, const Vec3d& base_W, double radius_m, double height_m, int sides, const Paint& paint) {
+void AddPyramid(Mesh* mesh, const Vec3d& base_W, double radius_m, double height_m, int sides, const Paint& paint,
+                bool with_base) {
   const auto first = static_cast<std::uint32_t>(mesh->vertices.size());
   for (int k = 0; k < sides; ++k) {
     const double a = 2.0 * kPi * (k + 0.5) / sides;
@@ -89,7 +90,7 @@ void AddPyramid(Mesh* mesh, const Vec3d& base_W, double radius_m, double height_
   for (std::uint32_t k = 0; k < n; ++k) {
     mesh->AddTriangle(first + k, first + (k + 1) % n, apex, paint.label, paint.instance, paint.rgb);
   }
-  for (std::uint32_t k = 1; k + 1 < n; ++k) {
+  for (std::uint32_t k = 1; with_base && k + 1 < n; ++k) {
     mesh->AddTriangle(first, first + k + 1, first + k, paint.label, paint.instance, paint.rgb);
   }
 }

@@ -30,8 +30,9 @@ void AddBoxWithTop(Mesh* mesh, const Vec3d& base_W, double yaw_rad, const Vec3d&
 void AddPrism(Mesh* mesh, const Vec3d& base_W, double radius_m, double height_m, int sides, const Paint& paint);
 
 /// Pyramid with a regular n-gon base of circumradius `radius_m` at base_W.z, apex above
-/// (tree crowns, umbrella canopies, cones). Includes the base face.
-void AddPyramid(Mesh* mesh, const Vec3d& base_W, double radius_m, double height_m, int sides, const Paint& paint);
+/// (tree crowns, umbrella canopies, cones). `with_base` adds the base face.
+void AddPyramid(Mesh* mesh, const Vec3d& base_W, double radius_m, double height_m, int sides, const Paint& paint,
+                bool with_base = true);
 
 /// Triangular prism lying along the yaw axis: a ridge tent of length x width x height.
 void AddTentPrism(Mesh* mesh, const Vec3d& base_W, double yaw_rad, const Vec3d& size_m, const Paint& paint);

@@ -1,0 +1,8 @@
+airhunt_test(NAME world_semantic SOURCES semantic_test.cpp DEPS airhunt::world)
+airhunt_test(NAME world_catalog SOURCES catalog_test.cpp DEPS airhunt::world)
+airhunt_test(NAME world_scene SOURCES scene_test.cpp DEPS airhunt::world)
+airhunt_test(NAME world_mesh_builder SOURCES mesh_builder_test.cpp DEPS airhunt::world)
+airhunt_test(NAME world_generator SOURCES generator_test.cpp DEPS airhunt::world)
+airhunt_test(NAME world_scene_io SOURCES scene_io_test.cpp DEPS airhunt::world)
+airhunt_test(NAME world_ray_caster SOURCES ray_caster_test.cpp DEPS airhunt::world)
+airhunt_test(NAME world_top_down SOURCES top_down_test.cpp DEPS airhunt::world)
