@@ -1,0 +1,5 @@
+airhunt_test(NAME sim_camera SOURCES camera_test.cpp DEPS airhunt::sim)
+airhunt_test(NAME sim_lidar SOURCES lidar_test.cpp DEPS airhunt::sim)
+airhunt_test(NAME sim_dynamics SOURCES dynamics_test.cpp DEPS airhunt::sim)
+airhunt_test(NAME sim_collision SOURCES collision_test.cpp DEPS airhunt::sim)
+airhunt_test(NAME sim_episode SOURCES episode_test.cpp DEPS airhunt::sim)
