@@ -126,7 +126,7 @@ Result<std::unique_ptr<RayCaster>> RayCaster::Create(const Scene& scene, const R
 
   impl->scene = rtcNewScene(impl->device);
   rtcSetSceneFlags(impl->scene, options.robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
-  rtcSetSceneBuildQuality(impl->scene, RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneBuildQuality(impl->scene, RTC_BUILD_QUALITY_MEDIUM);
   if (!impl->triangles.empty()) {
     RTCGeometry geom = rtcNewGeometry(impl->device, RTC_GEOMETRY_TYPE_TRIANGLE);
     // Embree reads up to 16 bytes past the last vertex with SSE loads: pad by one vertex.

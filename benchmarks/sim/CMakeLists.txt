@@ -1,0 +1,1 @@
+airhunt_benchmark(NAME sim SOURCES sim_benchmark.cpp DEPS airhunt::sim)

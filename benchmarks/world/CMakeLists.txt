@@ -1,0 +1,1 @@
+airhunt_benchmark(NAME world SOURCES world_benchmark.cpp DEPS airhunt::world)
