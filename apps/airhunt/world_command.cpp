@@ -15,6 +15,7 @@
 #include "airhunt/sim/camera.hpp"
 #include "airhunt/world/catalog.hpp"
 #include "airhunt/world/generator.hpp"
+#include "airhunt/world/obj_import.hpp"
 #include "airhunt/world/ray_caster.hpp"
 #include "airhunt/world/scene_io.hpp"
 #include "airhunt/world/top_down.hpp"
@@ -238,6 +239,27 @@ void AddWorldCommand(CLI::App& app, Action* action) {
         if (Status s = WritePng(base + "_class.png", img.width, img.height, class_vis.data()); !s.ok()) return ReportError(s);
       }
       Logger().info("wrote front/left/right rgb, depth and class PNGs to {}", *shoot_out);
+      return kExitOk;
+    };
+  });
+
+  // import
+  auto imp_obj = std::make_shared<std::string>();
+  auto imp_labels = std::make_shared<std::string>();
+  auto imp_out = std::make_shared<std::string>();
+  auto imp_opts = std::make_shared<world::ObjImportOptions>();
+  CLI::App* imp = world_cmd->add_subcommand("import", "Turn an OBJ mesh plus a JSON label file into a scene directory");
+  imp->add_option("--obj", *imp_obj, "Wavefront OBJ file")->required();
+  imp->add_option("--labels", *imp_labels, "JSON label file (see src/airhunt/world/obj_import.hpp)")->required();
+  imp->add_option("--out", *imp_out, "output scene directory")->required();
+  imp->add_option("--scale", imp_opts->scale, "coordinate scale factor")->capture_default_str();
+  imp->add_flag("--y-up", imp_opts->y_up, "the OBJ is y-up");
+  imp->callback([=] {
+    *action = [=] {
+      auto scene = world::ImportObjScene(*imp_obj, *imp_labels, *imp_opts);
+      if (!scene.ok()) return ReportError(scene.status());
+      if (Status s = world::SaveScene(*scene, *imp_out); !s.ok()) return ReportError(s);
+      PrintInfo(InfoJson(*scene));
       return kExitOk;
     };
   });

@@ -6,3 +6,4 @@ airhunt_test(NAME world_generator SOURCES generator_test.cpp DEPS airhunt::world
 airhunt_test(NAME world_scene_io SOURCES scene_io_test.cpp DEPS airhunt::world)
 airhunt_test(NAME world_ray_caster SOURCES ray_caster_test.cpp DEPS airhunt::world)
 airhunt_test(NAME world_top_down SOURCES top_down_test.cpp DEPS airhunt::world)
+airhunt_test(NAME world_obj_import SOURCES obj_import_test.cpp DEPS airhunt::world)

@@ -142,7 +142,7 @@ CameraImage RenderCamera(const world::RayCaster& caster, const PoseYaw& X_WB, co
         shadow.t_max_m = 300.0f;
         if (caster.Occluded(shadow)) light *= 0.25f;
       }
-      const float shade = 0.42f + 0.58f * light;
+      const float shade = 0.5f + 0.5f * light;
       // Distance haze toward the horizon colour keeps far geometry readable but recessive.
       const float haze = 1.0f - std::exp(-h.distance_m / 450.0f);
       const auto sky = Sky(Vec3f::UnitX());

@@ -1,0 +1,47 @@
+#pragma once
+/// @file
+/// Bringing a real scene: a Wavefront OBJ mesh plus a JSON label file that says what each OBJ
+/// group (`o`/`g` name) or material (`usemtl` name) is. (Assimp is not installed on the build
+/// machines, so this reads OBJ itself: `v`, `f` with any of the v, v/t, v//n, v/t/n forms and
+/// negative indices, `o`, `g`, `usemtl`; everything else is ignored.)
+///
+/// Label file:
+/// @code
+/// {
+///   "default": "building",                  // label of groups not listed ("" = error)
+///   "groups": {
+///     "Ground*": {"label": "grass"},        // trailing * matches a prefix
+///     "Lake":    {"label": "water"},
+///     "Car_07":  {"label": "car", "colour": "red", "type": "sedan", "surface": "road"}
+///   }
+/// }
+/// @endcode
+/// A label is a surface-class name (catalog semantic.hpp) or a category name; each group with a
+/// category becomes one SceneObject (its bounding box gives pose and size). Ground classes get
+/// instance 0; every other group gets its own instance id.
+
+#include <string>
+
+#include "airhunt/core/options.hpp"
+#include "airhunt/core/status.hpp"
+#include "airhunt/world/scene.hpp"
+
+namespace airhunt::world {
+
+struct ObjImportOptions {
+  double scale = 1.0;   ///< multiplies every coordinate (e.g. 0.01 for centimetres)
+  bool y_up = false;    ///< the OBJ is y-up (most DCC exports): convert to z-up
+  bool recentre = true; ///< move the mesh so its xy bounding box is centred on the origin
+  double max_altitude_margin_m = 20.0;  ///< flight ceiling above the highest vertex
+  [[nodiscard]] std::string Validate() const;
+};
+
+void VisitFields(FieldVisitor& v, ObjImportOptions& o);
+
+/// Reads the OBJ and the label file into a Scene (family "external"). Errors: missing files
+/// (kNotFound), malformed OBJ (kParseError with file and line), malformed label file or an
+/// unknown label name (kParseError naming the group).
+[[nodiscard]] Result<Scene> ImportObjScene(const std::string& obj_path, const std::string& labels_path,
+                                           const ObjImportOptions& options = {});
+
+}  // namespace airhunt::world

@@ -1,0 +1,107 @@
+#include "airhunt/world/obj_import.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "airhunt/world/ray_caster.hpp"
+
+namespace airhunt::world {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ObjImportTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("airhunt_obj_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+    // A 20 m square of ground (z = 0) and a 1 m cube "Box_1" standing on it at (12, 12).
+    Write("scene.obj",
+          "# test\n"
+          "o Ground\n"
+          "v 0 0 0\nv 20 0 0\nv 20 20 0\nv 0 20 0\n"
+          "f 1 2 3 4\n"
+          "o Box_1\n"
+          "v 11.5 11.5 0\nv 12.5 11.5 0\nv 12.5 12.5 0\nv 11.5 12.5 0\n"
+          "v 11.5 11.5 1\nv 12.5 11.5 1\nv 12.5 12.5 1\nv 11.5 12.5 1\n"
+          "f 9/1 10/1 11/1 12/1\n"
+          "f -8//1 -7//1 -3//1 -4//1\n");
+    Write("labels.json",
+          R"({"default": "", "groups": {"Ground": "grass", "Box*": {"label": "trash_bin", "colour": "green", "surface": "grass"}}})");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  void Write(const std::string& name, const std::string& text) const { std::ofstream(dir_ / name) << text; }
+  std::string P(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+TEST_F(ObjImportTest, ImportsGroupsAsSurfacesAndObjects) {
+  auto s = ImportObjScene(P("scene.obj"), P("labels.json"));
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  EXPECT_EQ(s->family, "external");
+  EXPECT_EQ(s->mesh.TriangleCount(), 2u + 2u + 2u);
+  EXPECT_DOUBLE_EQ(s->size_x_m, 20.0);
+  ASSERT_EQ(s->objects.size(), 1u);
+  const SceneObject& bin = s->objects[0];
+  EXPECT_EQ(bin.Describe(), "green trash_bin on grass");
+  // Recentred: the square spans [-10, 10], so the box centre moves from (12, 12) to (2, 2).
+  EXPECT_NEAR(bin.p_W.x(), 2.0, 1e-6);
+  EXPECT_NEAR(bin.p_W.y(), 2.0, 1e-6);
+  EXPECT_NEAR(bin.size_m.z(), 1.0, 1e-6);
+  auto caster = RayCaster::Create(*s);
+  ASSERT_TRUE(caster.ok());
+  Ray down;
+  down.origin_W = Vec3f(2.0f, 2.0f, 5.0f);
+  down.direction_W = -Vec3f::UnitZ();
+  const RayHit h = (*caster)->Cast(down);
+  EXPECT_EQ(h.instance, bin.instance_id);
+  EXPECT_NEAR(h.distance_m, 4.0f, 1e-4f);
+  down.origin_W = Vec3f(-5.0f, -5.0f, 5.0f);
+  EXPECT_EQ((*caster)->Cast(down).label, LabelOf(SurfaceClass::kGrass));
+}
+
+TEST_F(ObjImportTest, UnlabelledGroupWithoutDefaultIsAnError) {
+  Write("labels.json", R"({"groups": {"Ground": "grass"}})");
+  const auto s = ImportObjScene(P("scene.obj"), P("labels.json"));
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.status().message().find("group 'Box_1'"), std::string::npos) << s.status().message();
+}
+
+TEST_F(ObjImportTest, UnknownLabelNameIsNamed) {
+  Write("labels.json", R"({"groups": {"Ground": "lava"}})");
+  const auto s = ImportObjScene(P("scene.obj"), P("labels.json"));
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.status().message().find("'lava'"), std::string::npos) << s.status().message();
+}
+
+TEST_F(ObjImportTest, BadFaceNamesFileAndLine) {
+  Write("bad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 9\n");
+  const auto s = ImportObjScene(P("bad.obj"), P("labels.json"));
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.status().code(), StatusCode::kParseError);
+  EXPECT_NE(s.status().message().find("line 4"), std::string::npos) << s.status().message();
+  EXPECT_NE(s.status().message().find("'9'"), std::string::npos);
+}
+
+TEST_F(ObjImportTest, MissingFilesAreNotFound) {
+  EXPECT_EQ(ImportObjScene(P("none.obj"), P("labels.json")).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(ImportObjScene(P("scene.obj"), P("none.json")).status().code(), StatusCode::kNotFound);
+}
+
+TEST_F(ObjImportTest, YUpIsConvertedToZUp) {
+  Write("yup.obj", "o Ground\nv 0 0 0\nv 1 0 0\nv 0 5 0\nf 1 2 3\n");
+  Write("labels.json", R"({"default": "building", "groups": {}})");
+  ObjImportOptions o;
+  o.y_up = true;
+  o.recentre = false;
+  auto s = ImportObjScene(P("yup.obj"), P("labels.json"), o);
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  EXPECT_NEAR(s->mesh.vertices[2].z(), 5.0f, 1e-6f);
+  EXPECT_NEAR(s->mesh.vertices[2].y(), 0.0f, 1e-6f);
+}
+
+}  // namespace
+}  // namespace airhunt::world
