@@ -100,6 +100,26 @@ TEST(RayCasterTest, PacketsAgreeWithSingleRays) {
   EXPECT_THROW(dut->CastMany(rays, wrong), std::invalid_argument);
 }
 
+TEST(RayCasterTest, OccludedManyAgreesWithSingleRays) {
+  const auto dut = Make(BoxScene());
+  std::vector<Ray> rays(21);
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    rays[i].origin_W = Vec3f(0, static_cast<float>(i) * 0.2f - 2.05f, 1.0f);  // never grazing an edge
+    rays[i].direction_W = Vec3f::UnitX();
+    rays[i].t_max_m = 20.0f;
+  }
+  std::vector<std::uint8_t> occluded(rays.size(), 7);
+  dut->OccludedMany(rays, occluded, true);
+  int blocked = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    EXPECT_EQ(occluded[i] != 0, dut->Occluded(rays[i])) << i;
+    // The cube spans y in [-1, 1].
+    EXPECT_EQ(occluded[i] != 0, std::abs(rays[i].origin_W.y()) <= 1.0f + 1e-5f) << i;
+    blocked += occluded[i];
+  }
+  EXPECT_GT(blocked, 5);
+}
+
 TEST(RayCasterTest, ClosestFindsTheNearestSurfaceWithinTheRadius) {
   const auto dut = Make(BoxScene());
   auto c = dut->Closest(Vec3f(8.5f, 0, 1), 1.0f);

@@ -123,6 +123,28 @@ CameraImage RenderCamera(const world::RayCaster& caster, const PoseYaw& X_WB, co
   }
   std::vector<world::RayHit> hits(n);
   caster.CastMany(rays, hits, /*coherent=*/true);
+  // Sun light per pixel; shadow rays for the lit ones go through packets in one batch.
+  std::vector<float> light(n, 0.0f);
+  std::vector<world::Ray> shadow_rays;
+  std::vector<std::size_t> shadow_of;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!hits[i].hit) continue;
+    light[i] = std::max(0.0f, hits[i].normal_W.dot(kSunDir_W));
+    if (o.shadows && light[i] > 0.0f) {
+      world::Ray r;
+      r.origin_W = hits[i].point_W + 0.02f * hits[i].normal_W;
+      r.direction_W = kSunDir_W;
+      r.t_max_m = 300.0f;
+      shadow_rays.push_back(r);
+      shadow_of.push_back(i);
+    }
+  }
+  std::vector<std::uint8_t> blocked(shadow_rays.size(), 0);
+  caster.OccludedMany(shadow_rays, blocked, /*coherent=*/true);
+  for (std::size_t k = 0; k < blocked.size(); ++k) {
+    if (blocked[k]) light[shadow_of[k]] *= 0.25f;
+  }
+  const auto horizon = Sky(Vec3f::UnitX());
   for (std::size_t i = 0; i < n; ++i) {
     const world::RayHit& h = hits[i];
     float rgb[3];
@@ -134,21 +156,12 @@ CameraImage RenderCamera(const world::RayCaster& caster, const PoseYaw& X_WB, co
       img.class_id[i] = h.label;
       img.instance_id[i] = h.instance;
       const world::Rgb& base = caster.ColourOf(h.triangle);
-      float light = std::max(0.0f, h.normal_W.dot(kSunDir_W));
-      if (o.shadows && light > 0.0f) {
-        world::Ray shadow;
-        shadow.origin_W = h.point_W + 0.02f * h.normal_W;
-        shadow.direction_W = kSunDir_W;
-        shadow.t_max_m = 300.0f;
-        if (caster.Occluded(shadow)) light *= 0.25f;
-      }
-      const float shade = 0.5f + 0.5f * light;
+      const float shade = 0.5f + 0.5f * light[i];
       // Distance haze toward the horizon colour keeps far geometry readable but recessive.
       const float haze = 1.0f - std::exp(-h.distance_m / 450.0f);
-      const auto sky = Sky(Vec3f::UnitX());
-      for (int c = 0; c < 3; ++c) rgb[c] = (1.0f - haze) * base[static_cast<std::size_t>(c)] * shade + haze * sky[static_cast<std::size_t>(c)];
+      for (std::size_t c = 0; c < 3; ++c) rgb[c] = (1.0f - haze) * base[c] * shade + haze * horizon[c];
     }
-    for (int c = 0; c < 3; ++c) img.rgb[3 * i + static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::clamp(rgb[c], 0.0f, 255.0f));
+    for (std::size_t c = 0; c < 3; ++c) img.rgb[3 * i + c] = static_cast<std::uint8_t>(std::clamp(rgb[c], 0.0f, 255.0f));
   }
   return img;
 }

@@ -154,6 +154,9 @@ void BuildDowntown(Layout& L) {
     if (b.kind == 1) ScatterTrees(L, b.x0, b.y0, b.x1, b.y1, 14.0, 0.25, S::kPlaza, 0.0, 5.0, 9.0, 1.0);
     if (b.kind == 2) {
       LampsAlong(L, Vec2d(b.x0 + 1, 0.5 * (b.y0 + b.y1)), Vec2d(b.x1 - 1, 0.5 * (b.y0 + b.y1)), 20.0, S::kParking, 0.0);
+      // Fences along the back and one side of the lot (thin obstacles), leaving the street sides open.
+      L.AddFence(Vec2d(b.x0 + 0.5, b.y1 - 0.5), Vec2d(b.x1 - 0.5, b.y1 - 0.5));
+      L.AddFence(Vec2d(b.x1 - 0.5, b.y0 + 8.0), Vec2d(b.x1 - 0.5, b.y1 - 0.5));
     }
   }
   for (double x : xs) {

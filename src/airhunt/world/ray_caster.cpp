@@ -244,6 +244,39 @@ bool RayCaster::Occluded(const Ray& ray) const {
   return r.tfar < 0.0f;  // Embree sets tfar = -inf when occluded
 }
 
+void RayCaster::OccludedMany(std::span<const Ray> rays, std::span<std::uint8_t> occluded, bool coherent) const {
+  if (rays.size() != occluded.size()) {
+    throw std::invalid_argument(fmt::format("OccludedMany: {} rays but {} result slots", rays.size(), occluded.size()));
+  }
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  alignas(64) RTCRay16 r16;
+  alignas(64) int valid[16];
+  for (std::size_t base = 0; base < rays.size(); base += 16) {
+    const std::size_t n = std::min<std::size_t>(16, rays.size() - base);
+    for (std::size_t k = 0; k < 16; ++k) {
+      valid[k] = k < n ? -1 : 0;
+      if (k >= n) continue;
+      const Ray& r = rays[base + k];
+      r16.org_x[k] = r.origin_W.x();
+      r16.org_y[k] = r.origin_W.y();
+      r16.org_z[k] = r.origin_W.z();
+      r16.dir_x[k] = r.direction_W.x();
+      r16.dir_y[k] = r.direction_W.y();
+      r16.dir_z[k] = r.direction_W.z();
+      r16.tnear[k] = r.t_min_m;
+      r16.tfar[k] = r.t_max_m;
+      r16.time[k] = 0.0f;
+      r16.mask[k] = 0xFFFFFFFFu;
+      r16.id[k] = static_cast<unsigned>(k);
+      r16.flags[k] = 0;
+    }
+    rtcOccluded16(valid, impl_->scene, &ctx, &r16);
+    for (std::size_t k = 0; k < n; ++k) occluded[base + k] = r16.tfar[k] < 0.0f ? 1 : 0;
+  }
+}
+
 std::optional<ClosestPoint> RayCaster::Closest(const Vec3f& p_W, float radius_m) const {
   if (impl_->triangles.empty() || !(radius_m > 0.0f)) return std::nullopt;
   alignas(16) RTCPointQuery q;

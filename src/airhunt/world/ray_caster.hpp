@@ -82,6 +82,8 @@ class RayCaster {
   void CastMany(std::span<const Ray> rays, std::span<RayHit> hits, bool coherent = false) const;
   /// True when anything lies on the ray within [t_min, t_max] (shadow rays, line of sight).
   [[nodiscard]] bool Occluded(const Ray& ray) const;
+  /// Occlusion of many rays in 16-wide packets: occluded[i] = 1 when ray i is blocked.
+  void OccludedMany(std::span<const Ray> rays, std::span<std::uint8_t> occluded, bool coherent = false) const;
   /// Nearest surface point within `radius_m` of `p_W` (exact point-triangle distance over the
   /// triangles whose bounds touch the sphere); nullopt when nothing is that close.
   [[nodiscard]] std::optional<ClosestPoint> Closest(const Vec3f& p_W, float radius_m) const;
