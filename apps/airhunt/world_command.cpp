@@ -115,7 +115,7 @@ void AddWorldCommand(CLI::App& app, Action* action) {
   g->add_option("--family", gen->family, "downtown, cabinlake, neighborhood or venice")->required();
   g->add_option("--seed", gen->seed, "generator seed")->required();
   g->add_option("--size", gen->size_m, "side of the square scene [m] (0 = family default)");
-  g->add_option("--config", *gen_config, "YAML file with generator options (flags override it)");
+  g->add_option("--config", *gen_config, "YAML file whose `generator:` section holds generator options (flags override it)");
   g->add_option("--out", *gen_out, "output directory")->required();
   g->add_flag("--json", *gen_json, "print the scene summary as one JSON object");
   g->callback([=] {
@@ -123,7 +123,7 @@ void AddWorldCommand(CLI::App& app, Action* action) {
       world::GeneratorOptions opts = *gen;
       if (!gen_config->empty()) {
         world::GeneratorOptions from_file;
-        if (Status s = LoadOptionsFromYamlFile(*gen_config, &from_file); !s.ok()) return ReportError(s);
+        if (Status s = LoadOptionsFromYamlFile(*gen_config, &from_file, "generator"); !s.ok()) return ReportError(s);
         from_file.family = opts.family;
         from_file.seed = opts.seed;
         if (opts.size_m != 0.0) from_file.size_m = opts.size_m;
