@@ -23,7 +23,6 @@ struct RayCaster::Impl {
   std::vector<std::uint32_t> instances;
   std::vector<Rgb> colours;
   double build_s = 0.0;
-  std::string last_error;
 
   ~Impl() {
     if (scene != nullptr) rtcReleaseScene(scene);
@@ -47,13 +46,6 @@ struct RayCaster::Impl {
 };
 
 namespace {
-
-void EmbreeError(void* user, RTCError code, const char* message) {
-  auto* impl = static_cast<RayCaster::Impl*>(user);
-  (void)impl;
-  (void)code;
-  (void)message;
-}
 
 struct PointQueryState {
   const RayCaster::Impl* impl;
@@ -117,7 +109,8 @@ Result<std::unique_ptr<RayCaster>> RayCaster::Create(const Scene& scene, const R
     return Internal(fmt::format("Embree device creation failed (config '{}'): error {}", options.embree_config,
                                 static_cast<int>(rtcGetDeviceError(nullptr))));
   }
-  rtcSetDeviceErrorFunction(impl->device, EmbreeError, impl.get());
+  // Errors are read with rtcGetDeviceError after the build (no callback: queries run on many
+  // threads and the build is the only place an error is expected).
   impl->vertices = scene.mesh.vertices;
   impl->triangles = scene.mesh.triangles;
   impl->labels = scene.mesh.labels;
