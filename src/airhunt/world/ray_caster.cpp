@@ -23,7 +23,6 @@ struct RayCaster::Impl {
   std::vector<std::uint32_t> instances;
   std::vector<Rgb> colours;
   double build_s = 0.0;
-  std::string last_error;
 
   ~Impl() {
     if (scene != nullptr) rtcReleaseScene(scene);
@@ -47,13 +46,6 @@ struct RayCaster::Impl {
 };
 
 namespace {
-
-void EmbreeError(void* user, RTCError code, const char* message) {
-  auto* impl = static_cast<RayCaster::Impl*>(user);
-  (void)impl;
-  (void)code;
-  (void)message;
-}
 
 struct PointQueryState {
   const RayCaster::Impl* impl;
@@ -117,7 +109,8 @@ Result<std::unique_ptr<RayCaster>> RayCaster::Create(const Scene& scene, const R
     return Internal(fmt::format("Embree device creation failed (config '{}'): error {}", options.embree_config,
                                 static_cast<int>(rtcGetDeviceError(nullptr))));
   }
-  rtcSetDeviceErrorFunction(impl->device, EmbreeError, impl.get());
+  // Errors are read with rtcGetDeviceError after the build (no callback: queries run on many
+  // threads and the build is the only place an error is expected).
   impl->vertices = scene.mesh.vertices;
   impl->triangles = scene.mesh.triangles;
   impl->labels = scene.mesh.labels;
@@ -126,7 +119,7 @@ Result<std::unique_ptr<RayCaster>> RayCaster::Create(const Scene& scene, const R
 
   impl->scene = rtcNewScene(impl->device);
   rtcSetSceneFlags(impl->scene, options.robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
-  rtcSetSceneBuildQuality(impl->scene, RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneBuildQuality(impl->scene, RTC_BUILD_QUALITY_MEDIUM);
   if (!impl->triangles.empty()) {
     RTCGeometry geom = rtcNewGeometry(impl->device, RTC_GEOMETRY_TYPE_TRIANGLE);
     // Embree reads up to 16 bytes past the last vertex with SSE loads: pad by one vertex.
@@ -242,6 +235,39 @@ bool RayCaster::Occluded(const Ray& ray) const {
   r.flags = 0;
   rtcOccluded1(impl_->scene, &ctx, &r);
   return r.tfar < 0.0f;  // Embree sets tfar = -inf when occluded
+}
+
+void RayCaster::OccludedMany(std::span<const Ray> rays, std::span<std::uint8_t> occluded, bool coherent) const {
+  if (rays.size() != occluded.size()) {
+    throw std::invalid_argument(fmt::format("OccludedMany: {} rays but {} result slots", rays.size(), occluded.size()));
+  }
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  alignas(64) RTCRay16 r16;
+  alignas(64) int valid[16];
+  for (std::size_t base = 0; base < rays.size(); base += 16) {
+    const std::size_t n = std::min<std::size_t>(16, rays.size() - base);
+    for (std::size_t k = 0; k < 16; ++k) {
+      valid[k] = k < n ? -1 : 0;
+      if (k >= n) continue;
+      const Ray& r = rays[base + k];
+      r16.org_x[k] = r.origin_W.x();
+      r16.org_y[k] = r.origin_W.y();
+      r16.org_z[k] = r.origin_W.z();
+      r16.dir_x[k] = r.direction_W.x();
+      r16.dir_y[k] = r.direction_W.y();
+      r16.dir_z[k] = r.direction_W.z();
+      r16.tnear[k] = r.t_min_m;
+      r16.tfar[k] = r.t_max_m;
+      r16.time[k] = 0.0f;
+      r16.mask[k] = 0xFFFFFFFFu;
+      r16.id[k] = static_cast<unsigned>(k);
+      r16.flags[k] = 0;
+    }
+    rtcOccluded16(valid, impl_->scene, &ctx, &r16);
+    for (std::size_t k = 0; k < n; ++k) occluded[base + k] = r16.tfar[k] < 0.0f ? 1 : 0;
+  }
 }
 
 std::optional<ClosestPoint> RayCaster::Closest(const Vec3f& p_W, float radius_m) const {
