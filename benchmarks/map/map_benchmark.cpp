@@ -8,6 +8,8 @@
 #include <cmath>
 
 #include "airhunt/core/rng.hpp"
+#include "airhunt/map/esdf.hpp"
+#include "airhunt/map/frontier.hpp"
 #include "airhunt/map/occupancy_map.hpp"
 #include "synthetic_scene.hpp"
 
@@ -59,6 +61,69 @@ BENCHMARK_CAPTURE(BM_IntegrateScan, all_rays_10m, true)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_IntegrateScan, outdoor, false)
     ->ArgNames({"res_cm", "early_stop"})->Args({30, 0})->Args({30, 4})->Unit(benchmark::kMillisecond);
+
+/// A map after a short flight through the outdoor scene (scans every 2 m along x).
+void FlyThrough(OccupancyMap* map, const SyntheticScene& scene, int scans) {
+  for (int i = 0; i < scans; ++i) {
+    IntegrateScan(MakeStandardScan(scene, Vec3d(-4.0 + 2.0 * i, -1.0, 3.0)), map);
+  }
+}
+
+// Full recompute of a 20 x 20 x 8 m box (the box alternates between two centres 2 m apart, so
+// every iteration moves it).
+void BM_EsdfUpdate(benchmark::State& state) {
+  OccupancyOptions o;
+  o.resolution_m = static_cast<double>(state.range(0)) / 100.0;
+  OccupancyMap map(o);
+  FlyThrough(&map, OutdoorScene(), 5);
+  LocalEsdf esdf(EsdfOptions{});
+  int i = 0;
+  for (auto _ : state) {
+    const auto r = esdf.Update(map, Vec3d(2.0 * (i++ % 2), 0.0, 3.0));
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["voxels"] = static_cast<double>(esdf.box_dims().x) * esdf.box_dims().y * esdf.box_dims().z;
+}
+BENCHMARK(BM_EsdfUpdate)->ArgName("res_cm")->Arg(30)->Arg(40)->Unit(benchmark::kMillisecond);
+
+// ESDF queries (distance + gradient), as the trajectory optimiser issues them.
+void BM_EsdfEvaluate(benchmark::State& state) {
+  OccupancyMap map(OccupancyOptions{});
+  FlyThrough(&map, OutdoorScene(), 3);
+  LocalEsdf esdf(EsdfOptions{});
+  esdf.Update(map, Vec3d(0, 0, 3));
+  Rng rng(1);
+  std::vector<Vec3d> points;
+  for (int i = 0; i < 1024; ++i) points.emplace_back(rng.Uniform(-9, 9), rng.Uniform(-9, 9), rng.Uniform(0, 6));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(esdf.Evaluate(points[i++ & 1023]));
+  }
+}
+BENCHMARK(BM_EsdfEvaluate);
+
+// Frontier update after one new scan (the scan itself is not timed).
+void BM_FrontierUpdate(benchmark::State& state) {
+  OccupancyMap map(OccupancyOptions{});
+  const SyntheticScene scene = OutdoorScene();
+  FrontierTracker frontiers(FrontierOptions{});
+  FlyThrough(&map, scene, 2);
+  frontiers.Update(map);
+  int i = 0;
+  int examined = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    IntegrateScan(MakeStandardScan(scene, Vec3d(-4.0 + 0.5 * (i % 16), -1.0 + 0.3 * (i % 5), 3.0)), &map);
+    ++i;
+    state.ResumeTiming();
+    const auto r = frontiers.Update(map);
+    examined = r.blocks_examined;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["blocks_examined"] = examined;
+  state.counters["frontiers"] = static_cast<double>(frontiers.NumFrontiers());
+}
+BENCHMARK(BM_FrontierUpdate)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace airhunt::map

@@ -3,3 +3,7 @@ airhunt_test(NAME map_block_hash_map SOURCES block_hash_map_test.cpp DEPS airhun
 airhunt_test(NAME map_voxel_traversal SOURCES voxel_traversal_test.cpp DEPS airhunt::map)
 airhunt_test(NAME map_occupancy SOURCES occupancy_map_test.cpp DEPS airhunt::map)
 airhunt_test(NAME map_frontier SOURCES frontier_test.cpp DEPS airhunt::map)
+airhunt_test(NAME map_esdf SOURCES esdf_test.cpp DEPS airhunt::map)
+airhunt_test(NAME map_value_map SOURCES value_map_test.cpp DEPS airhunt::map)
+airhunt_test(NAME map_visibility SOURCES visibility_test.cpp DEPS airhunt::map)
+airhunt_test(NAME map_camera SOURCES camera_test.cpp DEPS airhunt::map)

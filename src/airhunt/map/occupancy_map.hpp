@@ -34,11 +34,13 @@ namespace airhunt::map {
 
 /// Occupancy parameters. Probabilities are OctoMap's defaults (Hornung et al. 2013).
 struct OccupancyOptions {
-  /// Voxel edge. 0.3 m: a drone of ~0.3-0.5 m radius flying at 2 m/s with a 10 m LiDAR needs
-  /// gaps between trees and posts resolved to about its own radius, while the swept volume of a
-  /// whole 750 m x 750 m scene must stay in a few hundred MB (see the memory benchmark) and the
-  /// 20 000-ray scan must integrate in <= 3 ms (~33 voxel steps per 10 m ray).
-  double resolution_m = 0.3;
+  /// Voxel edge. 0.4 m: a drone of ~0.3 m radius flying at 2 m/s with a 10 m LiDAR needs gaps
+  /// between trees and posts (>= 1.5 m in the scene families) resolved to about its radius, so
+  /// 0.5 m is the coarsest that still plans through them; finer grids cost cubically: at 0.3 m
+  /// the 20 x 20 x 8 m local ESDF has 121 k voxels (~4-6 ms, over its 2 ms budget) against 50 k
+  /// at 0.4 m, a 10 m ray walks 33 instead of 25 voxels, and a whole explored 750 m x 750 m scene
+  /// needs ~2.4x the memory (benchmarks/map measures all three).
+  double resolution_m = 0.4;
   double prob_hit = 0.7;    ///< P(occupied | return in voxel): +0.85 log-odds
   double prob_miss = 0.4;   ///< P(occupied | ray passed through): -0.41 log-odds
   double clamp_min_prob = 0.12;

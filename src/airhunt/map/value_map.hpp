@@ -1,0 +1,108 @@
+#pragma once
+/// @file
+/// The 3D value map of paper §IV-C: two channels per voxel, semantic value v in [0, 1] and
+/// confidence c in [0, 1], on the same voxel grid (keys) as the occupancy map.
+///
+/// An update (one Task-1 answer v_i for one keyframe) touches every voxel whose centre lies in
+/// the keyframe camera's view frustum at Euclidean distance d < d_max from the camera centre
+/// (the paper: d_k = ||x_k - p_t||_2) and is not occluded by an occupied voxel, with
+///   c     = max(0, 1 - d / d_max)
+///   v_new = (c_old v_old + c v_i) / (c_old + c)
+///   c_new = (c_old^2 + c^2) / (c_old + c).
+/// Voxels with c == 0 (d >= d_max) are skipped, so c > 0 and the denominators are > 0 for every
+/// voxel written: no division by zero can happen. A never-observed voxel has c_old = 0, so its
+/// first update gives v = v_i, c = c.
+///
+/// Occlusion: a coarse grid of rays through the image is cast against the occupancy map; a voxel
+/// counts as visible when its distance is at most the distance at which its grid cell's ray
+/// entered the first occupied voxel, plus a margin (so the surface voxel itself is included).
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "airhunt/core/clock.hpp"
+#include "airhunt/core/geometry.hpp"
+#include "airhunt/core/options.hpp"
+#include "airhunt/core/status.hpp"
+#include "airhunt/map/block_hash_map.hpp"
+#include "airhunt/map/camera.hpp"
+#include "airhunt/map/occupancy_map.hpp"
+#include "airhunt/map/voxel_key.hpp"
+
+namespace airhunt::map {
+
+struct ValueMapOptions {
+  /// Occlusion grid: rays cast across the image (columns x rows). 48 x 32 over 90 deg x 60 deg
+  /// is ~1.9 deg per ray: one 0.4 m voxel at 12 m.
+  int occlusion_rays_x = 48;
+  int occlusion_rays_y = 32;
+  /// A voxel at most this many voxel edges beyond its ray's first occupied-voxel entry is still
+  /// visible (1: the occupied surface voxel is updated, the voxels behind it are not).
+  double occlusion_margin_voxels = 1.0;
+  /// Whether voxels the occupancy map has never observed get values. True: a keyframe's image
+  /// shows regions the LiDAR has not mapped yet, and frontier voxels border exactly those.
+  bool update_unknown_voxels = true;
+  /// Value reported for voxels never observed (confidence 0). It never enters the fusion: a
+  /// first observation overwrites it (c_old = 0).
+  double unobserved_value = 0.0;
+
+  [[nodiscard]] std::string Validate() const;
+};
+void VisitFields(FieldVisitor& v, ValueMapOptions& o);
+
+/// One Task-1 answer to fuse.
+struct ValueObservation {
+  Iso3d X_WC = Iso3d::Identity();  ///< keyframe camera pose (camera.hpp gives the axes)
+  PinholeCamera camera;
+  double value = 0.0;              ///< v_i in [0, 1]
+  double d_max_m = 10.0;           ///< maximum sensing range (paper: d_max)
+};
+
+struct ValueUpdateResult {
+  Status status;            ///< invalid_argument for a bad observation or resolution mismatch
+  int voxels_updated = 0;
+  int voxels_occluded = 0;  ///< in the frustum and range but behind an occupied voxel
+  int occlusion_rays = 0;
+  double duration_s = 0.0;  ///< 0 when no clock was given
+};
+
+struct ValueVoxel {
+  float value = 0.0f;
+  float confidence = 0.0f;  ///< 0 = never observed
+};
+
+class ValueMap {
+ public:
+  /// Throws std::invalid_argument when `options` are invalid or the resolution is not in
+  /// [0.01, 10] m. Use the occupancy map's resolution.
+  ValueMap(const ValueMapOptions& options, double resolution_m);
+  ValueMap(const ValueMap&) = delete;
+  ValueMap& operator=(const ValueMap&) = delete;
+
+  /// Fuses one observation; `occupancy` (same resolution) provides occlusion.
+  ValueUpdateResult Update(const ValueObservation& obs, const OccupancyMap& occupancy, const Clock* clock = nullptr);
+
+  /// Stored channels; {unobserved_value, 0} for never-observed voxels.
+  [[nodiscard]] ValueVoxel At(const VoxelKey& k) const;
+  [[nodiscard]] double Value(const Vec3d& p_W) const { return At(geometry_.KeyOf(p_W)).value; }
+  [[nodiscard]] double Confidence(const Vec3d& p_W) const { return At(geometry_.KeyOf(p_W)).confidence; }
+
+  [[nodiscard]] const VoxelGeometry& geometry() const { return geometry_; }
+  [[nodiscard]] std::size_t NumBlocks() const { return blocks_.size(); }
+  [[nodiscard]] std::size_t MemoryBytes() const { return sizeof(*this) + blocks_.MemoryBytes(); }
+  [[nodiscard]] const ValueMapOptions& options() const { return options_; }
+
+ private:
+  struct ValueBlock {
+    std::array<ValueVoxel, kBlockVoxels> voxels;
+  };
+
+  ValueMapOptions options_;
+  VoxelGeometry geometry_;
+  BlockHashMap<ValueBlock> blocks_;
+  std::vector<float> depth_;  // occlusion grid scratch
+};
+
+}  // namespace airhunt::map

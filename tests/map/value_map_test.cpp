@@ -1,0 +1,156 @@
+#include "airhunt/map/value_map.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "airhunt/core/rng.hpp"
+
+namespace airhunt::map {
+namespace {
+
+OccupancyOptions Res(double r) {
+  OccupancyOptions o;
+  o.resolution_m = r;
+  return o;
+}
+
+// A camera at p looking along +x (yaw 0), 90 x 60 deg.
+ValueObservation LookAlongX(const Vec3d& p, double value, double d_max) {
+  ValueObservation o;
+  o.X_WC = CameraPoseLookingAlong(p, 0.0);
+  o.camera = PinholeCamera::FromFov(640, 480, kPi / 2, kPi / 3);
+  o.value = value;
+  o.d_max_m = d_max;
+  return o;
+}
+
+TEST(ValueMapOptions, ValidateQuotesBadValues) {
+  EXPECT_EQ(ValueMapOptions{}.Validate(), "");
+  ValueMapOptions o;
+  o.occlusion_rays_x = 0;
+  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("occlusion_rays_x = 0"));
+  EXPECT_THROW((ValueMap{o, 0.5}), std::invalid_argument);
+  EXPECT_THROW((ValueMap{ValueMapOptions{}, 0.0}), std::invalid_argument);
+}
+
+TEST(ValueMap, FirstObservationSetsValueAndDistanceConfidence) {
+  const OccupancyMap occupancy(Res(1.0));
+  ValueMap dut(ValueMapOptions{}, 1.0);
+  // Camera at the centre of voxel (0,0,0); voxel (5,0,0) is 5 m away on the optical axis.
+  const auto r = dut.Update(LookAlongX(Vec3d(0.5, 0.5, 0.5), 0.8, 10.0), occupancy);
+  ASSERT_TRUE(r.status.ok()) << r.status.ToString();
+  EXPECT_GT(r.voxels_updated, 100);
+  EXPECT_NEAR(dut.At(VoxelKey{5, 0, 0}).value, 0.8, 1e-6);
+  EXPECT_NEAR(dut.At(VoxelKey{5, 0, 0}).confidence, 0.5, 1e-6);  // 1 - 5/10
+  EXPECT_NEAR(dut.At(VoxelKey{2, 0, 0}).confidence, 0.8, 1e-6);  // 1 - 2/10
+  // Euclidean distance, not depth: voxel (4, 3, 0) is 5 m away (3-4-5), depth 4.
+  EXPECT_NEAR(dut.At(VoxelKey{4, 3, 0}).confidence, 0.5, 1e-6);
+}
+
+TEST(ValueMap, FusionMatchesHandComputedValues) {
+  const OccupancyMap occupancy(Res(1.0));
+  ValueMap dut(ValueMapOptions{}, 1.0);
+  ASSERT_TRUE(dut.Update(LookAlongX(Vec3d(0.5, 0.5, 0.5), 0.8, 10.0), occupancy).status.ok());  // c1 = 0.5
+  ASSERT_TRUE(dut.Update(LookAlongX(Vec3d(3.5, 0.5, 0.5), 0.2, 10.0), occupancy).status.ok());  // c2 = 0.8
+  // v = (0.5 * 0.8 + 0.8 * 0.2) / 1.3 = 0.56 / 1.3; c = (0.25 + 0.64) / 1.3 = 0.89 / 1.3.
+  const ValueVoxel v = dut.At(VoxelKey{5, 0, 0});
+  EXPECT_NEAR(v.value, 0.430769, 1e-5);
+  EXPECT_NEAR(v.confidence, 0.684615, 1e-5);
+  // Third: v_i = 1.0 at c3 = 1 - 1/4 = 0.75 (d_max 4, camera 1 m away).
+  ASSERT_TRUE(dut.Update(LookAlongX(Vec3d(4.5, 0.5, 0.5), 1.0, 4.0), occupancy).status.ok());
+  const ValueVoxel w = dut.At(VoxelKey{5, 0, 0});
+  // v = (0.684615 * 0.430769 + 0.75 * 1.0) / 1.434615 = 1.044911 / 1.434615 = 0.728356;
+  // c = (0.684615^2 + 0.75^2) / 1.434615 = 1.031198 / 1.434615 = 0.718798.
+  EXPECT_NEAR(w.value, 0.728356, 1e-5);
+  EXPECT_NEAR(w.confidence, 0.718798, 1e-5);
+}
+
+TEST(ValueMap, VoxelsAtOrBeyondDmaxAndOutsideTheFrustumAreUntouched) {
+  const OccupancyMap occupancy(Res(1.0));
+  ValueMapOptions o;
+  o.unobserved_value = 0.25;
+  ValueMap dut(o, 1.0);
+  ASSERT_TRUE(dut.Update(LookAlongX(Vec3d(0.5, 0.5, 0.5), 0.9, 5.0), occupancy).status.ok());
+  EXPECT_EQ(dut.At(VoxelKey{5, 0, 0}).confidence, 0.0f);   // d = 5 = d_max: c = 0, skipped
+  EXPECT_EQ(dut.At(VoxelKey{5, 0, 0}).value, 0.25f);       // reported as unobserved
+  EXPECT_GT(dut.At(VoxelKey{4, 0, 0}).confidence, 0.0f);   // d = 4
+  EXPECT_EQ(dut.At(VoxelKey{-2, 0, 0}).confidence, 0.0f);  // behind the camera
+  EXPECT_EQ(dut.At(VoxelKey{1, 3, 0}).confidence, 0.0f);   // 71.6 deg off-axis horizontally (> 45)
+  EXPECT_EQ(dut.At(VoxelKey{2, 0, 2}).confidence, 0.0f);   // 45 deg up (> 30)
+  EXPECT_GT(dut.At(VoxelKey{3, 2, 0}).confidence, 0.0f);   // 33.7 deg off-axis: inside
+}
+
+TEST(ValueMap, VoxelsBehindAWallAreOccluded) {
+  OccupancyMap occupancy(Res(0.5));
+  std::vector<std::pair<VoxelKey, VoxelState>> wall;
+  for (int z = -20; z < 20; ++z)
+    for (int y = -20; y < 20; ++y) wall.push_back({VoxelKey{8, y, z}, VoxelState::kOccupied});  // x in [4, 4.5)
+  occupancy.SetStates(wall);
+  ValueMap dut(ValueMapOptions{}, 0.5);
+  const auto r = dut.Update(LookAlongX(Vec3d(0.25, 0.25, 0.25), 0.7, 10.0), occupancy);
+  ASSERT_TRUE(r.status.ok());
+  EXPECT_GT(r.voxels_occluded, 100);
+  EXPECT_GT(dut.Confidence(Vec3d(3.0, 0.25, 0.25)), 0.0);   // in front
+  EXPECT_GT(dut.Confidence(Vec3d(4.25, 0.25, 0.25)), 0.0);  // the wall surface itself
+  EXPECT_GT(dut.Confidence(Vec3d(4.25, 2.0, 1.0)), 0.0);
+  for (const Vec3d& p : {Vec3d(5.25, 0.25, 0.25), Vec3d(6.0, 1.0, -1.0), Vec3d(8.0, -3.0, 2.0)}) {
+    EXPECT_EQ(dut.Confidence(p), 0.0) << p.transpose();  // behind it
+  }
+}
+
+TEST(ValueMap, UnknownVoxelsCanBeExcluded) {
+  OccupancyMap occupancy(Res(1.0));
+  occupancy.SetStates({{VoxelKey{3, 0, 0}, VoxelState::kFree}});
+  ValueMapOptions o;
+  o.update_unknown_voxels = false;
+  ValueMap dut(o, 1.0);
+  const auto r = dut.Update(LookAlongX(Vec3d(0.5, 0.5, 0.5), 0.6, 10.0), occupancy);
+  EXPECT_EQ(r.voxels_updated, 1);
+  EXPECT_GT(dut.At(VoxelKey{3, 0, 0}).confidence, 0.0f);
+}
+
+TEST(ValueMap, ManyRandomUpdatesNeverProduceNaNAndStayInRange) {
+  OccupancyMap occupancy(Res(1.0));
+  occupancy.SetStates({{VoxelKey{4, 0, 0}, VoxelState::kOccupied}});
+  ValueMap dut(ValueMapOptions{}, 1.0);
+  Rng rng(9);
+  for (int i = 0; i < 30; ++i) {
+    ValueObservation o = LookAlongX(Vec3d(rng.Uniform(-2, 2), rng.Uniform(-2, 2), rng.Uniform(-1, 1)),
+                                    rng.Bernoulli(0.3) ? 0.0 : rng.Uniform01(), rng.Uniform(0.5, 8.0));
+    o.X_WC = CameraPoseLookingAlong(o.X_WC.translation(), rng.Uniform(-kPi, kPi), rng.Uniform(-0.5, 0.5));
+    ASSERT_TRUE(dut.Update(o, occupancy).status.ok());
+  }
+  for (int z = -8; z < 8; ++z)
+    for (int y = -10; y < 10; ++y)
+      for (int x = -10; x < 10; ++x) {
+        const ValueVoxel v = dut.At(VoxelKey{x, y, z});
+        ASSERT_TRUE(std::isfinite(v.value) && std::isfinite(v.confidence));
+        ASSERT_GE(v.value, 0.0f);
+        ASSERT_LE(v.value, 1.0f + 1e-6f);
+        ASSERT_GE(v.confidence, 0.0f);
+        ASSERT_LE(v.confidence, 1.0f + 1e-6f);
+      }
+}
+
+TEST(ValueMap, RejectsBadObservations) {
+  const OccupancyMap occupancy(Res(1.0));
+  ValueMap dut(ValueMapOptions{}, 1.0);
+  ValueObservation o = LookAlongX(Vec3d(0, 0, 0), 1.5, 10.0);
+  EXPECT_THAT(dut.Update(o, occupancy).status.message(), ::testing::HasSubstr("value = 1.5"));
+  o = LookAlongX(Vec3d(0, 0, 0), 0.5, 0.0);
+  EXPECT_THAT(dut.Update(o, occupancy).status.message(), ::testing::HasSubstr("d_max_m = 0"));
+  o = LookAlongX(Vec3d(0, 0, 0), 0.5, 10.0);
+  o.camera.fx = -1;
+  EXPECT_THAT(dut.Update(o, occupancy).status.message(), ::testing::HasSubstr("fx = -1"));
+  o = LookAlongX(Vec3d(0, 0, 0), 0.5, 10.0);
+  o.X_WC.linear() *= 2.0;
+  EXPECT_EQ(dut.Update(o, occupancy).status.code(), StatusCode::kInvalidArgument);
+  const OccupancyMap other(Res(0.5));
+  EXPECT_EQ(dut.Update(LookAlongX(Vec3d(0, 0, 0), 0.5, 10.0), other).status.code(), StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace airhunt::map
