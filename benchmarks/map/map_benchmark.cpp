@@ -5,12 +5,16 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "airhunt/core/rng.hpp"
 #include "airhunt/map/esdf.hpp"
 #include "airhunt/map/frontier.hpp"
 #include "airhunt/map/occupancy_map.hpp"
+#include "airhunt/map/value_map.hpp"
+#include "airhunt/map/visibility.hpp"
 #include "synthetic_scene.hpp"
 
 namespace airhunt::map {
@@ -124,6 +128,117 @@ void BM_FrontierUpdate(benchmark::State& state) {
   state.counters["frontiers"] = static_cast<double>(frontiers.NumFrontiers());
 }
 BENCHMARK(BM_FrontierUpdate)->Unit(benchmark::kMillisecond);
+
+// One Task-1 answer fused into the value map: horizontal 90 x 60 deg camera, d_max = 10 m.
+void BM_ValueMapUpdate(benchmark::State& state) {
+  OccupancyOptions o;
+  o.resolution_m = static_cast<double>(state.range(0)) / 100.0;
+  OccupancyMap map(o);
+  FlyThrough(&map, OutdoorScene(), 5);
+  ValueMap values(ValueMapOptions{}, o.resolution_m);
+  ValueObservation obs;
+  obs.camera = PinholeCamera::FromFov(640, 480, kPi / 2, kPi / 3);
+  obs.d_max_m = static_cast<double>(state.range(1));
+  obs.value = 0.6;
+  int i = 0;
+  int updated = 0;
+  for (auto _ : state) {
+    obs.X_WC = CameraPoseLookingAlong(Vec3d(0.0, -1.0, 3.0), 0.4 * (i++ % 16));
+    const auto r = values.Update(obs, map);
+    updated = r.voxels_updated;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["voxels_updated"] = updated;
+}
+BENCHMARK(BM_ValueMapUpdate)->ArgNames({"res_cm", "d_max_m"})->Args({40, 10})->Args({30, 10})->Args({40, 20})
+    ->Unit(benchmark::kMillisecond);
+
+// V(I) of one camera frame (64 x 43 rays, 20 m).
+void BM_VisibilitySet(benchmark::State& state) {
+  OccupancyMap map(OccupancyOptions{});
+  FlyThrough(&map, OutdoorScene(), 5);
+  const PinholeCamera cam = PinholeCamera::FromFov(640, 480, kPi / 2, kPi / 3);
+  int i = 0;
+  std::size_t size = 0;
+  for (auto _ : state) {
+    const auto r = ComputeVisibility(map, CameraPoseLookingAlong(Vec3d(0.0, -1.0, 3.0), 0.4 * (i++ % 16), 0.2), cam,
+                                     VisibilityOptions{});
+    size = r.set.size();
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["voxels"] = static_cast<double>(size);
+}
+BENCHMARK(BM_VisibilitySet)->Unit(benchmark::kMicrosecond);
+
+// A new frame's overlap ratio against 50 keyframes (the coverage-keyframe test).
+void BM_OverlapAgainst50Keyframes(benchmark::State& state) {
+  OccupancyMap map(OccupancyOptions{});
+  FlyThrough(&map, OutdoorScene(), 5);
+  const PinholeCamera cam = PinholeCamera::FromFov(640, 480, kPi / 2, kPi / 3);
+  std::vector<VisibilitySet> keyframes;
+  for (int k = 0; k < 50; ++k) {
+    keyframes.push_back(
+        ComputeVisibility(map, CameraPoseLookingAlong(Vec3d(-4.0 + 0.2 * k, -1.0, 3.0), 0.13 * k, 0.2), cam, VisibilityOptions{}).set);
+  }
+  const VisibilitySet current =
+      ComputeVisibility(map, CameraPoseLookingAlong(Vec3d(0.0, -1.0, 3.0), 0.5, 0.2), cam, VisibilityOptions{}).set;
+  for (auto _ : state) {
+    double worst = 0.0;
+    for (const VisibilitySet& k : keyframes) worst = std::max(worst, OverlapRatio(current, k));
+    benchmark::DoNotOptimize(worst);
+  }
+  state.counters["current_voxels"] = static_cast<double>(current.size());
+}
+BENCHMARK(BM_OverlapAgainst50Keyframes)->Unit(benchmark::kMicrosecond);
+
+// Full-scene memory estimate: a lawn-mower exploration of a 120 m x 120 m patch of an outdoor
+// scene (ground, buildings, trees) at 5 m and 15 m altitude, 10 m LiDAR, a scan every 2 m along
+// lines 10 m apart; memory scales with the explored area, so the counter `MB_750x750` is the
+// patch's figure times (750 / 120)^2.
+void BM_MemoryFullSceneEstimate(benchmark::State& state) {
+  const double res = static_cast<double>(state.range(0)) / 100.0;
+  constexpr double kPatch = 120.0;
+  SyntheticScene scene;
+  Rng rng(17);
+  for (int i = 0; i < 60; ++i) {
+    const Vec3d c(rng.Uniform(0, kPatch), rng.Uniform(0, kPatch), 0.0);
+    const Vec3d half(rng.Uniform(3, 10), rng.Uniform(3, 10), 0.0);
+    scene.boxes.push_back(Aabb(c - half, c + half + Vec3d(0, 0, rng.Uniform(4, 30))));
+  }
+  for (int i = 0; i < 300; ++i) {
+    scene.cylinders.push_back({Vec2d(rng.Uniform(0, kPatch), rng.Uniform(0, kPatch)), rng.Uniform(0.2, 0.6), 0.0,
+                               rng.Uniform(3, 12)});
+  }
+  double bytes = 0;
+  double voxels = 0;
+  double bytes_per_voxel = 0;
+  int scans = 0;
+  for (auto _ : state) {
+    OccupancyOptions o;
+    o.resolution_m = res;
+    OccupancyMap map(o);
+    scans = 0;
+    for (const double z : {5.0, 15.0}) {
+      for (double y = 0; y <= kPatch; y += 10.0) {
+        for (double x = 0; x <= kPatch; x += 2.0) {
+          const Vec3d p(x, y, z);
+          if (scene.Raycast(p, Vec3d(0, 0, 1)) < 100.0) continue;  // inside a building
+          IntegrateScan(testing::MakeLidarScan(scene, p, 32, 200, -kPi / 6, kPi / 6, 10.0), &map);
+          ++scans;
+        }
+      }
+    }
+    bytes = static_cast<double>(map.MemoryBytes());
+    voxels = static_cast<double>(map.NumAllocatedVoxels());
+    bytes_per_voxel = bytes / voxels;
+  }
+  state.counters["scans"] = scans;
+  state.counters["MB_patch"] = bytes / 1e6;
+  state.counters["bytes_per_voxel"] = bytes_per_voxel;
+  state.counters["MB_750x750"] = bytes / 1e6 * (750.0 / kPatch) * (750.0 / kPatch);
+  state.counters["MB_750x750x60_all_allocated"] = 750.0 * 750.0 * 60.0 / (res * res * res) * bytes_per_voxel / 1e6;
+}
+BENCHMARK(BM_MemoryFullSceneEstimate)->ArgName("res_cm")->Arg(40)->Arg(30)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace airhunt::map

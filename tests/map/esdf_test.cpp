@@ -73,8 +73,12 @@ TEST(LocalEsdf, EqualsBruteForceOnRandomMaps) {
         for (int y = -6; y < 6; ++y)
           for (int x = -7; x < 7; ++x) {
             const double u = rng.Uniform01();
-            if (u < 0.08) states.push_back({VoxelKey{x, y, z}, VoxelState::kOccupied});
-            else if (u < 0.9) states.push_back({VoxelKey{x, y, z}, VoxelState::kFree});
+            // Trial 1 adds a solid 4^3 obstacle (occupied voxels with no free neighbour: the
+            // shell search); trial 2 is mostly unknown (unknown-as-occupied: the full transform).
+            const bool solid = trial == 1 && x >= -2 && x < 2 && y >= -1 && y < 3 && z >= -2 && z < 2;
+            const double free_below = trial == 2 ? 0.4 : 0.9;
+            if (u < 0.08 || solid) states.push_back({VoxelKey{x, y, z}, VoxelState::kOccupied});
+            else if (u < free_below) states.push_back({VoxelKey{x, y, z}, VoxelState::kFree});
           }
       map.SetStates(states);
       const auto r = dut.Update(map, Vec3d(0.1, -0.2, 0.3));

@@ -242,8 +242,56 @@ void LocalEsdf::Recompute(const OccupancyMap& map) {
     pass(g, dims_.z, sz, dims_.y, sy);  // z lines, one set per y row
   };
   if (any_occupied) transform(pos_);
-  // Inside distances only exist when some voxel is occupied and some is free.
-  if (any_occupied && any_free) transform(neg_);
+  // Inside distances only exist when some voxel is occupied and some is free. LiDAR maps with
+  // unknown-as-free have thin occupied shells: most occupied voxels touch a free one (distance
+  // exactly 1 voxel), and the few deeper ones are solved exactly by searching cubic shells around
+  // them. Only when many voxels are deep (e.g. unknown-as-occupied) does the full transform pay.
+  if (any_occupied && any_free) {
+    deep_.clear();
+    for (int z = 0; z < dims_.z; ++z) {
+      for (int y = 0; y < dims_.y; ++y) {
+        for (int x = 0; x < dims_.x; ++x) {
+          const std::size_t i = Linear(x, y, z);
+          if (occupied_[i] == 0) continue;
+          const bool touches_free = (x > 0 && occupied_[i - 1] == 0) || (x + 1 < dims_.x && occupied_[i + 1] == 0) ||
+                                    (y > 0 && occupied_[i - sy] == 0) || (y + 1 < dims_.y && occupied_[i + sy] == 0) ||
+                                    (z > 0 && occupied_[i - sz] == 0) || (z + 1 < dims_.z && occupied_[i + sz] == 0);
+          if (touches_free) {
+            neg_[i] = 1.0f;
+          } else {
+            deep_.push_back(Index3{x, y, z});
+          }
+        }
+      }
+    }
+    if (deep_.size() * 32 > n) {
+      transform(neg_);
+    } else {
+      const int max_r = std::max({dims_.x, dims_.y, dims_.z});
+      for (const Index3& c : deep_) {
+        float best = kInf;
+        for (int r = 2; r <= max_r && static_cast<float>(r - 1) * static_cast<float>(r - 1) < best; ++r) {
+          // Shell r-1 (Chebyshev radius): every voxel on it is at least r-1 away.
+          const int rr = r - 1;
+          for (int dz = -rr; dz <= rr; ++dz) {
+            const int z = c.z + dz;
+            if (z < 0 || z >= dims_.z) continue;
+            for (int dy = -rr; dy <= rr; ++dy) {
+              const int y = c.y + dy;
+              if (y < 0 || y >= dims_.y) continue;
+              const bool full_row = dz == -rr || dz == rr || dy == -rr || dy == rr;
+              for (int dx = -rr; dx <= rr; dx += full_row ? 1 : 2 * rr) {
+                const int x = c.x + dx;
+                if (x < 0 || x >= dims_.x || occupied_[Linear(x, y, z)] != 0) continue;
+                best = std::min(best, static_cast<float>(dx * dx + dy * dy + dz * dz));
+              }
+            }
+          }
+        }
+        neg_[Linear(c.x, c.y, c.z)] = best;
+      }
+    }
+  }
 
   const auto half = static_cast<float>(0.5 * resolution_m_);
   const auto res = static_cast<float>(resolution_m_);

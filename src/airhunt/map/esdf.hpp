@@ -107,6 +107,7 @@ class LocalEsdf {
   // 1D transform scratch.
   std::vector<float> line_in_;
   std::vector<float> batch_;
+  std::vector<Index3> deep_;  // occupied voxels with no free 6-neighbour
   std::vector<float> line_out_;
   std::vector<int> hull_v_;
   std::vector<float> hull_z_;

@@ -20,51 +20,64 @@ namespace airhunt::map {
 /// is the fraction of the segment at which the voxel is entered (0 for the start voxel). The start
 /// voxel is always visited; the end voxel only when `include_end`. The visitor returns false to
 /// stop. Returns false iff the visitor stopped the walk. Requires finite a and b.
+namespace internal {
+/// One axis of the walk (kept in named locals, not an array indexed by the axis, so the walk
+/// state stays in registers).
+struct TraversalAxis {
+  std::int32_t c;       // current voxel coordinate
+  std::int32_t step;    // -1, 0, +1
+  std::int32_t left;    // steps still to take on this axis
+  double t_max;         // segment fraction at which the next step on this axis happens
+  double t_delta;       // fraction per voxel on this axis
+};
+inline TraversalAxis MakeTraversalAxis(double a, double b) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  TraversalAxis ax{static_cast<std::int32_t>(std::floor(a)), 0, 0, kInf, kInf};
+  const auto end = static_cast<std::int32_t>(std::floor(b));
+  const double d = b - a;
+  if (end > ax.c) {
+    ax.step = 1;
+    ax.left = end - ax.c;
+    ax.t_delta = 1.0 / d;
+    ax.t_max = (ax.c + 1.0 - a) * ax.t_delta;
+  } else if (end < ax.c) {
+    ax.step = -1;
+    ax.left = ax.c - end;
+    ax.t_delta = -1.0 / d;
+    ax.t_max = (a - ax.c) * ax.t_delta;
+  }
+  return ax;
+}
+}  // namespace internal
+
 template <class Visit>
 bool TraverseSegment(const Vec3d& a, const Vec3d& b, bool include_end, Visit&& visit) {
-  std::int32_t cur[3];
-  int step[3];
-  double t_max[3];
-  double t_delta[3];
-  std::int32_t remaining[3];
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  std::int64_t total = 0;
-  for (int i = 0; i < 3; ++i) {
-    cur[i] = static_cast<std::int32_t>(std::floor(a[i]));
-    const auto end = static_cast<std::int32_t>(std::floor(b[i]));
-    const double d = b[i] - a[i];
-    if (end > cur[i]) {
-      step[i] = 1;
-      remaining[i] = end - cur[i];
-      t_delta[i] = 1.0 / d;
-      t_max[i] = (cur[i] + 1.0 - a[i]) * t_delta[i];
-    } else if (end < cur[i]) {
-      step[i] = -1;
-      remaining[i] = cur[i] - end;
-      t_delta[i] = -1.0 / d;
-      t_max[i] = (a[i] - cur[i]) * t_delta[i];
-    } else {
-      step[i] = 0;
-      remaining[i] = 0;
-      t_delta[i] = kInf;
-      t_max[i] = kInf;
-    }
-    total += remaining[i];
-  }
+  internal::TraversalAxis x = internal::MakeTraversalAxis(a.x(), b.x());
+  internal::TraversalAxis y = internal::MakeTraversalAxis(a.y(), b.y());
+  internal::TraversalAxis z = internal::MakeTraversalAxis(a.z(), b.z());
+  std::int64_t total = std::int64_t{x.left} + y.left + z.left;
   double t = 0.0;
-  for (std::int64_t n = 0; n < total; ++n) {
-    if (!visit(VoxelKey{cur[0], cur[1], cur[2]}, t)) return false;
-    int axis = (t_max[0] < t_max[1]) ? 0 : 1;
-    if (t_max[2] < t_max[axis]) axis = 2;
-    t = t_max[axis];
-    cur[axis] += step[axis];
-    if (--remaining[axis] == 0) {
-      t_max[axis] = kInf;
+  const auto advance = [&t, kInf](internal::TraversalAxis& ax) {
+    t = ax.t_max;
+    ax.c += ax.step;
+    ax.t_max = --ax.left == 0 ? kInf : ax.t_max + ax.t_delta;
+  };
+  for (; total > 0; --total) {
+    if (!visit(VoxelKey{x.c, y.c, z.c}, t)) return false;
+    if (x.t_max < y.t_max) {
+      if (x.t_max < z.t_max) {
+        advance(x);
+      } else {
+        advance(z);
+      }
+    } else if (y.t_max < z.t_max) {
+      advance(y);
     } else {
-      t_max[axis] += t_delta[axis];
+      advance(z);
     }
   }
-  if (include_end) return visit(VoxelKey{cur[0], cur[1], cur[2]}, t);
+  if (include_end) return visit(VoxelKey{x.c, y.c, z.c}, t);
   return true;
 }
 
