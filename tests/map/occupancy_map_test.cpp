@@ -1,4 +1,5 @@
 #include "airhunt/map/occupancy_map.hpp"
+#include "airhunt/map/voxel_traversal.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -278,6 +279,50 @@ TEST(OccupancyMap, EarlyStopLosesFewMissUpdatesAndNoHits) {
     }
   }
   EXPECT_GT(compared, 1000);
+}
+
+}  // namespace
+}  // namespace airhunt::map
+
+namespace airhunt::map {
+namespace {
+
+TEST(OccupancyMap, CastRayAcrossUnallocatedBlocksMatchesAPlainWalk) {
+  OccupancyMap dut(Res(0.5));
+  Rng rng(31);
+  // Sparse occupied voxels scattered over a 40 m cube: most blocks between them are absent.
+  std::vector<std::pair<VoxelKey, VoxelState>> s;
+  for (int i = 0; i < 4000; ++i) {
+    s.push_back({VoxelKey{static_cast<std::int32_t>(rng.UniformInt(-40, 40)), static_cast<std::int32_t>(rng.UniformInt(-40, 40)),
+                          static_cast<std::int32_t>(rng.UniformInt(-40, 40))},
+                 rng.Bernoulli(0.5) ? VoxelState::kOccupied : VoxelState::kFree});
+  }
+  dut.SetStates(s);
+  int hits = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Vec3d o(rng.Uniform(-20, 20), rng.Uniform(-20, 20), rng.Uniform(-20, 20));
+    const Vec3d dir(rng.Normal(), rng.Normal(), rng.Normal());
+    const double range = rng.Uniform(1, 40);
+    const RaycastHit h = dut.CastRay(o, dir, range);
+    // Reference: every voxel along the segment, no block skipping.
+    RaycastHit ref;
+    const VoxelKey start = dut.geometry().KeyOf(o);
+    const Vec3d end = o + dir.normalized() * range;
+    TraverseSegment(o * 2.0, end * 2.0, true, [&](const VoxelKey& k, double t) {
+      if (k == start || dut.State(k) != VoxelState::kOccupied) return true;
+      ref.hit = true;
+      ref.key = k;
+      ref.distance_m = t * range;
+      return false;
+    });
+    ASSERT_EQ(h.hit, ref.hit) << trial;
+    if (ref.hit) {
+      ++hits;
+      ASSERT_EQ(h.key, ref.key) << trial;
+      ASSERT_NEAR(h.distance_m, ref.distance_m, 1e-6) << trial;
+    }
+  }
+  EXPECT_GT(hits, 5);
 }
 
 }  // namespace

@@ -141,17 +141,53 @@ RaycastHit OccupancyMap::CastRay(const Vec3d& origin_W, const Vec3d& direction_W
   if (!geometry_.IsRepresentable(origin_W) || !geometry_.IsRepresentable(end_W)) return out;
   const double inv = geometry_.inv_resolution();
   const VoxelKey start = geometry_.KeyOf(origin_W);
-  OccupancyReader reader(*this);
-  TraverseSegment(origin_W * inv, end_W * inv, /*include_end=*/true, [&](const VoxelKey& k, double t) {
-    if (k == start) return true;
-    if (reader.State(k) == VoxelState::kOccupied) {
-      out.hit = true;
-      out.key = k;
-      out.distance_m = t * max_range_m;
-      return false;
-    }
-    return true;
-  });
+  const Vec3d a = origin_W * inv;
+  const Vec3d b = end_W * inv;
+  const Vec3d d = b - a;
+  const double length_v = d.norm();
+  // Walk in pieces: a block that does not exist holds no occupied voxel, so the walk jumps to
+  // where the ray leaves it (outdoor maps are mostly unallocated sky and unexplored space).
+  double t0 = 0.0;  // fraction of a -> b where the current piece starts
+  BlockKey cached_key;
+  const OccupancyBlock* cached = nullptr;
+  bool cached_valid = false;
+  while (t0 < 1.0) {
+    const Vec3d piece_start = a + d * t0;
+    double resume = 0.0;
+    bool jumped = false;
+    TraverseSegment(piece_start, b, /*include_end=*/true, [&](const VoxelKey& k, double t_local) {
+      const double t = t0 + (1.0 - t0) * t_local;
+      const BlockKey bk = BlockOf(k);
+      if (!cached_valid || !(bk == cached_key)) {
+        cached_key = bk;
+        cached = blocks_.Find(bk);
+        cached_valid = true;
+      }
+      if (cached == nullptr) {
+        // Exit fraction of the block's box along a -> b (slab test on the exiting faces).
+        double t_exit = 1.0;
+        for (int i = 0; i < 3; ++i) {
+          if (d[i] == 0.0) continue;
+          const double lo = static_cast<double>(bk[i]) * kBlockSize;
+          const double face = d[i] > 0.0 ? lo + kBlockSize : lo;
+          t_exit = std::min(t_exit, (face - a[i]) / d[i]);
+        }
+        // Step a hair past the face (1e-6 voxel) so the next piece starts in the next block.
+        resume = t_exit + 1e-6 / length_v;
+        jumped = resume > t;  // a jump that does not advance would loop: keep walking instead
+        return !jumped;
+      }
+      if (!(k == start) && Classify(cached->log_odds[LocalIndex(k)]) == VoxelState::kOccupied) {
+        out.hit = true;
+        out.key = k;
+        out.distance_m = t * max_range_m;
+        return false;
+      }
+      return true;
+    });
+    if (out.hit || !jumped) break;
+    t0 = resume;
+  }
   return out;
 }
 

@@ -24,6 +24,8 @@ struct Index3 {
   std::int32_t z = 0;
 
   friend constexpr bool operator==(const Index3&, const Index3&) = default;
+  /// Coordinate by axis (0 = x, 1 = y, 2 = z).
+  constexpr std::int32_t operator[](int axis) const { return axis == 0 ? x : (axis == 1 ? y : z); }
   constexpr Index3 operator+(const Index3& o) const { return {x + o.x, y + o.y, z + o.z}; }
   constexpr Index3 operator-(const Index3& o) const { return {x - o.x, y - o.y, z - o.z}; }
   /// Lexicographic (z, y, x) order: the order of PackIndex, so sorted keys and sorted packs agree.
