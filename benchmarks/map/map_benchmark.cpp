@@ -64,7 +64,8 @@ BENCHMARK_CAPTURE(BM_IntegrateScan, all_rays_10m, true)
     ->Args({30, 0})->Args({30, 2})->Args({30, 4})->Args({30, 8})->Args({20, 4})->Args({40, 4})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_IntegrateScan, outdoor, false)
-    ->ArgNames({"res_cm", "early_stop"})->Args({30, 0})->Args({30, 4})->Unit(benchmark::kMillisecond);
+    ->ArgNames({"res_cm", "early_stop"})->Args({30, 0})->Args({30, 4})->Args({40, 0})->Args({40, 4})
+    ->Unit(benchmark::kMillisecond);
 
 /// A map after a short flight through the outdoor scene (scans every 2 m along x).
 void FlyThrough(OccupancyMap* map, const SyntheticScene& scene, int scans) {

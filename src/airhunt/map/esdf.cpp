@@ -174,7 +174,6 @@ void LocalEsdf::Recompute(const OccupancyMap& map) {
   neg_.resize(n);
   distance_.resize(n);
   const int longest = std::max({dims_.x, dims_.y, dims_.z});
-  line_in_.resize(static_cast<std::size_t>(longest));
   line_out_.resize(static_cast<std::size_t>(longest));
   hull_v_.resize(static_cast<std::size_t>(longest));
   hull_z_.resize(static_cast<std::size_t>(longest) + 1);
@@ -320,8 +319,8 @@ EsdfSample LocalEsdf::Evaluate(const Vec3d& p_W) const {
   const double inv = 1.0 / resolution_m_;
   const Vec3d u(p_W.x() * inv - origin_.x - 0.5, p_W.y() * inv - origin_.y - 0.5, p_W.z() * inv - origin_.z - 0.5);
   const Vec3d upper(dims_.x - 1, dims_.y - 1, dims_.z - 1);
-  // Inside the box's voxel faces; within half a voxel of a face the value is extrapolated from
-  // the last two centres (clamped cell).
+  // Inside the box's voxel faces; within half a voxel of a face the interpolation weight is
+  // clamped, so the value there is that of the outermost centres.
   if ((u.array() < -0.5).any() || (u.array() > upper.array() + 0.5).any() || !u.allFinite()) return s;
   s.in_box = true;
   int i0[3];

@@ -105,7 +105,6 @@ class LocalEsdf {
   std::vector<float> neg_;  // squared distance to the nearest free centre
   std::vector<float> distance_;
   // 1D transform scratch.
-  std::vector<float> line_in_;
   std::vector<float> batch_;
   std::vector<Index3> deep_;  // occupied voxels with no free 6-neighbour
   std::vector<float> line_out_;
