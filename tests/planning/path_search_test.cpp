@@ -80,6 +80,27 @@ TEST(PathSearchTest, StopsAtTheExpansionBudget) {
   EXPECT_EQ(dut.expansions, 10);
 }
 
+class SteppingClock final : public Clock {
+ public:
+  [[nodiscard]] double NowSeconds() const override { return t_s_ += 0.001; }
+
+ private:
+  mutable double t_s_ = 0.0;
+};
+
+TEST(PathSearchTest, StopsAtTheTimeBudget) {
+  const AnalyticDistanceField field = WallField();
+  const VoxelGridOccupancy map(field, kBounds, 0.25, kRadius);
+  SteppingClock clock;  // the deadline is checked every 256 expansions
+  PathSearchOptions options;
+  options.resolution_m = 0.25;
+  options.heuristic_weight = 1.0;
+  options.time_budget_s = 0.0005;
+  const PathSearchResult dut = SearchPath(map, Vec3d(0, 0, 2), Vec3d(10, 0, 2), options, clock);
+  EXPECT_EQ(dut.status, PathSearchStatus::kBudgetExhausted);
+  EXPECT_EQ(dut.expansions, 256);
+}
+
 TEST(PathSearchTest, RejectsBlockedGoalAndOutsideStart) {
   const AnalyticDistanceField field = WallField();
   const VoxelGridOccupancy map(field, kBounds, 0.25, kRadius);

@@ -218,6 +218,35 @@ TEST(TrajectoryOptimizerTest, TimingsComeFromTheInjectedClock) {
   EXPECT_EQ(dut.optimize_time_s, 0.0);
 }
 
+// Every reading moves time forward by 1 ms, so a budget runs out after a known number of reads.
+class SteppingClock final : public Clock {
+ public:
+  [[nodiscard]] double NowSeconds() const override { return t_s_ += 0.001; }
+
+ private:
+  mutable double t_s_ = 0.0;
+};
+
+TEST(TrajectoryOptimizerTest, StopsAtTheTimeBudget) {
+  const AnalyticDistanceField field = PolesAndTrees();
+  const PathSearchResult path = FrontEnd(field, kStart, kGoal);
+  ASSERT_TRUE(path.ok());
+  TrajectoryProblem problem;
+  problem.start.p_W = kStart;
+  problem.goal_W = kGoal;
+  problem.guide_path_W = path.path_W;
+  TrajectoryOptimizerOptions options;
+  options.time_budget_s = 0.010;
+  SteppingClock clock;
+  const TrajectoryResult dut = OptimizeTrajectory(problem, field, options, clock);
+  EXPECT_LE(dut.iterations, 12);  // about one clock read per objective evaluation
+  if (dut.ok()) {
+    EXPECT_NE(dut.message.find("time budget"), std::string::npos);
+  } else {
+    EXPECT_EQ(dut.status, TrajectoryStatus::kTimeout);
+  }
+}
+
 TEST(TrajectoryOptimizerOptionsTest, RoundTripsThroughYaml) {
   TrajectoryOptimizerOptions o;
   o.safety_margin_m = 0.8;

@@ -36,6 +36,7 @@ void VisitFields(FieldVisitor& v, PathSearchOptions& o) {
 
 const char* PathSearchStatusName(PathSearchStatus s) {
   switch (s) {
+    case PathSearchStatus::kNotRun: return "not_run";
     case PathSearchStatus::kOk: return "ok";
     case PathSearchStatus::kNoPath: return "no_path";
     case PathSearchStatus::kBudgetExhausted: return "budget_exhausted";
@@ -156,6 +157,7 @@ PathSearchResult SearchPath(const OccupancyQuery& map, const Vec3d& start_W, con
     return res * (std::sqrt(3.0) * d[0] + std::sqrt(2.0) * (d[1] - d[0]) + (d[2] - d[1]));
   };
 
+  const bool start_free = IsTraversable(map, start_W, policy);
   const Deadline deadline = options.time_budget_s > 0.0 ? Deadline(clock, options.time_budget_s) : Deadline();
   const std::int64_t start_key = key_of(start_c);
   const std::int64_t goal_key = key_of(goal_c);
@@ -192,10 +194,15 @@ PathSearchResult SearchPath(const OccupancyQuery& map, const Vec3d& start_W, con
           auto it = nodes.find(nk);
           if (it != nodes.end() && (it->second.closed || it->second.g <= g)) continue;
           // The map may be finer than the search grid: check the whole edge, not only its end.
+          // Edges out of the start node begin at the exact start (its voxel centre may lie in
+          // the inflated margin even when the start does not); a start inside the margin only
+          // needs free neighbours.
+          const bool from_start = top.key == start_key;
+          const bool check_edge = res > options.line_of_sight_step_m && (!from_start || start_free);
           if (it == nodes.end() && nk != goal_key &&
               (!IsTraversable(map, center(n), policy) ||
-               (res > options.line_of_sight_step_m &&
-                !SegmentIsTraversable(map, center(c), center(n), options.line_of_sight_step_m, policy)))) {
+               (check_edge && !SegmentIsTraversable(map, from_start ? start_W : center(c), center(n),
+                                                    options.line_of_sight_step_m, policy)))) {
             nodes[nk] = {0.0, -1, true};  // blocked: remember so it is tested once
             continue;
           }

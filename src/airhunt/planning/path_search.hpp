@@ -48,6 +48,7 @@ struct PathSearchOptions {
 void VisitFields(FieldVisitor& v, PathSearchOptions& o);
 
 enum class PathSearchStatus {
+  kNotRun,            ///< default of an empty result (no search was asked for)
   kOk,
   kNoPath,            ///< the reachable free space was exhausted without reaching the goal
   kBudgetExhausted,   ///< max_expansions or time_budget_s ran out
@@ -58,7 +59,7 @@ enum class PathSearchStatus {
 [[nodiscard]] const char* PathSearchStatusName(PathSearchStatus s);
 
 struct PathSearchResult {
-  PathSearchStatus status = PathSearchStatus::kInvalidOptions;
+  PathSearchStatus status = PathSearchStatus::kNotRun;
   std::string message;
   /// Waypoints from the exact start to the exact goal (shortened when requested).
   std::vector<Vec3d> path_W;

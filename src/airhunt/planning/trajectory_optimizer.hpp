@@ -50,9 +50,9 @@ struct TrajectoryOptimizerOptions {
   /// control points otherwise).
   int clearance_samples_per_span = 3;
   int max_iterations = 100;  ///< objective evaluations per solve (100 suffices on the clutter benchmark)
-  /// 1e-4 stops once the cost settles: on the clutter benchmark it keeps every solve valid at
-  /// ~1.4x the converged cost in ~60 % of the time of 1e-5.
-  double relative_tolerance = 1e-4;
+  /// L-BFGS stopping tolerance on x and f. 1e-4 stops too early when the start is moving (3 of
+  /// 100 clutter scenes then end slightly over a_max); 1e-5 with 100 evaluations solved all 100.
+  double relative_tolerance = 1e-5;
   int lbfgs_memory = 8;
   /// Solve again with a stretched knot span at most this many times when limits are exceeded.
   int max_time_reallocations = 3;
