@@ -181,6 +181,34 @@ TEST(TrajectoryOptimizerTest, ReportsUnsafeWhenTheGoalIsInsideTheMargin) {
   EXPECT_FALSE(dut.trajectory.empty());  // the best attempt is still returned
 }
 
+TEST(TrajectoryOptimizerTest, AStartInsideTheMarginMayEscapeButNotGoDeeper) {
+  AnalyticDistanceField field;
+  field.AddCylinder(Vec2d(0, 0), -1, 5, 0.2);
+  TrajectoryProblem problem;
+  problem.start.p_W = Vec3d(0.5, 0, 1);  // 0.3 m from the pole surface, margin 0.5 m
+  problem.goal_W = Vec3d(6, 0, 1);       // away from the pole
+  SimClock clock;
+  const TrajectoryOptimizerOptions options;
+  const TrajectoryResult away = OptimizeTrajectory(problem, field, options, clock);
+  ASSERT_TRUE(away.ok()) << away.message;
+  double escape = -1;
+  for (double t = 0; t <= away.trajectory.Duration(); t += 0.005) {
+    const double d = field.Distance(away.trajectory.Position(t), nullptr);
+    EXPECT_GE(d, 0.3 - options.start_escape_slack_m);
+    if (escape < 0 && d >= options.safety_margin_m) escape = t;
+    if (escape >= 0) {
+      EXPECT_GE(d, options.safety_margin_m - 1e-3) << t;  // sampled more finely than the check
+    }
+  }
+  EXPECT_GE(escape, 0.0);
+  EXPECT_LE(escape, options.start_escape_time_s + 0.05);
+  // A start moving fast into the pole cannot escape without coming closer: unsafe.
+  problem.start.v_W = Vec3d(-1.5, 0, 0);
+  const TrajectoryResult into = OptimizeTrajectory(problem, field, options, clock);
+  EXPECT_EQ(into.status, TrajectoryStatus::kUnsafe);
+  EXPECT_NE(into.message.find("start is 0.300 m from an obstacle"), std::string::npos) << into.message;
+}
+
 TEST(TrajectoryOptimizerTest, HoverAtTheGoalIsATrivialTrajectory) {
   AnalyticDistanceField field;
   TrajectoryProblem problem;

@@ -44,6 +44,10 @@ std::string TrajectoryOptimizerOptions::Validate() const {
   }
   if (!positive(check_step_s)) return fmt::format("check_step_s must be > 0, got {}", check_step_s);
   if (!(time_budget_s >= 0.0)) return fmt::format("time_budget_s must be >= 0, got {}", time_budget_s);
+  if (!(start_escape_time_s >= 0.0)) return fmt::format("start_escape_time_s must be >= 0, got {}", start_escape_time_s);
+  if (!(start_escape_slack_m >= 0.0)) {
+    return fmt::format("start_escape_slack_m must be >= 0, got {}", start_escape_slack_m);
+  }
   if (!(warm_start_goal_tolerance_m >= 0.0)) {
     return fmt::format("warm_start_goal_tolerance_m must be >= 0, got {}", warm_start_goal_tolerance_m);
   }
@@ -71,6 +75,8 @@ void VisitFields(FieldVisitor& v, TrajectoryOptimizerOptions& o) {
   v.Field("limit_tolerance", &o.limit_tolerance, "relative tolerance on the limits in the final check");
   v.Field("check_step_s", &o.check_step_s, "dense final check step [s]");
   v.Field("time_budget_s", &o.time_budget_s, "time budget [s] (0 = none)");
+  v.Field("start_escape_time_s", &o.start_escape_time_s, "time allowed to leave the margin from a start inside it [s]");
+  v.Field("start_escape_slack_m", &o.start_escape_slack_m, "how much closer than the start the escape may come [m]");
   v.Field("warm_start_goal_tolerance_m", &o.warm_start_goal_tolerance_m, "warm start only when it ends this close to the goal [m]");
 }
 
@@ -86,17 +92,29 @@ const char* TrajectoryStatusName(TrajectoryStatus s) {
   return "unknown";
 }
 
-TrajectoryCheck CheckTrajectory(const UniformBspline& trajectory, const DistanceField& field, double step_s) {
+TrajectoryCheck CheckTrajectory(const UniformBspline& trajectory, const DistanceField& field, double step_s,
+                                double safety_margin_m) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
   TrajectoryCheck c;
-  c.min_clearance_m = std::numeric_limits<double>::infinity();
+  c.min_clearance_m = kInf;
+  c.escape_time_s = kInf;
+  c.min_clearance_before_escape_m = kInf;
+  c.min_clearance_after_escape_m = kInf;
   if (trajectory.empty()) return c;
   const double duration = trajectory.Duration();
   const double dt = trajectory.knot_span_s();
+  // Samples are visited in time order first (the escape time needs it), knots afterwards.
   auto visit = [&](double t) {
     const double d = field.Distance(trajectory.Position(t), nullptr);
     if (d < c.min_clearance_m) {
       c.min_clearance_m = d;
       c.min_clearance_time_s = t;
+    }
+    if (c.escape_time_s == kInf && d >= safety_margin_m) c.escape_time_s = t;
+    if (t < c.escape_time_s) {
+      c.min_clearance_before_escape_m = std::min(c.min_clearance_before_escape_m, d);
+    } else {
+      c.min_clearance_after_escape_m = std::min(c.min_clearance_after_escape_m, d);
     }
     c.max_speed_m_s = std::max(c.max_speed_m_s, trajectory.Velocity(t).norm());
     c.max_acceleration_m_s2 = std::max(c.max_acceleration_m_s2, trajectory.Acceleration(t).norm());
@@ -183,6 +201,9 @@ struct CostContext {
   const Deadline* deadline = nullptr;
   nlopt::opt* opt = nullptr;
   std::vector<Vec3d> grad_q;
+  // A start inside the margin: the clearance threshold ramps up from the start clearance over
+  // start_escape_time_s, instead of asking for an instant jump out.
+  double start_clearance_m = std::numeric_limits<double>::infinity();
 
   [[nodiscard]] int NumVariablesPoints() const { return static_cast<int>(q.size()) - 6; }
 
@@ -220,14 +241,23 @@ struct CostContext {
     const double threshold = o.safety_margin_m + o.clearance_buffer_m;
     const int spans = n - 3;
     const int samples = o.clearance_samples_per_span;
+    const bool ramp = start_clearance_m < threshold && o.start_escape_time_s > 0.0;
     for (int s = 0; s < spans; ++s) {
       for (int k = 0; k < samples; ++k) {
-        const std::array<double, 4> w = CubicBasisWeights(static_cast<double>(k) / samples);
+        const double u = static_cast<double>(k) / samples;
+        double sample_threshold = threshold;
+        if (ramp) {
+          // Quadratic, like a departure from rest: a linear ramp would ask for a jump at t = 0.
+          const double r = std::min(1.0, (s + u) * dt / o.start_escape_time_s);
+          const double f = r * r;
+          sample_threshold = start_clearance_m + f * (threshold - start_clearance_m);
+        }
+        const std::array<double, 4> w = CubicBasisWeights(u);
         const Vec3d p = w[0] * q[s] + w[1] * q[s + 1] + w[2] * q[s + 2] + w[3] * q[s + 3];
         Vec3d g_d;
         const double d = field->Distance(p, &g_d);
-        if (d >= threshold) continue;
-        const double e = threshold - d;
+        if (d >= sample_threshold) continue;
+        const double e = sample_threshold - d;
         cost += o.clearance_weight * e * e;
         const Vec3d g = -2.0 * o.clearance_weight * e * g_d;
         for (int j = 0; j < 4; ++j) grad_q[s + j] += w[static_cast<std::size_t>(j)] * g;
@@ -369,6 +399,7 @@ TrajectoryResult OptimizeTrajectory(const TrajectoryProblem& problem, const Dist
   ctx.q = q;
   ctx.dt = dt;
   ctx.deadline = deadline.IsSet() ? &deadline : nullptr;
+  ctx.start_clearance_m = field.Distance(problem.start.p_W, nullptr);
   {
     CostContext probe = ctx;
     result.initial_cost = probe.Evaluate();
@@ -429,13 +460,27 @@ TrajectoryResult OptimizeTrajectory(const TrajectoryProblem& problem, const Dist
     return Finish(result, total);
   }
   result.trajectory = UniformBspline(ctx.q, 3, ctx.dt);
-  const TrajectoryCheck check = CheckTrajectory(result.trajectory, field, options.check_step_s);
+  const TrajectoryCheck check =
+      CheckTrajectory(result.trajectory, field, options.check_step_s, options.safety_margin_m);
   result.min_clearance_m = check.min_clearance_m;
   result.max_speed_m_s = check.max_speed_m_s;
   result.max_acceleration_m_s2 = check.max_acceleration_m_s2;
   result.check_time_s = check_watch.ElapsedSeconds();
   const double tol = 1.0 + options.limit_tolerance;
-  if (check.min_clearance_m < options.safety_margin_m) {
+  const double start_clearance = field.Distance(problem.start.p_W, nullptr);
+  const bool escaping = start_clearance < options.safety_margin_m;
+  const bool escape_failed =
+      escaping && (check.escape_time_s > options.start_escape_time_s ||
+                   check.min_clearance_before_escape_m < start_clearance - options.start_escape_slack_m ||
+                   check.min_clearance_after_escape_m < options.safety_margin_m);
+  if (escape_failed) {
+    result.status = timed_out ? TrajectoryStatus::kTimeout : TrajectoryStatus::kUnsafe;
+    result.message = fmt::format(
+        "start is {:.3f} m from an obstacle (safety_margin_m {:.3f}); the trajectory escapes at t = {:.2f} s "
+        "(start_escape_time_s {:.2f}) with clearance {:.3f} m before and {:.3f} m after",
+        start_clearance, options.safety_margin_m, check.escape_time_s, options.start_escape_time_s,
+        check.min_clearance_before_escape_m, check.min_clearance_after_escape_m);
+  } else if (!escaping && check.min_clearance_m < options.safety_margin_m) {
     result.status = timed_out ? TrajectoryStatus::kTimeout : TrajectoryStatus::kUnsafe;
     result.message = fmt::format("clearance {:.3f} m at t = {:.2f} s is below safety_margin_m {:.3f} m",
                                  check.min_clearance_m, check.min_clearance_time_s, options.safety_margin_m);

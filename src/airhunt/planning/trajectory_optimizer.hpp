@@ -60,6 +60,11 @@ struct TrajectoryOptimizerOptions {
   double limit_tolerance = 0.03;
   double check_step_s = 0.02;  ///< dense final check step
   double time_budget_s = 0.0;  ///< on the injected clock; 0 = none
+  /// A start already inside the safety margin (pushed by wind, or a map update) is not
+  /// rejected outright: the trajectory must get out within this time without coming closer than
+  /// the start did (less start_escape_slack_m), and keep the margin afterwards.
+  double start_escape_time_s = 2.0;
+  double start_escape_slack_m = 0.05;
   /// A warm start is used only when its end is within this distance of the new goal.
   double warm_start_goal_tolerance_m = 0.05;
 
@@ -119,8 +124,14 @@ struct TrajectoryCheck {
   double min_clearance_time_s = 0.0;
   double max_speed_m_s = 0.0;
   double max_acceleration_m_s2 = 0.0;
+  /// With a safety margin given: the first sample time with clearance >= margin (infinity if
+  /// never), and the smallest clearance before and from that time on.
+  double escape_time_s = 0.0;
+  double min_clearance_before_escape_m = 0.0;
+  double min_clearance_after_escape_m = 0.0;
 };
+/// `safety_margin_m` only feeds the escape fields (0 = every sample is "after escape").
 [[nodiscard]] TrajectoryCheck CheckTrajectory(const UniformBspline& trajectory, const DistanceField& field,
-                                              double step_s);
+                                              double step_s, double safety_margin_m = 0.0);
 
 }  // namespace airhunt::planning
