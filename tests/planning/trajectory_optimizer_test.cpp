@@ -181,6 +181,34 @@ TEST(TrajectoryOptimizerTest, ReportsUnsafeWhenTheGoalIsInsideTheMargin) {
   EXPECT_FALSE(dut.trajectory.empty());  // the best attempt is still returned
 }
 
+TEST(TrajectoryOptimizerTest, AStartInsideTheMarginMayEscapeButNotGoDeeper) {
+  AnalyticDistanceField field;
+  field.AddCylinder(Vec2d(0, 0), -1, 5, 0.2);
+  TrajectoryProblem problem;
+  problem.start.p_W = Vec3d(0.5, 0, 1);  // 0.3 m from the pole surface, margin 0.5 m
+  problem.goal_W = Vec3d(6, 0, 1);       // away from the pole
+  SimClock clock;
+  const TrajectoryOptimizerOptions options;
+  const TrajectoryResult away = OptimizeTrajectory(problem, field, options, clock);
+  ASSERT_TRUE(away.ok()) << away.message;
+  double escape = -1;
+  for (double t = 0; t <= away.trajectory.Duration(); t += 0.005) {
+    const double d = field.Distance(away.trajectory.Position(t), nullptr);
+    EXPECT_GE(d, 0.3 - options.start_escape_slack_m);
+    if (escape < 0 && d >= options.safety_margin_m) escape = t;
+    if (escape >= 0) {
+      EXPECT_GE(d, options.safety_margin_m - 1e-3) << t;  // sampled more finely than the check
+    }
+  }
+  EXPECT_GE(escape, 0.0);
+  EXPECT_LE(escape, options.start_escape_time_s + 0.05);
+  // A start moving fast into the pole cannot escape without coming closer: unsafe.
+  problem.start.v_W = Vec3d(-1.5, 0, 0);
+  const TrajectoryResult into = OptimizeTrajectory(problem, field, options, clock);
+  EXPECT_EQ(into.status, TrajectoryStatus::kUnsafe);
+  EXPECT_NE(into.message.find("start is 0.300 m from an obstacle"), std::string::npos) << into.message;
+}
+
 TEST(TrajectoryOptimizerTest, HoverAtTheGoalIsATrivialTrajectory) {
   AnalyticDistanceField field;
   TrajectoryProblem problem;
@@ -216,6 +244,35 @@ TEST(TrajectoryOptimizerTest, TimingsComeFromTheInjectedClock) {
   ASSERT_TRUE(dut.ok());
   EXPECT_EQ(dut.total_time_s, 0.0);
   EXPECT_EQ(dut.optimize_time_s, 0.0);
+}
+
+// Every reading moves time forward by 1 ms, so a budget runs out after a known number of reads.
+class SteppingClock final : public Clock {
+ public:
+  [[nodiscard]] double NowSeconds() const override { return t_s_ += 0.001; }
+
+ private:
+  mutable double t_s_ = 0.0;
+};
+
+TEST(TrajectoryOptimizerTest, StopsAtTheTimeBudget) {
+  const AnalyticDistanceField field = PolesAndTrees();
+  const PathSearchResult path = FrontEnd(field, kStart, kGoal);
+  ASSERT_TRUE(path.ok());
+  TrajectoryProblem problem;
+  problem.start.p_W = kStart;
+  problem.goal_W = kGoal;
+  problem.guide_path_W = path.path_W;
+  TrajectoryOptimizerOptions options;
+  options.time_budget_s = 0.010;
+  SteppingClock clock;
+  const TrajectoryResult dut = OptimizeTrajectory(problem, field, options, clock);
+  EXPECT_LE(dut.iterations, 12);  // about one clock read per objective evaluation
+  if (dut.ok()) {
+    EXPECT_NE(dut.message.find("time budget"), std::string::npos);
+  } else {
+    EXPECT_EQ(dut.status, TrajectoryStatus::kTimeout);
+  }
 }
 
 TEST(TrajectoryOptimizerOptionsTest, RoundTripsThroughYaml) {

@@ -50,9 +50,9 @@ struct TrajectoryOptimizerOptions {
   /// control points otherwise).
   int clearance_samples_per_span = 3;
   int max_iterations = 100;  ///< objective evaluations per solve (100 suffices on the clutter benchmark)
-  /// 1e-4 stops once the cost settles: on the clutter benchmark it keeps every solve valid at
-  /// ~1.4x the converged cost in ~60 % of the time of 1e-5.
-  double relative_tolerance = 1e-4;
+  /// L-BFGS stopping tolerance on x and f. 1e-4 stops too early when the start is moving (3 of
+  /// 100 clutter scenes then end slightly over a_max); 1e-5 with 100 evaluations solved all 100.
+  double relative_tolerance = 1e-5;
   int lbfgs_memory = 8;
   /// Solve again with a stretched knot span at most this many times when limits are exceeded.
   int max_time_reallocations = 3;
@@ -60,6 +60,11 @@ struct TrajectoryOptimizerOptions {
   double limit_tolerance = 0.03;
   double check_step_s = 0.02;  ///< dense final check step
   double time_budget_s = 0.0;  ///< on the injected clock; 0 = none
+  /// A start already inside the safety margin (pushed by wind, or a map update) is not
+  /// rejected outright: the trajectory must get out within this time without coming closer than
+  /// the start did (less start_escape_slack_m), and keep the margin afterwards.
+  double start_escape_time_s = 2.0;
+  double start_escape_slack_m = 0.05;
   /// A warm start is used only when its end is within this distance of the new goal.
   double warm_start_goal_tolerance_m = 0.05;
 
@@ -119,8 +124,14 @@ struct TrajectoryCheck {
   double min_clearance_time_s = 0.0;
   double max_speed_m_s = 0.0;
   double max_acceleration_m_s2 = 0.0;
+  /// With a safety margin given: the first sample time with clearance >= margin (infinity if
+  /// never), and the smallest clearance before and from that time on.
+  double escape_time_s = 0.0;
+  double min_clearance_before_escape_m = 0.0;
+  double min_clearance_after_escape_m = 0.0;
 };
+/// `safety_margin_m` only feeds the escape fields (0 = every sample is "after escape").
 [[nodiscard]] TrajectoryCheck CheckTrajectory(const UniformBspline& trajectory, const DistanceField& field,
-                                              double step_s);
+                                              double step_s, double safety_margin_m = 0.0);
 
 }  // namespace airhunt::planning
