@@ -1,0 +1,162 @@
+#include "airhunt/reasoning/dispatcher.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "fake_backends.hpp"
+#include "test_requests.hpp"
+
+namespace airhunt::reasoning {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using testing::GatedBackend;
+using testing::ScriptedSimBackend;
+
+TEST(DispatcherOptionsTest, ValidateAndYaml) {
+  EXPECT_EQ(DispatcherOptions{}.Validate(), "");
+  EXPECT_EQ(DispatcherOptions{}.query_budget, 50);
+  DispatcherOptions o;
+  o.query_budget = -1;
+  EXPECT_THAT(o.Validate(), HasSubstr("query_budget = -1"));
+  o = {};
+  o.worker_threads = 0;
+  EXPECT_THAT(o.Validate(), HasSubstr("worker_threads = 0"));
+  ASSERT_TRUE(LoadOptionsFromYaml("query_budget: 12\nworker_threads: 3\n", "d.yaml", &o).ok());
+  EXPECT_EQ(o.query_budget, 12);
+  EXPECT_EQ(o.worker_threads, 3);
+  SteadyClock clock;
+  EXPECT_THROW(VlmDispatcher(nullptr, clock, {}), std::invalid_argument);
+  DispatcherOptions bad;
+  bad.worker_threads = 0;
+  EXPECT_THROW(VlmDispatcher(std::make_unique<ScriptedSimBackend>(), clock, bad), std::invalid_argument);
+}
+
+TEST(DispatcherTest, BudgetCountsEveryRequestAndRefusesBeyondIt) {
+  SimClock clock;
+  auto backend = std::make_unique<ScriptedSimBackend>();
+  ScriptedSimBackend* sim = backend.get();
+  DispatcherOptions o;
+  o.query_budget = 3;
+  VlmDispatcher dut(std::move(backend), clock, o);
+  dut.Submit(testing::MakeTask0(), 0.0);
+  dut.Submit(testing::MakeTask1(1), 0.0);
+  dut.Submit(testing::MakeTask2(), 0.0);
+  EXPECT_EQ(dut.queries_remaining(), 0);
+  const Ticket t4 = dut.Submit(testing::MakeTask1(1), 0.5);
+  const Ticket t5 = dut.Submit(testing::MakeTask0(), 0.5);
+  EXPECT_EQ(dut.queries_used(), 3);
+  EXPECT_EQ(sim->calls(), 3);  // refused requests never reach the back end
+  // Refusals are delivered at once (their receive time is their send time).
+  std::vector<VlmAnswer> now = dut.Poll(0.5);
+  ASSERT_EQ(now.size(), 2u);
+  EXPECT_EQ(now[0].ticket, t4);
+  EXPECT_EQ(now[1].ticket, t5);
+  for (const VlmAnswer& a : now) {
+    EXPECT_EQ(a.status, QueryStatus::kBudgetExhausted);
+    EXPECT_THAT(a.error.message(), HasSubstr("query budget of 3"));
+    EXPECT_EQ(a.receive_time_s, 0.5);
+  }
+  EXPECT_EQ(dut.Poll(5.0).size(), 3u);
+}
+
+TEST(DispatcherTest, ZeroBudgetRefusesEverything) {
+  SimClock clock;
+  DispatcherOptions o;
+  o.query_budget = 0;
+  VlmDispatcher dut(std::make_unique<ScriptedSimBackend>(), clock, o);
+  dut.Submit(testing::MakeTask0(), 1.0);
+  std::vector<VlmAnswer> a = dut.Poll(1.0);
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_EQ(a[0].status, QueryStatus::kBudgetExhausted);
+  EXPECT_STREQ(QueryStatusName(a[0].status), "budget_exhausted");
+}
+
+TEST(DispatcherTest, SimulatedAnswersArriveAtTheirReceiveTimeInOrder) {
+  SimClock clock;
+  auto backend = std::make_unique<ScriptedSimBackend>();
+  backend->latency_s = [](int i) { return i == 0 ? 3.0 : 1.0; };
+  VlmDispatcher dut(std::move(backend), clock, DispatcherOptions{});
+  const Ticket slow = dut.Submit(testing::MakeTask1(1), 10.0);
+  const Ticket fast = dut.Submit(testing::MakeTask1(1), 10.5);
+  EXPECT_TRUE(dut.Poll(11.0).empty());
+  ASSERT_TRUE(dut.NextDeliveryTime().has_value());
+  EXPECT_DOUBLE_EQ(*dut.NextDeliveryTime(), 11.5);
+  std::vector<VlmAnswer> first = dut.Poll(11.5);
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_EQ(first[0].ticket, fast);
+  EXPECT_DOUBLE_EQ(first[0].send_time_s, 10.5);
+  EXPECT_DOUBLE_EQ(first[0].receive_time_s, 11.5);
+  std::vector<VlmAnswer> second = dut.Poll(20.0);
+  ASSERT_EQ(second.size(), 1u);
+  EXPECT_EQ(second[0].ticket, slow);
+  EXPECT_DOUBLE_EQ(second[0].receive_time_s, 13.0);
+  EXPECT_FALSE(dut.NextDeliveryTime().has_value());
+}
+
+TEST(DispatcherTest, FailedAndInvalidAnswersAreReportedAndTheCallerCarriesOn) {
+  SimClock clock;
+  auto backend = std::make_unique<ScriptedSimBackend>();
+  backend->reply = [](const VlmRequest& r, int i) {
+    BackendReply b;
+    if (i == 0) b.status = Unavailable("POST x: HTTP 500; giving up after 3 attempts");
+    if (i == 1) b.raw_text = R"({"values": [1.7]})";
+    if (i == 2) b.raw_text = testing::CannedReply(r);
+    return b;
+  };
+  VlmDispatcher dut(std::move(backend), clock, DispatcherOptions{});
+  dut.Submit(testing::MakeTask1(1), 0.0);
+  dut.Submit(testing::MakeTask1(1), 0.1);
+  dut.Submit(testing::MakeTask1(1), 0.2);
+  std::vector<VlmAnswer> a = dut.Poll(100.0);
+  ASSERT_EQ(a.size(), 3u);
+  EXPECT_EQ(a[0].status, QueryStatus::kFailed);
+  EXPECT_EQ(a[0].error.code(), StatusCode::kUnavailable);
+  EXPECT_EQ(a[1].status, QueryStatus::kInvalidAnswer);
+  EXPECT_THAT(a[1].error.message(), HasSubstr("field 'values[0]': 1.7 is outside [0, 1]"));
+  EXPECT_EQ(a[1].raw_text, R"({"values": [1.7]})");
+  EXPECT_EQ(a[1].task1(), nullptr);
+  EXPECT_TRUE(a[2].ok());
+  EXPECT_EQ(dut.queries_used(), 3);  // failed queries count too
+}
+
+TEST(DispatcherTest, InvalidRequestThrowsAndDoesNotCount) {
+  SimClock clock;
+  VlmDispatcher dut(std::make_unique<ScriptedSimBackend>(), clock, DispatcherOptions{});
+  Task1Request bad = testing::MakeTask1(2);
+  bad.keyframes[1].image.rgb.clear();
+  EXPECT_THROW(dut.Submit(bad, 0.0), std::invalid_argument);
+  EXPECT_EQ(dut.queries_used(), 0);
+  EXPECT_EQ(dut.pending(), 0);
+}
+
+TEST(DispatcherTest, LogKeepsEveryDeliveredQueryForTheReplay) {
+  SimClock clock;
+  VlmDispatcher dut(std::make_unique<ScriptedSimBackend>(), clock, DispatcherOptions{});
+  dut.Submit(testing::MakeTask1(2), 4.0);
+  dut.Submit(testing::MakeTask2(), 4.0);
+  (void)dut.Poll(10.0);
+  ASSERT_EQ(dut.log().size(), 2u);
+  const nlohmann::json j1 = ToJson(dut.log()[0]);
+  EXPECT_EQ(j1["ticket"], 1);
+  EXPECT_EQ(j1["task"], "task1");
+  EXPECT_EQ(j1["status"], "ok");
+  EXPECT_DOUBLE_EQ(j1["send_time_s"].get<double>(), 4.0);
+  EXPECT_DOUBLE_EQ(j1["receive_time_s"].get<double>(), 5.0);
+  EXPECT_DOUBLE_EQ(j1["latency_s"].get<double>(), 1.0);
+  EXPECT_EQ(j1["request"]["keyframe_ids"], nlohmann::json::parse("[100, 101]"));
+  EXPECT_EQ(j1["answer"]["values"], nlohmann::json::parse("[0.0, 0.1]"));
+  EXPECT_EQ(j1["raw_text"], testing::CannedReply(testing::MakeTask1(2)));
+  const nlohmann::json j2 = ToJson(dut.log()[1]);
+  EXPECT_EQ(j2["task"], "task2");
+  EXPECT_EQ(j2["answer"]["found"], true);
+  EXPECT_EQ(j2["answer"]["keyframe_index"], 0);
+  EXPECT_EQ(j2["answer"]["object_id"], 3);
+  EXPECT_EQ(j2["request"]["candidates"][1][0]["id"], 9);
+}
+
+}  // namespace
+}  // namespace airhunt::reasoning
