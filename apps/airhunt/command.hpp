@@ -29,5 +29,6 @@ int ReportError(const Status& status);
 void AddVersionCommand(CLI::App& app, Action* action);
 void AddSopCommand(CLI::App& app, Action* action);
 void AddDemoCommand(CLI::App& app, Action* action);
+void AddVlmCommand(CLI::App& app, Action* action);
 
 }  // namespace airhunt::app

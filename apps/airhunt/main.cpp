@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   AddVersionCommand(app, &action);
   AddSopCommand(app, &action);
   AddDemoCommand(app, &action);
+  AddVlmCommand(app, &action);
 
   try {
     app.parse(argc, argv);

@@ -8,10 +8,10 @@ airhunt_test(NAME reasoning_vlm_types SOURCES vlm_types_test.cpp DEPS airhunt::r
 airhunt_test(NAME reasoning_prompt_template SOURCES prompt_template_test.cpp DEPS airhunt::reasoning)
 airhunt_test(NAME reasoning_answer_parser SOURCES answer_parser_test.cpp DEPS airhunt::reasoning)
 airhunt_test(NAME reasoning_image_codec SOURCES image_codec_test.cpp DEPS airhunt::reasoning)
-airhunt_test(NAME reasoning_openai_client SOURCES openai_client_test.cpp DEPS airhunt::reasoning PkgConfig::CPPHTTPLIB)
+airhunt_test(NAME reasoning_openai_client SOURCES openai_client_test.cpp tsan_suppressions.cpp DEPS airhunt::reasoning PkgConfig::CPPHTTPLIB)
 airhunt_test(NAME reasoning_dispatcher SOURCES dispatcher_test.cpp DEPS airhunt::reasoning)
 # Tests with worker threads: labelled concurrency so `make test-tsan` runs them under ThreadSanitizer.
 airhunt_test(NAME reasoning_dispatcher_concurrency SOURCES dispatcher_concurrency_test.cpp DEPS airhunt::reasoning
   LABELS concurrency)
-airhunt_test(NAME reasoning_dispatcher_http SOURCES dispatcher_http_test.cpp DEPS airhunt::reasoning PkgConfig::CPPHTTPLIB
+airhunt_test(NAME reasoning_dispatcher_http SOURCES dispatcher_http_test.cpp tsan_suppressions.cpp DEPS airhunt::reasoning PkgConfig::CPPHTTPLIB
   LABELS concurrency)

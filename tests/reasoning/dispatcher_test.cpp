@@ -156,6 +156,8 @@ TEST(DispatcherTest, LogKeepsEveryDeliveredQueryForTheReplay) {
   EXPECT_EQ(j2["answer"]["keyframe_index"], 0);
   EXPECT_EQ(j2["answer"]["object_id"], 3);
   EXPECT_EQ(j2["request"]["candidates"][1][0]["id"], 9);
+  EXPECT_EQ(dut.TakeLog().size(), 2u);
+  EXPECT_TRUE(dut.log().empty());
 }
 
 }  // namespace

@@ -192,7 +192,7 @@ bool VlmDispatcher::WaitForReady(double max_wait_s) {
   std::unique_lock lock(mutex_);
   ready_cv_.wait_for(lock, std::chrono::duration<double>(std::max(0.0, max_wait_s)),
                      [this] { return !completed_.empty(); });
-  return !completed_.empty() || !held_.empty();
+  return !completed_.empty();
 }
 
 void VlmDispatcher::WorkerLoop(const std::stop_token& stop) {

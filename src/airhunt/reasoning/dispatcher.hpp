@@ -22,6 +22,7 @@
 #include <stop_token>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -118,7 +119,8 @@ class VlmDispatcher {
   [[nodiscard]] std::optional<double> NextDeliveryTime() const;
 
   /// Waits up to max_wait_s of real time until a blocking back end has finished an answer (for
-  /// stop-and-infer modes and the command line). Returns true when Poll() has something.
+  /// stop-and-infer modes). Returns true when such an answer waits for Poll(). Answers held for
+  /// a simulated time are not waited for: see NextDeliveryTime().
   bool WaitForReady(double max_wait_s);
 
   [[nodiscard]] int queries_used() const { return queries_used_; }
@@ -127,6 +129,8 @@ class VlmDispatcher {
   [[nodiscard]] int pending() const { return static_cast<int>(summaries_.size()); }
   /// Every delivered answer so far, in delivery order.
   [[nodiscard]] const std::vector<QueryLogRecord>& log() const { return log_; }
+  /// Moves the log out (a replay writer drains it as it goes); log() is empty afterwards.
+  [[nodiscard]] std::vector<QueryLogRecord> TakeLog() { return std::exchange(log_, {}); }
   [[nodiscard]] const VlmBackend& backend() const { return *backend_; }
   [[nodiscard]] const DispatcherOptions& options() const { return options_; }
 

@@ -1,0 +1,1 @@
+airhunt_benchmark(NAME reasoning SOURCES reasoning_benchmark.cpp DEPS airhunt::reasoning)
