@@ -369,7 +369,7 @@ BackendReply OpenAiCompatibleVlm::Answer(const VlmRequest& request, double /*sen
     if (last.verdict != Verdict::kRetry) break;
     if (attempt == options_.max_attempts) {
       last.status = Status(last.status.code(), last.status.message() + "; giving up after " +
-                                                   std::to_string(attempt) + " attempts");
+                                                   std::to_string(attempt) + (attempt == 1 ? " attempt" : " attempts"));
       break;
     }
     double wait_s = std::min(options_.max_backoff_s,
