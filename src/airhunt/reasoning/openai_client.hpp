@@ -27,8 +27,9 @@
 namespace airhunt::reasoning {
 
 /// Settings of the HTTP client. The paper does not give these; the defaults are ours: a
-/// deterministic temperature, JPEG images (about 10x smaller than PNG, so uploads take less of
-/// the latency budget), and attempts/timeouts that bound one query to about a minute.
+/// deterministic temperature, JPEG images (for camera or rendered frames usually several times
+/// smaller than PNG, so uploads take less of the latency budget; not for flat synthetic images),
+/// and attempts/timeouts that bound one query to about a minute and a half.
 struct OpenAiClientOptions {
   std::string base_url = "https://dashscope.aliyuncs.com/compatible-mode/v1";  ///< without /chat/completions
   std::string model = "qwen-vl-max";
