@@ -30,5 +30,6 @@ void AddVersionCommand(CLI::App& app, Action* action);
 void AddSopCommand(CLI::App& app, Action* action);
 void AddDemoCommand(CLI::App& app, Action* action);
 void AddWorldCommand(CLI::App& app, Action* action);
+void AddVlmCommand(CLI::App& app, Action* action);
 
 }  // namespace airhunt::app

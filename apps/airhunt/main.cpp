@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   AddSopCommand(app, &action);
   AddDemoCommand(app, &action);
   AddWorldCommand(app, &action);
+  AddVlmCommand(app, &action);
 
   try {
     app.parse(argc, argv);
