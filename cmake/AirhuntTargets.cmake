@@ -25,7 +25,7 @@ function(airhunt_module)
   target_link_libraries(airhunt_${M_NAME} PUBLIC ${M_DEPS} PRIVATE airhunt_warnings ${M_PRIVATE_LIBS})
 endfunction()
 
-# airhunt_test(NAME sop_reader SOURCES reader_test.cpp DEPS airhunt::sop [LABELS unit|concurrency|integration])
+# airhunt_test(NAME sop_reader SOURCES reader_test.cpp DEPS airhunt::sop [LABELS unit|concurrency|integration ...])
 function(airhunt_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;DEPS;LABELS" ${ARGN})
   if(NOT T_LABELS)
@@ -36,7 +36,11 @@ function(airhunt_test)
   target_compile_definitions(test_${T_NAME} PRIVATE
     AIRHUNT_DATA_DIR="${AIRHUNT_SOURCE_DATA_DIR}"
     AIRHUNT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(test_${T_NAME} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  # gtest_discover_tests cannot pass a list-valued property, so several labels are joined into
+  # one ("unit+concurrency"); `ctest -L` takes a regular expression, so -L unit and
+  # -L concurrency both select such a test.
+  list(JOIN T_LABELS "+" joined_labels)
+  gtest_discover_tests(test_${T_NAME} PROPERTIES LABELS "${joined_labels}" DISCOVERY_TIMEOUT 60)
   foreach(label IN LISTS T_LABELS)
     set_property(GLOBAL APPEND PROPERTY AIRHUNT_TESTS_${label} test_${T_NAME})
   endforeach()

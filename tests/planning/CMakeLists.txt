@@ -5,3 +5,4 @@ airhunt_test(NAME planning_trajectory_optimizer SOURCES trajectory_optimizer_tes
 airhunt_test(NAME planning_yaw_planner SOURCES yaw_planner_test.cpp DEPS airhunt::planning)
 airhunt_test(NAME planning_replan_monitor SOURCES replan_monitor_test.cpp DEPS airhunt::planning)
 airhunt_test(NAME planning_trajectory_planner SOURCES trajectory_planner_test.cpp DEPS airhunt::planning)
+airhunt_test(NAME planning_map_adapters SOURCES map_adapters_test.cpp DEPS airhunt::planning)

@@ -12,6 +12,6 @@ airhunt_test(NAME reasoning_openai_client SOURCES openai_client_test.cpp tsan_su
 airhunt_test(NAME reasoning_dispatcher SOURCES dispatcher_test.cpp DEPS airhunt::reasoning)
 # Tests with worker threads: labelled concurrency so `make test-tsan` runs them under ThreadSanitizer.
 airhunt_test(NAME reasoning_dispatcher_concurrency SOURCES dispatcher_concurrency_test.cpp DEPS airhunt::reasoning
-  LABELS concurrency)
+  LABELS unit concurrency)
 airhunt_test(NAME reasoning_dispatcher_http SOURCES dispatcher_http_test.cpp tsan_suppressions.cpp DEPS airhunt::reasoning PkgConfig::CPPHTTPLIB
   LABELS concurrency)

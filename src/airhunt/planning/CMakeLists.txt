@@ -3,11 +3,12 @@ find_package(NLopt REQUIRED)
 airhunt_module(NAME planning
   SOURCES
     analytic_field.cpp
+    map_adapters.cpp
     bspline.cpp
     path_search.cpp
     replan_monitor.cpp
     trajectory_optimizer.cpp
     trajectory_planner.cpp
     yaw_planner.cpp
-  DEPS airhunt::core
+  DEPS airhunt::core airhunt::map
   PRIVATE_LIBS NLopt::nlopt fmt::fmt)
