@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "airhunt/sop/heuristic_solver.hpp"
 #include "airhunt/sop/tsplib.hpp"
 #include "test_util.hpp"
@@ -42,6 +44,52 @@ TEST(Sop3ExchangeTest, ReachesALocalOptimumOfTheSwapNeighbourhood) {
     EXPECT_LE(dut.cost(), OrderCost(problem, start));
     EXPECT_FALSE(HasImprovingSwap(problem, dut.order())) << "seed " << seed;
   }
+}
+
+TEST(Sop3ExchangeTest, RestrictedSearchVariantsStayFeasibleAndDoNotWorsen) {
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const SopProblem problem = testing::RandomProblem(25, 0.03 * static_cast<double>(seed % 5), seed);
+    const std::vector<int> start = GreedyOrder(problem);
+    for (const bool gain_filter : {false, true}) {
+      Sop3Exchange dut(problem, /*reversals=*/false, /*max_segment=*/4, gain_filter);
+      dut.SetOrder(start);
+      dut.Optimize(Deadline());
+      testing::ExpectValidOrder(problem, dut.order(), dut.cost());
+      EXPECT_LE(dut.cost(), OrderCost(problem, start));
+    }
+  }
+}
+
+TEST(Sop3ExchangeTest, ReversalsFixASymmetricDetour) {
+  // Symmetric costs on a line 0..5 visited as 0 1 4 3 2 5 (cost 9): reversing 4 3 2 reaches the
+  // optimum 0 1 2 3 4 5 (cost 5) in one move.
+  const int n = 6;
+  std::vector<double> costs(n * n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) costs[i * n + j] = std::abs(i - j);
+  }
+  const SopProblem problem = SopProblem::Create(n, costs, {}).value();
+  Sop3Exchange dut(problem, /*reversals=*/true);
+  dut.SetOrder({0, 1, 4, 3, 2, 5});
+  dut.Optimize(Deadline());
+  EXPECT_EQ(dut.cost(), 5.0);
+  testing::ExpectValidOrder(problem, dut.order(), dut.cost());
+}
+
+TEST(Sop3ExchangeTest, ReversalRespectsPrecedenceInsideTheSegment) {
+  // Same line, but 3 must precede 2: the reversed order 0 1 2 3 4 5 is forbidden; the best
+  // feasible order has cost 7 (0 1 3 2 4 5: 1+2+1+2+1).
+  const int n = 6;
+  std::vector<double> costs(n * n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) costs[i * n + j] = std::abs(i - j);
+  }
+  const SopProblem problem = SopProblem::Create(n, costs, {{3, 2}}).value();
+  Sop3Exchange dut(problem, /*reversals=*/true);
+  dut.SetOrder({0, 1, 4, 3, 2, 5});
+  dut.Optimize(Deadline());
+  testing::ExpectValidOrder(problem, dut.order(), dut.cost());
+  EXPECT_GE(dut.cost(), 7.0);
 }
 
 TEST(Sop3ExchangeTest, RandomSwapsKeepTheOrderFeasibleAndTheCostExact) {
