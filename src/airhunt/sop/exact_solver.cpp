@@ -298,6 +298,8 @@ DpOutcome RunLayeredDp(const SopProblem& problem, const DpConfig& config, const 
 // (set, last) is several times faster than the hashed layers when most sets are reachable.
 // Sets are visited in increasing numeric order, so every subset comes before its supersets.
 constexpr int kArrayDpMaxInner = 18;
+// Share of ordered node pairs above which the hashed layers are used even for small n.
+constexpr double kArrayDpMaxDensity = 0.25;
 
 DpOutcome RunArrayDp(const SopProblem& problem, const DpConfig& config, const Deadline& deadline) {
   DpOutcome out;
@@ -425,7 +427,12 @@ ExactResult SolveSopExact(const SopProblem& problem, const ExactOptions& options
   config.memory_limit_bytes = options.memory_limit_mb * 1024.0 * 1024.0;
   config.prune_relative_tolerance = options.prune_relative_tolerance;
   config.upper_bound = upper_bound;
-  const bool small = problem.IsFeasible() && problem.size() > 2 && problem.size() - 2 <= kArrayDpMaxInner;
+  // The array pays for all 2^m * m entries (tens of MB of page faults at m = 18) whether reachable
+  // or not; with many precedences only a few sets are closed and the hashed layers are cheaper.
+  const int n = problem.size();
+  const double pairs = 0.5 * static_cast<double>(n) * static_cast<double>(n - 1);
+  const bool sparse = static_cast<double>(problem.ClosedPrecedenceCount()) < kArrayDpMaxDensity * pairs;
+  const bool small = problem.IsFeasible() && n > 2 && n - 2 <= kArrayDpMaxInner && sparse;
   DpOutcome dp = small ? RunArrayDp(problem, config, deadline) : RunLayeredDp(problem, config, deadline);
   ExactResult result;
   result.status = dp.status;

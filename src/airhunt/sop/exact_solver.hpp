@@ -10,8 +10,9 @@
 /// With an upper bound U (a known feasible cost) states whose cost plus a valid lower bound on the
 /// rest of the path (sum of cheapest feasible in-arcs, or out-arcs, of the unvisited nodes) reaches U
 /// are dropped; the DP then either finds a strictly cheaper path (optimal) or proves U optimal.
-/// Instances with at most 18 inner nodes use the same recursion on a flat bitmask array
-/// (Held-Karp), which is faster there when most sets are reachable; it is not pruned by the bound.
+/// Weakly constrained instances (fewer than 25 % of node pairs ordered) with at most 18 inner
+/// nodes use the same recursion on a flat bitmask array (Held-Karp), which is faster when most
+/// sets are reachable; it is not pruned by the bound.
 /// The same DP with a width limit (keep the `beam_width` cheapest states per layer) is a strong
 /// construction heuristic for densely constrained instances (restricted DP / beam search).
 
