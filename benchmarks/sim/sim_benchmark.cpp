@@ -76,6 +76,8 @@ BENCHMARK(BM_ThreeCameras)
     ->Args({160, 92, 1})
     ->Args({160, 92, 0})
     ->Args({160, 106, 1})
+    ->Args({320, 184, 1})
+    ->Args({640, 368, 0})
     ->Args({640, 368, 1})
     ->Unit(benchmark::kMillisecond);
 
