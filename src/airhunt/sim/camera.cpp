@@ -107,8 +107,18 @@ CameraImage RenderCamera(const world::RayCaster& caster, const PoseYaw& X_WB, co
 
   const Mat3d& R = img.X_WC.linear();
   const Vec3f origin = img.X_WC.translation().cast<float>();
-  std::vector<world::Ray> rays(n);
-  std::vector<float> z_per_t(n);  // depth = t * cos(angle to the optical axis)
+  // Per-thread scratch buffers, reused across frames: allocating ~80 B/pixel afresh every frame
+  // costs more in page faults than the ray casting itself. They hold no state between calls.
+  thread_local std::vector<world::Ray> rays;
+  thread_local std::vector<float> z_per_t;  // depth = t * cos(angle to the optical axis)
+  thread_local std::vector<world::RayHit> hits;
+  thread_local std::vector<float> light;
+  thread_local std::vector<world::Ray> shadow_rays;
+  thread_local std::vector<std::size_t> shadow_of;
+  thread_local std::vector<std::uint8_t> blocked;
+  rays.resize(n);
+  z_per_t.resize(n);
+  hits.resize(n);
   for (int v = 0; v < img.height; ++v) {
     for (int u = 0; u < img.width; ++u) {
       const Vec3d d_C((u + 0.5 - img.intrinsics.cx) / img.intrinsics.fx,
@@ -121,12 +131,11 @@ CameraImage RenderCamera(const world::RayCaster& caster, const PoseYaw& X_WB, co
       z_per_t[i] = static_cast<float>(1.0 / len);
     }
   }
-  std::vector<world::RayHit> hits(n);
   caster.CastMany(rays, hits, /*coherent=*/true);
   // Sun light per pixel; shadow rays for the lit ones go through packets in one batch.
-  std::vector<float> light(n, 0.0f);
-  std::vector<world::Ray> shadow_rays;
-  std::vector<std::size_t> shadow_of;
+  light.assign(n, 0.0f);
+  shadow_rays.clear();
+  shadow_of.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (!hits[i].hit) continue;
     light[i] = std::max(0.0f, hits[i].normal_W.dot(kSunDir_W));
@@ -139,7 +148,7 @@ CameraImage RenderCamera(const world::RayCaster& caster, const PoseYaw& X_WB, co
       shadow_of.push_back(i);
     }
   }
-  std::vector<std::uint8_t> blocked(shadow_rays.size(), 0);
+  blocked.assign(shadow_rays.size(), 0);
   caster.OccludedMany(shadow_rays, blocked, /*coherent=*/true);
   for (std::size_t k = 0; k < blocked.size(); ++k) {
     if (blocked[k]) light[shadow_of[k]] *= 0.25f;

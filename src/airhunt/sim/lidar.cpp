@@ -82,14 +82,17 @@ LidarScan SimulateLidar(const world::RayCaster& caster, const PoseYaw& X_WB, con
   const std::vector<Vec3f> dirs_B = LidarDirections_B(options, scan_index);
   const Eigen::Matrix3f R_WB = Eigen::AngleAxisf(static_cast<float>(X_WB.yaw_rad), Vec3f::UnitZ()).toRotationMatrix();
   const Vec3f origin = X_WB.p_W.cast<float>();
-  std::vector<world::Ray> rays(dirs_B.size());
+  // Per-thread scratch, reused across scans (fresh 1.6 MB buffers per scan cost page faults).
+  thread_local std::vector<world::Ray> rays;
+  thread_local std::vector<world::RayHit> hits;
+  rays.resize(dirs_B.size());
+  hits.resize(rays.size());
   for (std::size_t i = 0; i < rays.size(); ++i) {
     rays[i].origin_W = origin;
     rays[i].direction_W = R_WB * dirs_B[i];
     rays[i].t_min_m = static_cast<float>(options.min_range_m);
     rays[i].t_max_m = static_cast<float>(options.range_m);
   }
-  std::vector<world::RayHit> hits(rays.size());
   caster.CastMany(rays, hits, /*coherent=*/false);
   LidarScan scan;
   scan.t_s = t_s;
