@@ -248,15 +248,16 @@ void AddWorldCommand(CLI::App& app, Action* action) {
   auto imp_labels = std::make_shared<std::string>();
   auto imp_out = std::make_shared<std::string>();
   auto imp_opts = std::make_shared<world::ObjImportOptions>();
-  CLI::App* imp = world_cmd->add_subcommand("import", "Turn an OBJ mesh plus a JSON label file into a scene directory");
-  imp->add_option("--obj", *imp_obj, "Wavefront OBJ file")->required();
+  CLI::App* imp = world_cmd->add_subcommand(
+      "import", "Turn a mesh (OBJ, PLY, glTF/GLB, ... via Assimp) plus a JSON label file into a scene directory");
+  imp->add_option("--mesh,--obj", *imp_obj, "mesh file: .obj read directly, other formats through Assimp")->required();
   imp->add_option("--labels", *imp_labels, "JSON label file (see src/airhunt/world/obj_import.hpp)")->required();
   imp->add_option("--out", *imp_out, "output scene directory")->required();
   imp->add_option("--scale", imp_opts->scale, "coordinate scale factor")->capture_default_str();
-  imp->add_flag("--y-up", imp_opts->y_up, "the OBJ is y-up");
+  imp->add_flag("--y-up", imp_opts->y_up, "the mesh is y-up (most exports; glTF always is)");
   imp->callback([=] {
     *action = [=] {
-      auto scene = world::ImportObjScene(*imp_obj, *imp_labels, *imp_opts);
+      auto scene = world::ImportMeshScene(*imp_obj, *imp_labels, *imp_opts);
       if (!scene.ok()) return ReportError(scene.status());
       if (Status s = world::SaveScene(*scene, *imp_out); !s.ok()) return ReportError(s);
       PrintInfo(InfoJson(*scene));

@@ -103,5 +103,67 @@ TEST_F(ObjImportTest, YUpIsConvertedToZUp) {
   EXPECT_NEAR(s->mesh.vertices[2].y(), 0.0f, 1e-6f);
 }
 
+
+// The same ground square and box as the OBJ fixture, as glTF 2.0 (y-up, names on nodes) with an
+// embedded buffer, read through Assimp.
+constexpr const char* kGltfScene = R"GLTF({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}], "nodes": [{"name": "Ground", "mesh": 0}, {"name": "Box_1", "mesh": 1}], "meshes": [{"name": "GroundMesh", "primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}, {"name": "BoxMesh", "primitives": [{"attributes": {"POSITION": 2}, "indices": 3}]}], "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, -20], "max": [20, 0, 0]}, {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}, {"bufferView": 2, "componentType": 5126, "count": 8, "type": "VEC3", "min": [11.5, 0, -12.5], "max": [12.5, 1, -11.5]}, {"bufferView": 3, "componentType": 5123, "count": 12, "type": "SCALAR"}], "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48, "target": 34962}, {"buffer": 0, "byteOffset": 48, "byteLength": 12, "target": 34963}, {"buffer": 0, "byteOffset": 60, "byteLength": 96, "target": 34962}, {"buffer": 0, "byteOffset": 156, "byteLength": 24, "target": 34963}], "buffers": [{"byteLength": 180, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACgQQAAAAAAAAAAAACgQQAAAAAAAKDBAAAAAAAAAAAAAKDBAAABAAIAAAACAAMAAAA4QQAAgD8AADjBAABIQQAAgD8AADjBAABIQQAAgD8AAEjBAAA4QQAAgD8AAEjBAAA4QQAAAAAAADjBAABIQQAAAAAAADjBAABIQQAAAAAAAEjBAAA4QQAAAAAAAEjBAAABAAIAAAACAAMABAAGAAUABAAHAAYA"}]})GLTF";
+
+TEST_F(ObjImportTest, ImportsGltfThroughAssimpWithNodeNamesAsGroups) {
+  Write("scene.gltf", kGltfScene);
+  ObjImportOptions o;
+  o.y_up = true;
+  auto s = ImportMeshScene(P("scene.gltf"), P("labels.json"), o);
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  EXPECT_EQ(s->mesh.TriangleCount(), 2u + 4u);
+  EXPECT_NEAR(s->size_x_m, 20.0, 1e-6);
+  EXPECT_NEAR(s->size_y_m, 20.0, 1e-6);
+  ASSERT_EQ(s->objects.size(), 1u);
+  const SceneObject& bin = s->objects[0];
+  EXPECT_EQ(bin.Describe(), "green trash_bin on grass");
+  EXPECT_NEAR(bin.p_W.x(), 2.0, 1e-5);
+  EXPECT_NEAR(bin.p_W.y(), 2.0, 1e-5);
+  EXPECT_NEAR(bin.size_m.z(), 1.0, 1e-5);
+  auto caster = RayCaster::Create(*s);
+  ASSERT_TRUE(caster.ok());
+  Ray down;
+  down.origin_W = Vec3f(2.0f, 2.0f, 5.0f);
+  down.direction_W = -Vec3f::UnitZ();
+  const RayHit h = (*caster)->Cast(down);
+  EXPECT_EQ(h.instance, bin.instance_id);
+  EXPECT_NEAR(h.distance_m, 4.0f, 1e-4f);
+}
+
+TEST_F(ObjImportTest, ImportsAsciiPlyThroughAssimp) {
+  Write("ground.ply",
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+        "0 0 0\n20 0 0\n20 20 0\n0 20 0\n4 0 1 2 3\n");
+  Write("all_grass.json", R"({"default": "grass", "groups": {}})");
+  auto s = ImportMeshScene(P("ground.ply"), P("all_grass.json"));
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  EXPECT_EQ(s->mesh.TriangleCount(), 2u);
+  EXPECT_TRUE(s->objects.empty());
+  EXPECT_NEAR(s->size_x_m, 20.0, 1e-6);
+}
+
+TEST_F(ObjImportTest, MeshImportErrorsNameTheFile) {
+  Write("broken.ply", "ply\nformat ascii 1.0\nelement vertex 4\nend_header\n1 2\n");
+  const auto broken = ImportMeshScene(P("broken.ply"), P("labels.json"));
+  ASSERT_FALSE(broken.ok());
+  EXPECT_EQ(broken.status().code(), StatusCode::kParseError);
+  EXPECT_NE(broken.status().message().find("broken.ply"), std::string::npos) << broken.status().message();
+  EXPECT_EQ(ImportMeshScene(P("none.gltf"), P("labels.json")).status().code(), StatusCode::kNotFound);
+  // A glTF whose nodes have no label and no default.
+  Write("strict.json", R"({"default": "", "groups": {"Ground": "grass"}})");
+  Write("scene.gltf", kGltfScene);
+  const auto unlabelled = ImportMeshScene(P("scene.gltf"), P("strict.json"));
+  ASSERT_FALSE(unlabelled.ok());
+  EXPECT_NE(unlabelled.status().message().find("Box_1"), std::string::npos) << unlabelled.status().message();
+  // .obj still goes through the line-numbered reader.
+  const auto obj = ImportMeshScene(P("scene.obj"), P("labels.json"));
+  ASSERT_TRUE(obj.ok()) << obj.status().ToString();
+  EXPECT_EQ(obj->mesh.TriangleCount(), 6u);
+}
+
 }  // namespace
 }  // namespace airhunt::world

@@ -2,7 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <fstream>
 #include <map>
@@ -123,6 +128,154 @@ bool ParseIndex(std::string_view token, std::size_t vertex_count, std::uint32_t*
   return true;
 }
 
+// Collects faces per labelled group and turns them into a Scene; shared by the OBJ reader and
+// the Assimp importer so both give identical scenes for identical content.
+class SceneAssembler {
+ public:
+  SceneAssembler(const LabelTable& labels, std::string labels_path)
+      : labels_(&labels), labels_path_(std::move(labels_path)) {
+    scene_.family = "external";
+    scene_.instance_labels.push_back(LabelOf(SurfaceClass::kUnknown));
+  }
+
+  std::vector<Vec3f>& vertices() { return verts_; }
+
+  // Makes (group, material) the group that following faces belong to. `where` names the place in
+  // the input for the error message ("OBJ file 'x' line 7").
+  Status Select(const std::string& group_name, const std::string& material, const std::string& where) {
+    const std::string key = group_name + "\x1f" + material;
+    auto it = groups_.find(key);
+    if (it == groups_.end()) {
+      const GroupLabel* g = labels_->Find(group_name);
+      if (g == nullptr && !material.empty()) g = labels_->Find(material);
+      if (g == nullptr) {
+        return ParseError(fmt::format("{}: group '{}' (material '{}') has no label in '{}' and there is no \"default\"",
+                                      where, group_name, material, labels_path_));
+      }
+      Group grp;
+      grp.label = *g;
+      const bool ground = !IsObjectLabel(g->label) && InfoOf(static_cast<SurfaceClass>(g->label)).is_ground &&
+                          g->label != LabelOf(SurfaceClass::kRoof);
+      if (!ground) grp.instance = scene_.NewInstance(g->label);
+      it = groups_.emplace(key, grp).first;
+    }
+    current_ = &it->second;
+    return Status::Ok();
+  }
+  [[nodiscard]] bool HasGroup() const { return current_ != nullptr; }
+  void ClearGroup() { current_ = nullptr; }
+
+  // A polygon (fanned into triangles) of the current group; indices must be valid.
+  void AddFace(const std::vector<std::uint32_t>& idx) {
+    const GroupLabel& g = current_->label;
+    const Rgb rgb = IsObjectLabel(g.label) ? Colours()[static_cast<std::size_t>(*ColourFromName(g.colour))].rgb
+                                           : InfoOf(static_cast<SurfaceClass>(g.label)).rgb;
+    for (std::size_t k = 1; k + 1 < idx.size(); ++k) {
+      scene_.mesh.AddTriangle(idx[0], idx[k], idx[k + 1], g.label, current_->instance, rgb);
+    }
+    for (auto i : idx) current_->bounds.Extend(verts_[i].cast<double>());
+  }
+
+  Result<Scene> Finish(const std::string& source, const ObjImportOptions& options) {
+    if (scene_.mesh.triangles.empty()) return ParseError(fmt::format("{} has no faces", source));
+    Aabb all;
+    for (const Vec3f& v : verts_) all.Extend(v.cast<double>());
+    const Vec3d shift = options.recentre ? Vec3d(-all.Center().x(), -all.Center().y(), 0.0) : Vec3d::Zero();
+    for (Vec3f& v : verts_) v += shift.cast<float>();
+    scene_.mesh.vertices = std::move(verts_);
+    scene_.size_x_m = all.Size().x();
+    scene_.size_y_m = all.Size().y();
+    scene_.flight_volume.min_xy = all.min.head<2>() + shift.head<2>();
+    scene_.flight_volume.max_xy = all.max.head<2>() + shift.head<2>();
+    scene_.flight_volume.min_altitude_m = all.min.z() + 1.0;
+    scene_.flight_volume.max_altitude_m = all.max.z() + options.max_altitude_margin_m;
+    for (auto& [key, grp] : groups_) {
+      if (!IsObjectLabel(grp.label.label) || grp.bounds.IsEmpty()) continue;
+      SceneObject o;
+      o.instance_id = grp.instance;
+      o.category = CategoryOfLabel(grp.label.label);
+      o.colour = grp.label.colour;
+      o.type = grp.label.type;
+      const Aabb b(grp.bounds.min + shift, grp.bounds.max + shift);
+      o.p_W = Vec3d(b.Center().x(), b.Center().y(), b.min.z());
+      o.size_m = b.Size();
+      o.surface = grp.label.surface;
+      scene_.objects.push_back(std::move(o));
+    }
+    std::sort(scene_.objects.begin(), scene_.objects.end(),
+              [](const SceneObject& a, const SceneObject& b) { return a.instance_id < b.instance_id; });
+    AIRHUNT_RETURN_IF_ERROR(scene_.Validate());
+    return std::move(scene_);
+  }
+
+ private:
+  struct Group {
+    GroupLabel label;
+    std::uint32_t instance = kNoInstance;
+    Aabb bounds;
+  };
+  const LabelTable* labels_;
+  std::string labels_path_;
+  Scene scene_;
+  std::vector<Vec3f> verts_;
+  std::map<std::string, Group> groups_;
+  Group* current_ = nullptr;
+};
+
+Vec3f ToSceneFrame(double x, double y, double z, const ObjImportOptions& options) {
+  if (options.y_up) {
+    const double ny = -z, nz = y;
+    y = ny;
+    z = nz;
+  }
+  return Vec3f(static_cast<float>(x * options.scale), static_cast<float>(y * options.scale),
+               static_cast<float>(z * options.scale));
+}
+
+// Walks the Assimp node tree, adding each mesh under its node's name (or the mesh's own name)
+// with its world transform applied.
+Status AddAssimpNode(const aiScene& ai, const aiNode& node, const aiMatrix4x4& parent, const std::string& source,
+                     const ObjImportOptions& options, SceneAssembler* out) {
+  const aiMatrix4x4 transform = parent * node.mTransformation;
+  for (unsigned m = 0; m < node.mNumMeshes; ++m) {
+    const aiMesh& mesh = *ai.mMeshes[node.mMeshes[m]];
+    std::string group = mesh.mName.length > 0 ? mesh.mName.C_Str() : "";
+    if (node.mName.length > 0) group = node.mName.C_Str();
+    if (group.empty()) group = "default";
+    std::string material;
+    if (mesh.mMaterialIndex < ai.mNumMaterials) {
+      aiString name;
+      if (ai.mMaterials[mesh.mMaterialIndex]->Get(AI_MATKEY_NAME, name) == AI_SUCCESS) material = name.C_Str();
+    }
+    out->ClearGroup();
+    AIRHUNT_RETURN_IF_ERROR(out->Select(group, material, fmt::format("mesh file '{}' mesh '{}'", source, group)));
+    std::vector<Vec3f>& verts = out->vertices();
+    const auto base = static_cast<std::uint32_t>(verts.size());
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+      const aiVector3D p = transform * mesh.mVertices[v];
+      verts.push_back(ToSceneFrame(p.x, p.y, p.z, options));
+    }
+    std::vector<std::uint32_t> idx;
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      if (face.mNumIndices < 3) continue;  // points and lines carry no surface
+      idx.clear();
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
+        if (face.mIndices[k] >= mesh.mNumVertices) {
+          return ParseError(fmt::format("mesh file '{}' mesh '{}' face {}: vertex index {} out of range ({} vertices)",
+                                        source, group, f, face.mIndices[k], mesh.mNumVertices));
+        }
+        idx.push_back(base + face.mIndices[k]);
+      }
+      out->AddFace(idx);
+    }
+  }
+  for (unsigned c = 0; c < node.mNumChildren; ++c) {
+    AIRHUNT_RETURN_IF_ERROR(AddAssimpNode(ai, *node.mChildren[c], transform, source, options, out));
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 Result<Scene> ImportObjScene(const std::string& obj_path, const std::string& labels_path,
@@ -133,41 +286,9 @@ Result<Scene> ImportObjScene(const std::string& obj_path, const std::string& lab
   std::ifstream in(obj_path);
   if (!in) return NotFound(fmt::format("OBJ file '{}' does not exist or cannot be read", obj_path));
 
-  Scene scene;
-  scene.family = "external";
-  scene.instance_labels.push_back(LabelOf(SurfaceClass::kUnknown));
-  std::vector<Vec3f> verts;
-  struct Group {
-    GroupLabel label;
-    std::uint32_t instance = kNoInstance;
-    Aabb bounds;
-    std::string name;
-  };
-  std::map<std::string, Group> groups;
+  SceneAssembler assembler(*labels, labels_path);
+  std::vector<Vec3f>& verts = assembler.vertices();
   std::string group_name = "default", material;
-  Group* current = nullptr;
-  auto select = [&](int line) -> Status {
-    const std::string key = group_name + "\x1f" + material;
-    auto it = groups.find(key);
-    if (it == groups.end()) {
-      const GroupLabel* g = labels->Find(group_name);
-      if (g == nullptr && !material.empty()) g = labels->Find(material);
-      if (g == nullptr) {
-        return ParseError(fmt::format("OBJ file '{}' line {}: group '{}' (material '{}') has no label in '{}' and there "
-                                      "is no \"default\"",
-                                      obj_path, line, group_name, material, labels_path));
-      }
-      Group grp;
-      grp.label = *g;
-      grp.name = group_name;
-      const bool ground = !IsObjectLabel(g->label) && InfoOf(static_cast<SurfaceClass>(g->label)).is_ground &&
-                          g->label != LabelOf(SurfaceClass::kRoof);
-      if (!ground) grp.instance = scene.NewInstance(g->label);
-      it = groups.emplace(key, grp).first;
-    }
-    current = &it->second;
-    return Status::Ok();
-  };
   std::string text;
   int line = 0;
   while (std::getline(in, text)) {
@@ -180,21 +301,15 @@ Result<Scene> ImportObjScene(const std::string& obj_path, const std::string& lab
       if (!(ls >> x >> y >> z)) {
         return ParseError(fmt::format("OBJ file '{}' line {}: 'v' needs three numbers: '{}'", obj_path, line, text));
       }
-      if (options.y_up) {
-        const double ny = -z, nz = y;
-        y = ny;
-        z = nz;
-      }
-      verts.emplace_back(static_cast<float>(x * options.scale), static_cast<float>(y * options.scale),
-                         static_cast<float>(z * options.scale));
+      verts.push_back(ToSceneFrame(x, y, z, options));
     } else if (tag == "o" || tag == "g") {
       std::string name;
       ls >> name;
       group_name = name.empty() ? "default" : name;
-      current = nullptr;
+      assembler.ClearGroup();
     } else if (tag == "usemtl") {
       ls >> material;
-      current = nullptr;
+      assembler.ClearGroup();
     } else if (tag == "f") {
       std::vector<std::uint32_t> idx;
       std::string tok;
@@ -207,45 +322,37 @@ Result<Scene> ImportObjScene(const std::string& obj_path, const std::string& lab
         idx.push_back(i);
       }
       if (idx.size() < 3) return ParseError(fmt::format("OBJ file '{}' line {}: a face needs 3 vertices", obj_path, line));
-      if (current == nullptr) AIRHUNT_RETURN_IF_ERROR(select(line));
-      const GroupLabel& g = current->label;
-      Rgb rgb = IsObjectLabel(g.label) ? Colours()[static_cast<std::size_t>(*ColourFromName(g.colour))].rgb
-                                       : InfoOf(static_cast<SurfaceClass>(g.label)).rgb;
-      for (std::size_t k = 1; k + 1 < idx.size(); ++k) {
-        scene.mesh.AddTriangle(idx[0], idx[k], idx[k + 1], g.label, current->instance, rgb);
+      if (!assembler.HasGroup()) {
+        AIRHUNT_RETURN_IF_ERROR(assembler.Select(group_name, material, fmt::format("OBJ file '{}' line {}", obj_path, line)));
       }
-      for (auto i : idx) current->bounds.Extend(verts[i].cast<double>());
+      assembler.AddFace(idx);
     }
   }
-  if (scene.mesh.triangles.empty()) return ParseError(fmt::format("OBJ file '{}' has no faces", obj_path));
-  Aabb all;
-  for (const Vec3f& v : verts) all.Extend(v.cast<double>());
-  const Vec3d shift = options.recentre ? Vec3d(-all.Center().x(), -all.Center().y(), 0.0) : Vec3d::Zero();
-  for (Vec3f& v : verts) v += shift.cast<float>();
-  scene.mesh.vertices = std::move(verts);
-  scene.size_x_m = all.Size().x();
-  scene.size_y_m = all.Size().y();
-  scene.flight_volume.min_xy = all.min.head<2>() + shift.head<2>();
-  scene.flight_volume.max_xy = all.max.head<2>() + shift.head<2>();
-  scene.flight_volume.min_altitude_m = all.min.z() + 1.0;
-  scene.flight_volume.max_altitude_m = all.max.z() + options.max_altitude_margin_m;
-  for (auto& [key, grp] : groups) {
-    if (!IsObjectLabel(grp.label.label) || grp.bounds.IsEmpty()) continue;
-    SceneObject o;
-    o.instance_id = grp.instance;
-    o.category = CategoryOfLabel(grp.label.label);
-    o.colour = grp.label.colour;
-    o.type = grp.label.type;
-    const Aabb b(grp.bounds.min + shift, grp.bounds.max + shift);
-    o.p_W = Vec3d(b.Center().x(), b.Center().y(), b.min.z());
-    o.size_m = b.Size();
-    o.surface = grp.label.surface;
-    scene.objects.push_back(std::move(o));
+  return assembler.Finish(fmt::format("OBJ file '{}'", obj_path), options);
+}
+
+Result<Scene> ImportMeshScene(const std::string& mesh_path, const std::string& labels_path,
+                              const ObjImportOptions& options) {
+  std::string ext = mesh_path.size() >= 4 ? mesh_path.substr(mesh_path.size() - 4) : "";
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  // OBJ keeps its own reader: it reports errors with line numbers, which Assimp does not.
+  if (ext == ".obj") return ImportObjScene(mesh_path, labels_path, options);
+  if (const std::string why = options.Validate(); !why.empty()) return InvalidArgument("mesh import options: " + why);
+  auto labels = ReadLabels(labels_path);
+  if (!labels.ok()) return labels.status();
+  if (!std::ifstream(mesh_path)) {
+    return NotFound(fmt::format("mesh file '{}' does not exist or cannot be read", mesh_path));
   }
-  std::sort(scene.objects.begin(), scene.objects.end(),
-            [](const SceneObject& a, const SceneObject& b) { return a.instance_id < b.instance_id; });
-  AIRHUNT_RETURN_IF_ERROR(scene.Validate());
-  return scene;
+  Assimp::Importer importer;
+  // Triangulate polygons and join identical vertices; no other post-processing, so the geometry
+  // stays as authored.
+  const aiScene* ai = importer.ReadFile(mesh_path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  if (ai == nullptr || ai->mRootNode == nullptr || (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
+    return ParseError(fmt::format("mesh file '{}' could not be read: {}", mesh_path, importer.GetErrorString()));
+  }
+  SceneAssembler assembler(*labels, labels_path);
+  AIRHUNT_RETURN_IF_ERROR(AddAssimpNode(*ai, *ai->mRootNode, aiMatrix4x4(), mesh_path, options, &assembler));
+  return assembler.Finish(fmt::format("mesh file '{}'", mesh_path), options);
 }
 
 }  // namespace airhunt::world

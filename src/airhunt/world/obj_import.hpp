@@ -1,9 +1,10 @@
 #pragma once
 /// @file
 /// Bringing a real scene: a Wavefront OBJ mesh plus a JSON label file that says what each OBJ
-/// group (`o`/`g` name) or material (`usemtl` name) is. (Assimp is not installed on the build
-/// machines, so this reads OBJ itself: `v`, `f` with any of the v, v/t, v//n, v/t/n forms and
-/// negative indices, `o`, `g`, `usemtl`; everything else is ignored.)
+/// group (`o`/`g` name) or material (`usemtl` name) is. OBJ is read here, for errors with line
+/// numbers: `v`, `f` with any of the v, v/t, v//n, v/t/n forms and negative indices, `o`, `g`,
+/// `usemtl`; everything else is ignored. Other formats (PLY, glTF, ...) go through Assimp
+/// (ImportMeshScene).
 ///
 /// Label file:
 /// @code
@@ -37,6 +38,14 @@ struct ObjImportOptions {
 };
 
 void VisitFields(FieldVisitor& v, ObjImportOptions& o);
+
+/// Reads any mesh format Assimp knows (PLY, glTF/GLB, FBX, DAE, STL, ...) plus the label file into a
+/// Scene, with the same label rules as the OBJ reader: a group is an Assimp node (or mesh) name,
+/// the material is its material name. `.obj` files go to ImportObjScene (line-numbered errors).
+/// Errors: missing files (kNotFound), a file Assimp cannot read (kParseError with its reason), a
+/// mesh with no label (kParseError naming the mesh).
+[[nodiscard]] Result<Scene> ImportMeshScene(const std::string& mesh_path, const std::string& labels_path,
+                                            const ObjImportOptions& options = {});
 
 /// Reads the OBJ and the label file into a Scene (family "external"). Errors: missing files
 /// (kNotFound), malformed OBJ (kParseError with file and line), malformed label file or an
