@@ -1,0 +1,71 @@
+# Command-line contract tests (DESIGN.md §7): the real `airhunt` binary, its exit codes
+# (0 ok, 1 runtime failure, 2 bad input), its messages and its --json output. Labelled
+# `integration`: they run in `make test-fast`, not under the sanitizers.
+set(AIRHUNT_CLI_RUNNER ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
+set(CLI_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(CLI_TMP ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+file(MAKE_DIRECTORY ${CLI_TMP})
+
+# airhunt_cli_test(NAME n RC code ARGS a b c [STDOUT re] [STDERR re] [NOT_STDOUT re] [JSON])
+function(airhunt_cli_test)
+  cmake_parse_arguments(C "JSON" "NAME;RC;STDOUT;STDERR;NOT_STDOUT" "ARGS" ${ARGN})
+  # The command travels as one -D argument; its own list separators are escaped.
+  set(cmd $<TARGET_FILE:airhunt> ${C_ARGS})
+  string(REPLACE ";" "\\;" cmd_escaped "${cmd}")
+  set(defs "-DCMD=${cmd_escaped}" -DEXPECT_RC=${C_RC})
+  if(DEFINED C_STDOUT)
+    list(APPEND defs "-DSTDOUT_MATCH=${C_STDOUT}")
+  endif()
+  if(DEFINED C_STDERR)
+    list(APPEND defs "-DSTDERR_MATCH=${C_STDERR}")
+  endif()
+  if(DEFINED C_NOT_STDOUT)
+    list(APPEND defs "-DSTDOUT_NOT_MATCH=${C_NOT_STDOUT}")
+  endif()
+  if(C_JSON)
+    list(APPEND defs -DSTDOUT_IS_ONE_JSON_OBJECT=ON)
+  endif()
+  add_test(NAME cli.${C_NAME} COMMAND ${CMAKE_COMMAND} ${defs} -P ${AIRHUNT_CLI_RUNNER})
+  set_tests_properties(cli.${C_NAME} PROPERTIES LABELS integration TIMEOUT 120)
+endfunction()
+
+airhunt_cli_test(NAME version RC 0 ARGS version STDOUT "^airhunt [0-9]+\\.[0-9]+\\.[0-9]+ \\(")
+airhunt_cli_test(NAME help_lists_commands RC 0 ARGS help STDOUT "sop.*world.*vlm")
+airhunt_cli_test(NAME unknown_command_is_bad_input RC 2 ARGS fly-away)
+
+# sop solve: the JSON contract, exact optimum of the bundled instance.
+airhunt_cli_test(NAME sop_solve_json RC 0 JSON
+  ARGS sop solve ${CMAKE_SOURCE_DIR}/data/sop/ESC12.sop --json
+  STDOUT "\"cost\": *1675[,}\n].*\"proven_optimal\": *true.*\"status\": *\"optimal\"")
+airhunt_cli_test(NAME sop_solve_json_tour_starts_and_ends RC 0 JSON
+  ARGS sop solve ${CMAKE_SOURCE_DIR}/data/sop/ESC12.sop --json
+  STDOUT "\"n\": *14[,}\n].*\"tour\": *\\[ *0,.*, *13 *\\]")
+airhunt_cli_test(NAME sop_solve_malformed_names_line RC 2
+  ARGS sop solve ${CLI_DATA}/bad_count.sop
+  STDERR "bad_count\\.sop' line 9")
+airhunt_cli_test(NAME sop_solve_missing_file RC 2
+  ARGS sop solve ${CLI_DATA}/does_not_exist.sop STDERR "does_not_exist\\.sop")
+airhunt_cli_test(NAME sop_solve_cycle_is_infeasible RC 1
+  ARGS sop solve ${CLI_DATA}/cycle.sop --json JSON
+  STDOUT "\"status\": *\"infeasible\"")
+airhunt_cli_test(NAME sop_solve_unknown_config_key RC 2
+  ARGS sop solve ${CMAKE_SOURCE_DIR}/data/sop/ESC12.sop --config ${CLI_DATA}/unknown_key.yaml
+  STDERR "heuristic\\.greedy_startz' \\(line 3\\): unknown key")
+airhunt_cli_test(NAME sop_solve_bad_flag_value RC 2
+  ARGS sop solve ${CMAKE_SOURCE_DIR}/data/sop/ESC12.sop --time-limit -1)
+
+airhunt_cli_test(NAME demo RC 0 ARGS demo STDOUT "1675")
+
+# world: generate a small scene, inspect it, render it; a missing scene is bad input.
+airhunt_cli_test(NAME world_generate RC 0
+  ARGS world generate --family venice --seed 3 --size 150 --out ${CLI_TMP}/venice3)
+airhunt_cli_test(NAME world_info_json RC 0 JSON
+  ARGS world info ${CLI_TMP}/venice3 --json STDOUT "\"hash\"")
+set_tests_properties(cli.world_info_json PROPERTIES DEPENDS cli.world_generate)
+airhunt_cli_test(NAME world_render RC 0
+  ARGS world render ${CLI_TMP}/venice3 --out ${CLI_TMP}/venice3.png)
+set_tests_properties(cli.world_render PROPERTIES DEPENDS cli.world_generate)
+airhunt_cli_test(NAME world_info_missing_scene RC 2
+  ARGS world info ${CLI_TMP}/no_such_scene STDERR "no_such_scene")
+airhunt_cli_test(NAME world_generate_unknown_family RC 2
+  ARGS world generate --family atlantis --seed 1 --out ${CLI_TMP}/atlantis STDERR "atlantis")
