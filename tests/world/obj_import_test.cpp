@@ -38,20 +38,16 @@ class ObjImportTest : public ::testing::Test {
   fs::path dir_;
 };
 
-TEST_F(ObjImportTest, ImportsGroupsAsSurfacesAndObjects) {
-  auto s = ImportObjScene(P("scene.obj"), P("labels.json"));
-  ASSERT_TRUE(s.ok()) << s.status().ToString();
-  EXPECT_EQ(s->family, "external");
-  EXPECT_EQ(s->mesh.TriangleCount(), 2u + 2u + 2u);
-  EXPECT_DOUBLE_EQ(s->size_x_m, 20.0);
-  ASSERT_EQ(s->objects.size(), 1u);
-  const SceneObject& bin = s->objects[0];
+// The fixture's one object: a green trash bin, recentred from (12, 12) to (2, 2) because the
+// 20 m ground square spans [-10, 10] after recentring, 1 m tall, whose top a ray from 5 m hits.
+void ExpectRecentredGreenBin(const Scene& s, double tolerance_m) {
+  ASSERT_EQ(s.objects.size(), 1u);
+  const SceneObject& bin = s.objects[0];
   EXPECT_EQ(bin.Describe(), "green trash_bin on grass");
-  // Recentred: the square spans [-10, 10], so the box centre moves from (12, 12) to (2, 2).
-  EXPECT_NEAR(bin.p_W.x(), 2.0, 1e-6);
-  EXPECT_NEAR(bin.p_W.y(), 2.0, 1e-6);
-  EXPECT_NEAR(bin.size_m.z(), 1.0, 1e-6);
-  auto caster = RayCaster::Create(*s);
+  EXPECT_NEAR(bin.p_W.x(), 2.0, tolerance_m);
+  EXPECT_NEAR(bin.p_W.y(), 2.0, tolerance_m);
+  EXPECT_NEAR(bin.size_m.z(), 1.0, tolerance_m);
+  auto caster = RayCaster::Create(s);
   ASSERT_TRUE(caster.ok());
   Ray down;
   down.origin_W = Vec3f(2.0f, 2.0f, 5.0f);
@@ -59,6 +55,19 @@ TEST_F(ObjImportTest, ImportsGroupsAsSurfacesAndObjects) {
   const RayHit h = (*caster)->Cast(down);
   EXPECT_EQ(h.instance, bin.instance_id);
   EXPECT_NEAR(h.distance_m, 4.0f, 1e-4f);
+}
+
+TEST_F(ObjImportTest, ImportsGroupsAsSurfacesAndObjects) {
+  auto s = ImportObjScene(P("scene.obj"), P("labels.json"));
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  EXPECT_EQ(s->family, "external");
+  EXPECT_EQ(s->mesh.TriangleCount(), 2u + 2u + 2u);
+  EXPECT_DOUBLE_EQ(s->size_x_m, 20.0);
+  ExpectRecentredGreenBin(*s, 1e-6);
+  auto caster = RayCaster::Create(*s);
+  ASSERT_TRUE(caster.ok());
+  Ray down;
+  down.direction_W = -Vec3f::UnitZ();
   down.origin_W = Vec3f(-5.0f, -5.0f, 5.0f);
   EXPECT_EQ((*caster)->Cast(down).label, LabelOf(SurfaceClass::kGrass));
 }
@@ -117,20 +126,7 @@ TEST_F(ObjImportTest, ImportsGltfThroughAssimpWithNodeNamesAsGroups) {
   EXPECT_EQ(s->mesh.TriangleCount(), 2u + 4u);
   EXPECT_NEAR(s->size_x_m, 20.0, 1e-6);
   EXPECT_NEAR(s->size_y_m, 20.0, 1e-6);
-  ASSERT_EQ(s->objects.size(), 1u);
-  const SceneObject& bin = s->objects[0];
-  EXPECT_EQ(bin.Describe(), "green trash_bin on grass");
-  EXPECT_NEAR(bin.p_W.x(), 2.0, 1e-5);
-  EXPECT_NEAR(bin.p_W.y(), 2.0, 1e-5);
-  EXPECT_NEAR(bin.size_m.z(), 1.0, 1e-5);
-  auto caster = RayCaster::Create(*s);
-  ASSERT_TRUE(caster.ok());
-  Ray down;
-  down.origin_W = Vec3f(2.0f, 2.0f, 5.0f);
-  down.direction_W = -Vec3f::UnitZ();
-  const RayHit h = (*caster)->Cast(down);
-  EXPECT_EQ(h.instance, bin.instance_id);
-  EXPECT_NEAR(h.distance_m, 4.0f, 1e-4f);
+  ExpectRecentredGreenBin(*s, 1e-5);
 }
 
 TEST_F(ObjImportTest, ImportsAsciiPlyThroughAssimp) {

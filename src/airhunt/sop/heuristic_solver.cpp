@@ -9,7 +9,7 @@
 
 namespace airhunt::sop {
 
-std::string HeuristicOptions::Validate() const {
+std::string ValidateSolveBudget(double time_limit_s, std::int64_t max_iterations) {
   std::ostringstream os;
   if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) {
     os << "time_limit_s must be >= 0 and finite, got " << time_limit_s;
@@ -17,7 +17,14 @@ std::string HeuristicOptions::Validate() const {
     os << "max_iterations must be >= 0, got " << max_iterations;
   } else if (time_limit_s == 0.0 && max_iterations == 0) {
     os << "either time_limit_s or max_iterations must be > 0 (both are 0)";
-  } else if (greedy_starts < 1) {
+  }
+  return os.str();
+}
+
+std::string HeuristicOptions::Validate() const {
+  if (std::string why = ValidateSolveBudget(time_limit_s, max_iterations); !why.empty()) return why;
+  std::ostringstream os;
+  if (greedy_starts < 1) {
     os << "greedy_starts must be >= 1, got " << greedy_starts;
   } else if (!(greedy_noise >= 0.0 && greedy_noise <= 1.0)) {
     os << "greedy_noise must be in [0, 1], got " << greedy_noise;

@@ -18,6 +18,10 @@
 
 namespace airhunt::sop {
 
+/// Checks a solve budget shared by HeuristicOptions and SopOptions: time_limit_s >= 0 and finite,
+/// max_iterations >= 0, and not both zero (an unbounded run). "" when valid, else the message.
+[[nodiscard]] std::string ValidateSolveBudget(double time_limit_s, std::int64_t max_iterations);
+
 /// Settings of the heuristic. Values the literature leaves open were tuned on the TSPLIB SOP set.
 struct HeuristicOptions {
   /// Wall-time budget [s] (measured on the injected clock); 0 = no time limit.

@@ -6,14 +6,9 @@
 namespace airhunt::sop {
 
 std::string SopOptions::Validate() const {
+  if (std::string why = ValidateSolveBudget(time_limit_s, max_iterations); !why.empty()) return why;
   std::ostringstream os;
-  if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) {
-    os << "time_limit_s must be >= 0 and finite, got " << time_limit_s;
-  } else if (max_iterations < 0) {
-    os << "max_iterations must be >= 0, got " << max_iterations;
-  } else if (time_limit_s == 0.0 && max_iterations == 0) {
-    os << "either time_limit_s or max_iterations must be > 0 (both are 0)";
-  } else if (exact_max_nodes < 0) {
+  if (exact_max_nodes < 0) {
     os << "exact_max_nodes must be >= 0, got " << exact_max_nodes;
   } else if (!(exact_time_fraction >= 0.0 && exact_time_fraction < 1.0)) {
     os << "exact_time_fraction must be in [0, 1), got " << exact_time_fraction;
