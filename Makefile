@@ -28,9 +28,12 @@ demo: build
 test-fast: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 600
 
-# Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (Debug + -O1 keeps it quick).
+# Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer. -Og -g1 (line tables only) halves
+# the compile time of -O1 -g (measured per file: 25 s -> 11 s for trajectory_optimizer.cpp) and
+# keeps file:line in every sanitizer report; compiling is most of what a clean CI run spends.
+SAN_FLAGS ?= -Og -g1
 test-asan: deps
-	@cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1 -g" -DAIRHUNT_WERROR=ON \
+	@cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="$(SAN_FLAGS)" -DAIRHUNT_WERROR=ON \
 	  -DAIRHUNT_SANITIZE=address,undefined -DAIRHUNT_BUILD_BENCHMARKS=OFF $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(ASAN_DIR) -j $(JOBS) --target tests_unit
 	cd $(ASAN_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
@@ -38,7 +41,7 @@ test-asan: deps
 
 # Concurrency tests under ThreadSanitizer (runs once tests labelled `concurrency` exist).
 test-tsan: deps
-	@cmake -S . -B $(TSAN_DIR) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1 -g" -DAIRHUNT_WERROR=ON \
+	@cmake -S . -B $(TSAN_DIR) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="$(SAN_FLAGS)" -DAIRHUNT_WERROR=ON \
 	  -DAIRHUNT_SANITIZE=thread -DAIRHUNT_BUILD_BENCHMARKS=OFF $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(TSAN_DIR) -j $(JOBS) --target tests_concurrency
 	cd $(TSAN_DIR) && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -j $(JOBS) -L concurrency \
