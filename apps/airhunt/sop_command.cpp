@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -21,6 +22,24 @@
 namespace airhunt::app {
 namespace {
 
+// Process CPU time: with --cpu-time the budget is measured in CPU seconds of this process, so
+// figures taken on a machine shared with other jobs stay comparable to a quiet machine.
+class CpuClock final : public Clock {
+ public:
+  [[nodiscard]] double NowSeconds() const override {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+};
+
+// The clock the budget is measured on.
+const Clock& BudgetClock(bool cpu_time) {
+  static const SteadyClock steady;
+  static const CpuClock cpu;
+  return cpu_time ? static_cast<const Clock&>(cpu) : steady;
+}
+
 // Integral costs as JSON integers (no "2125.0"), others as doubles.
 nlohmann::json CostJson(double cost) {
   if (!std::isfinite(cost)) return nullptr;
@@ -35,6 +54,7 @@ struct SolveFlags {
   std::uint64_t seed = 1;
   bool seed_given = false;
   bool json = false;
+  bool cpu_time = false;
   std::string config;
 };
 
@@ -59,7 +79,7 @@ int RunSolve(const SolveFlags& flags) {
   }
   Result<sop::SopProblem> problem = sop::ReadSopFile(flags.file);
   if (!problem.ok()) return ReportError(problem.status());
-  const SteadyClock clock;
+  const Clock& clock = BudgetClock(flags.cpu_time);
   Result<sop::SopResult> solved = sop::SolveSop(*problem, options, clock);
   if (!solved.ok()) return ReportError(solved.status());
   const sop::SopResult& r = *solved;
@@ -99,6 +119,7 @@ struct BenchFlags {
   double large_time_limit_s = 10.0;
   std::uint64_t seed = 1;
   bool json = false;
+  bool cpu_time = false;
   std::string config;
 };
 
@@ -135,7 +156,7 @@ int RunBench(const BenchFlags& flags) {
   });
   if (entries.empty()) return ReportError(NotFound("no .sop files in '" + flags.dir + "'"));
 
-  const SteadyClock clock;
+  const Clock& clock = BudgetClock(flags.cpu_time);
   nlohmann::json rows = nlohmann::json::array();
   int small_total = 0, small_ok = 0, large_total = 0, large_ok = 0, proven = 0;
   if (!flags.json) {
@@ -208,6 +229,8 @@ void AddSopCommand(CLI::App& app, Action* action) {
       solve->add_option("--time-limit", solve_flags->time_limit_s, "time budget [s] (default 1, or the config's)");
   CLI::Option* seed = solve->add_option("--seed", solve_flags->seed, "random seed of the heuristic");
   solve->add_flag("--json", solve_flags->json, "print one JSON object on stdout");
+  solve->add_flag("--cpu-time", solve_flags->cpu_time,
+                  "measure the budget and time in process CPU seconds instead of wall time (loaded machines)");
   solve->add_option("--config", solve_flags->config, "YAML file with SopOptions fields");
   solve->callback([action, solve_flags, time_limit, seed] {
     solve_flags->time_limit_given = time_limit->count() > 0;
@@ -226,6 +249,8 @@ void AddSopCommand(CLI::App& app, Action* action) {
       ->capture_default_str();
   bench->add_option("--seed", bench_flags->seed, "random seed")->capture_default_str();
   bench->add_flag("--json", bench_flags->json, "print one JSON object on stdout");
+  bench->add_flag("--cpu-time", bench_flags->cpu_time,
+                  "measure budgets and times in process CPU seconds instead of wall time (loaded machines)");
   bench->add_option("--config", bench_flags->config, "YAML file with SopOptions fields");
   bench->callback([action, bench_flags] { *action = [bench_flags] { return RunBench(*bench_flags); }; });
 }

@@ -32,6 +32,8 @@ std::string HeuristicOptions::Validate() const {
     os << "beam_max_width must be >= 0, got " << beam_max_width;
   } else if (!(beam_time_fraction >= 0.0 && beam_time_fraction <= 1.0)) {
     os << "beam_time_fraction must be in [0, 1], got " << beam_time_fraction;
+  } else if (!(reversed_exchange_max_asymmetry >= 0.0) || !std::isfinite(reversed_exchange_max_asymmetry)) {
+    os << "reversed_exchange_max_asymmetry must be >= 0 and finite, got " << reversed_exchange_max_asymmetry;
   } else if (max_segment_length < 0) {
     os << "max_segment_length must be >= 0, got " << max_segment_length;
   } else if (perturbation_swaps < 1) {
@@ -55,6 +57,10 @@ void VisitFields(FieldVisitor& v, HeuristicOptions& o) {
   v.Field("beam_max_width", &o.beam_max_width, "largest restricted-DP width; 0 = no beam construction");
   v.Field("beam_time_fraction", &o.beam_time_fraction, "share of the time budget for beam constructions");
   v.Field("reversal_moves", &o.reversal_moves, "also try segment reversals (2-opt) in the local search");
+  v.Field("reversed_exchanges", &o.reversed_exchanges,
+          "also try reversed-segment 3-opt reconnections on nearly symmetric instances");
+  v.Field("reversed_exchange_max_asymmetry", &o.reversed_exchange_max_asymmetry,
+          "largest cost asymmetry at which reversed_exchanges is used");
   v.Field("max_segment_length", &o.max_segment_length, "longest segment the local search swaps; 0 = no limit");
   v.Field("gain_filter", &o.gain_filter, "swap search only where the new arc at the anchor is cheaper");
   v.Field("perturbation_swaps", &o.perturbation_swaps, "random segment swaps per perturbation");
@@ -63,6 +69,22 @@ void VisitFields(FieldVisitor& v, HeuristicOptions& o) {
           "accept a worse local optimum within this many average arc costs of the current one");
   v.Field("restart_after_iterations", &o.restart_after_iterations,
           "iterations without improvement before returning to the best order");
+}
+
+double CostAsymmetry(const SopProblem& problem) {
+  const int n = problem.size();
+  double diff = 0.0;
+  double total = 0.0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if (!problem.ArcAllowed(i, j) || !problem.ArcAllowed(j, i)) continue;
+      const double a = problem.cost(i, j);
+      const double b = problem.cost(j, i);
+      diff += std::abs(a - b);
+      total += 0.5 * (a + b);
+    }
+  }
+  return total > 0.0 ? diff / total : 0.0;
 }
 
 std::vector<int> GreedyOrder(const SopProblem& problem, Rng* rng, double noise) {
@@ -134,7 +156,10 @@ HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOpti
     return result;
   }
   Rng rng(options.seed);
-  Sop3Exchange ls(problem, options.reversal_moves, options.max_segment_length, options.gain_filter);
+  const bool reversed_exchanges =
+      options.reversed_exchanges && CostAsymmetry(problem) <= options.reversed_exchange_max_asymmetry;
+  Sop3Exchange ls(problem, options.reversal_moves, options.max_segment_length, options.gain_filter,
+                  reversed_exchanges);
   const auto consider = [&](const std::vector<int>& order) {
     if (order.empty()) return;
     ls.SetOrder(order);

@@ -40,6 +40,14 @@ struct HeuristicOptions {
   double beam_time_fraction = 0.25;
   /// Also try segment reversals (2-opt) in the local search (see local_search.hpp).
   bool reversal_moves = true;
+  /// Also try the reversed-segment 3-opt reconnections (R L', R' L, L' R'; see local_search.hpp),
+  /// but only on instances whose CostAsymmetry() is at most `reversed_exchange_max_asymmetry`:
+  /// on asymmetric instances reversing a segment nearly always costs more, and the extra
+  /// evaluations would only slow the search down.
+  bool reversed_exchanges = true;
+  /// Threshold for `reversed_exchanges`. 0.05 (chosen here) admits the instances whose usable arcs
+  /// are symmetric (ESC12, prob.42, prob.100: asymmetry 0) and none of the other TSPLIB SOP files.
+  double reversed_exchange_max_asymmetry = 0.05;
   /// Longest segment the local search swaps (0 = no limit).
   int max_segment_length = 0;
   /// Swap search only where the new arc at the anchor is cheaper (see local_search.hpp).
@@ -73,6 +81,11 @@ struct HeuristicResult {
 /// Runs the heuristic. `initial` (optional, feasible) is used as an extra start.
 [[nodiscard]] HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOptions& options,
                                                 const Clock& clock, const std::vector<int>* initial = nullptr);
+
+/// How asymmetric the usable costs are: sum of |c(i,j) - c(j,i)| over pairs whose arcs are both
+/// allowed, divided by the sum of (c(i,j) + c(j,i)) / 2 over them; 0 for symmetric costs (and when
+/// no pair is usable both ways, or all such costs are 0).
+[[nodiscard]] double CostAsymmetry(const SopProblem& problem);
 
 /// Greedy nearest feasible node: from the start, repeatedly go to the cheapest node whose
 /// predecessors are all visited (with probability `noise`, to the 2nd or 3rd cheapest instead).

@@ -9,10 +9,12 @@ namespace {
 constexpr double kRelativeEpsilon = 1e-12;
 }  // namespace
 
-Sop3Exchange::Sop3Exchange(const SopProblem& problem, bool reversals, int max_segment, bool gain_filter)
-    : problem_(problem), reversals_(reversals), gain_filter_(gain_filter), max_segment_(max_segment > 0 ? max_segment : problem.size()), n_(problem.size()), costs_(problem.costs().data()) {
+Sop3Exchange::Sop3Exchange(const SopProblem& problem, bool reversals, int max_segment, bool gain_filter,
+                           bool reversed_exchanges)
+    : problem_(problem), reversals_(reversals), gain_filter_(gain_filter), reversed_exchanges_(reversed_exchanges), max_segment_(max_segment > 0 ? max_segment : problem.size()), n_(problem.size()), costs_(problem.costs().data()) {
   AIRHUNT_CHECK(problem.IsFeasible());
   mark_.assign(n_, 0);
+  mark_r_.assign(n_, 0);
   queued_.assign(n_, 0);
   position_.assign(n_, 0);
 }
@@ -60,6 +62,38 @@ void Sop3Exchange::ApplySwap(int i, int j, int k) {
   for (int p : {i - 2, i - 1, i, i + r_len - 1, i + r_len, k, k + 1}) Push(p);
 }
 
+double Sop3Exchange::ApplyExchange(int i, int j, int k, ExchangeKind kind) {
+  const auto span_cost = [&](int from, int to) {
+    double sum = 0.0;
+    for (int p = from; p < to; ++p) sum += c(order_[p], order_[p + 1]);
+    return sum;
+  };
+  const double before = span_cost(i - 1, k + 1);
+  const auto first = order_.begin();
+  const int r_len = k - j;
+  if (kind == ExchangeKind::kReverseBoth) {
+    std::reverse(first + i, first + j + 1);
+    std::reverse(first + j + 1, first + k + 1);
+  } else {
+    std::rotate(first + i, first + j + 1, first + k + 1);  // R now at [i, i+r_len), L at [i+r_len, k]
+    if (kind == ExchangeKind::kSwapReverseL) std::reverse(first + i + r_len, first + k + 1);
+    if (kind == ExchangeKind::kSwapReverseR) std::reverse(first + i, first + i + r_len);
+  }
+  for (int p = i; p <= k; ++p) position_[order_[p]] = p;
+  const double delta = span_cost(i - 1, k + 1) - before;
+  cost_ += delta;
+  const int mid = kind == ExchangeKind::kReverseBoth ? j + 1 : i + r_len;
+  for (int p : {i - 2, i - 1, i, mid - 1, mid, k, k + 1}) Push(p);
+  return delta;
+}
+
+void Sop3Exchange::NextStamp(std::vector<std::uint32_t>& marks, std::uint32_t& stamp) {
+  if (++stamp == 0) {  // wrapped: old labels could alias the new stamp
+    std::fill(marks.begin(), marks.end(), 0);
+    stamp = 1;
+  }
+}
+
 void Sop3Exchange::ApplyReversal(int i, int k, double delta) {
   std::reverse(order_.begin() + i, order_.begin() + k + 1);
   for (int p = i; p <= k; ++p) position_[order_[p]] = p;
@@ -76,7 +110,7 @@ bool Sop3Exchange::SearchReversal(int h) {
   const int a = o[h];
   const int first = o[i];
   const double eps = kRelativeEpsilon * (1.0 + cost_);
-  ++stamp_;
+  NextStamp(mark_, stamp_);
   for (int x : problem_.ImmediateSuccessors(first)) mark_[x] = stamp_;
   double forward = 0.0;
   double backward = 0.0;
@@ -105,10 +139,16 @@ bool Sop3Exchange::SearchForward(int h) {
   const int first_l = o[i];
   const double c_a_first = c(a, first_l);
   const double eps = kRelativeEpsilon * (1.0 + cost_);
-  ++stamp_;
+  NextStamp(mark_, stamp_);
   const int j_end = std::min(n_ - 3, i + max_segment_ - 1);
+  bool l_free = true;  // L has no precedence pair inside (so L' is feasible)
+  double l_turn = 0.0;  // inner cost of L reversed minus inner cost of L
   for (int j = i; j <= j_end; ++j) {
     const int last_l = o[j];
+    if (reversed_exchanges_) {
+      if (mark_[last_l] == stamp_) l_free = false;
+      if (j > i) l_turn += c(last_l, o[j - 1]) - c(o[j - 1], last_l);
+    }
     for (int x : problem_.ImmediateSuccessors(last_l)) mark_[x] = stamp_;
     const int first_r = o[j + 1];
     if (mark_[first_r] == stamp_) continue;
@@ -117,17 +157,64 @@ bool Sop3Exchange::SearchForward(int h) {
     // cheaper than the old one. Every improving move has a positive gain at its first or last
     // exchanged arc pair or in the middle one, so with the backward search (which applies the
     // same test at its anchor) only moves whose gain sits in the middle pair alone are skipped.
-    if (gain_filter_ && gain_at_a <= 0.0) continue;
+    // The reversed reconnections get the same test on their own new arc out of the anchor.
+    const bool swap_gain = !gain_filter_ || gain_at_a > 0.0;
+    if (!swap_gain && !reversed_exchanges_) continue;
     const double part = c(a, first_r) - c_a_first - c(last_l, first_r);
     const int k_end = std::min(n_ - 2, j + max_segment_);
+    if (!reversed_exchanges_) {
+      for (int k = j + 1; k <= k_end; ++k) {
+        const int y = o[k];
+        if (mark_[y] == stamp_) break;
+        const int b = o[k + 1];
+        const double delta = part + c(y, first_l) + c(last_l, b) - c(y, b);
+        if (delta < -eps) {
+          ApplySwap(i, j, k);
+          return true;
+        }
+      }
+      continue;
+    }
+    const bool both_gain = !gain_filter_ || c(a, last_l) < c_a_first;
+    NextStamp(mark_r_, stamp_r_);
+    bool r_free = true;
+    double r_turn = 0.0;
+    const double removed_two = c_a_first + c(last_l, first_r);
     for (int k = j + 1; k <= k_end; ++k) {
       const int y = o[k];
       if (mark_[y] == stamp_) break;
+      if (r_free) {
+        if (mark_r_[y] == stamp_r_) {
+          r_free = false;
+        } else {
+          for (int x : problem_.ImmediateSuccessors(y)) mark_r_[x] = stamp_r_;
+        }
+      }
+      if (k > j + 1) r_turn += c(y, o[k - 1]) - c(o[k - 1], y);
       const int b = o[k + 1];
-      const double delta = part + c(y, first_l) + c(last_l, b) - c(y, b);
-      if (delta < -eps) {
-        ApplySwap(i, j, k);
-        return true;
+      const double c_y_b = c(y, b);
+      const double removed = removed_two + c_y_b;
+      if (swap_gain) {
+        if (part + c(y, first_l) + c(last_l, b) - c_y_b < -eps) {
+          ApplySwap(i, j, k);
+          return true;
+        }
+        if (l_free && c(a, first_r) + c(y, last_l) + c(first_l, b) + l_turn - removed < -eps) {
+          ApplyExchange(i, j, k, ExchangeKind::kSwapReverseL);
+          return true;
+        }
+      }
+      if (r_free) {
+        if ((!gain_filter_ || c(a, y) < c_a_first) &&
+            c(a, y) + c(first_r, first_l) + c(last_l, b) + r_turn - removed < -eps) {
+          ApplyExchange(i, j, k, ExchangeKind::kSwapReverseR);
+          return true;
+        }
+        if (l_free && both_gain &&
+            c(a, last_l) + c(first_l, y) + c(first_r, b) + l_turn + r_turn - removed < -eps) {
+          ApplyExchange(i, j, k, ExchangeKind::kReverseBoth);
+          return true;
+        }
       }
     }
   }
@@ -143,24 +230,77 @@ bool Sop3Exchange::SearchBackward(int e) {
   const int last_r = o[k];
   const double c_last_b = c(last_r, b);
   const double eps = kRelativeEpsilon * (1.0 + cost_);
-  ++stamp_;
+  NextStamp(mark_, stamp_);
   const int j_begin = std::max(1, k - max_segment_);
+  bool r_free = true;
+  double r_turn = 0.0;
   for (int j = k - 1; j >= j_begin; --j) {
     const int first_r = o[j + 1];
+    if (reversed_exchanges_) {
+      if (mark_[first_r] == stamp_) r_free = false;
+      if (j + 1 < k) r_turn += c(o[j + 2], first_r) - c(first_r, o[j + 2]);
+    }
     for (int x : problem_.ImmediatePredecessors(first_r)) mark_[x] = stamp_;
     const int last_l = o[j];
     if (mark_[last_l] == stamp_) continue;
-    if (gain_filter_ && c_last_b - c(last_l, b) <= 0.0) continue;
+    const bool swap_gain = !gain_filter_ || c_last_b - c(last_l, b) > 0.0;
+    if (!swap_gain && !reversed_exchanges_) continue;
     const double part = c(last_l, b) - c_last_b - c(last_l, first_r);
     const int i_begin = std::max(1, j - max_segment_ + 1);
+    if (!reversed_exchanges_) {
+      for (int i = j; i >= i_begin; --i) {
+        const int x = o[i];
+        if (mark_[x] == stamp_) break;
+        const int a = o[i - 1];
+        const double delta = part + c(a, first_r) + c(last_r, x) - c(a, x);
+        if (delta < -eps) {
+          ApplySwap(i, j, k);
+          return true;
+        }
+      }
+      continue;
+    }
+    const bool both_gain = !gain_filter_ || c(first_r, b) < c_last_b;
+    NextStamp(mark_r_, stamp_r_);
+    bool l_free = true;
+    double l_turn = 0.0;
+    const double removed_two = c_last_b + c(last_l, first_r);
     for (int i = j; i >= i_begin; --i) {
       const int x = o[i];
       if (mark_[x] == stamp_) break;
+      if (l_free) {
+        if (mark_r_[x] == stamp_r_) {
+          l_free = false;
+        } else {
+          for (int q : problem_.ImmediatePredecessors(x)) mark_r_[q] = stamp_r_;
+        }
+      }
+      if (i < j) l_turn += c(o[i + 1], x) - c(x, o[i + 1]);
       const int a = o[i - 1];
-      const double delta = part + c(a, first_r) + c(last_r, x) - c(a, x);
-      if (delta < -eps) {
-        ApplySwap(i, j, k);
-        return true;
+      const double c_a_x = c(a, x);
+      const double removed = removed_two + c_a_x;
+      if (swap_gain) {
+        if (part + c(a, first_r) + c(last_r, x) - c_a_x < -eps) {
+          ApplySwap(i, j, k);
+          return true;
+        }
+        if (r_free && c(a, last_r) + c(first_r, x) + c(last_l, b) + r_turn - removed < -eps) {
+          ApplyExchange(i, j, k, ExchangeKind::kSwapReverseR);
+          return true;
+        }
+      }
+      if (l_free) {
+        // New arc into the anchor b: x -> b (R L') or first_r -> b (L' R').
+        if ((!gain_filter_ || c(x, b) < c_last_b) &&
+            c(a, first_r) + c(last_r, last_l) + c(x, b) + l_turn - removed < -eps) {
+          ApplyExchange(i, j, k, ExchangeKind::kSwapReverseL);
+          return true;
+        }
+        if (r_free && both_gain &&
+            c(a, last_l) + c(x, last_r) + c(first_r, b) + l_turn + r_turn - removed < -eps) {
+          ApplyExchange(i, j, k, ExchangeKind::kReverseBoth);
+          return true;
+        }
       }
     }
   }
@@ -197,7 +337,7 @@ bool Sop3Exchange::RandomSwap(Rng& rng, int max_segment) {
     const int i = static_cast<int>(rng.UniformInt(1, n_ - 3));
     const int len_l = static_cast<int>(rng.UniformInt(1, std::max(1, max_segment)));
     const int j_max = std::min(n_ - 3, i + len_l - 1);
-    ++stamp_;
+    NextStamp(mark_, stamp_);
     for (int j = i; j <= j_max; ++j) {
       for (int x : problem_.ImmediateSuccessors(order_[j])) mark_[x] = stamp_;
     }

@@ -16,6 +16,14 @@
 /// of the segment are ordered by precedence (checked with the same labelling as the segment grows);
 /// its cost change is kept up to date incrementally while the segment grows. It matters on
 /// (nearly) symmetric, weakly constrained instances such as prob.42 / prob.100.
+///
+/// Optionally (`reversed_exchanges`) the swap search also tries the three other pure 3-opt
+/// reconnections of the same three removed arcs: R L' (L reversed), R' L (R reversed) and L' R'
+/// (both reversed in place). A reversed segment must contain no precedence pair; that is tracked
+/// in O(1) per step with the same labelling (a node of L that is labelled when L reaches it has a
+/// predecessor in L), and for R with a second label array. The reversed inner cost is summed
+/// while the segments grow, so each variant still costs O(1). Worth it only when reversing a
+/// segment does not change its inner cost much (nearly symmetric costs).
 
 #include <cstdint>
 #include <vector>
@@ -26,6 +34,14 @@
 
 namespace airhunt::sop {
 
+/// The four pure 3-opt reconnections of L = order[i..j], R = order[j+1..k] (primes mark reversal).
+enum class ExchangeKind {
+  kSwap,          ///< R L
+  kSwapReverseL,  ///< R L'
+  kSwapReverseR,  ///< R' L
+  kReverseBoth,   ///< L' R'
+};
+
 class Sop3Exchange {
  public:
   /// `problem` must be feasible and outlive this object.
@@ -34,7 +50,7 @@ class Sop3Exchange {
   /// `gain_filter` restricts the swap search to moves whose new arc at the search anchor is cheaper
   /// than the old one (much faster; misses moves whose only gain is in the middle arc pair).
   explicit Sop3Exchange(const SopProblem& problem, bool reversals = true, int max_segment = 0,
-                        bool gain_filter = false);
+                        bool gain_filter = false, bool reversed_exchanges = false);
 
   /// Sets the current order (must be feasible: checked with AIRHUNT_CHECK) and marks every node
   /// for searching.
@@ -50,6 +66,9 @@ class Sop3Exchange {
   bool RandomSwap(Rng& rng, int max_segment);
   /// Swaps order[i..j] and order[j+1..k] (1 <= i <= j < k <= n-2); the caller guarantees feasibility.
   void ApplySwap(int i, int j, int k);
+  /// Applies one reconnection of L = order[i..j], R = order[j+1..k] (1 <= i <= j < k <= n-2) and
+  /// returns its cost change (computed from the arcs it changes); the caller guarantees feasibility.
+  double ApplyExchange(int i, int j, int k, ExchangeKind kind);
   /// Reverses order[i..k] (1 <= i < k <= n-2); `delta` is the cost change; the caller guarantees
   /// feasibility.
   void ApplyReversal(int i, int k, double delta);
@@ -61,6 +80,7 @@ class Sop3Exchange {
 
  private:
   bool SearchForward(int h);
+  void NextStamp(std::vector<std::uint32_t>& marks, std::uint32_t& stamp);
   bool SearchBackward(int e);
   bool SearchReversal(int h);
   void Push(int position);
@@ -69,6 +89,7 @@ class Sop3Exchange {
   const SopProblem& problem_;
   bool reversals_;
   bool gain_filter_;
+  bool reversed_exchanges_;
   int max_segment_;
   int n_;
   const double* costs_;
@@ -76,6 +97,8 @@ class Sop3Exchange {
   std::vector<int> position_;
   std::vector<std::uint32_t> mark_;
   std::uint32_t stamp_ = 0;
+  std::vector<std::uint32_t> mark_r_;  // labels of R's internal precedences (reversed_exchanges)
+  std::uint32_t stamp_r_ = 0;
   std::vector<int> queue_;
   std::vector<char> queued_;
   std::size_t queue_head_ = 0;
