@@ -102,6 +102,51 @@ TEST(HeuristicSolverTest, InfeasibleProblemFindsNothing) {
   EXPECT_FALSE(SolveSopHeuristic(problem, IterationLimited(5), clock).found);
 }
 
+TEST(CostAsymmetryTest, ZeroForSymmetricAndHandComputedOtherwise) {
+  // n = 4: only the inner pair (1, 2) is usable both ways; c(1,2) = 1, c(2,1) = 3:
+  // |1 - 3| / ((1 + 3) / 2) = 1.
+  std::vector<double> costs(16, 5.0);
+  costs[1 * 4 + 2] = 1.0;
+  costs[2 * 4 + 1] = 3.0;
+  EXPECT_DOUBLE_EQ(CostAsymmetry(SopProblem::Create(4, costs, {}).value()), 1.0);
+  // The same pair ordered by precedence: no pair is usable both ways.
+  EXPECT_DOUBLE_EQ(CostAsymmetry(SopProblem::Create(4, costs, {{1, 2}}).value()), 0.0);
+  costs[2 * 4 + 1] = 1.0;
+  EXPECT_DOUBLE_EQ(CostAsymmetry(SopProblem::Create(4, costs, {}).value()), 0.0);
+  const SopProblem prob100 = ReadSopFile(testing::DataDir() + "/prob.100.sop").value();
+  EXPECT_DOUBLE_EQ(CostAsymmetry(prob100), 0.0);  // README: feasible arcs symmetric
+  const SopProblem kro = ReadSopFile(testing::DataDir() + "/kro124p.1.sop").value();
+  EXPECT_GT(CostAsymmetry(kro), HeuristicOptions{}.reversed_exchange_max_asymmetry);
+}
+
+TEST(HeuristicSolverTest, FindsBruteForceOptimaOfSmallSymmetricInstances) {
+  // Symmetric costs switch the reversed-segment exchanges on.
+  SimClock clock;
+  int optimal = 0;
+  int total = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const int n = 6 + static_cast<int>(seed % 5);  // 6..10
+    const SopProblem base = testing::RandomProblem(n, 0.05 * static_cast<double>(seed % 5), seed);
+    std::vector<double> costs = base.costs();
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < i; ++j) costs[i * n + j] = costs[j * n + i];
+    }
+    const SopProblem problem = SopProblem::Create(n, costs, base.precedences()).value();
+    ASSERT_EQ(CostAsymmetry(problem), 0.0);
+    HeuristicOptions options = IterationLimited(300, seed);
+    options.beam_max_width = 0;
+    options.greedy_starts = 1;
+    const HeuristicResult dut = SolveSopHeuristic(problem, options, clock);
+    ASSERT_TRUE(dut.found);
+    testing::ExpectValidOrder(problem, dut.order, dut.cost);
+    const double optimum = testing::BruteForceOptimum(problem);
+    EXPECT_GE(dut.cost, optimum);
+    optimal += dut.cost == optimum ? 1 : 0;
+    ++total;
+  }
+  EXPECT_GE(optimal, total - 1);
+}
+
 TEST(HeuristicOptionsTest, ValidateQuotesTheBadValue) {
   HeuristicOptions options;
   EXPECT_EQ(options.Validate(), "");
@@ -111,6 +156,10 @@ TEST(HeuristicOptionsTest, ValidateQuotesTheBadValue) {
   options = HeuristicOptions{};
   options.greedy_noise = 1.5;
   EXPECT_THAT(options.Validate(), ::testing::HasSubstr("1.5"));
+  options = HeuristicOptions{};
+  options.reversed_exchange_max_asymmetry = -0.25;
+  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("reversed_exchange_max_asymmetry"));
+  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("-0.25"));
 }
 
 }  // namespace
