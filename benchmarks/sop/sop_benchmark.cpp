@@ -75,6 +75,26 @@ void BM_IlsStepKro124p(benchmark::State& state) {
 }
 BENCHMARK(BM_IlsStepKro124p)->Unit(benchmark::kMicrosecond);
 
+// One ILS step on prob.100 (symmetric costs), without (arg 0) and with (arg 1) the
+// reversed-segment reconnections: the price per step of the larger neighbourhood.
+void BM_IlsStepProb100(benchmark::State& state) {
+  const SopProblem problem = Load("prob.100");
+  const bool reversed = state.range(0) != 0;
+  airhunt::sop::Sop3Exchange ls(problem, /*reversals=*/true, 0, false, reversed);
+  ls.SetOrder(airhunt::sop::GreedyOrder(problem));
+  ls.Optimize(airhunt::Deadline());
+  const std::vector<int> local_optimum = ls.order();
+  const double cost = ls.cost();
+  airhunt::Rng rng(1);
+  for (auto _ : state) {
+    ls.Restore(local_optimum, cost);
+    ls.RandomSwap(rng, 10);
+    ls.RandomSwap(rng, 10);
+    benchmark::DoNotOptimize(ls.Optimize(airhunt::Deadline()));
+  }
+}
+BENCHMARK(BM_IlsStepProb100)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 void BM_ParseRbg378a(benchmark::State& state) {
   std::string text;
   {
