@@ -23,7 +23,9 @@
 /// in O(1) per step with the same labelling (a node of L that is labelled when L reaches it has a
 /// predecessor in L), and for R with a second label array. The reversed inner cost is summed
 /// while the segments grow, so each variant still costs O(1). Worth it only when reversing a
-/// segment does not change its inner cost much (nearly symmetric costs).
+/// segment does not change its inner cost much (nearly symmetric costs). They are tried only where
+/// the plain swap R L is feasible as well (the scans stop where it stops), so an L' R' move that
+/// is feasible only because L stays before R is not in the neighbourhood.
 
 #include <cstdint>
 #include <vector>
