@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <vector>
 
 #include "test_util.hpp"
 
@@ -203,6 +204,19 @@ TEST(TsplibTest, FormatCostHasNoTrailingNoise) {
   EXPECT_EQ(FormatCost(0.0), "0");
   EXPECT_EQ(FormatCost(0.1), "0.1");
   EXPECT_EQ(FormatCost(1e6), "1000000");
+}
+
+TEST(TsplibDataTest, Prob100HasAFeasibleTourBelowTheTableValue) {
+  // Found by this solver (seed 9, 1 CPU-second, reversed_exchanges off); cost 1155 is below the
+  // 1163 listed as best known in BEST_KNOWN.tsv (lower bound 1045). Kept so the claim can be checked.
+  const SopProblem problem = ReadSopFile(testing::DataDir() + "/prob.100.sop").value();
+  const std::vector<int> tour = {
+      0, 78, 13, 93, 40, 15, 75, 95, 70, 90, 73, 51, 69, 56, 50, 12, 85, 39, 59, 74,
+      79, 71, 46, 10, 3, 31, 47, 22, 26, 24, 57, 49, 30, 11, 44, 64, 8, 19, 58, 62,
+      83, 65, 5, 91, 7, 72, 18, 67, 76, 35, 45, 77, 33, 94, 1, 41, 63, 17, 88, 81,
+      98, 20, 32, 52, 2, 97, 34, 86, 89, 84, 9, 4, 87, 60, 92, 37, 23, 14, 96, 66,
+      16, 55, 27, 48, 6, 54, 21, 82, 29, 42, 68, 61, 53, 43, 38, 28, 36, 25, 80, 99};
+  testing::ExpectValidOrder(problem, tour, 1155.0);
 }
 
 }  // namespace
