@@ -207,16 +207,16 @@ TEST(TsplibTest, FormatCostHasNoTrailingNoise) {
 }
 
 TEST(TsplibDataTest, Prob100HasAFeasibleTourBelowTheTableValue) {
-  // Found by this solver (seed 9, 1 CPU-second, reversed_exchanges off); cost 1155 is below the
+  // Found by this solver (seed 1, 10 CPU-seconds, default options); its cost 1148 is below the
   // 1163 listed as best known in BEST_KNOWN.tsv (lower bound 1045). Kept so the claim can be checked.
   const SopProblem problem = ReadSopFile(testing::DataDir() + "/prob.100.sop").value();
   const std::vector<int> tour = {
-      0, 78, 13, 93, 40, 15, 75, 95, 70, 90, 73, 51, 69, 56, 50, 12, 85, 39, 59, 74,
-      79, 71, 46, 10, 3, 31, 47, 22, 26, 24, 57, 49, 30, 11, 44, 64, 8, 19, 58, 62,
-      83, 65, 5, 91, 7, 72, 18, 67, 76, 35, 45, 77, 33, 94, 1, 41, 63, 17, 88, 81,
-      98, 20, 32, 52, 2, 97, 34, 86, 89, 84, 9, 4, 87, 60, 92, 37, 23, 14, 96, 66,
-      16, 55, 27, 48, 6, 54, 21, 82, 29, 42, 68, 61, 53, 43, 38, 28, 36, 25, 80, 99};
-  testing::ExpectValidOrder(problem, tour, 1155.0);
+      0, 13, 93, 40, 15, 97, 34, 62, 58, 51, 69, 56, 50, 60, 73, 90, 70, 59, 39, 1,
+      41, 63, 11, 44, 64, 49, 57, 20, 32, 52, 2, 18, 72, 7, 10, 46, 71, 94, 33, 77,
+      45, 35, 3, 48, 27, 55, 16, 66, 96, 14, 26, 22, 47, 31, 29, 86, 89, 84, 9, 4,
+      8, 19, 87, 74, 79, 91, 5, 65, 83, 30, 76, 67, 42, 78, 37, 23, 98, 81, 88, 17,
+      25, 82, 21, 92, 54, 6, 95, 75, 85, 12, 68, 61, 53, 43, 38, 28, 36, 24, 80, 99};
+  testing::ExpectValidOrder(problem, tour, 1148.0);
 }
 
 }  // namespace
