@@ -1,0 +1,115 @@
+#pragma once
+/// @file
+/// The exploration planner of the planning pathway (paper §V, SGCP and its baselines): semantic
+/// frontier clusters, their viewpoints, the global cluster tour by the configured strategy and the
+/// local viewpoint refinement, behind one stateful facade the mission loop calls at ~10 Hz.
+///
+/// Update() keeps clusters and viewpoints current (incremental, see frontier_clusters.hpp);
+/// Plan() builds the tour from the current pose. Timings are measured with the given Clock only.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "airhunt/core/clock.hpp"
+#include "airhunt/core/geometry.hpp"
+#include "airhunt/core/options.hpp"
+#include "airhunt/core/status.hpp"
+#include "airhunt/map/frontier.hpp"
+#include "airhunt/map/occupancy_map.hpp"
+#include "airhunt/map/value_map.hpp"
+#include "airhunt/planning/frontier_clusters.hpp"
+#include "airhunt/planning/local_refinement.hpp"
+#include "airhunt/planning/tour_costs.hpp"
+#include "airhunt/planning/tour_strategies.hpp"
+#include "airhunt/planning/viewpoints.hpp"
+#include "airhunt/sop/solver.hpp"
+
+namespace airhunt::planning {
+
+struct ExplorationOptions {
+  TourStrategy strategy = TourStrategy::kSgcp;
+  ClusterOptions clusters;
+  ViewpointOptions viewpoints;
+  CostOptions costs;
+  TourOptions tour;
+  RefinementOptions refinement;
+  /// two-stage only: clusters with s_i below this are left out of the tour (ApexNav-style). The
+  /// paper gives no value; 0.5 is the middle of the value range.
+  double two_stage_value_threshold = 0.5;
+  /// Dormant clusters retried per Update() (round robin) when the occupancy map changed: a
+  /// newly observed region can make a ring position free.
+  int dormant_retries_per_update = 4;
+
+  [[nodiscard]] std::string Validate() const;
+};
+void VisitFields(FieldVisitor& v, ExplorationOptions& o);
+
+struct ExplorationTimings {
+  double frontier_viewpoint_ms = 0;  ///< last Update(): clusters + viewpoints
+  double global_tour_ms = 0;         ///< Plan(): costs + strategy (SOP)
+  double local_refinement_ms = 0;    ///< Plan(): refinement
+  double cost_ms = 0;                ///< part of global_tour_ms spent on the cost matrix
+};
+
+enum class ExplorationStatus { kOk, kNoFrontiers, kNoReachableViewpoint };
+/// "ok", "no_frontiers", "no_reachable_viewpoint".
+[[nodiscard]] const char* ExplorationStatusName(ExplorationStatus status);
+
+struct ExplorationPlan {
+  ExplorationStatus status = ExplorationStatus::kNoFrontiers;
+  std::vector<std::uint64_t> cluster_order;  ///< cluster ids in visiting order
+  /// Refined viewpoints in visiting order; route[0] is the next goal.
+  std::vector<Viewpoint> route;
+  ExplorationTimings timings;
+  TourStrategy strategy = TourStrategy::kSgcp;
+  /// Precedences the tour honoured, as cluster ids (before, after); sgcp only.
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> precedences;
+  bool sop_used = false;
+  sop::SopStatus sop_status = sop::SopStatus::kTimeLimitWithoutSolution;
+  double tour_cost_s = 0.0;     ///< travel time along the prime viewpoints of cluster_order
+  double refined_cost_s = 0.0;  ///< travel time of the refined head of the route
+  int clusters_total = 0;
+  int clusters_dormant = 0;
+  int costs_computed = 0;       ///< cache misses in this Plan()
+  std::string message;
+};
+
+struct ExplorationUpdateResult {
+  ClusterUpdateResult clusters;
+  int viewpoints_generated = 0;   ///< clusters whose viewpoints were regenerated
+  int gains_refreshed = 0;
+  double duration_ms = 0.0;
+};
+
+class ExplorationPlanner {
+ public:
+  /// Throws std::invalid_argument with Validate()'s message when `options` are invalid.
+  explicit ExplorationPlanner(const ExplorationOptions& options);
+
+  /// After the occupancy map, the frontier tracker and/or the value map changed (~10 Hz).
+  /// Incremental: uses frontiers.ChangesSince and re-reads the values of clustered voxels.
+  /// `clock` (may be null) only times.
+  ExplorationUpdateResult Update(const map::OccupancyMap& occupancy, const map::FrontierTracker& frontiers,
+                                 const map::ValueMap& values, const Clock* clock = nullptr);
+
+  /// Orders the clusters from the current pose with the configured strategy. `clock` (may be
+  /// null) times and bounds the SOP; without it the SOP's iteration cap alone bounds it.
+  ExplorationPlan Plan(const PoseYaw& current_W, const map::OccupancyMap& occupancy, const Clock* clock = nullptr);
+
+  [[nodiscard]] const std::vector<FrontierCluster>& clusters() const { return clusterer_.clusters(); }
+  [[nodiscard]] const ExplorationOptions& options() const { return options_; }
+  /// Changes the strategy (benchmark ablations) without losing the clusters.
+  void set_strategy(TourStrategy strategy) { options_.strategy = strategy; }
+
+ private:
+  ExplorationOptions options_;
+  FrontierClusterer clusterer_;
+  TourCostCache cost_cache_;
+  std::uint64_t seen_occupancy_update_ = 0;
+  std::size_t dormant_cursor_ = 0;
+};
+
+}  // namespace airhunt::planning

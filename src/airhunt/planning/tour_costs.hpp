@@ -1,0 +1,93 @@
+#pragma once
+/// @file
+/// Travel-time costs between viewpoints (paper eq. cost): C(u_i, u_j) = max(d(p_i, p_j) / v_max,
+/// |theta_i - theta_j| / omega_max), with d the collision-free path length.
+///
+/// d: a pair whose straight segment is safe (no occupied voxel within the drone radius; unknown
+/// space counts as free, as exploration does) gets the straight distance, which is exactly what A*
+/// would find after line-of-sight shortening, at a fraction of the cost. Other pairs closer than
+/// astar_max_distance_m run A* (path_search.hpp) on the inflated map; farther pairs, and pairs
+/// whose A* fails, get the straight distance times detour_factor (an estimate: A* across a whole
+/// outdoor scene would cost tens of milliseconds, and a far cluster's exact path matters little
+/// to the order because replanning recomputes it once it is near).
+///
+/// TourCostCache keeps the symmetric cluster-to-cluster costs keyed by cluster id and the
+/// cluster's viewpoint_version, so only pairs involving a changed cluster are recomputed.
+
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "airhunt/core/clock.hpp"
+#include "airhunt/core/geometry.hpp"
+#include "airhunt/core/options.hpp"
+#include "airhunt/map/occupancy_map.hpp"
+#include "airhunt/planning/path_search.hpp"
+
+namespace airhunt::planning {
+
+struct CostOptions {
+  double v_max_mps = 2.0;         ///< v_max of the cost (paper)
+  double omega_max_radps = 0.9;   ///< omega_max of the cost (paper)
+  double drone_radius_m = 0.3;    ///< inflation of the straight-segment check and of A*
+  /// Pairs farther apart than this skip A* (see the file comment) [m].
+  double astar_max_distance_m = 20.0;
+  /// Path length estimate for blocked pairs without an A* path: straight distance times this.
+  double detour_factor = 1.5;
+  /// A* settings (unknown-space policy, budget); 5000 expansions bound one call to ~1 ms.
+  PathSearchOptions path_search = [] {
+    PathSearchOptions o;
+    o.max_expansions = 5000;
+    o.search_margin_m = 5.0;
+    return o;
+  }();
+
+  [[nodiscard]] std::string Validate() const;
+};
+void VisitFields(FieldVisitor& v, CostOptions& o);
+
+struct PathCost {
+  double time_s = 0.0;      ///< C(u_i, u_j)
+  double length_m = 0.0;    ///< d used
+  bool straight = false;    ///< straight segment was safe
+  bool astar = false;       ///< A* found the path
+  bool estimated = false;   ///< detour estimate (far, or A* failed)
+};
+
+/// C(a, b) on `occupancy`. `clock` (may be null) only feeds A*'s time budget.
+[[nodiscard]] PathCost ViewpointCost(const map::OccupancyMap& occupancy, const PoseYaw& a, const PoseYaw& b,
+                                     const CostOptions& options, const Clock* clock = nullptr);
+
+/// The straight-line cost max(|p_a - p_b| / v_max, |dyaw| / omega_max), no map.
+[[nodiscard]] double StraightLineCost(const PoseYaw& a, const PoseYaw& b, double v_max_mps, double omega_max_radps);
+
+/// Cache of symmetric cluster-pair costs.
+class TourCostCache {
+ public:
+  struct Entry {
+    std::uint64_t version_a = 0;
+    std::uint64_t version_b = 0;
+    PathCost cost;
+  };
+
+  /// The cost between the prime viewpoints of clusters a and b (ids, viewpoint versions, poses),
+  /// computed on a miss or when either version changed. `*computed` (may be null) counts misses.
+  PathCost Get(std::uint64_t id_a, std::uint64_t version_a, const PoseYaw& pose_a, std::uint64_t id_b,
+               std::uint64_t version_b, const PoseYaw& pose_b, const map::OccupancyMap& occupancy,
+               const CostOptions& options, const Clock* clock, int* computed);
+  /// Drops every entry involving a cluster not in `live_ids` (sorted).
+  void Prune(const std::vector<std::uint64_t>& live_ids);
+  void Clear() { entries_.clear(); }
+  [[nodiscard]] std::size_t size() const { return entries_.size(); }
+
+ private:
+  struct PairHash {
+    std::size_t operator()(const std::pair<std::uint64_t, std::uint64_t>& p) const {
+      return static_cast<std::size_t>(map::MixKey(p.first * 0x9E3779B97F4A7C15ULL ^ p.second));
+    }
+  };
+  std::unordered_map<std::pair<std::uint64_t, std::uint64_t>, Entry, PairHash> entries_;
+};
+
+}  // namespace airhunt::planning

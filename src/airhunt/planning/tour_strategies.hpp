@@ -1,0 +1,88 @@
+#pragma once
+/// @file
+/// Global tour strategies over frontier clusters (paper §V-C and the SGCP ablation), on an
+/// in-memory problem: n clusters with mean values s_i and a travel-time matrix whose row/column 0
+/// is the current pose.
+///
+///  * sgcp: open-path SOP from the current pose, precedence (i, j) whenever s_i - s_j > rho,
+///    minimising travel time; solved in-process by sop::SolveSop (an end node with zero cost from
+///    every cluster turns the SOP's fixed end into an open path).
+///  * value-greedy: highest s_i first (ties: the nearer from the current pose).
+///  * scalarization: greedily the highest s_i / cost from the previous stop.
+///  * two-stage (ApexNav): only clusters with s_i >= two_stage_value_threshold (all of them when
+///    none qualifies), in a distance-optimal open tour.
+///  * geometric (FUEL): distance-optimal open tour over all clusters, no semantics.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "airhunt/core/clock.hpp"
+#include "airhunt/core/options.hpp"
+#include "airhunt/core/status.hpp"
+#include "airhunt/sop/solver.hpp"
+
+namespace airhunt::planning {
+
+enum class TourStrategy { kSgcp, kValueGreedy, kScalarization, kTwoStage, kGeometric };
+
+/// "sgcp", "value-greedy", "scalarization", "two-stage", "geometric".
+[[nodiscard]] const char* TourStrategyName(TourStrategy strategy);
+/// Inverse of TourStrategyName; kInvalidArgument naming the valid names otherwise.
+[[nodiscard]] Result<TourStrategy> ParseTourStrategy(std::string_view name);
+
+struct TourOptions {
+  /// rho: value gap that injects a precedence (paper default 0.15).
+  double rho = 0.15;
+  /// SOP time budget on the injected clock [s]. 4 ms keeps the whole global tour within the 5 ms
+  /// target at 40 clusters.
+  double sop_time_budget_s = 0.004;
+  /// SOP iteration cap (always applies; it makes runs on a simulated clock, which does not advance
+  /// while planning, bounded and deterministic).
+  std::int64_t sop_max_iterations = 4000;
+  /// Instances with at most this many nodes (clusters + 2) go to the exact DP first. 12: the DP's
+  /// worst case (no precedence, geometric strategy) stays ~1 ms.
+  int sop_exact_max_nodes = 12;
+  std::uint64_t sop_seed = 1;
+
+  [[nodiscard]] std::string Validate() const;
+};
+void VisitFields(FieldVisitor& v, TourOptions& o);
+
+struct TourProblem {
+  /// s_i of the clusters (index i = 0..n-1).
+  std::vector<double> values;
+  /// (n+1) x (n+1) row-major travel times [s]: index 0 is the current pose, i+1 is cluster i.
+  std::vector<double> costs_s;
+  [[nodiscard]] int num_clusters() const { return static_cast<int>(values.size()); }
+  [[nodiscard]] double cost(int from, int to) const {
+    return costs_s[static_cast<std::size_t>(from) * (values.size() + 1) + to];
+  }
+};
+
+struct TourResult {
+  Status status;                 ///< invalid_argument for a malformed problem or options
+  std::vector<int> order;        ///< cluster indices in visiting order (a subset for two-stage)
+  double cost_s = 0.0;           ///< travel time along the order from the current pose
+  /// Precedence pairs (cluster indices, before -> after) the strategy enforced (sgcp only).
+  std::vector<std::pair<int, int>> precedences;
+  bool sop_used = false;
+  sop::SopStatus sop_status = sop::SopStatus::kTimeLimitWithoutSolution;
+  sop::SopAlgorithm sop_algorithm = sop::SopAlgorithm::kNone;
+  bool sop_proven_optimal = false;
+  std::string message;
+};
+
+/// The precedence set P = {(i, j) | s_i - s_j > rho}.
+[[nodiscard]] std::vector<std::pair<int, int>> ValueGapPrecedences(const std::vector<double>& values, double rho);
+
+/// Travel time along `order` from the current pose (index 0).
+[[nodiscard]] double TourCost(const TourProblem& problem, const std::vector<int>& order);
+
+/// Orders the clusters of `problem` with `strategy`. `clock` bounds the SOP time budget.
+[[nodiscard]] TourResult PlanTour(TourStrategy strategy, const TourProblem& problem, const TourOptions& options,
+                                  double two_stage_value_threshold, const Clock& clock);
+
+}  // namespace airhunt::planning

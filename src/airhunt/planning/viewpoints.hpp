@@ -1,0 +1,67 @@
+#pragma once
+/// @file
+/// Viewpoint generation for a frontier cluster (paper §V-B, after RACER / FUEL): candidates on
+/// horizontal rings around the centroid, kept when safely free, yaw facing the centroid, ranked by
+/// the semantic information gain S(u) = sum of v(c) over the cluster's frontier voxels that lie in
+/// the camera's field of view and range and are not occluded by an occupied voxel.
+///
+/// Cost: a gain needs one ray cast per evaluated voxel, so large clusters are evaluated on an
+/// evenly strided subset of at most max_gain_samples voxels and the sum is scaled back up by the
+/// stride (the ranking of candidates, which is all the gain decides, is preserved in expectation).
+
+#include <string>
+#include <vector>
+
+#include "airhunt/core/geometry.hpp"
+#include "airhunt/core/options.hpp"
+#include "airhunt/map/occupancy_map.hpp"
+#include "airhunt/planning/frontier_clusters.hpp"
+
+namespace airhunt::planning {
+
+struct ViewpointOptions {
+  /// Ring radii around the centroid [m]. 3-7 m: inside the 10 m LiDAR / camera range with margin.
+  std::vector<double> ring_radii_m = {3.0, 5.0, 7.0};
+  /// Angular step between candidates on a ring [rad] (30 deg: 12 per ring).
+  double angular_step_rad = kPi / 6.0;
+  /// Candidate heights relative to the centroid [m].
+  std::vector<double> height_offsets_m = {0.0, 2.0};
+  /// Drone radius for the safely-free test [m]: the candidate's voxel is observed free and no
+  /// occupied voxel lies within this radius.
+  double drone_radius_m = 0.3;
+  /// Candidates must lie inside this box (the flight volume) [m].
+  std::vector<double> flight_volume_min_m = {-375.0, -375.0, 0.5};
+  std::vector<double> flight_volume_max_m = {375.0, 375.0, 60.0};
+  /// Camera field of view and range used for the gain (the project's 90 x 60 deg camera). The
+  /// camera is level (pitch 0): yaw is the only planned rotation.
+  double hfov_rad = kPi / 2.0;
+  double vfov_rad = kPi / 3.0;
+  double max_range_m = 10.0;
+  /// Gain evaluated on at most this many voxels per cluster (strided), see the file comment.
+  int max_gain_samples = 48;
+  /// Viewpoints kept per cluster (best first); the local refinement chooses among them.
+  int max_viewpoints = 5;
+  /// Kept viewpoints must reach this fraction of the prime viewpoint's gain.
+  double min_gain_fraction = 0.5;
+  /// A viewpoint seeing nothing is no viewpoint: gains must exceed this.
+  double min_gain = 1e-6;
+
+  [[nodiscard]] std::string Validate() const;
+};
+void VisitFields(FieldVisitor& v, ViewpointOptions& o);
+
+/// Regenerates `cluster->viewpoints` (best first) and `cluster->dormant` (no valid viewpoint).
+/// Uses cluster->cells and cluster->cell_values. Requires options.Validate() == "".
+void GenerateViewpoints(const map::OccupancyMap& occupancy, const ViewpointOptions& options,
+                        FrontierCluster* cluster);
+
+/// Recomputes every viewpoint's gain from its visible_cells and the cluster's current cell
+/// values, and re-sorts them best first (after a value-map change; no ray casts).
+void RefreshViewpointGains(FrontierCluster* cluster, int max_gain_samples);
+
+/// True when `p_W` is a valid viewpoint position: inside `volume`, voxel observed free, no occupied
+/// voxel within `drone_radius_m`.
+[[nodiscard]] bool IsSafeViewpoint(const map::OccupancyMap& occupancy, const Vec3d& p_W, const Aabb& volume,
+                                   double drone_radius_m);
+
+}  // namespace airhunt::planning
