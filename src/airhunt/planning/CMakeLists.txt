@@ -10,5 +10,11 @@ airhunt_module(NAME planning
     trajectory_optimizer.cpp
     trajectory_planner.cpp
     yaw_planner.cpp
-  DEPS airhunt::core airhunt::map
+    frontier_clusters.cpp
+    viewpoints.cpp
+    tour_costs.cpp
+    tour_strategies.cpp
+    local_refinement.cpp
+    exploration_planner.cpp
+  DEPS airhunt::core airhunt::map airhunt::sop
   PRIVATE_LIBS NLopt::nlopt fmt::fmt)

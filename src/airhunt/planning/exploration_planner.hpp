@@ -110,6 +110,7 @@ class ExplorationPlanner {
   TourCostCache cost_cache_;
   std::uint64_t seen_occupancy_update_ = 0;
   std::size_t dormant_cursor_ = 0;
+  double last_update_ms_ = 0.0;
 };
 
 }  // namespace airhunt::planning

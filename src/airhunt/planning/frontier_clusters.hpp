@@ -64,6 +64,7 @@ struct FrontierCluster {
   /// cached tour costs know when to refresh.
   std::uint64_t viewpoint_version = 0;
   bool viewpoints_stale = true;     ///< viewpoints must be (re)generated
+  bool gains_stale = false;         ///< cell values changed: viewpoint gains need a refresh
 };
 
 struct ClusterOptions {
@@ -126,7 +127,6 @@ class FrontierClusterer {
               const map::ValueMap& values, ClusterUpdateResult* result);
   void AddCluster(std::vector<map::VoxelKey> cells, const map::VoxelKey& seed, const map::ValueMap& values,
                   ClusterUpdateResult* result);
-  void RemoveClusterAt(std::size_t index, std::vector<map::VoxelKey>* freed, ClusterUpdateResult* result);
 
   ClusterOptions options_;
   std::vector<FrontierCluster> clusters_;

@@ -3,13 +3,14 @@
 /// Travel-time costs between viewpoints (paper eq. cost): C(u_i, u_j) = max(d(p_i, p_j) / v_max,
 /// |theta_i - theta_j| / omega_max), with d the collision-free path length.
 ///
-/// d: a pair whose straight segment is safe (no occupied voxel within the drone radius; unknown
-/// space counts as free, as exploration does) gets the straight distance, which is exactly what A*
-/// would find after line-of-sight shortening, at a fraction of the cost. Other pairs closer than
-/// astar_max_distance_m run A* (path_search.hpp) on the inflated map; farther pairs, and pairs
-/// whose A* fails, get the straight distance times detour_factor (an estimate: A* across a whole
-/// outdoor scene would cost tens of milliseconds, and a far cluster's exact path matters little
-/// to the order because replanning recomputes it once it is near).
+/// d: a pair closer than astar_max_distance_m whose straight segment is safe (no occupied voxel
+/// within the drone radius; unknown space counts as free, as exploration does) gets the straight
+/// distance, which is what A* finds after line-of-sight shortening, at a fraction of the cost; a
+/// blocked near pair runs A* (path_search.hpp) on the inflated map, and gets the straight distance
+/// times detour_factor when A* fails within its budget. Pairs farther apart get the straight
+/// distance unchecked: checking (let alone searching) a 100 m segment costs ~0.1-10 ms, which
+/// hundreds of pairs cannot afford at 10 Hz, outdoor long-range paths are close to straight, and
+/// the estimate of a far pair is replaced by a checked one once the drone is near.
 ///
 /// TourCostCache keeps the symmetric cluster-to-cluster costs keyed by cluster id and the
 /// cluster's viewpoint_version, so only pairs involving a changed cluster are recomputed.
@@ -33,7 +34,7 @@ struct CostOptions {
   double drone_radius_m = 0.3;    ///< inflation of the straight-segment check and of A*
   /// Pairs farther apart than this skip A* (see the file comment) [m].
   double astar_max_distance_m = 20.0;
-  /// Path length estimate for blocked pairs without an A* path: straight distance times this.
+  /// Path length estimate for blocked near pairs without an A* path: straight distance times this.
   double detour_factor = 1.5;
   /// A* settings (unknown-space policy, budget); 5000 expansions bound one call to ~1 ms.
   PathSearchOptions path_search = [] {
@@ -52,7 +53,7 @@ struct PathCost {
   double length_m = 0.0;    ///< d used
   bool straight = false;    ///< straight segment was safe
   bool astar = false;       ///< A* found the path
-  bool estimated = false;   ///< detour estimate (far, or A* failed)
+  bool estimated = false;   ///< unchecked far pair, or detour estimate after a failed A*
 };
 
 /// C(a, b) on `occupancy`. `clock` (may be null) only feeds A*'s time budget.

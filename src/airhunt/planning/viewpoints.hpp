@@ -43,21 +43,26 @@ struct ViewpointOptions {
   int max_viewpoints = 5;
   /// Kept viewpoints must reach this fraction of the prime viewpoint's gain.
   double min_gain_fraction = 0.5;
-  /// A viewpoint seeing nothing is no viewpoint: gains must exceed this.
-  double min_gain = 1e-6;
+  /// Added to every visible voxel's value in the gain. Before the first VLM answer all values are
+  /// 0 and a pure value sum would make every cluster dormant; with a small floor the gain degrades
+  /// to FUEL's visible-voxel count there, while 0.05 is too small to outweigh a value difference
+  /// the VLM reports (a 0.1 gap on one voxel beats the floor on two). A viewpoint must see at
+  /// least one (sampled) frontier voxel to be valid.
+  double gain_value_floor = 0.05;
 
   [[nodiscard]] std::string Validate() const;
 };
 void VisitFields(FieldVisitor& v, ViewpointOptions& o);
 
-/// Regenerates `cluster->viewpoints` (best first) and `cluster->dormant` (no valid viewpoint).
+/// Regenerates `cluster->viewpoints` (best first) and `cluster->dormant` (no valid viewpoint: no
+/// safe candidate sees a voxel of the cluster).
 /// Uses cluster->cells and cluster->cell_values. Requires options.Validate() == "".
 void GenerateViewpoints(const map::OccupancyMap& occupancy, const ViewpointOptions& options,
                         FrontierCluster* cluster);
 
 /// Recomputes every viewpoint's gain from its visible_cells and the cluster's current cell
 /// values, and re-sorts them best first (after a value-map change; no ray casts).
-void RefreshViewpointGains(FrontierCluster* cluster, int max_gain_samples);
+void RefreshViewpointGains(FrontierCluster* cluster, const ViewpointOptions& options);
 
 /// True when `p_W` is a valid viewpoint position: inside `volume`, voxel observed free, no occupied
 /// voxel within `drone_radius_m`.

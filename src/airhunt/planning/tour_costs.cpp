@@ -1,0 +1,100 @@
+#include "airhunt/planning/tour_costs.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "airhunt/planning/map_adapters.hpp"
+
+namespace airhunt::planning {
+
+std::string CostOptions::Validate() const {
+  if (!(v_max_mps > 0.0) || !std::isfinite(v_max_mps)) return fmt::format("v_max_mps = {}: must be finite and > 0", v_max_mps);
+  if (!(omega_max_radps > 0.0) || !std::isfinite(omega_max_radps)) {
+    return fmt::format("omega_max_radps = {}: must be finite and > 0", omega_max_radps);
+  }
+  if (!(drone_radius_m >= 0.0) || !std::isfinite(drone_radius_m)) {
+    return fmt::format("drone_radius_m = {}: must be finite and >= 0", drone_radius_m);
+  }
+  if (!(astar_max_distance_m >= 0.0) || !std::isfinite(astar_max_distance_m)) {
+    return fmt::format("astar_max_distance_m = {}: must be finite and >= 0", astar_max_distance_m);
+  }
+  if (!(detour_factor >= 1.0) || !std::isfinite(detour_factor)) {
+    return fmt::format("detour_factor = {}: must be finite and >= 1", detour_factor);
+  }
+  if (const std::string why = path_search.Validate(); !why.empty()) return "path_search: " + why;
+  return "";
+}
+
+void VisitFields(FieldVisitor& v, CostOptions& o) {
+  v.Field("v_max_mps", &o.v_max_mps, "v_max of the travel-time cost [m/s]");
+  v.Field("omega_max_radps", &o.omega_max_radps, "omega_max of the travel-time cost [rad/s]");
+  v.Field("drone_radius_m", &o.drone_radius_m, "inflation radius of segment checks and A* [m]");
+  v.Field("astar_max_distance_m", &o.astar_max_distance_m, "pairs farther apart use the straight distance unchecked [m]");
+  v.Field("detour_factor", &o.detour_factor, "length estimate of blocked pairs without an A* path (x straight)");
+  v.Section("path_search", &o.path_search, "A* settings");
+}
+
+double StraightLineCost(const PoseYaw& a, const PoseYaw& b, double v_max_mps, double omega_max_radps) {
+  return std::max((a.p_W - b.p_W).norm() / v_max_mps, AngleDistance(a.yaw_rad, b.yaw_rad) / omega_max_radps);
+}
+
+PathCost ViewpointCost(const map::OccupancyMap& occupancy, const PoseYaw& a, const PoseYaw& b,
+                       const CostOptions& options, const Clock* clock) {
+  PathCost out;
+  const double straight_m = (a.p_W - b.p_W).norm();
+  out.length_m = straight_m;
+  if (straight_m > options.astar_max_distance_m) {
+    out.estimated = true;
+  } else if (occupancy.IsSegmentSafe(a.p_W, b.p_W, options.drone_radius_m, /*unknown_is_unsafe=*/false)) {
+    out.straight = true;
+  } else {
+    Aabb box;
+    box.Extend(a.p_W);
+    box.Extend(b.p_W);
+    const Vec3d margin = Vec3d::Constant(options.path_search.search_margin_m + options.path_search.resolution_m);
+    box = Aabb(box.min - margin, box.max + margin);
+    const OccupancyMapView view(occupancy, options.drone_radius_m, box);
+    SimClock still;
+    const PathSearchResult r = SearchPath(view, a.p_W, b.p_W, options.path_search, clock != nullptr ? *clock : still);
+    if (r.ok()) {
+      out.astar = true;
+      out.length_m = r.length_m;
+    } else {
+      out.estimated = true;
+      out.length_m = straight_m * options.detour_factor;
+    }
+  }
+  out.time_s = std::max(out.length_m / options.v_max_mps, AngleDistance(a.yaw_rad, b.yaw_rad) / options.omega_max_radps);
+  return out;
+}
+
+PathCost TourCostCache::Get(std::uint64_t id_a, std::uint64_t version_a, const PoseYaw& pose_a, std::uint64_t id_b,
+                            std::uint64_t version_b, const PoseYaw& pose_b, const map::OccupancyMap& occupancy,
+                            const CostOptions& options, const Clock* clock, int* computed) {
+  // Symmetric: store under (smaller id, larger id).
+  if (id_a > id_b) {
+    std::swap(id_a, id_b);
+    std::swap(version_a, version_b);
+  }
+  auto [it, inserted] = entries_.try_emplace({id_a, id_b});
+  Entry& e = it->second;
+  if (inserted || e.version_a != version_a || e.version_b != version_b) {
+    e.version_a = version_a;
+    e.version_b = version_b;
+    e.cost = ViewpointCost(occupancy, pose_a, pose_b, options, clock);
+    if (computed != nullptr) ++*computed;
+  }
+  return e.cost;
+}
+
+void TourCostCache::Prune(const std::vector<std::uint64_t>& live_ids) {
+  for (auto it = entries_.begin(); it != entries_.end();) {
+    const bool live = std::binary_search(live_ids.begin(), live_ids.end(), it->first.first) &&
+                      std::binary_search(live_ids.begin(), live_ids.end(), it->first.second);
+    it = live ? std::next(it) : entries_.erase(it);
+  }
+}
+
+}  // namespace airhunt::planning
