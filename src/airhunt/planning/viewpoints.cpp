@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "airhunt/map/voxel_traversal.hpp"
+
 namespace airhunt::planning {
 namespace {
 
@@ -15,6 +17,21 @@ int GainStride(std::size_t num_cells, int max_gain_samples) {
 
 bool FiniteNonEmpty(const std::vector<double>& v) {
   return !v.empty() && std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+// True when a voxel strictly between the viewpoint and the frontier voxel (both in voxel units)
+// hides it: an occupied one, or an unknown one when `unknown_occludes`.
+bool Occluded(map::OccupancyReader* reader, const Vec3d& from_v, const Vec3d& to_v, bool unknown_occludes) {
+  const map::VoxelKey start{static_cast<std::int32_t>(std::floor(from_v.x())), static_cast<std::int32_t>(std::floor(from_v.y())),
+                            static_cast<std::int32_t>(std::floor(from_v.z()))};
+  bool hidden = false;
+  map::TraverseSegment(from_v, to_v, /*include_end=*/false, [&](const map::VoxelKey& k, double) {
+    if (k == start) return true;
+    const map::VoxelState st = reader->State(k);
+    hidden = st == map::VoxelState::kOccupied || (unknown_occludes && st == map::VoxelState::kUnknown);
+    return !hidden;
+  });
+  return hidden;
 }
 
 void SortBestFirst(std::vector<Viewpoint>* vps) {
@@ -68,6 +85,7 @@ void VisitFields(FieldVisitor& v, ViewpointOptions& o) {
   v.Field("hfov_rad", &o.hfov_rad, "camera horizontal field of view for the gain [rad]");
   v.Field("vfov_rad", &o.vfov_rad, "camera vertical field of view for the gain [rad]");
   v.Field("max_range_m", &o.max_range_m, "camera range for the gain [m]");
+  v.Field("unknown_occludes", &o.unknown_occludes, "unknown voxels hide the frontier voxels behind them");
   v.Field("max_gain_samples", &o.max_gain_samples, "gain evaluated on at most this many (strided) voxels");
   v.Field("max_viewpoints", &o.max_viewpoints, "viewpoints kept per cluster, best first");
   v.Field("min_gain_fraction", &o.min_gain_fraction, "kept viewpoints reach this fraction of the prime gain");
@@ -97,6 +115,7 @@ void GenerateViewpoints(const map::OccupancyMap& occupancy, const ViewpointOptio
   }
   const double half_h = 0.5 * options.hfov_rad;
   const double half_v = 0.5 * options.vfov_rad;
+  map::OccupancyReader reader(occupancy);
   const int steps = std::max(1, static_cast<int>(std::floor(2.0 * kPi / options.angular_step_rad + 1e-9)));
   std::vector<Viewpoint> candidates;
   for (double dz : options.height_offsets_m) {
@@ -116,9 +135,9 @@ void GenerateViewpoints(const map::OccupancyMap& occupancy, const ViewpointOptio
           const double horizontal = std::hypot(d.x(), d.y());
           if (AngleDistance(std::atan2(d.y(), d.x()), vp.pose_W.yaw_rad) > half_h) continue;
           if (std::abs(std::atan2(d.z(), horizontal)) > half_v) continue;
-          // Occluded when an occupied voxel lies between the viewpoint and the frontier voxel (the
-          // frontier voxel itself is free, so any hit within the distance blocks the view).
-          if (occupancy.CastRay(p, d, dist).hit) continue;
+          if (Occluded(&reader, p * g.inv_resolution(), sample_p[k] * g.inv_resolution(), options.unknown_occludes)) {
+            continue;
+          }
           gain += c.cell_values[sample_index[k]] + options.gain_value_floor;
           vp.visible_cells.push_back(sample_index[k]);
         }

@@ -3,7 +3,8 @@
 /// Viewpoint generation for a frontier cluster (paper §V-B, after RACER / FUEL): candidates on
 /// horizontal rings around the centroid, kept when safely free, yaw facing the centroid, ranked by
 /// the semantic information gain S(u) = sum of v(c) over the cluster's frontier voxels that lie in
-/// the camera's field of view and range and are not occluded by an occupied voxel.
+/// the camera's field of view and range and are not occluded (by an occupied voxel, and by default
+/// also by an unknown one, see ViewpointOptions::unknown_occludes).
 ///
 /// Cost: a gain needs one ray cast per evaluated voxel, so large clusters are evaluated on an
 /// evenly strided subset of at most max_gain_samples voxels and the sum is scaled back up by the
@@ -37,6 +38,12 @@ struct ViewpointOptions {
   double hfov_rad = kPi / 2.0;
   double vfov_rad = kPi / 3.0;
   double max_range_m = 10.0;
+  /// Whether unknown voxels between the viewpoint and a frontier voxel hide it. The paper names
+  /// occupied voxels only; FUEL's implementation also stops at unknown ones, and so do we by
+  /// default: an unobserved voxel is not known to be transparent, and without this the far side
+  /// of a frontier shell (seen "through" the unknown region it wraps) would count as visible, so
+  /// every side of a cluster would score alike.
+  bool unknown_occludes = true;
   /// Gain evaluated on at most this many voxels per cluster (strided), see the file comment.
   int max_gain_samples = 48;
   /// Viewpoints kept per cluster (best first); the local refinement chooses among them.

@@ -1,0 +1,242 @@
+#include "airhunt/planning/exploration_planner.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "exploration_scene.hpp"
+
+namespace airhunt::planning {
+namespace {
+
+using testing::MakeSlab;
+using testing::Scene;
+
+ExplorationOptions OptionsFor(const Scene& s, TourStrategy strategy) {
+  ExplorationOptions o;
+  o.strategy = strategy;
+  o.viewpoints.flight_volume_min_m = {s.slab_W.min.x(), s.slab_W.min.y(), s.slab_W.min.z() + 0.5};
+  o.viewpoints.flight_volume_max_m = {s.slab_W.max.x(), s.slab_W.max.y(), s.slab_W.max.z() - 0.5};
+  return o;
+}
+
+PoseYaw Pose(double x, double y, double z, double yaw = 0.0) {
+  PoseYaw p;
+  p.p_W = Vec3d(x, y, z);
+  p.yaw_rad = yaw;
+  return p;
+}
+
+std::uint64_t IdNear(const ExplorationPlanner& planner, const Vec3d& p) {
+  for (const FrontierCluster& c : planner.clusters()) {
+    if ((c.centroid_W - p).norm() < 1.0) return c.id;
+  }
+  return 0;
+}
+
+// Two low-value pockets east of the start and one high-value pocket far west.
+Scene FarHighValueScene() {
+  Scene s = MakeSlab(Vec3d(-32, -8, 0), Vec3d(24, 8, 7));
+  s.AddPocket(Vec3d(8, 0, 3.5), 2.0);
+  s.AddPocket(Vec3d(16, 0, 3.5), 2.0);
+  s.AddPocket(Vec3d(-24, 0, 3.5), 2.0);
+  s.UpdateFrontiers();
+  s.Paint(Vec3d(-24, 0, 3.5), kPi, 5.0, 9.0, 0.9);
+  return s;
+}
+
+TEST(ExplorationOptions, ValidateNamesTheSection) {
+  EXPECT_EQ(ExplorationOptions{}.Validate(), "");
+  ExplorationOptions o;
+  o.tour.rho = -1.0;
+  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("tour: rho = -1"));
+  EXPECT_THROW(ExplorationPlanner{o}, std::invalid_argument);
+  o = ExplorationOptions{};
+  o.viewpoints.max_viewpoints = 0;
+  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("viewpoints: max_viewpoints = 0"));
+}
+
+TEST(ExplorationOptions, LoadsFromYaml) {
+  ExplorationOptions o;
+  const Status st = LoadOptionsFromYaml(
+      "strategy: two-stage\n"
+      "two_stage_value_threshold: 0.7\n"
+      "tour:\n  rho: 0.3\n"
+      "costs:\n  v_max_mps: 3.0\n  path_search:\n    max_expansions: 100\n",
+      "test.yaml", &o);
+  ASSERT_TRUE(st.ok()) << st.ToString();
+  EXPECT_EQ(o.strategy, TourStrategy::kTwoStage);
+  EXPECT_DOUBLE_EQ(o.two_stage_value_threshold, 0.7);
+  EXPECT_DOUBLE_EQ(o.tour.rho, 0.3);
+  EXPECT_DOUBLE_EQ(o.costs.v_max_mps, 3.0);
+  EXPECT_EQ(o.costs.path_search.max_expansions, 100);
+  const Status bad = LoadOptionsFromYaml("strategy: greedy\n", "test.yaml", &o);
+  EXPECT_FALSE(bad.ok());
+  EXPECT_THAT(bad.message(), ::testing::HasSubstr("value-greedy"));
+  const Status unknown = LoadOptionsFromYaml("tour:\n  roh: 0.1\n", "test.yaml", &o);
+  EXPECT_FALSE(unknown.ok());
+  EXPECT_THAT(unknown.message(), ::testing::HasSubstr("roh"));
+}
+
+TEST(ExplorationStatusName, Names) {
+  EXPECT_STREQ(ExplorationStatusName(ExplorationStatus::kOk), "ok");
+  EXPECT_STREQ(ExplorationStatusName(ExplorationStatus::kNoFrontiers), "no_frontiers");
+  EXPECT_STREQ(ExplorationStatusName(ExplorationStatus::kNoReachableViewpoint), "no_reachable_viewpoint");
+}
+
+TEST(ExplorationPlanner, NoFrontiersIsAStatus) {
+  Scene s = MakeSlab(Vec3d(-5, -5, 0), Vec3d(5, 5, 5));
+  s.UpdateFrontiers();
+  ExplorationPlanner dut(OptionsFor(s, TourStrategy::kSgcp));
+  (void)dut.Update(*s.occupancy, *s.frontiers, *s.values);
+  const ExplorationPlan plan = dut.Plan(Pose(0, 0, 2), *s.occupancy);
+  EXPECT_EQ(plan.status, ExplorationStatus::kNoFrontiers);
+  EXPECT_TRUE(plan.route.empty());
+}
+
+TEST(ExplorationPlanner, AllDormantIsNoReachableViewpoint) {
+  Scene s = MakeSlab(Vec3d(-10, -10, 0), Vec3d(10, 10, 8));
+  s.AddPocket(Vec3d(0, 0, 4), 2.0);
+  s.UpdateFrontiers();
+  ExplorationOptions o = OptionsFor(s, TourStrategy::kSgcp);
+  o.viewpoints.ring_radii_m = {30.0};  // every ring position outside the slab
+  ExplorationPlanner dut(o);
+  (void)dut.Update(*s.occupancy, *s.frontiers, *s.values);
+  ASSERT_EQ(dut.clusters().size(), 1u);
+  EXPECT_TRUE(dut.clusters().front().dormant);
+  const ExplorationPlan plan = dut.Plan(Pose(0, 5, 4), *s.occupancy);
+  EXPECT_EQ(plan.status, ExplorationStatus::kNoReachableViewpoint);
+  EXPECT_EQ(plan.clusters_dormant, 1);
+}
+
+TEST(ExplorationPlanner, FarHighValueClusterFirstUnderSgcpNotGeometric) {
+  Scene s = FarHighValueScene();
+  const PoseYaw start = Pose(0, 0, 3.5);
+  ExplorationPlanner sgcp(OptionsFor(s, TourStrategy::kSgcp));
+  (void)sgcp.Update(*s.occupancy, *s.frontiers, *s.values);
+  ASSERT_EQ(sgcp.clusters().size(), 3u);
+  const std::uint64_t west = IdNear(sgcp, Vec3d(-24, 0, 3.5));
+  ASSERT_NE(west, 0u);
+  SimClock clock;
+  const ExplorationPlan plan = sgcp.Plan(start, *s.occupancy, &clock);
+  ASSERT_EQ(plan.status, ExplorationStatus::kOk) << plan.message;
+  ASSERT_EQ(plan.cluster_order.size(), 3u);
+  EXPECT_EQ(plan.cluster_order.front(), west);
+  EXPECT_EQ(plan.route.size(), 3u);
+  EXPECT_LT(plan.route.front().pose_W.p_W.x(), -15.0);  // route[0] is the next goal: out west
+  // The precedences say west before both others, and the order honours them.
+  EXPECT_EQ(plan.precedences.size(), 2u);
+  for (const auto& [before, after] : plan.precedences) {
+    EXPECT_EQ(before, west);
+    const auto pos = [&](std::uint64_t id) {
+      return std::find(plan.cluster_order.begin(), plan.cluster_order.end(), id) - plan.cluster_order.begin();
+    };
+    EXPECT_LT(pos(before), pos(after));
+  }
+
+  ExplorationPlanner geometric(OptionsFor(s, TourStrategy::kGeometric));
+  (void)geometric.Update(*s.occupancy, *s.frontiers, *s.values);
+  const ExplorationPlan geo = geometric.Plan(start, *s.occupancy, &clock);
+  ASSERT_EQ(geo.status, ExplorationStatus::kOk);
+  ASSERT_EQ(geo.cluster_order.size(), 3u);
+  EXPECT_EQ(geo.cluster_order.back(), IdNear(geometric, Vec3d(-24, 0, 3.5)));
+  EXPECT_TRUE(geo.precedences.empty());
+  EXPECT_LT(geo.tour_cost_s, plan.tour_cost_s);
+}
+
+TEST(ExplorationPlanner, EqualValuesGiveTheDistanceTour) {
+  Scene s = MakeSlab(Vec3d(-32, -8, 0), Vec3d(24, 8, 7));
+  s.AddPocket(Vec3d(8, 0, 3.5), 2.0);
+  s.AddPocket(Vec3d(16, 0, 3.5), 2.0);
+  s.AddPocket(Vec3d(-24, 0, 3.5), 2.0);
+  s.UpdateFrontiers();
+  ExplorationPlanner sgcp(OptionsFor(s, TourStrategy::kSgcp));
+  ExplorationPlanner geometric(OptionsFor(s, TourStrategy::kGeometric));
+  (void)sgcp.Update(*s.occupancy, *s.frontiers, *s.values);
+  (void)geometric.Update(*s.occupancy, *s.frontiers, *s.values);
+  const ExplorationPlan a = sgcp.Plan(Pose(0, 0, 3.5), *s.occupancy);
+  const ExplorationPlan b = geometric.Plan(Pose(0, 0, 3.5), *s.occupancy);
+  ASSERT_EQ(a.status, ExplorationStatus::kOk);
+  EXPECT_TRUE(a.precedences.empty());
+  EXPECT_EQ(a.cluster_order, b.cluster_order);
+  EXPECT_DOUBLE_EQ(a.tour_cost_s, b.tour_cost_s);
+}
+
+TEST(ExplorationPlanner, IncrementalUpdateKeepsUntouchedClustersAndTheirViewpoints) {
+  Scene s = FarHighValueScene();
+  ExplorationPlanner dut(OptionsFor(s, TourStrategy::kSgcp));
+  ExplorationUpdateResult r = dut.Update(*s.occupancy, *s.frontiers, *s.values);
+  EXPECT_EQ(r.viewpoints_generated, 3);
+  const std::uint64_t west = IdNear(dut, Vec3d(-24, 0, 3.5));
+  const std::uint64_t near = IdNear(dut, Vec3d(8, 0, 3.5));
+  (void)dut.Plan(Pose(0, 0, 3.5), *s.occupancy);
+
+  // The pocket at x = 16 is fully observed: only its cluster goes; no viewpoint is regenerated.
+  s.SetBox(Vec3d(15.01, -0.99, 2.51), Vec3d(16.99, 0.99, 4.49), map::VoxelState::kFree);
+  s.UpdateFrontiers();
+  r = dut.Update(*s.occupancy, *s.frontiers, *s.values);
+  EXPECT_EQ(r.clusters.clusters_removed, 1);
+  EXPECT_EQ(r.viewpoints_generated, 0);
+  EXPECT_EQ(dut.clusters().size(), 2u);
+  EXPECT_EQ(IdNear(dut, Vec3d(-24, 0, 3.5)), west);
+  EXPECT_EQ(IdNear(dut, Vec3d(8, 0, 3.5)), near);
+  // The one cluster pair left was cached by the first plan: only the current-pose row is new.
+  const ExplorationPlan plan = dut.Plan(Pose(1, 0, 3.5), *s.occupancy);
+  ASSERT_EQ(plan.status, ExplorationStatus::kOk);
+  EXPECT_EQ(plan.costs_computed, 2);
+  EXPECT_EQ(plan.cluster_order.front(), west);
+}
+
+TEST(ExplorationPlanner, ValueUpdateReordersTheTour) {
+  // All values 0 at first: the distance tour visits the east pockets first. Then a VLM answer
+  // makes the east-most pocket valuable: it must now come first.
+  Scene s = MakeSlab(Vec3d(-32, -8, 0), Vec3d(24, 8, 7));
+  s.AddPocket(Vec3d(8, 0, 3.5), 2.0);
+  s.AddPocket(Vec3d(16, 0, 3.5), 2.0);
+  s.AddPocket(Vec3d(-24, 0, 3.5), 2.0);
+  s.UpdateFrontiers();
+  ExplorationPlanner dut(OptionsFor(s, TourStrategy::kSgcp));
+  (void)dut.Update(*s.occupancy, *s.frontiers, *s.values);
+  const PoseYaw start = Pose(0, 0, 3.5);
+  ExplorationPlan plan = dut.Plan(start, *s.occupancy);
+  ASSERT_EQ(plan.status, ExplorationStatus::kOk);
+  EXPECT_EQ(plan.cluster_order.front(), IdNear(dut, Vec3d(8, 0, 3.5)));
+
+  s.Paint(Vec3d(-24, 0, 3.5), kPi, 5.0, 9.0, 0.8);
+  const ExplorationUpdateResult r = dut.Update(*s.occupancy, *s.frontiers, *s.values);
+  EXPECT_EQ(r.clusters.clusters_removed, 1);  // drifted by 0.8 >= tau_s: regrown
+  plan = dut.Plan(start, *s.occupancy);
+  ASSERT_EQ(plan.status, ExplorationStatus::kOk);
+  EXPECT_EQ(plan.cluster_order.front(), IdNear(dut, Vec3d(-24, 0, 3.5)));
+}
+
+TEST(ExplorationPlanner, RouteHeadIsRefinedAndEveryStrategyCoversItsClusters) {
+  Scene s = FarHighValueScene();
+  for (TourStrategy strategy : {TourStrategy::kSgcp, TourStrategy::kValueGreedy, TourStrategy::kScalarization,
+                                TourStrategy::kTwoStage, TourStrategy::kGeometric}) {
+    ExplorationPlanner dut(OptionsFor(s, strategy));
+    (void)dut.Update(*s.occupancy, *s.frontiers, *s.values);
+    const ExplorationPlan plan = dut.Plan(Pose(0, 0, 3.5), *s.occupancy);
+    ASSERT_EQ(plan.status, ExplorationStatus::kOk) << TourStrategyName(strategy);
+    EXPECT_EQ(plan.strategy, strategy);
+    // two-stage keeps only the 0.9 cluster (threshold 0.5); the others visit all three.
+    EXPECT_EQ(plan.cluster_order.size(), strategy == TourStrategy::kTwoStage ? 1u : 3u) << TourStrategyName(strategy);
+    EXPECT_EQ(plan.route.size(), plan.cluster_order.size());
+    // Every route entry is one of its cluster's kept viewpoints.
+    for (std::size_t k = 0; k < plan.route.size(); ++k) {
+      const auto it = std::find_if(dut.clusters().begin(), dut.clusters().end(),
+                                   [&](const FrontierCluster& c) { return c.id == plan.cluster_order[k]; });
+      ASSERT_NE(it, dut.clusters().end());
+      const bool found = std::any_of(it->viewpoints.begin(), it->viewpoints.end(), [&](const Viewpoint& vp) {
+        return (vp.pose_W.p_W - plan.route[k].pose_W.p_W).norm() < 1e-9;
+      });
+      EXPECT_TRUE(found);
+    }
+    EXPECT_LE(plan.refined_cost_s, plan.tour_cost_s + 1e-9) << TourStrategyName(strategy);
+  }
+}
+
+}  // namespace
+}  // namespace airhunt::planning

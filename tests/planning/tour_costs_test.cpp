@@ -1,0 +1,105 @@
+#include "airhunt/planning/tour_costs.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "exploration_scene.hpp"
+
+namespace airhunt::planning {
+namespace {
+
+using testing::MakeSlab;
+
+PoseYaw At(double x, double y, double z, double yaw = 0.0) {
+  PoseYaw p;
+  p.p_W = Vec3d(x, y, z);
+  p.yaw_rad = yaw;
+  return p;
+}
+
+TEST(CostOptions, ValidateQuotesBadValues) {
+  EXPECT_EQ(CostOptions{}.Validate(), "");
+  CostOptions o;
+  o.v_max_mps = 0.0;
+  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("v_max_mps = 0"));
+  o = CostOptions{};
+  o.detour_factor = 0.5;
+  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("detour_factor = 0.5"));
+  o = CostOptions{};
+  o.path_search.max_expansions = 0;
+  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("path_search: max_expansions"));
+}
+
+TEST(ViewpointCost, FreeSegmentIsStraightDistanceOverVmax) {
+  auto s = MakeSlab(Vec3d(-10, -10, 0), Vec3d(10, 10, 6));
+  const PathCost c = ViewpointCost(*s.occupancy, At(-5, 0, 3), At(5, 0, 3), CostOptions{});
+  EXPECT_TRUE(c.straight);
+  EXPECT_NEAR(c.length_m, 10.0, 1e-9);
+  EXPECT_NEAR(c.time_s, 10.0 / 2.0, 1e-9);
+}
+
+TEST(ViewpointCost, YawTermDominatesShortHops) {
+  auto s = MakeSlab(Vec3d(-10, -10, 0), Vec3d(10, 10, 6));
+  const PathCost c = ViewpointCost(*s.occupancy, At(0, 0, 3, 0.0), At(1, 0, 3, kPi), CostOptions{});
+  EXPECT_NEAR(c.time_s, kPi / 0.9, 1e-9);
+  EXPECT_NEAR(StraightLineCost(At(0, 0, 3, 0.0), At(1, 0, 3, kPi), 2.0, 0.9), kPi / 0.9, 1e-9);
+}
+
+TEST(ViewpointCost, WallBetweenRunsAStarAroundIt) {
+  auto s = MakeSlab(Vec3d(-10, -10, 0), Vec3d(10, 10, 6));
+  // A wall at x = 0 from y = -3 to 3, higher and deeper than the search box: the path goes round
+  // one of its ends.
+  s.SetBox(Vec3d(-0.2, -3, -2), Vec3d(0.2, 3, 10), map::VoxelState::kOccupied);
+  const PathCost c = ViewpointCost(*s.occupancy, At(-3, 0, 3), At(3, 0, 3), CostOptions{});
+  EXPECT_FALSE(c.straight);
+  EXPECT_TRUE(c.astar);
+  EXPECT_GT(c.length_m, 2.0 * std::hypot(3.0, 3.0) - 0.3);
+  EXPECT_LT(c.length_m, 12.0);
+  EXPECT_NEAR(c.time_s, c.length_m / 2.0, 1e-9);
+}
+
+TEST(ViewpointCost, FarPairsAreEstimatedUnchecked) {
+  auto s = MakeSlab(Vec3d(-10, -10, 0), Vec3d(10, 10, 6));
+  CostOptions o;
+  o.astar_max_distance_m = 5.0;
+  s.SetBox(Vec3d(-0.2, -10, 0), Vec3d(0.2, 10, 6), map::VoxelState::kOccupied);
+  const PathCost c = ViewpointCost(*s.occupancy, At(-4, 0, 3), At(4, 0, 3), o);
+  EXPECT_TRUE(c.estimated);
+  EXPECT_NEAR(c.length_m, 8.0, 1e-9);
+}
+
+TEST(ViewpointCost, BlockedWithoutPathUsesTheDetourFactor) {
+  auto s = MakeSlab(Vec3d(-10, -10, 0), Vec3d(10, 10, 6));
+  // A closed wall across the whole slab and beyond: A* cannot go round within its box.
+  s.SetBox(Vec3d(-0.2, -20, -2), Vec3d(0.2, 20, 10), map::VoxelState::kOccupied);
+  CostOptions o;
+  o.path_search.unknown_policy = UnknownSpacePolicy::kOccupied;
+  const PathCost c = ViewpointCost(*s.occupancy, At(-3, 0, 3), At(3, 0, 3), o);
+  EXPECT_TRUE(c.estimated);
+  EXPECT_FALSE(c.astar);
+  EXPECT_NEAR(c.length_m, 6.0 * o.detour_factor, 1e-9);
+}
+
+TEST(TourCostCache, RecomputesOnlyChangedPairs) {
+  auto s = MakeSlab(Vec3d(-10, -10, 0), Vec3d(10, 10, 6));
+  TourCostCache dut;
+  int computed = 0;
+  const CostOptions o;
+  const PathCost first = dut.Get(1, 1, At(-5, 0, 3), 2, 1, At(5, 0, 3), *s.occupancy, o, nullptr, &computed);
+  EXPECT_EQ(computed, 1);
+  // Same pair, either argument order, same versions: cached.
+  const PathCost again = dut.Get(2, 1, At(5, 0, 3), 1, 1, At(-5, 0, 3), *s.occupancy, o, nullptr, &computed);
+  EXPECT_EQ(computed, 1);
+  EXPECT_DOUBLE_EQ(first.time_s, again.time_s);
+  // Cluster 2's viewpoints changed (version 2, new pose): recomputed.
+  const PathCost moved = dut.Get(1, 1, At(-5, 0, 3), 2, 2, At(1, 0, 3), *s.occupancy, o, nullptr, &computed);
+  EXPECT_EQ(computed, 2);
+  EXPECT_NEAR(moved.time_s, 3.0, 1e-9);
+  (void)dut.Get(1, 1, At(-5, 0, 3), 3, 1, At(0, 5, 3), *s.occupancy, o, nullptr, &computed);
+  EXPECT_EQ(dut.size(), 2u);
+  dut.Prune({1, 3});
+  EXPECT_EQ(dut.size(), 1u);
+}
+
+}  // namespace
+}  // namespace airhunt::planning
