@@ -191,7 +191,7 @@ TEST(ExplorationPlanner, IncrementalUpdateKeepsUntouchedClustersAndTheirViewpoin
 
 TEST(ExplorationPlanner, ValueUpdateReordersTheTour) {
   // All values 0 at first: the distance tour visits the east pockets first. Then a VLM answer
-  // makes the east-most pocket valuable: it must now come first.
+  // makes the far west pocket valuable: it must now come first.
   Scene s = MakeSlab(Vec3d(-32, -8, 0), Vec3d(24, 8, 7));
   s.AddPocket(Vec3d(8, 0, 3.5), 2.0);
   s.AddPocket(Vec3d(16, 0, 3.5), 2.0);
@@ -202,7 +202,8 @@ TEST(ExplorationPlanner, ValueUpdateReordersTheTour) {
   const PoseYaw start = Pose(0, 0, 3.5);
   ExplorationPlan plan = dut.Plan(start, *s.occupancy);
   ASSERT_EQ(plan.status, ExplorationStatus::kOk);
-  EXPECT_EQ(plan.cluster_order.front(), IdNear(dut, Vec3d(8, 0, 3.5)));
+  EXPECT_NE(plan.cluster_order.front(), IdNear(dut, Vec3d(-24, 0, 3.5)));
+  EXPECT_EQ(plan.cluster_order.back(), IdNear(dut, Vec3d(-24, 0, 3.5)));
 
   s.Paint(Vec3d(-24, 0, 3.5), kPi, 5.0, 9.0, 0.8);
   const ExplorationUpdateResult r = dut.Update(*s.occupancy, *s.frontiers, *s.values);

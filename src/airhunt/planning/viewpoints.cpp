@@ -11,8 +11,25 @@
 namespace airhunt::planning {
 namespace {
 
-int GainStride(std::size_t num_cells, int max_gain_samples) {
-  return std::max(1, static_cast<int>((num_cells + max_gain_samples - 1) / static_cast<std::size_t>(max_gain_samples)));
+// The voxels a gain is evaluated on: all of them for small clusters, else a subset chosen by a
+// hash of the voxel key, about max_gain_samples of them. Not a stride through the sorted cell list:
+// sorted keys interleave opposite faces of a frontier shell (row by row), so a stride of 2 would
+// sample one face only and every viewpoint facing the other would look blind.
+std::vector<std::uint32_t> GainSamples(const FrontierCluster& c, int max_gain_samples) {
+  std::vector<std::uint32_t> out;
+  const std::size_t n = c.cells.size();
+  const std::uint64_t keep_one_in = (n + static_cast<std::size_t>(max_gain_samples) - 1) / static_cast<std::size_t>(max_gain_samples);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (keep_one_in <= 1 || map::MixKey(map::PackIndex(c.cells[i]) * 0x9E3779B97F4A7C15ULL) % keep_one_in == 0) {
+      out.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+  return out;
+}
+
+// Sampled sums are scaled to the whole cluster.
+double GainScale(const FrontierCluster& c, std::size_t num_samples) {
+  return num_samples == 0 ? 0.0 : static_cast<double>(c.cells.size()) / static_cast<double>(num_samples);
 }
 
 bool FiniteNonEmpty(const std::vector<double>& v) {
@@ -86,7 +103,7 @@ void VisitFields(FieldVisitor& v, ViewpointOptions& o) {
   v.Field("vfov_rad", &o.vfov_rad, "camera vertical field of view for the gain [rad]");
   v.Field("max_range_m", &o.max_range_m, "camera range for the gain [m]");
   v.Field("unknown_occludes", &o.unknown_occludes, "unknown voxels hide the frontier voxels behind them");
-  v.Field("max_gain_samples", &o.max_gain_samples, "gain evaluated on at most this many (strided) voxels");
+  v.Field("max_gain_samples", &o.max_gain_samples, "gain evaluated on about this many (hash-sampled) voxels");
   v.Field("max_viewpoints", &o.max_viewpoints, "viewpoints kept per cluster, best first");
   v.Field("min_gain_fraction", &o.min_gain_fraction, "kept viewpoints reach this fraction of the prime gain");
   v.Field("gain_value_floor", &o.gain_value_floor, "added to each visible voxel's value in the gain");
@@ -105,14 +122,14 @@ void GenerateViewpoints(const map::OccupancyMap& occupancy, const ViewpointOptio
   ++c.viewpoint_version;
   const Aabb volume(Vec3d(options.flight_volume_min_m[0], options.flight_volume_min_m[1], options.flight_volume_min_m[2]),
                     Vec3d(options.flight_volume_max_m[0], options.flight_volume_max_m[1], options.flight_volume_max_m[2]));
-  const int stride = GainStride(c.cells.size(), options.max_gain_samples);
   const map::VoxelGeometry& g = occupancy.geometry();
   std::vector<Vec3d> sample_p;
   std::vector<std::uint32_t> sample_index;
-  for (std::size_t i = 0; i < c.cells.size(); i += static_cast<std::size_t>(stride)) {
+  for (std::uint32_t i : GainSamples(c, options.max_gain_samples)) {
     sample_p.push_back(g.Center(c.cells[i]));
-    sample_index.push_back(static_cast<std::uint32_t>(i));
+    sample_index.push_back(i);
   }
+  const double scale = GainScale(c, sample_index.size());
   const double half_h = 0.5 * options.hfov_rad;
   const double half_v = 0.5 * options.vfov_rad;
   map::OccupancyReader reader(occupancy);
@@ -141,7 +158,7 @@ void GenerateViewpoints(const map::OccupancyMap& occupancy, const ViewpointOptio
           gain += c.cell_values[sample_index[k]] + options.gain_value_floor;
           vp.visible_cells.push_back(sample_index[k]);
         }
-        vp.gain = gain * stride;
+        vp.gain = gain * scale;
         if (!vp.visible_cells.empty()) candidates.push_back(std::move(vp));
       }
     }
@@ -163,12 +180,12 @@ void RefreshViewpointGains(FrontierCluster* cluster, const ViewpointOptions& opt
   FrontierCluster& c = *cluster;
   c.gains_stale = false;
   if (c.viewpoints.empty()) return;
-  const int stride = GainStride(c.cells.size(), options.max_gain_samples);
+  const double scale = GainScale(c, GainSamples(c, options.max_gain_samples).size());
   const Vec3d prime_before = c.viewpoints.front().pose_W.p_W;
   for (Viewpoint& vp : c.viewpoints) {
     double gain = 0.0;
     for (std::uint32_t i : vp.visible_cells) gain += c.cell_values[i] + options.gain_value_floor;
-    vp.gain = gain * stride;
+    vp.gain = gain * scale;
   }
   SortBestFirst(&c.viewpoints);
   // A new prime viewpoint changes the tour costs of this cluster.

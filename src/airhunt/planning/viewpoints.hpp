@@ -6,9 +6,10 @@
 /// the camera's field of view and range and are not occluded (by an occupied voxel, and by default
 /// also by an unknown one, see ViewpointOptions::unknown_occludes).
 ///
-/// Cost: a gain needs one ray cast per evaluated voxel, so large clusters are evaluated on an
-/// evenly strided subset of at most max_gain_samples voxels and the sum is scaled back up by the
-/// stride (the ranking of candidates, which is all the gain decides, is preserved in expectation).
+/// Cost: a gain needs one ray walk per evaluated voxel, so large clusters are evaluated on a
+/// subset of about max_gain_samples voxels picked by a hash of their keys (spatially unbiased and
+/// deterministic) and the sum is scaled to the whole cluster (the ranking of candidates, which is
+/// all the gain decides, is preserved in expectation).
 
 #include <string>
 #include <vector>
@@ -44,7 +45,7 @@ struct ViewpointOptions {
   /// of a frontier shell (seen "through" the unknown region it wraps) would count as visible, so
   /// every side of a cluster would score alike.
   bool unknown_occludes = true;
-  /// Gain evaluated on at most this many voxels per cluster (strided), see the file comment.
+  /// Gain evaluated on about this many voxels per cluster (hash-sampled), see the file comment.
   int max_gain_samples = 48;
   /// Viewpoints kept per cluster (best first); the local refinement chooses among them.
   int max_viewpoints = 5;
