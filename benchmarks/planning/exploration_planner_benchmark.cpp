@@ -181,13 +181,14 @@ void BM_ExplorationPlan(benchmark::State& state) {
 }
 BENCHMARK(BM_ExplorationPlan)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
-// The SOP alone on the clusters' straight-line cost matrix (sgcp precedences).
+// The SOP alone on the first Arg() clusters' straight-line cost matrix (sgcp precedences).
 void BM_PlanTour_Sgcp(benchmark::State& state) {
   Outdoor& w = Scene();
   std::vector<const FrontierCluster*> active;
   for (const FrontierCluster& c : w.planner->clusters()) {
     if (!c.dormant && !c.viewpoints.empty()) active.push_back(&c);
   }
+  if (static_cast<int>(active.size()) > state.range(0)) active.resize(static_cast<std::size_t>(state.range(0)));
   const int n = static_cast<int>(active.size());
   TourProblem t;
   PoseYaw start;
@@ -209,7 +210,7 @@ void BM_PlanTour_Sgcp(benchmark::State& state) {
   state.counters["clusters"] = n;
   state.counters["precedences"] = static_cast<double>(ValueGapPrecedences(t.values, 0.15).size());
 }
-BENCHMARK(BM_PlanTour_Sgcp)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlanTour_Sgcp)->Arg(20)->Arg(40)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 void BM_LocalRefinement(benchmark::State& state) {
   Rng rng = RngStreams(9).Stream("refine");

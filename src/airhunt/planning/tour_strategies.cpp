@@ -78,6 +78,10 @@ void SolveOpenPath(const TourProblem& problem, const std::vector<int>& subset,
   so.max_iterations = options.sop_max_iterations;
   so.seed = options.sop_seed;
   so.exact_max_nodes = options.sop_exact_max_nodes;
+  // No bounded exact phase after the heuristic on large instances: on a simulated clock (which does
+  // not advance while planning) nothing would bound it but its memory cap.
+  so.exact_time_fraction = 0.0;
+  so.heuristic.beam_max_width = options.sop_beam_max_width;
   Result<sop::SopResult> r = sop::SolveSop(*sp, so, clock);
   out->sop_used = true;
   if (!r.ok()) {
@@ -122,6 +126,7 @@ std::string TourOptions::Validate() const {
     return fmt::format("sop_time_budget_s = {}: must be finite and >= 0", sop_time_budget_s);
   }
   if (sop_max_iterations < 1) return fmt::format("sop_max_iterations = {}: must be >= 1", sop_max_iterations);
+  if (sop_beam_max_width < 0) return fmt::format("sop_beam_max_width = {}: must be >= 0", sop_beam_max_width);
   if (sop_exact_max_nodes < 0 || sop_exact_max_nodes > 20) {
     return fmt::format("sop_exact_max_nodes = {}: must be in [0, 20]", sop_exact_max_nodes);
   }
@@ -133,6 +138,7 @@ void VisitFields(FieldVisitor& v, TourOptions& o) {
   v.Field("sop_time_budget_s", &o.sop_time_budget_s, "SOP time budget [s] on the injected clock");
   v.Field("sop_max_iterations", &o.sop_max_iterations, "SOP heuristic iteration cap (>= 1)");
   v.Field("sop_exact_max_nodes", &o.sop_exact_max_nodes, "SOP instances up to this size try the exact DP first");
+  v.Field("sop_beam_max_width", &o.sop_beam_max_width, "widest beam construction of the SOP heuristic (0 = off)");
   v.Field("sop_seed", &o.sop_seed, "SOP heuristic seed");
 }
 

@@ -39,9 +39,16 @@ struct TourOptions {
   /// SOP time budget on the injected clock [s]. 4 ms keeps the whole global tour within the 5 ms
   /// target at 40 clusters.
   double sop_time_budget_s = 0.004;
-  /// SOP iteration cap (always applies; it makes runs on a simulated clock, which does not advance
-  /// while planning, bounded and deterministic).
-  std::int64_t sop_max_iterations = 4000;
+  /// SOP iteration cap (always applies; with a simulated clock, which does not advance while
+  /// planning, it alone bounds the solve, keeping runs deterministic and fast). One ILS iteration at
+  /// 40-70 clusters costs ~0.05-0.2 ms on this machine, so 50 iterations fit the time budget too;
+  /// on a random 67-cluster instance with 847 precedences the cost after 50 iterations was within
+  /// 0.5 % of the cost after 4000 (which took 280 ms).
+  std::int64_t sop_max_iterations = 50;
+  /// Widest restricted-DP (beam) construction of the SOP heuristic; 0 = off (default). On that
+  /// instance width 64 found a 2.5 % cheaper order but cost ~17 ms by itself, three times the
+  /// global-tour budget, and it is bounded by nothing but its width on a simulated clock.
+  int sop_beam_max_width = 0;
   /// Instances with at most this many nodes (clusters + 2) go to the exact DP first. 12: the DP's
   /// worst case (no precedence, geometric strategy) stays ~1 ms.
   int sop_exact_max_nodes = 12;
