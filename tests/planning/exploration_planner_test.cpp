@@ -111,6 +111,34 @@ TEST(ExplorationPlanner, AllDormantIsNoReachableViewpoint) {
   EXPECT_EQ(plan.clusters_dormant, 1);
 }
 
+TEST(ExplorationPlanner, DormantClusterIsRetriedAfterTheMapChanges) {
+  Scene s = MakeSlab(Vec3d(-10, -10, 0), Vec3d(10, 10, 8));
+  // Obstacles on every ring position (r = 3 m) around the pocket: the cluster starts dormant.
+  s.SetBox(Vec3d(-4.5, -4.5, 0.01), Vec3d(4.5, 4.5, 7.99), map::VoxelState::kOccupied);
+  s.SetBox(Vec3d(-2.4, -2.4, 0.01), Vec3d(2.4, 2.4, 7.99), map::VoxelState::kFree);
+  s.AddPocket(Vec3d(0, 0, 4), 2.0);
+  s.UpdateFrontiers();
+  ExplorationOptions o = OptionsFor(s, TourStrategy::kSgcp);
+  o.viewpoints.ring_radii_m = {3.0};
+  ExplorationPlanner dut(o);
+  (void)dut.Update(*s.occupancy, *s.frontiers, *s.values);
+  ASSERT_EQ(dut.clusters().size(), 1u);
+  const std::uint64_t id = dut.clusters().front().id;
+  EXPECT_TRUE(dut.clusters().front().dormant);
+
+  // The obstacles turn out to be free space (the pocket stays unknown): same cluster, now awake.
+  s.SetBox(Vec3d(-4.5, -4.5, 0.01), Vec3d(4.5, 4.5, 7.99), map::VoxelState::kFree);
+  s.AddPocket(Vec3d(0, 0, 4), 2.0);
+  s.UpdateFrontiers();
+  const ExplorationUpdateResult r = dut.Update(*s.occupancy, *s.frontiers, *s.values);
+  EXPECT_EQ(r.clusters.clusters_removed, 0);
+  EXPECT_EQ(r.viewpoints_generated, 1);
+  ASSERT_EQ(dut.clusters().size(), 1u);
+  EXPECT_EQ(dut.clusters().front().id, id);
+  EXPECT_FALSE(dut.clusters().front().dormant);
+  EXPECT_EQ(dut.Plan(Pose(0, 5, 4), *s.occupancy).status, ExplorationStatus::kOk);
+}
+
 TEST(ExplorationPlanner, FarHighValueClusterFirstUnderSgcpNotGeometric) {
   Scene s = FarHighValueScene();
   const PoseYaw start = Pose(0, 0, 3.5);

@@ -76,9 +76,12 @@ ExplorationUpdateResult ExplorationPlanner::Update(const map::OccupancyMap& occu
   ExplorationUpdateResult out;
   out.clusters = clusterer_.Update(frontiers, values, clock);
   std::vector<FrontierCluster>& clusters = clusterer_.mutable_clusters();
-  for (FrontierCluster& c : clusters) {
+  std::vector<bool> fresh(clusters.size(), false);
+  for (std::size_t i = 0; i < clusters.size(); ++i) {
+    FrontierCluster& c = clusters[i];
     if (c.viewpoints_stale) {
       GenerateViewpoints(occupancy, options_.viewpoints, &c);
+      fresh[i] = true;
       ++out.viewpoints_generated;
     } else if (c.gains_stale) {
       RefreshViewpointGains(&c, options_.viewpoints);
@@ -89,8 +92,9 @@ ExplorationUpdateResult ExplorationPlanner::Update(const map::OccupancyMap& occu
   if (occupancy.update_counter() != seen_occupancy_update_ && !clusters.empty()) {
     int retried = 0;
     for (std::size_t n = 0; n < clusters.size() && retried < options_.dormant_retries_per_update; ++n) {
-      FrontierCluster& c = clusters[(dormant_cursor_ + n) % clusters.size()];
-      if (!c.dormant) continue;
+      const std::size_t i = (dormant_cursor_ + n) % clusters.size();
+      FrontierCluster& c = clusters[i];
+      if (!c.dormant || fresh[i]) continue;
       GenerateViewpoints(occupancy, options_.viewpoints, &c);
       ++out.viewpoints_generated;
       ++retried;
