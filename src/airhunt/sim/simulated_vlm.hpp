@@ -1,0 +1,138 @@
+#pragma once
+/// @file
+/// A simulated vision-language model (reasoning::VlmBackend, non-blocking): Answer() returns at
+/// once with receive_time_s = send time + a drawn latency and a raw JSON reply in the
+/// answer_parser schema, so the dispatcher treats it exactly like a real model.
+///
+/// What it may know: the instruction text, and for each request image only what the image
+/// shows — its per-pixel class and instance labels, and for an instance seen in the image its
+/// appearance (category, colour, type) from an AppearanceTable. It never sees positions, the
+/// episode's target id, or anything outside the request.
+///
+///  - Task 0: the instruction's category, then its catalogue look-alikes, then the affinity
+///    table's related categories, truncated to K.
+///  - Task 1: per keyframe, v = surface term + object term + noise, clamped to [0, 1]:
+///    the surface term is the affinity of the target category with each surface class weighted by
+///    that class's share of the labelled non-sky pixels (surfaces the instruction names count at
+///    `named_surface_affinity`, the others are scaled by `unnamed_surface_factor`); the object
+///    term adds `related_object_bonus` x affinity for related objects in view, and an instance
+///    of the target category in view lifts v to at least `target_in_view_value`.
+///  - Task 2: every candidate is judged by what its box shows (the instance with the most pixels
+///    in the box): a match (category and the attributes named), an attribute near-miss (right
+///    category, wrong colour/type), a look-alike (a catalogue or surface look-alike), or other.
+///    A present match is picked with probability `p_correct`; a near-miss or look-alike fools it
+///    with its own rate; otherwise the answer is "none", with a small false-positive rate.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "airhunt/core/options.hpp"
+#include "airhunt/core/rng.hpp"
+#include "airhunt/core/status.hpp"
+#include "airhunt/reasoning/vlm_backend.hpp"
+#include "airhunt/world/scene.hpp"
+
+namespace airhunt::sim {
+
+/// How an object instance looks in an image (what a person could tell from the pixels).
+struct Appearance {
+  std::string category;  ///< catalogue name
+  std::string colour;
+  std::string type;      ///< "" when the category has no types
+};
+
+/// Appearance per instance id (instances absent from it look like their class label only).
+using AppearanceTable = std::map<std::uint32_t, Appearance>;
+
+/// The appearance of every object of a scene, by instance id.
+[[nodiscard]] AppearanceTable BuildAppearanceTable(const world::Scene& scene);
+
+/// Written affinity between target categories and their surroundings (data/affinity/affinity.yaml):
+/// how likely an image of a surface class, or one showing an object category, is to contain the
+/// target. Every catalogue category has an entry.
+struct AffinityTable {
+  double default_surface_affinity = 0.05;
+  /// surface[category][surface class] in [0, 1].
+  std::vector<std::vector<double>> surface;
+  /// related[category] = (other category name, affinity in [0, 1]), most related first.
+  std::vector<std::vector<std::pair<std::string, double>>> related;
+
+  [[nodiscard]] double SurfaceAffinity(int category, world::SurfaceClass surface_class) const;
+};
+
+/// Parses the YAML text; errors (kParseError / kInvalidArgument) name the source, the line and
+/// the bad key or value, and a catalogue category without an entry is an error.
+[[nodiscard]] Result<AffinityTable> ParseAffinityTable(const std::string& yaml_text, const std::string& source_name);
+[[nodiscard]] Result<AffinityTable> LoadAffinityTableFile(const std::string& path);
+
+struct LatencyModel {
+  double median_s = 3.5;     ///< median of the log-normal body
+  double log_sigma = 0.12;   ///< sigma of log(latency)
+  double tail_probability = 0.05;  ///< chance of a slow answer (network instability)
+  double tail_min_s = 6.0;   ///< a slow answer is uniform in [tail_min_s, tail_max_s]
+  double tail_max_s = 10.0;
+  double max_s = 10.0;       ///< hard cap (the paper: "sometimes up to 10 s")
+
+  [[nodiscard]] std::string Validate() const;
+};
+void VisitFields(FieldVisitor& v, LatencyModel& o);
+
+/// Defaults are close to the paper's measurements (§VI: Task 1 ≈ 3-4 s, Task 2 ≈ 4-5 s, up to
+/// 10 s); Task 0 is text only (~1.5 s). Accuracy rates are ours.
+struct SimulatedVlmOptions {
+  LatencyModel task0_latency{1.5, 0.2, 0.02, 3.0, 6.0, 10.0};
+  LatencyModel task1_latency{3.5, 0.1, 0.05, 6.0, 10.0, 10.0};
+  LatencyModel task2_latency{4.5, 0.08, 0.05, 6.5, 10.0, 10.0};
+
+  /// Task 1: standard deviation of the Gaussian noise added to every value.
+  double value_noise_stddev = 0.08;
+  double named_surface_affinity = 0.95;
+  double unnamed_surface_factor = 0.6;
+  double related_object_bonus = 0.15;
+  double target_in_view_value = 0.9;
+  /// Fewer labelled pixels of an instance than this and the model does not notice it.
+  int min_object_pixels = 4;
+  /// Value of an image without labels or with only sky (nothing to judge).
+  double no_evidence_value = 0.2;
+
+  /// Task 2: probability of picking a true match when one is among the candidates.
+  double p_correct = 0.9;
+  /// Probability, per candidate, that a look-alike / an attribute near-miss is taken for the target.
+  double p_fooled_by_lookalike = 0.25;
+  double p_fooled_by_near_miss = 0.2;
+  /// Probability of naming an unrelated candidate when nothing matches.
+  double p_false_positive = 0.02;
+
+  [[nodiscard]] std::string Validate() const;
+};
+void VisitFields(FieldVisitor& v, SimulatedVlmOptions& o);
+
+class SimulatedVlm final : public reasoning::VlmBackend {
+ public:
+  /// Throws std::invalid_argument when options.Validate() fails or the affinity table does not
+  /// cover the catalogue.
+  SimulatedVlm(SimulatedVlmOptions options, std::uint64_t seed, AppearanceTable appearance, AffinityTable affinity);
+
+  [[nodiscard]] std::string Name() const override;
+  [[nodiscard]] bool IsBlocking() const override { return false; }
+  /// Deterministic for the seed and the sequence of requests. An instruction ParseInstruction
+  /// cannot read gives kInvalidArgument (as a server's 400 would).
+  reasoning::BackendReply Answer(const reasoning::VlmRequest& request, double send_time_s,
+                                 std::stop_token stop) override;
+
+  /// The noise-free Task-1 value of one image for an instruction (for calibration and tests).
+  [[nodiscard]] Result<double> ExpectedValue(const std::string& instruction, const reasoning::Image& image) const;
+
+  [[nodiscard]] const SimulatedVlmOptions& options() const { return options_; }
+
+ private:
+  SimulatedVlmOptions options_;
+  std::uint64_t seed_;
+  std::uint64_t request_count_ = 0;
+  AppearanceTable appearance_;
+  AffinityTable affinity_;
+};
+
+}  // namespace airhunt::sim
