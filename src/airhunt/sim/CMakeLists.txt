@@ -1,4 +1,5 @@
 airhunt_module(NAME sim
   SOURCES camera.cpp lidar.cpp dynamics.cpp collision.cpp episode.cpp
-  DEPS airhunt::core airhunt::world
-  PRIVATE_LIBS fmt::fmt)
+    detector.cpp instruction.cpp simulated_vlm.cpp
+  DEPS airhunt::core airhunt::world airhunt::perception airhunt::reasoning
+  PRIVATE_LIBS fmt::fmt yaml-cpp nlohmann_json::nlohmann_json)

@@ -1,0 +1,478 @@
+#include "airhunt/sim/simulated_vlm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "airhunt/sim/instruction.hpp"
+#include "airhunt/world/catalog.hpp"
+
+namespace airhunt::sim {
+namespace {
+
+std::string Where(const std::string& source, const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  if (mark.line < 0) return source;
+  return fmt::format("{}:{}", source, mark.line + 1);
+}
+
+Result<double> ReadAffinity(const std::string& source, const YAML::Node& node, const std::string& what) {
+  double value = 0.0;
+  try {
+    value = node.as<double>();
+  } catch (const YAML::Exception&) {
+    return InvalidArgument(fmt::format("{}: {}: '{}' is not a number", Where(source, node), what,
+                                       node.IsScalar() ? node.Scalar() : std::string("<not a scalar>")));
+  }
+  if (!(value >= 0.0 && value <= 1.0)) {
+    return InvalidArgument(fmt::format("{}: {}: {} is outside [0, 1]", Where(source, node), what, value));
+  }
+  return value;
+}
+
+std::string ProbabilityError(const char* name, double p) {
+  if (p >= 0.0 && p <= 1.0) return "";
+  return fmt::format("{} = {}: must be in [0, 1]", name, p);
+}
+
+struct CategoryCounts {
+  std::vector<std::size_t> surface;             // pixels per surface class
+  std::size_t surface_total = 0;
+  std::map<std::uint32_t, std::size_t> instances;  // object instance -> pixels
+  std::map<int, std::size_t> object_classes;       // object category (from the class label) -> pixels
+};
+
+CategoryCounts CountLabels(const reasoning::PixelLabels& labels, std::size_t begin_row, std::size_t end_row,
+                           std::size_t begin_col, std::size_t end_col, std::size_t width) {
+  CategoryCounts c;
+  c.surface.assign(world::kSurfaceClassCount, 0);
+  for (std::size_t v = begin_row; v < end_row; ++v) {
+    for (std::size_t u = begin_col; u < end_col; ++u) {
+      const std::size_t i = v * width + u;
+      if (i >= labels.class_ids.size()) continue;
+      const std::uint32_t cls = labels.class_ids[i];
+      if (cls == 0) continue;  // sky
+      if (cls < static_cast<std::uint32_t>(world::kSurfaceClassCount)) {
+        ++c.surface[cls];
+        ++c.surface_total;
+      } else if (cls >= world::kObjectLabelBase) {
+        const int category = world::CategoryOfLabel(static_cast<world::Label>(std::min<std::uint32_t>(cls, 0xFFFF)));
+        if (category >= 0 && category < world::CategoryCount()) ++c.object_classes[category];
+      }
+      const std::uint32_t instance = i < labels.instance_ids.size() ? labels.instance_ids[i] : 0;
+      if (instance != 0 && cls >= world::kObjectLabelBase) ++c.instances[instance];
+    }
+  }
+  return c;
+}
+
+bool IsLookAlike(int a, int b) {
+  for (std::string_view name : world::CategoryInfoOf(a).confusable_with) {
+    if (!name.empty() && world::CategoryFromName(name) == b) return true;
+  }
+  for (std::string_view name : world::CategoryInfoOf(b).confusable_with) {
+    if (!name.empty() && world::CategoryFromName(name) == a) return true;
+  }
+  return false;
+}
+
+double DrawLatency(const LatencyModel& m, Rng& rng) {
+  double latency = rng.Bernoulli(m.tail_probability) ? rng.Uniform(m.tail_min_s, m.tail_max_s)
+                                                     : m.median_s * std::exp(m.log_sigma * rng.Normal());
+  return std::clamp(latency, 0.05, m.max_s);
+}
+
+}  // namespace
+
+AppearanceTable BuildAppearanceTable(const world::Scene& scene) {
+  AppearanceTable table;
+  for (const world::SceneObject& o : scene.objects) {
+    table[o.instance_id] = Appearance{std::string(world::CategoryInfoOf(o.category).name), o.colour, o.type};
+  }
+  return table;
+}
+
+double AffinityTable::SurfaceAffinity(int category, world::SurfaceClass surface_class) const {
+  const auto c = static_cast<std::size_t>(category);
+  const auto s = static_cast<std::size_t>(surface_class);
+  if (c >= surface.size() || s >= surface[c].size()) return default_surface_affinity;
+  return surface[c][s];
+}
+
+Result<AffinityTable> ParseAffinityTable(const std::string& yaml_text, const std::string& source_name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    return ParseError(fmt::format("{}:{}: {}", source_name, e.mark.line + 1, e.msg));
+  }
+  if (!root.IsMap()) return ParseError(fmt::format("{}: expected a mapping at the top level", source_name));
+  AffinityTable table;
+  std::vector<bool> covered(static_cast<std::size_t>(world::CategoryCount()), false);
+  for (const auto& top : root) {
+    const std::string key = top.first.as<std::string>();
+    if (key == "default_surface_affinity") {
+      Result<double> v = ReadAffinity(source_name, top.second, key);
+      if (!v.ok()) return v.status();
+      table.default_surface_affinity = *v;
+    } else if (key != "categories") {
+      return InvalidArgument(fmt::format("{}: unknown key '{}' (expected default_surface_affinity, categories)",
+                                         Where(source_name, top.first), key));
+    }
+  }
+  const auto n = static_cast<std::size_t>(world::CategoryCount());
+  table.surface.assign(n, std::vector<double>(world::kSurfaceClassCount, table.default_surface_affinity));
+  table.related.assign(n, {});
+  const YAML::Node categories = root["categories"];
+  if (!categories || !categories.IsMap()) {
+    return InvalidArgument(fmt::format("{}: missing mapping 'categories'", source_name));
+  }
+  for (const auto& entry : categories) {
+    const std::string name = entry.first.as<std::string>();
+    const std::optional<int> category = world::CategoryFromName(name);
+    if (!category) {
+      return InvalidArgument(fmt::format("{}: unknown category '{}'", Where(source_name, entry.first), name));
+    }
+    const auto c = static_cast<std::size_t>(*category);
+    if (covered[c]) return InvalidArgument(fmt::format("{}: category '{}' listed twice", Where(source_name, entry.first), name));
+    covered[c] = true;
+    if (!entry.second.IsMap()) {
+      return InvalidArgument(fmt::format("{}: category '{}': expected a mapping", Where(source_name, entry.second), name));
+    }
+    for (const auto& field : entry.second) {
+      const std::string fkey = field.first.as<std::string>();
+      if (fkey == "surfaces") {
+        if (!field.second.IsMap()) {
+          return InvalidArgument(fmt::format("{}: {}.surfaces: expected a mapping", Where(source_name, field.second), name));
+        }
+        for (const auto& s : field.second) {
+          const std::string sname = s.first.as<std::string>();
+          const std::optional<world::SurfaceClass> cls = world::SurfaceClassFromName(sname);
+          if (!cls) {
+            return InvalidArgument(fmt::format("{}: {}.surfaces: unknown surface class '{}'", Where(source_name, s.first),
+                                               name, sname));
+          }
+          Result<double> v = ReadAffinity(source_name, s.second, name + ".surfaces." + sname);
+          if (!v.ok()) return v.status();
+          table.surface[c][static_cast<std::size_t>(*cls)] = *v;
+        }
+      } else if (fkey == "related") {
+        if (!field.second.IsMap()) {
+          return InvalidArgument(fmt::format("{}: {}.related: expected a mapping", Where(source_name, field.second), name));
+        }
+        for (const auto& r : field.second) {
+          const std::string rname = r.first.as<std::string>();
+          if (!world::CategoryFromName(rname)) {
+            return InvalidArgument(fmt::format("{}: {}.related: unknown category '{}'", Where(source_name, r.first), name,
+                                               rname));
+          }
+          Result<double> v = ReadAffinity(source_name, r.second, name + ".related." + rname);
+          if (!v.ok()) return v.status();
+          table.related[c].emplace_back(rname, *v);
+        }
+        std::stable_sort(table.related[c].begin(), table.related[c].end(),
+                         [](const auto& a, const auto& b) { return a.second > b.second; });
+      } else {
+        return InvalidArgument(fmt::format("{}: {}: unknown key '{}' (expected surfaces, related)",
+                                           Where(source_name, field.first), name, fkey));
+      }
+    }
+  }
+  for (std::size_t c = 0; c < n; ++c) {
+    if (!covered[c]) {
+      return InvalidArgument(fmt::format("{}: category '{}' has no entry (every catalogue category needs one)",
+                                         source_name, world::CategoryInfoOf(static_cast<int>(c)).name));
+    }
+  }
+  return table;
+}
+
+Result<AffinityTable> LoadAffinityTableFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return NotFound(fmt::format("affinity table '{}': cannot open the file", path));
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseAffinityTable(text.str(), path);
+}
+
+std::string LatencyModel::Validate() const {
+  if (!(median_s > 0.0) || !std::isfinite(median_s)) return fmt::format("median_s = {}: must be finite and > 0", median_s);
+  if (!(log_sigma >= 0.0) || !std::isfinite(log_sigma)) return fmt::format("log_sigma = {}: must be finite and >= 0", log_sigma);
+  if (std::string why = ProbabilityError("tail_probability", tail_probability); !why.empty()) return why;
+  if (!(tail_min_s > 0.0 && tail_max_s >= tail_min_s)) {
+    return fmt::format("tail_min_s, tail_max_s = {}, {}: need 0 < tail_min_s <= tail_max_s", tail_min_s, tail_max_s);
+  }
+  if (!(max_s >= median_s)) return fmt::format("max_s = {}: must be >= median_s = {}", max_s, median_s);
+  return "";
+}
+
+void VisitFields(FieldVisitor& v, LatencyModel& o) {
+  v.Field("median_s", &o.median_s, "median latency of the log-normal body [s]");
+  v.Field("log_sigma", &o.log_sigma, "sigma of log(latency)");
+  v.Field("tail_probability", &o.tail_probability, "chance of a slow answer");
+  v.Field("tail_min_s", &o.tail_min_s, "slow answers are uniform in [tail_min_s, tail_max_s] [s]");
+  v.Field("tail_max_s", &o.tail_max_s, "upper end of slow answers [s]");
+  v.Field("max_s", &o.max_s, "hard cap on any latency [s]");
+}
+
+std::string SimulatedVlmOptions::Validate() const {
+  for (auto [name, m] : {std::pair{"task0_latency", &task0_latency}, std::pair{"task1_latency", &task1_latency},
+                         std::pair{"task2_latency", &task2_latency}}) {
+    if (std::string why = m->Validate(); !why.empty()) return std::string(name) + "." + why;
+  }
+  if (!(value_noise_stddev >= 0.0) || !std::isfinite(value_noise_stddev)) {
+    return fmt::format("value_noise_stddev = {}: must be finite and >= 0", value_noise_stddev);
+  }
+  for (auto [name, p] : {std::pair{"named_surface_affinity", named_surface_affinity},
+                         std::pair{"unnamed_surface_factor", unnamed_surface_factor},
+                         std::pair{"related_object_bonus", related_object_bonus},
+                         std::pair{"target_in_view_value", target_in_view_value},
+                         std::pair{"no_evidence_value", no_evidence_value}, std::pair{"p_correct", p_correct},
+                         std::pair{"p_fooled_by_lookalike", p_fooled_by_lookalike},
+                         std::pair{"p_fooled_by_near_miss", p_fooled_by_near_miss},
+                         std::pair{"p_false_positive", p_false_positive}}) {
+    if (std::string why = ProbabilityError(name, p); !why.empty()) return why;
+  }
+  if (min_object_pixels < 1) return fmt::format("min_object_pixels = {}: must be >= 1", min_object_pixels);
+  return "";
+}
+
+void VisitFields(FieldVisitor& v, SimulatedVlmOptions& o) {
+  v.Section("task0_latency", &o.task0_latency, "Task 0 latency model");
+  v.Section("task1_latency", &o.task1_latency, "Task 1 latency model");
+  v.Section("task2_latency", &o.task2_latency, "Task 2 latency model");
+  v.Field("value_noise_stddev", &o.value_noise_stddev, "Task 1: Gaussian noise on every value");
+  v.Field("named_surface_affinity", &o.named_surface_affinity, "Task 1: affinity of a surface the instruction names");
+  v.Field("unnamed_surface_factor", &o.unnamed_surface_factor,
+          "Task 1: other surfaces' affinity is scaled by this when the instruction names surfaces");
+  v.Field("related_object_bonus", &o.related_object_bonus, "Task 1: bonus x affinity per related object in view");
+  v.Field("target_in_view_value", &o.target_in_view_value, "Task 1: least value of an image showing the target category");
+  v.Field("min_object_pixels", &o.min_object_pixels, "instances with fewer pixels go unnoticed");
+  v.Field("no_evidence_value", &o.no_evidence_value, "Task 1: value of an image without labels or ground");
+  v.Field("p_correct", &o.p_correct, "Task 2: probability of picking a true match that is present");
+  v.Field("p_fooled_by_lookalike", &o.p_fooled_by_lookalike, "Task 2: per look-alike candidate");
+  v.Field("p_fooled_by_near_miss", &o.p_fooled_by_near_miss, "Task 2: per colour/type near-miss candidate");
+  v.Field("p_false_positive", &o.p_false_positive, "Task 2: naming an unrelated candidate when nothing matches");
+}
+
+SimulatedVlm::SimulatedVlm(SimulatedVlmOptions options, std::uint64_t seed, AppearanceTable appearance,
+                           AffinityTable affinity)
+    : options_(std::move(options)), seed_(seed), appearance_(std::move(appearance)), affinity_(std::move(affinity)) {
+  if (std::string why = options_.Validate(); !why.empty()) throw std::invalid_argument("SimulatedVlmOptions: " + why);
+  if (affinity_.surface.size() != static_cast<std::size_t>(world::CategoryCount()) ||
+      affinity_.related.size() != affinity_.surface.size()) {
+    throw std::invalid_argument(fmt::format("SimulatedVlm: the affinity table covers {} categories, the catalogue has {}",
+                                            affinity_.surface.size(), world::CategoryCount()));
+  }
+}
+
+std::string SimulatedVlm::Name() const { return fmt::format("simulated(seed={})", seed_); }
+
+namespace {
+
+struct Judged {
+  enum Kind { kMatch, kNearMiss, kLookAlike, kOther } kind = kOther;
+  int keyframe = 0;
+  std::int64_t id = 0;
+  double score = 0.0;
+  std::string shows;  // what the box shows, for the reason text
+};
+
+}  // namespace
+
+Result<double> SimulatedVlm::ExpectedValue(const std::string& instruction, const reasoning::Image& image) const {
+  Result<ParsedInstruction> parsed = ParseInstruction(instruction);
+  if (!parsed.ok()) return parsed.status();
+  if (!image.labels || image.width <= 0 || image.height <= 0) return options_.no_evidence_value;
+  const CategoryCounts counts = CountLabels(*image.labels, 0, static_cast<std::size_t>(image.height), 0,
+                                            static_cast<std::size_t>(image.width), static_cast<std::size_t>(image.width));
+  const int target = parsed->category;
+  double value = options_.no_evidence_value;
+  if (counts.surface_total > 0) {
+    value = 0.0;
+    for (int s = 1; s < world::kSurfaceClassCount; ++s) {
+      if (counts.surface[static_cast<std::size_t>(s)] == 0) continue;
+      const auto cls = static_cast<world::SurfaceClass>(s);
+      double a = affinity_.SurfaceAffinity(target, cls);
+      if (!parsed->surroundings.empty()) {
+        const bool named = std::find(parsed->surroundings.begin(), parsed->surroundings.end(), cls) != parsed->surroundings.end();
+        a = named ? std::max(a, options_.named_surface_affinity) : a * options_.unnamed_surface_factor;
+      }
+      value += a * static_cast<double>(counts.surface[static_cast<std::size_t>(s)]) / static_cast<double>(counts.surface_total);
+    }
+  }
+  // Objects in view: related categories add evidence, the target category itself is strong evidence.
+  double bonus = 0.0;
+  bool target_seen = false;
+  for (const auto& [instance, pixels] : counts.instances) {
+    if (static_cast<int>(pixels) < options_.min_object_pixels) continue;
+    auto it = appearance_.find(instance);
+    std::optional<int> category;
+    if (it != appearance_.end()) category = world::CategoryFromName(it->second.category);
+    if (!category) continue;
+    if (*category == target) {
+      target_seen = true;
+      continue;
+    }
+    for (const auto& [name, affinity] : affinity_.related[static_cast<std::size_t>(target)]) {
+      if (world::CategoryFromName(name) == *category) bonus += options_.related_object_bonus * affinity;
+    }
+  }
+  if (!target_seen) {
+    // Objects with no appearance entry still show their category through the class label.
+    for (const auto& [category, pixels] : counts.object_classes) {
+      if (category == target && static_cast<int>(pixels) >= options_.min_object_pixels) target_seen = true;
+    }
+  }
+  value = std::clamp(value + std::min(bonus, 2.0 * options_.related_object_bonus), 0.0, 1.0);
+  if (target_seen) value = std::max(value, options_.target_in_view_value);
+  return value;
+}
+
+reasoning::BackendReply SimulatedVlm::Answer(const reasoning::VlmRequest& request, double send_time_s, std::stop_token) {
+  Rng rng = RngStreams(seed_).Stream("sim.vlm", request_count_++);
+  reasoning::BackendReply reply;
+  reply.usage.attempts = 1;
+  const reasoning::VlmTask task = reasoning::TaskOf(request);
+  const LatencyModel& latency_model = task == reasoning::VlmTask::kTask0   ? options_.task0_latency
+                                      : task == reasoning::VlmTask::kTask1 ? options_.task1_latency
+                                                                           : options_.task2_latency;
+  const double latency = DrawLatency(latency_model, rng);
+  reply.usage.latency_s = latency;
+  reply.receive_time_s = send_time_s + latency;
+
+  Result<ParsedInstruction> parsed = ParseInstruction(reasoning::InstructionOf(request));
+  if (!parsed.ok()) {
+    reply.status = InvalidArgument("simulated VLM: " + parsed.status().message());
+    return reply;
+  }
+  const int target = parsed->category;
+  nlohmann::json answer;
+
+  if (const auto* r0 = std::get_if<reasoning::Task0Request>(&request)) {
+    std::vector<std::string> categories{parsed->category_name};
+    auto add = [&](std::string_view name) {
+      if (name.empty() || static_cast<int>(categories.size()) >= r0->k) return;
+      if (std::find(categories.begin(), categories.end(), name) == categories.end()) categories.emplace_back(name);
+    };
+    for (std::string_view name : world::CategoryInfoOf(target).confusable_with) add(name);
+    for (const auto& [name, affinity] : affinity_.related[static_cast<std::size_t>(target)]) add(name);
+    categories.resize(std::min<std::size_t>(categories.size(), static_cast<std::size_t>(std::max(r0->k, 1))));
+    answer["categories"] = categories;
+  } else if (const auto* r1 = std::get_if<reasoning::Task1Request>(&request)) {
+    nlohmann::json values = nlohmann::json::array();
+    for (std::size_t i = 0; i < r1->keyframes.size(); ++i) {
+      Result<double> expected = ExpectedValue(r1->instruction, r1->keyframes[i].image);
+      const double v = std::clamp(*expected + options_.value_noise_stddev * rng.Normal(), 0.0, 1.0);
+      values.push_back({{"image", i + 1}, {"value", std::round(v * 1000.0) / 1000.0}});
+    }
+    answer["values"] = values;
+  } else {
+    const auto& r2 = std::get<reasoning::Task2Request>(request);
+    std::vector<Judged> judged;
+    for (std::size_t k = 0; k < r2.keyframes.size(); ++k) {
+      const reasoning::Image& image = r2.keyframes[k].keyframe.image;
+      for (const reasoning::CandidateObject& c : r2.keyframes[k].candidates) {
+        Judged j;
+        j.keyframe = static_cast<int>(k);
+        j.id = c.id;
+        j.score = c.score;
+        j.shows = "nothing recognisable";
+        if (image.labels && image.width > 0) {
+          const auto clampi = [](double x, int hi) { return static_cast<std::size_t>(std::clamp(x, 0.0, static_cast<double>(hi))); };
+          const CategoryCounts counts =
+              CountLabels(*image.labels, clampi(std::floor(c.box.y_min), image.height), clampi(std::ceil(c.box.y_max), image.height),
+                          clampi(std::floor(c.box.x_min), image.width), clampi(std::ceil(c.box.x_max), image.width),
+                          static_cast<std::size_t>(image.width));
+          std::uint32_t best_instance = 0;
+          std::size_t best_pixels = 0;
+          for (const auto& [instance, pixels] : counts.instances) {
+            if (pixels > best_pixels) {
+              best_instance = instance;
+              best_pixels = pixels;
+            }
+          }
+          std::optional<int> shown;
+          Appearance appearance;
+          if (best_instance != 0 && static_cast<int>(best_pixels) >= options_.min_object_pixels) {
+            auto it = appearance_.find(best_instance);
+            if (it != appearance_.end()) {
+              appearance = it->second;
+              shown = world::CategoryFromName(appearance.category);
+            }
+          }
+          if (shown) {
+            j.shows = (appearance.colour.empty() ? "" : appearance.colour + " ") +
+                      (appearance.type.empty() ? "" : appearance.type + " ") + appearance.category;
+            if (*shown == target) {
+              const bool colour_ok = parsed->colour.empty() || parsed->colour == appearance.colour;
+              const bool type_ok = parsed->type.empty() || parsed->type == appearance.type;
+              j.kind = colour_ok && type_ok ? Judged::kMatch : Judged::kNearMiss;
+            } else if (IsLookAlike(*shown, target)) {
+              j.kind = Judged::kLookAlike;
+            }
+          } else {
+            // No object in the box: a surface that looks like the target (fence -> bridge, ...)?
+            std::size_t best_surface_pixels = 0;
+            for (int s = 1; s < world::kSurfaceClassCount; ++s) {
+              const std::size_t px = counts.surface[static_cast<std::size_t>(s)];
+              if (px <= best_surface_pixels) continue;
+              best_surface_pixels = px;
+              j.shows = std::string(world::NameOf(static_cast<world::SurfaceClass>(s)));
+              const std::string_view lookalike = world::InfoOf(static_cast<world::SurfaceClass>(s)).confusable_with;
+              j.kind = !lookalike.empty() && world::CategoryFromName(lookalike) == target ? Judged::kLookAlike : Judged::kOther;
+            }
+          }
+        }
+        judged.push_back(std::move(j));
+      }
+    }
+    const Judged* pick = nullptr;
+    const Judged* best_match = nullptr;
+    for (const Judged& j : judged) {
+      if (j.kind == Judged::kMatch && (best_match == nullptr || j.score > best_match->score)) best_match = &j;
+    }
+    std::string why;
+    if (best_match != nullptr && rng.Bernoulli(options_.p_correct)) {
+      pick = best_match;
+      why = "it shows a " + pick->shows + ", as the instruction asks";
+    }
+    if (pick == nullptr) {
+      for (const Judged& j : judged) {
+        const double p = j.kind == Judged::kLookAlike ? options_.p_fooled_by_lookalike
+                         : j.kind == Judged::kNearMiss ? options_.p_fooled_by_near_miss
+                                                       : 0.0;
+        if (p > 0.0 && rng.Bernoulli(p)) {
+          pick = &j;
+          why = "it looks like the " + parsed->category_name + " described";
+          break;
+        }
+      }
+    }
+    if (pick == nullptr && best_match == nullptr) {
+      std::vector<const Judged*> others;
+      for (const Judged& j : judged) {
+        if (j.kind == Judged::kOther) others.push_back(&j);
+      }
+      if (!others.empty() && rng.Bernoulli(options_.p_false_positive)) {
+        pick = others[static_cast<std::size_t>(rng.UniformInt(0, static_cast<std::int64_t>(others.size()) - 1))];
+        why = "it may be the " + parsed->category_name;
+      }
+    }
+    if (pick != nullptr) {
+      answer = {{"found", true}, {"image", pick->keyframe + 1}, {"object_id", pick->id}, {"reason", why}};
+    } else {
+      answer = {{"found", false}, {"reason", "no candidate matches '" + r2.instruction + "'"}};
+    }
+  }
+  reply.raw_text = answer.dump();
+  return reply;
+}
+
+}  // namespace airhunt::sim

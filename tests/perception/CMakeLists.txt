@@ -1,0 +1,6 @@
+airhunt_test(NAME perception_camera_frame SOURCES camera_frame_test.cpp DEPS airhunt::perception)
+airhunt_test(NAME perception_detection SOURCES detection_test.cpp DEPS airhunt::perception)
+airhunt_test(NAME perception_object_position SOURCES object_position_test.cpp DEPS airhunt::perception)
+airhunt_test(NAME perception_object_map SOURCES object_map_test.cpp DEPS airhunt::perception)
+airhunt_test(NAME perception_keyframes SOURCES keyframes_test.cpp DEPS airhunt::perception)
+airhunt_test(NAME perception_vlm_requests SOURCES vlm_requests_test.cpp DEPS airhunt::perception)

@@ -1,0 +1,407 @@
+#include "airhunt/sim/simulated_vlm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "airhunt/reasoning/answer_parser.hpp"
+#include "airhunt/reasoning/dispatcher.hpp"
+#include "airhunt/world/catalog.hpp"
+
+namespace airhunt::sim {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using world::SurfaceClass;
+
+constexpr int kW = 20;
+constexpr int kH = 10;
+
+AffinityTable LoadTable() {
+  Result<AffinityTable> table = LoadAffinityTableFile(std::string(AIRHUNT_SOURCE_DIR) + "/data/affinity/affinity.yaml");
+  if (!table.ok()) ADD_FAILURE() << table.status().ToString();
+  return table.ok() ? *table : AffinityTable{};
+}
+
+reasoning::Image Blank(SurfaceClass fill) {
+  reasoning::Image image;
+  image.width = kW;
+  image.height = kH;
+  image.rgb.assign(3 * kW * kH, 120);
+  image.labels = reasoning::PixelLabels{std::vector<std::uint32_t>(kW * kH, world::LabelOf(fill)),
+                                        std::vector<std::uint32_t>(kW * kH, 0)};
+  return image;
+}
+
+void Paint(reasoning::Image& image, int u0, int v0, int u1, int v1, std::uint32_t label, std::uint32_t instance = 0) {
+  for (int v = v0; v < v1; ++v) {
+    for (int u = u0; u < u1; ++u) {
+      image.labels->class_ids[static_cast<std::size_t>(v * kW + u)] = label;
+      image.labels->instance_ids[static_cast<std::size_t>(v * kW + u)] = instance;
+    }
+  }
+}
+
+reasoning::Task1Request Task1(const std::string& instruction, const std::vector<reasoning::Image>& images) {
+  reasoning::Task1Request r;
+  r.instruction = instruction;
+  for (std::size_t i = 0; i < images.size(); ++i) r.keyframes.push_back(reasoning::Keyframe{i + 1, 0.0, images[i]});
+  return r;
+}
+
+std::vector<double> AskTask1(SimulatedVlm& dut, const reasoning::Task1Request& r) {
+  const reasoning::BackendReply reply = dut.Answer(r, 0.0, {});
+  EXPECT_TRUE(reply.status.ok()) << reply.status.ToString();
+  Result<reasoning::Task1Answer> answer = reasoning::ParseTask1Answer(reply.raw_text, r);
+  EXPECT_TRUE(answer.ok()) << answer.status().ToString() << "\n" << reply.raw_text;
+  return answer.ok() ? answer->values : std::vector<double>{};
+}
+
+double Mean(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size()); }
+double Stddev(const std::vector<double>& v) {
+  const double m = Mean(v);
+  double s = 0.0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+// Affinity file ------------------------------------------------------------------------------
+
+TEST(AffinityTableTest, ProjectFileCoversTheCatalogue) {
+  const AffinityTable dut = LoadTable();
+  ASSERT_EQ(dut.surface.size(), static_cast<std::size_t>(world::CategoryCount()));
+  const int tent = *world::CategoryFromName("tent");
+  EXPECT_EQ(dut.SurfaceAffinity(tent, SurfaceClass::kBeach), 0.9);
+  EXPECT_EQ(dut.SurfaceAffinity(tent, SurfaceClass::kRoad), 0.05);  // the default
+  ASSERT_FALSE(dut.related[static_cast<std::size_t>(tent)].empty());
+  EXPECT_EQ(dut.related[static_cast<std::size_t>(tent)][0].first, "beach_umbrella");
+}
+
+std::string AllCategoriesYaml(const std::string& first_entry) {
+  std::string text = "categories:\n" + first_entry;
+  for (int c = 1; c < world::CategoryCount(); ++c) {
+    text += "  " + std::string(world::CategoryInfoOf(c).name) + ": {}\n";
+  }
+  return text;
+}
+
+TEST(AffinityTableTest, ErrorsNameTheLineAndTheBadValue) {
+  const std::string first(world::CategoryInfoOf(0).name);
+  Result<AffinityTable> bad_value = ParseAffinityTable(AllCategoriesYaml("  " + first + ":\n    surfaces: {road: 1.5}\n"), "a.yaml");
+  ASSERT_FALSE(bad_value.ok());
+  EXPECT_THAT(bad_value.status().message(), HasSubstr("a.yaml:3"));
+  EXPECT_THAT(bad_value.status().message(), HasSubstr("1.5 is outside [0, 1]"));
+  Result<AffinityTable> bad_surface = ParseAffinityTable(AllCategoriesYaml("  " + first + ":\n    surfaces: {raod: 0.5}\n"), "a.yaml");
+  EXPECT_THAT(bad_surface.status().message(), HasSubstr("unknown surface class 'raod'"));
+  Result<AffinityTable> bad_category = ParseAffinityTable("categories:\n  tnet: {}\n", "a.yaml");
+  EXPECT_THAT(bad_category.status().message(), HasSubstr("a.yaml:2: unknown category 'tnet'"));
+  Result<AffinityTable> missing = ParseAffinityTable("categories:\n  tent: {}\n", "a.yaml");
+  EXPECT_THAT(missing.status().message(), HasSubstr("has no entry"));
+  Result<AffinityTable> bad_key = ParseAffinityTable("categorys: {}\n", "a.yaml");
+  EXPECT_THAT(bad_key.status().message(), HasSubstr("unknown key 'categorys'"));
+  Result<AffinityTable> not_yaml = ParseAffinityTable("categories: [\n", "a.yaml");
+  EXPECT_EQ(not_yaml.status().code(), StatusCode::kParseError);
+  EXPECT_EQ(LoadAffinityTableFile("/nonexistent/affinity.yaml").status().code(), StatusCode::kNotFound);
+}
+
+// Task 1 calibration -------------------------------------------------------------------------
+
+// Keyframes a drone would take over a beach (sand, some sea and palm trees, sky on top) and over
+// a road (asphalt, sidewalk and houses). Their mixtures are drawn at random.
+std::vector<reasoning::Image> Scenery(SurfaceClass main, SurfaceClass second, SurfaceClass third, int count, Rng& rng) {
+  std::vector<reasoning::Image> images;
+  for (int i = 0; i < count; ++i) {
+    reasoning::Image image = Blank(main);
+    const int sky_rows = static_cast<int>(rng.UniformInt(0, 3));
+    Paint(image, 0, 0, kW, sky_rows, 0);
+    const int second_cols = static_cast<int>(rng.UniformInt(0, 6));
+    Paint(image, 0, sky_rows, second_cols, kH, world::LabelOf(second));
+    const int third_cols = static_cast<int>(rng.UniformInt(0, 4));
+    Paint(image, kW - third_cols, sky_rows, kW, kH, world::LabelOf(third));
+    images.push_back(std::move(image));
+  }
+  return images;
+}
+
+TEST(SimulatedVlmCalibrationTest, TentOnTheBeachScoresBeachAboveRoad) {
+  SimulatedVlm dut(SimulatedVlmOptions{}, 2024, {}, LoadTable());
+  Rng rng(3);
+  const std::vector<reasoning::Image> beach = Scenery(SurfaceClass::kBeach, SurfaceClass::kWater, SurfaceClass::kTree, 60, rng);
+  const std::vector<reasoning::Image> road = Scenery(SurfaceClass::kRoad, SurfaceClass::kSidewalk, SurfaceClass::kBuilding, 60, rng);
+  std::vector<double> beach_values, road_values;
+  for (int batch = 0; batch < 12; ++batch) {
+    const std::vector<reasoning::Image> b(beach.begin() + batch * 5, beach.begin() + batch * 5 + 5);
+    const std::vector<reasoning::Image> r(road.begin() + batch * 5, road.begin() + batch * 5 + 5);
+    for (double v : AskTask1(dut, Task1("the tent on the beach", b))) beach_values.push_back(v);
+    for (double v : AskTask1(dut, Task1("the tent on the beach", r))) road_values.push_back(v);
+  }
+  ASSERT_EQ(beach_values.size(), 60u);
+  ASSERT_EQ(road_values.size(), 60u);
+  const double beach_mean = Mean(beach_values), road_mean = Mean(road_values);
+  std::printf("calibration 'the tent on the beach': beach keyframes mean %.3f sd %.3f; road keyframes mean %.3f sd %.3f\n",
+              beach_mean, Stddev(beach_values), road_mean, Stddev(road_values));
+  RecordProperty("beach_mean", std::to_string(beach_mean));
+  RecordProperty("road_mean", std::to_string(road_mean));
+  EXPECT_GT(beach_mean, road_mean + 0.5);
+  // Sand is named (0.95), sea and trees are scaled (0.6 x 0.05, 0.6 x 0.2): beach views are 0.7-0.95.
+  EXPECT_GT(beach_mean, 0.7);
+  // Road, sidewalk and houses: 0.6 x 0.05 each = 0.03, plus noise clamped at 0.
+  EXPECT_LT(road_mean, 0.15);
+}
+
+TEST(SimulatedVlmCalibrationTest, NoiseHasTheConfiguredSpread) {
+  SimulatedVlmOptions options;
+  options.value_noise_stddev = 0.08;
+  SimulatedVlm dut(options, 7, {}, LoadTable());
+  reasoning::Image half = Blank(SurfaceClass::kBeach);
+  Paint(half, 0, 0, kW / 2, kH, world::LabelOf(SurfaceClass::kRoad));
+  const reasoning::Task1Request request = Task1("the tent on the beach", {half});
+  std::vector<double> values;
+  for (int i = 0; i < 600; ++i) values.push_back(AskTask1(dut, request).at(0));
+  // Half sand (0.95) and half road (0.6 x 0.05): 0.49.
+  const double mean = Mean(values), sd = Stddev(values);
+  std::printf("calibration noise: half beach / half road: mean %.4f sd %.4f (configured 0.08, noise-free 0.49)\n", mean, sd);
+  EXPECT_NEAR(mean, 0.49, 0.015);
+  EXPECT_NEAR(sd, 0.08, 0.01);
+  EXPECT_NEAR(*dut.ExpectedValue("the tent on the beach", half), 0.49, 1e-9);
+}
+
+TEST(SimulatedVlmCalibrationTest, WithoutNamedSurroundingsTheAffinityTableDecides) {
+  SimulatedVlmOptions options;
+  options.value_noise_stddev = 0.0;
+  SimulatedVlm dut(options, 7, {}, LoadTable());
+  EXPECT_NEAR(*dut.ExpectedValue("a tent", Blank(SurfaceClass::kForestFloor)), 0.85, 1e-9);
+  EXPECT_NEAR(*dut.ExpectedValue("a tent", Blank(SurfaceClass::kRoad)), 0.05, 1e-9);
+  reasoning::Image sky = Blank(SurfaceClass::kRoad);
+  Paint(sky, 0, 0, kW, kH, 0);
+  EXPECT_NEAR(*dut.ExpectedValue("a tent", sky), options.no_evidence_value, 1e-9);
+  reasoning::Image unlabelled = Blank(SurfaceClass::kRoad);
+  unlabelled.labels.reset();
+  EXPECT_NEAR(*dut.ExpectedValue("a tent", unlabelled), options.no_evidence_value, 1e-9);
+}
+
+TEST(SimulatedVlmCalibrationTest, ObjectsInViewRaiseTheValue) {
+  SimulatedVlmOptions options;
+  options.value_noise_stddev = 0.0;
+  AppearanceTable appearance{{3, {"tent", "orange", "dome"}}, {4, {"beach_umbrella", "red", ""}}};
+  SimulatedVlm dut(options, 7, appearance, LoadTable());
+  reasoning::Image road = Blank(SurfaceClass::kRoad);
+  reasoning::Image with_umbrella = road;
+  Paint(with_umbrella, 2, 2, 5, 5, world::LabelOfCategory(*world::CategoryFromName("beach_umbrella")), 4);
+  reasoning::Image with_tent = road;
+  Paint(with_tent, 2, 2, 5, 5, world::LabelOfCategory(*world::CategoryFromName("tent")), 3);
+  // 9 of 200 pixels are the umbrella: road term 0.05 over the other 191 + 0.15 x 0.5 bonus.
+  EXPECT_NEAR(*dut.ExpectedValue("a tent", with_umbrella), 0.05 + 0.075, 1e-9);
+  EXPECT_NEAR(*dut.ExpectedValue("a tent", with_tent), options.target_in_view_value, 1e-9);
+}
+
+// Latency -------------------------------------------------------------------------------------
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+TEST(SimulatedVlmLatencyTest, DefaultsFollowThePapersMeasurementsWithTails) {
+  SimulatedVlm dut(SimulatedVlmOptions{}, 5, {}, LoadTable());
+  const reasoning::Task0Request r0{"the tent on the beach", 3};
+  const reasoning::Task1Request r1 = Task1("the tent on the beach", {Blank(SurfaceClass::kBeach)});
+  reasoning::Task2Request r2;
+  r2.instruction = "the tent on the beach";
+  r2.keyframes.push_back(reasoning::TaskKeyframe{reasoning::Keyframe{1, 0.0, Blank(SurfaceClass::kBeach)},
+                                                 {reasoning::CandidateObject{1, "tent", {0, 0, 4, 4}, 0.9}}});
+  std::vector<double> l0, l1, l2;
+  for (int i = 0; i < 2000; ++i) {
+    const double send = 100.0 + i;
+    l0.push_back(*dut.Answer(r0, send, {}).receive_time_s - send);
+    l1.push_back(*dut.Answer(r1, send, {}).receive_time_s - send);
+    l2.push_back(*dut.Answer(r2, send, {}).receive_time_s - send);
+  }
+  const auto slow = [](const std::vector<double>& v) {
+    return static_cast<double>(std::count_if(v.begin(), v.end(), [](double x) { return x > 6.0; })) / static_cast<double>(v.size());
+  };
+  std::printf("latency medians: task0 %.2f s, task1 %.2f s, task2 %.2f s; share > 6 s: task1 %.3f, task2 %.3f; max %.2f s\n",
+              Median(l0), Median(l1), Median(l2), slow(l1), slow(l2), *std::max_element(l1.begin(), l1.end()));
+  EXPECT_NEAR(Median(l0), 1.5, 0.3);
+  EXPECT_GT(Median(l1), 3.0);
+  EXPECT_LT(Median(l1), 4.0);
+  EXPECT_GT(Median(l2), 4.0);
+  EXPECT_LT(Median(l2), 5.0);
+  EXPECT_NEAR(slow(l1), 0.05, 0.02);
+  EXPECT_NEAR(slow(l2), 0.05, 0.02);
+  for (const auto* l : {&l0, &l1, &l2}) {
+    EXPECT_LE(*std::max_element(l->begin(), l->end()), 10.0);
+    EXPECT_GT(*std::min_element(l->begin(), l->end()), 0.0);
+  }
+}
+
+// Task 0 ---------------------------------------------------------------------------------------
+
+TEST(SimulatedVlmTask0Test, TargetThenLookAlikesThenRelated) {
+  SimulatedVlm dut(SimulatedVlmOptions{}, 5, {}, LoadTable());
+  const reasoning::Task0Request request{"the orange tent on the beach", 3};
+  const reasoning::BackendReply reply = dut.Answer(request, 0.0, {});
+  Result<reasoning::Task0Answer> answer = reasoning::ParseTask0Answer(reply.raw_text, request);
+  ASSERT_TRUE(answer.ok()) << reply.raw_text;
+  // Catalogue: tent's look-alike is beach_umbrella; affinity file: then picnic_table (0.4).
+  EXPECT_THAT(answer->categories, ElementsAre("tent", "beach_umbrella", "picnic_table"));
+  const reasoning::Task0Request one{"the orange tent on the beach", 1};
+  EXPECT_THAT(reasoning::ParseTask0Answer(dut.Answer(one, 0.0, {}).raw_text, one)->categories, ElementsAre("tent"));
+}
+
+// Task 2 ---------------------------------------------------------------------------------------
+
+constexpr std::uint32_t kOrangeTent = 3, kUmbrella = 4, kGreenTent = 5, kCar = 6;
+
+AppearanceTable Appearances() {
+  return {{kOrangeTent, {"tent", "orange", "dome"}},
+          {kUmbrella, {"beach_umbrella", "orange", ""}},
+          {kGreenTent, {"tent", "green", "dome"}},
+          {kCar, {"car", "red", "sedan"}}};
+}
+
+// One keyframe over sand with the orange tent, the umbrella, the green tent and a car side by side
+// (4 columns each), a fence at the right; candidates are given by the test.
+reasoning::Image Beach() {
+  reasoning::Image image = Blank(SurfaceClass::kBeach);
+  Paint(image, 0, 4, 4, 8, world::LabelOfCategory(*world::CategoryFromName("tent")), kOrangeTent);
+  Paint(image, 4, 4, 8, 8, world::LabelOfCategory(*world::CategoryFromName("beach_umbrella")), kUmbrella);
+  Paint(image, 8, 4, 12, 8, world::LabelOfCategory(*world::CategoryFromName("tent")), kGreenTent);
+  Paint(image, 12, 4, 16, 8, world::LabelOfCategory(*world::CategoryFromName("car")), kCar);
+  Paint(image, 16, 0, 20, 10, world::LabelOf(SurfaceClass::kFence));
+  return image;
+}
+
+reasoning::CandidateObject Candidate(std::int64_t id, int column) {
+  return reasoning::CandidateObject{id, "tent", {static_cast<double>(column), 4.0, column + 4.0, 8.0}, 0.7};
+}
+
+reasoning::Task2Request Task2(const std::string& instruction, std::vector<reasoning::CandidateObject> candidates) {
+  reasoning::Task2Request r;
+  r.instruction = instruction;
+  r.keyframes.push_back(reasoning::TaskKeyframe{reasoning::Keyframe{1, 0.0, Beach()}, std::move(candidates)});
+  return r;
+}
+
+// Share of answers that pick each candidate id (0 = none), over n requests.
+std::map<std::int64_t, double> PickRates(SimulatedVlm& dut, const reasoning::Task2Request& request, int n) {
+  std::map<std::int64_t, double> rates;
+  for (int i = 0; i < n; ++i) {
+    const reasoning::BackendReply reply = dut.Answer(request, 0.0, {});
+    Result<reasoning::Task2Answer> answer = reasoning::ParseTask2Answer(reply.raw_text, request);
+    EXPECT_TRUE(answer.ok()) << reply.raw_text;
+    if (!answer.ok()) break;
+    rates[answer->found ? answer->object_id : 0] += 1.0 / n;
+  }
+  return rates;
+}
+
+TEST(SimulatedVlmTask2Test, TrueMatchIsPickedWithTheConfiguredProbability) {
+  SimulatedVlm dut(SimulatedVlmOptions{}, 9, Appearances(), LoadTable());
+  auto rates = PickRates(dut, Task2("the orange tent on the beach", {Candidate(11, 0)}), 2000);
+  EXPECT_NEAR(rates[11], 0.9, 0.02);
+  EXPECT_NEAR(rates[0], 0.1, 0.02);
+}
+
+TEST(SimulatedVlmTask2Test, LookAlikesAndNearMissesFoolItAtTheirRates) {
+  SimulatedVlm dut(SimulatedVlmOptions{}, 9, Appearances(), LoadTable());
+  auto lookalike = PickRates(dut, Task2("the orange tent on the beach", {Candidate(12, 4)}), 2000);
+  EXPECT_NEAR(lookalike[12], 0.25, 0.03);
+  auto near_miss = PickRates(dut, Task2("the orange tent on the beach", {Candidate(13, 8)}), 2000);
+  EXPECT_NEAR(near_miss[13], 0.2, 0.03);
+  auto other = PickRates(dut, Task2("the orange tent on the beach", {Candidate(14, 12)}), 2000);
+  EXPECT_NEAR(other[14], 0.02, 0.01);
+  // A fence read as a bridge (surface look-alike, no object in the box).
+  reasoning::CandidateObject fence{15, "bridge", {16, 0, 20, 10}, 0.5};
+  auto bridge = PickRates(dut, Task2("the brown bridge over the canal", {fence}), 2000);
+  EXPECT_NEAR(bridge[15], 0.25, 0.03);
+}
+
+TEST(SimulatedVlmTask2Test, WithAllCandidatesTheMatchWinsMostOften) {
+  SimulatedVlm dut(SimulatedVlmOptions{}, 9, Appearances(), LoadTable());
+  auto rates = PickRates(dut, Task2("the orange tent on the beach",
+                                    {Candidate(11, 0), Candidate(12, 4), Candidate(13, 8), Candidate(14, 12)}),
+                         2000);
+  EXPECT_GT(rates[11], 0.85);
+  EXPECT_LT(rates[12] + rates[13], 0.12);
+}
+
+TEST(SimulatedVlmTask2Test, ColourDecidesWhichTentMatches) {
+  SimulatedVlmOptions options;
+  options.p_correct = 1.0;
+  options.p_fooled_by_near_miss = 0.0;
+  options.p_fooled_by_lookalike = 0.0;
+  SimulatedVlm dut(options, 9, Appearances(), LoadTable());
+  auto green = PickRates(dut, Task2("the green tent on the beach", {Candidate(11, 0), Candidate(13, 8)}), 50);
+  EXPECT_DOUBLE_EQ(green[13], 1.0);
+  auto orange = PickRates(dut, Task2("the orange tent on the beach", {Candidate(11, 0), Candidate(13, 8)}), 50);
+  EXPECT_DOUBLE_EQ(orange[11], 1.0);
+}
+
+// Determinism, errors, dispatcher ---------------------------------------------------------------
+
+TEST(SimulatedVlmTest, SameSeedSameAnswers) {
+  SimulatedVlm a(SimulatedVlmOptions{}, 42, Appearances(), LoadTable());
+  SimulatedVlm b(SimulatedVlmOptions{}, 42, Appearances(), LoadTable());
+  SimulatedVlm c(SimulatedVlmOptions{}, 43, Appearances(), LoadTable());
+  const reasoning::Task1Request r1 = Task1("the tent on the beach", {Beach(), Blank(SurfaceClass::kRoad)});
+  const reasoning::Task2Request r2 = Task2("the orange tent", {Candidate(11, 0), Candidate(12, 4)});
+  bool differs = false;
+  for (int i = 0; i < 20; ++i) {
+    const reasoning::VlmRequest request = i % 2 == 0 ? reasoning::VlmRequest(r1) : reasoning::VlmRequest(r2);
+    const reasoning::BackendReply ra = a.Answer(request, i, {}), rb = b.Answer(request, i, {}), rc = c.Answer(request, i, {});
+    EXPECT_EQ(ra.raw_text, rb.raw_text);
+    EXPECT_EQ(*ra.receive_time_s, *rb.receive_time_s);
+    differs = differs || ra.raw_text != rc.raw_text || *ra.receive_time_s != *rc.receive_time_s;
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(SimulatedVlmTest, UnreadableInstructionIsRejectedLikeABadRequest) {
+  SimulatedVlm dut(SimulatedVlmOptions{}, 1, {}, LoadTable());
+  const reasoning::BackendReply reply = dut.Answer(reasoning::Task0Request{"fly around a bit", 3}, 2.0, {});
+  EXPECT_EQ(reply.status.code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(reply.status.message(), HasSubstr("no object category recognised"));
+  ASSERT_TRUE(reply.receive_time_s.has_value());
+  EXPECT_GT(*reply.receive_time_s, 2.0);
+}
+
+TEST(SimulatedVlmTest, BadOptionsThrow) {
+  SimulatedVlmOptions o;
+  o.p_correct = 1.2;
+  EXPECT_THAT(o.Validate(), HasSubstr("p_correct = 1.2"));
+  EXPECT_THROW(SimulatedVlm(o, 1, {}, LoadTable()), std::invalid_argument);
+  o = SimulatedVlmOptions{};
+  o.task1_latency.median_s = -1;
+  EXPECT_THAT(o.Validate(), HasSubstr("task1_latency.median_s = -1"));
+  EXPECT_THROW(SimulatedVlm(SimulatedVlmOptions{}, 1, {}, AffinityTable{}), std::invalid_argument);
+  SimulatedVlmOptions loaded;
+  ASSERT_TRUE(LoadOptionsFromYaml("p_correct: 0.7\ntask2_latency:\n  median_s: 6\n", "v.yaml", &loaded).ok());
+  EXPECT_EQ(loaded.p_correct, 0.7);
+  EXPECT_EQ(loaded.task2_latency.median_s, 6.0);
+}
+
+TEST(SimulatedVlmTest, DispatcherDeliversItsAnswersAtTheSimulatedTime) {
+  SimClock clock;
+  reasoning::VlmDispatcher dispatcher(std::make_unique<SimulatedVlm>(SimulatedVlmOptions{}, 3, Appearances(), LoadTable()),
+                                      clock, reasoning::DispatcherOptions{});
+  const reasoning::Ticket t0 = dispatcher.Submit(reasoning::Task0Request{"the orange tent on the beach", 3}, 10.0);
+  const reasoning::Ticket t1 = dispatcher.Submit(Task1("the orange tent on the beach", {Beach()}), 10.0);
+  EXPECT_TRUE(dispatcher.Poll(10.5).empty());
+  std::vector<reasoning::VlmAnswer> answers = dispatcher.Poll(30.0);
+  ASSERT_EQ(answers.size(), 2u);
+  for (const reasoning::VlmAnswer& a : answers) {
+    EXPECT_TRUE(a.ok()) << a.error.ToString();
+    EXPECT_GT(a.receive_time_s, 10.0);
+  }
+  EXPECT_TRUE(answers[0].ticket == t0 || answers[1].ticket == t0);
+  EXPECT_TRUE(answers[0].ticket == t1 || answers[1].ticket == t1);
+}
+
+}  // namespace
+}  // namespace airhunt::sim
