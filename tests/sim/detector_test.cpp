@@ -60,6 +60,14 @@ perception::CameraFrame TentFrame(int visible_columns = 10) {
   return f;
 }
 
+// Detections by value (a range-for over *dut.Detect(...) would outlive the temporary Result).
+std::vector<perception::Detection> DetectAll(SimulatedDetector& dut, const perception::CameraFrame& frame,
+                                             std::span<const std::string> categories) {
+  Result<std::vector<perception::Detection>> r = dut.Detect(frame, categories);
+  EXPECT_TRUE(r.ok()) << r.status().ToString();
+  return r.ok() ? *r : std::vector<perception::Detection>{};
+}
+
 SimulatedDetectorOptions NoErrors() {
   SimulatedDetectorOptions o;
   o.max_detection_probability = 1.0;
@@ -126,7 +134,7 @@ TEST(SimulatedDetectorTest, LookAlikeConfusionRateMatchesItsSetting) {
   const perception::CameraFrame frame = TentFrame();
   int confused = 0, total = 0;
   for (int i = 0; i < 3000; ++i) {
-    for (const perception::Detection& d : *dut.Detect(frame, {})) {
+    for (const perception::Detection& d : DetectAll(dut, frame, {})) {
       ++total;
       if (d.category == "beach_umbrella") ++confused;  // the tent's only catalogue look-alike
       else EXPECT_EQ(d.category, "tent");
@@ -147,7 +155,7 @@ TEST(SimulatedDetectorTest, SurfaceLookAlikeRatesMatchTheirSetting) {
   std::map<std::string, int> counts;
   const int n = 3000;
   for (int i = 0; i < n; ++i) {
-    for (const perception::Detection& d : *dut.Detect(frame, {})) {
+    for (const perception::Detection& d : DetectAll(dut, frame, {})) {
       ++counts[d.category];
       EXPECT_EQ(d.sim_instance_id, 0u);
     }
@@ -183,7 +191,7 @@ TEST(SimulatedDetectorTest, HallucinationRateMatchesItsSetting) {
   int hallucinated = 0;
   const int n = 3000;
   for (int i = 0; i < n; ++i) {
-    for (const perception::Detection& d : *dut.Detect(frame, wanted)) {
+    for (const perception::Detection& d : DetectAll(dut, frame, wanted)) {
       ++hallucinated;
       EXPECT_EQ(d.category, "tent");
       EXPECT_EQ(d.sim_instance_id, 0u);
@@ -276,7 +284,9 @@ TEST(ToCameraFrameTest, CopiesPixelsLabelsAndGeometry) {
       const std::optional<Vec3d> expected = image.Unproject(u, v);
       const std::optional<Vec3d> actual = dut.Unproject(u, v);
       ASSERT_EQ(expected.has_value(), actual.has_value()) << u << "," << v;
-      if (expected) EXPECT_LT((*expected - *actual).norm(), 1e-9);
+      if (expected) {
+        EXPECT_LT((*expected - *actual).norm(), 1e-9);
+      }
     }
   }
 }

@@ -174,34 +174,34 @@ Result<ParsedInstruction> ParseInstruction(std::string_view text) {
     matches.push_back(Match{found, i});
     i += found->tokens.size();
   }
-  // The target is the first object named; a type word alone ("the red sedan") names its category.
-  std::size_t target_match = std::numeric_limits<std::size_t>::max();
+  // The target is the first object named: a category, or a type word that names its category
+  // ("the red sedan"); a type followed by its category ("white gondola boat") is one mention.
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::size_t target_match = kNone;
   for (std::size_t m = 0; m < matches.size(); ++m) {
-    if (matches[m].phrase->kind == PhraseKind::kCategory) {
+    const PhraseKind kind = matches[m].phrase->kind;
+    if (kind == PhraseKind::kCategory || kind == PhraseKind::kType) {
       target_match = m;
       break;
     }
   }
-  ParsedInstruction out;
-  for (std::size_t m = 0; m < matches.size() && m <= target_match; ++m) {
-    if (matches[m].phrase->kind == PhraseKind::kType) {
-      if (target_match == std::numeric_limits<std::size_t>::max() ||
-          matches[m].phrase->category == matches[target_match].phrase->category) {
-        out.type = matches[m].phrase->value;
-        if (target_match == std::numeric_limits<std::size_t>::max()) target_match = m;
-        break;
-      }
-    }
-  }
-  if (target_match == std::numeric_limits<std::size_t>::max()) {
+  if (target_match == kNone) {
     return InvalidArgument(fmt::format(
         "instruction '{}': no object category recognised (it must name one of the catalogue's categories, "
         "e.g. car, boat, tent, trash bin; `airhunt world categories` lists them)",
         text));
   }
+  ParsedInstruction out;
   out.category = matches[target_match].phrase->category;
+  if (matches[target_match].phrase->kind == PhraseKind::kType) {
+    out.type = matches[target_match].phrase->value;
+    if (target_match + 1 < matches.size() && matches[target_match + 1].phrase->kind == PhraseKind::kCategory &&
+        matches[target_match + 1].phrase->category == out.category) {
+      ++target_match;
+    }
+  }
   out.category_name = std::string(world::CategoryInfoOf(out.category).name);
-  // Attributes belong to the target when they come before it in its own noun phrase.
+  // A colour belongs to the target when it comes before it.
   for (std::size_t m = 0; m < target_match; ++m) {
     if (matches[m].phrase->kind == PhraseKind::kColour) out.colour = matches[m].phrase->value;
   }
