@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numeric>
 
 #include <gmock/gmock.h>
@@ -152,6 +153,31 @@ TEST(SimulatedVlmCalibrationTest, TentOnTheBeachScoresBeachAboveRoad) {
   EXPECT_GT(beach_mean, 0.7);
   // Road, sidewalk and houses: 0.6 x 0.05 each = 0.03, plus noise clamped at 0.
   EXPECT_LT(road_mean, 0.15);
+}
+
+// Figures per surrounding for the report: pure views of one surface, 200 noisy answers each.
+TEST(SimulatedVlmCalibrationTest, PerSurroundingFigures) {
+  SimulatedVlm dut(SimulatedVlmOptions{}, 11, {}, LoadTable());
+  std::map<SurfaceClass, double> means;
+  for (SurfaceClass s : {SurfaceClass::kBeach, SurfaceClass::kGrass, SurfaceClass::kForestFloor, SurfaceClass::kWater,
+                         SurfaceClass::kRoad, SurfaceClass::kBuilding}) {
+    const reasoning::Task1Request request = Task1("the tent on the beach", {Blank(s), Blank(s), Blank(s), Blank(s)});
+    std::vector<double> values;
+    for (int i = 0; i < 50; ++i) {
+      for (double v : AskTask1(dut, request)) values.push_back(v);
+    }
+    means[s] = Mean(values);
+    std::printf("calibration 'the tent on the beach' over %-12s: mean %.3f sd %.3f (n = %zu)\n",
+                std::string(world::NameOf(s)).c_str(), Mean(values), Stddev(values), values.size());
+  }
+  // Named surface 0.95; grass and forest 0.6 x 0.85; water and road 0.6 x 0.05 (plus clamped noise).
+  // Beach: clamping at 1 takes ~0.013 off the 0.95 mean.
+  EXPECT_NEAR(means[SurfaceClass::kBeach], 0.94, 0.02);
+  EXPECT_NEAR(means[SurfaceClass::kGrass], 0.51, 0.02);
+  EXPECT_NEAR(means[SurfaceClass::kForestFloor], 0.51, 0.02);
+  EXPECT_GT(means[SurfaceClass::kGrass], means[SurfaceClass::kRoad] + 0.3);
+  EXPECT_LT(means[SurfaceClass::kRoad], 0.1);
+  EXPECT_LT(means[SurfaceClass::kWater], 0.1);
 }
 
 TEST(SimulatedVlmCalibrationTest, NoiseHasTheConfiguredSpread) {

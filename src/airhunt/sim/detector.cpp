@@ -191,10 +191,8 @@ Result<std::vector<perception::Detection>> SimulatedDetector::Detect(const perce
   std::vector<std::uint32_t> stack;
   for (std::size_t start = 0; start < n; ++start) {
     const std::uint32_t cls = labels.class_ids[start];
-    if (seen[start] || cls == 0 || world::IsObjectLabel(static_cast<world::Label>(std::min<std::uint32_t>(cls, 0xFFFF))) ||
-        cls >= static_cast<std::uint32_t>(world::kSurfaceClassCount)) {
-      continue;
-    }
+    // Only surface classes (below kSurfaceClassCount; object labels start at 64) can be look-alikes.
+    if (seen[start] || cls == 0 || cls >= static_cast<std::uint32_t>(world::kSurfaceClassCount)) continue;
     const std::string_view lookalike = world::InfoOf(static_cast<world::SurfaceClass>(cls)).confusable_with;
     if (lookalike.empty()) continue;
     std::vector<std::uint32_t> region;
