@@ -89,6 +89,20 @@ class ValueMap {
   [[nodiscard]] double Value(const Vec3d& p_W) const { return At(geometry_.KeyOf(p_W)).value; }
   [[nodiscard]] double Confidence(const Vec3d& p_W) const { return At(geometry_.KeyOf(p_W)).confidence; }
 
+  /// Calls fn(const VoxelKey&, const ValueVoxel&) for every observed voxel (confidence > 0), in
+  /// block creation order (the replay log snapshots the map this way).
+  template <class Fn>
+  void ForEachObserved(Fn&& fn) const {
+    for (std::size_t b = 0; b < blocks_.size(); ++b) {
+      const ValueBlock& block = blocks_.BlockAt(b);
+      for (int i = 0; i < kBlockVoxels; ++i) {
+        if (block.voxels[static_cast<std::size_t>(i)].confidence > 0.0f) {
+          fn(VoxelOf(blocks_.KeyAt(b), i), block.voxels[static_cast<std::size_t>(i)]);
+        }
+      }
+    }
+  }
+
   [[nodiscard]] const VoxelGeometry& geometry() const { return geometry_; }
   [[nodiscard]] std::size_t NumBlocks() const { return blocks_.size(); }
   [[nodiscard]] std::size_t MemoryBytes() const { return sizeof(*this) + blocks_.MemoryBytes(); }
