@@ -1,0 +1,8 @@
+# Replay: the episode log (write/read), value-map deltas, keyframe images, top-down figures and
+# the viewer's HTTP server. The browser viewer itself lives in web/ (option AIRHUNT_BUILD_VIEWER).
+find_package(ZLIB REQUIRED)
+
+airhunt_module(NAME replay
+  SOURCES codec.cpp records.cpp writer.cpp reader.cpp value_delta.cpp frame.cpp figure.cpp
+  DEPS airhunt::core airhunt::map airhunt::world airhunt::sim airhunt::reasoning nlohmann_json::nlohmann_json
+  PRIVATE_LIBS fmt::fmt ZLIB::ZLIB)

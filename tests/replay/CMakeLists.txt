@@ -1,0 +1,5 @@
+airhunt_test(NAME replay_log SOURCES replay_log_test.cpp DEPS airhunt::replay)
+airhunt_test(NAME replay_value_delta SOURCES value_delta_test.cpp DEPS airhunt::replay)
+airhunt_test(NAME replay_frame SOURCES frame_test.cpp DEPS airhunt::replay)
+airhunt_test(NAME replay_figure SOURCES figure_test.cpp DEPS airhunt::replay)
+airhunt_test(NAME replay_size_budget SOURCES size_budget_test.cpp DEPS airhunt::replay LABELS integration)
