@@ -57,6 +57,7 @@ foreach(module IN LISTS AIRHUNT_MODULES)
 endforeach()
 
 add_subdirectory(apps/airhunt)
+add_subdirectory(web)  # replay viewer page (option AIRHUNT_BUILD_VIEWER, needs npm)
 
 foreach(module IN LISTS AIRHUNT_PRESENT_MODULES)
   if(AIRHUNT_BUILD_TESTS AND EXISTS ${CMAKE_SOURCE_DIR}/tests/${module}/CMakeLists.txt)

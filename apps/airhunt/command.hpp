@@ -31,5 +31,7 @@ void AddSopCommand(CLI::App& app, Action* action);
 void AddDemoCommand(CLI::App& app, Action* action);
 void AddWorldCommand(CLI::App& app, Action* action);
 void AddVlmCommand(CLI::App& app, Action* action);
+void AddFigureCommand(CLI::App& app, Action* action);
+void AddViewCommand(CLI::App& app, Action* action);
 
 }  // namespace airhunt::app

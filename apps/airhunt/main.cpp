@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
   AddDemoCommand(app, &action);
   AddWorldCommand(app, &action);
   AddVlmCommand(app, &action);
+  AddFigureCommand(app, &action);
+  AddViewCommand(app, &action);
 
   try {
     app.parse(argc, argv);
