@@ -9,7 +9,7 @@ import { mkdirSync, writeFileSync, existsSync } from 'node:fs';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
 import { chromium } from 'playwright-core';
-import { decodePng } from './png.mjs';
+import { decodePng } from '../test-support/png.mjs';
 
 const BIN = process.env.AIRHUNT_BIN;
 const FIXTURE = process.env.AIRHUNT_REPLAY_FIXTURE;
@@ -114,7 +114,7 @@ test('the page loads a replay, renders without console errors, and the screensho
 
   // Damaged files opened in the page give a clear error, not a blank page.
   for (const [file, expected] of [['killed.replay.gz', /truncated/], ['cut.replay.gz', /truncated|broken/],
-    ['garbage.replay.gz', /first record must be the header/]]) {
+    ['garbage.replay.gz', /not a JSON object/]]) {
     await page.setInputFiles('#file', join(TMP, file));
     await page.waitForFunction(() => window.__airhunt.ready && window.__airhunt.error, null, { timeout: 20000 });
     const text = await page.locator('#error').innerText();
