@@ -163,15 +163,15 @@ Result<RgbImage> RenderTopDownFigure(const ReplayLog& log, const FigureOptions& 
       if (!inserted && v.z > it->second.z) it->second = Column{v.z, v.value_q};
     }
     const double res = log.values.empty() ? log.header.value_resolution_m : log.values.front().resolution_m;
-    const double cells = std::max(1.0, res / options.metres_per_pixel);
     for (const auto& [xy, col] : columns) {
-      const Vec2d p0 = fr.PixelOf(Vec3d(xy.first * res, (xy.second + 1) * res, 0.0));
+      // The voxel's footprint in pixels, at least one pixel (voxels smaller than a pixel).
+      const Vec2d a = fr.PixelOf(Vec3d(xy.first * res, (xy.second + 1) * res, 0.0));
+      const Vec2d b = fr.PixelOf(Vec3d((xy.first + 1) * res, xy.second * res, 0.0));
+      const int x0 = static_cast<int>(std::floor(a.x())), y0 = static_cast<int>(std::floor(a.y()));
+      const int x1 = std::max(x0 + 1, static_cast<int>(std::ceil(b.x()))), y1 = std::max(y0 + 1, static_cast<int>(std::ceil(b.y())));
       const Rgb c = ValueColour(Dequantise01(col.value_q));
-      for (int dy = 0; dy < static_cast<int>(std::ceil(cells)); ++dy) {
-        for (int dx = 0; dx < static_cast<int>(std::ceil(cells)); ++dx) {
-          Blend(&img, static_cast<int>(std::floor(p0.x())) + dx, static_cast<int>(std::floor(p0.y())) + dy, c,
-                options.value_alpha);
-        }
+      for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) Blend(&img, x, y, c, options.value_alpha);
       }
     }
   }
