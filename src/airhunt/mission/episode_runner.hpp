@@ -1,0 +1,143 @@
+#pragma once
+/// @file
+/// One episode end to end (paper §III-B, DESIGN.md §3-§4): a world, a start pose, an instruction,
+/// a method; the two pathways run under an executor until the drone stops near an object, collides,
+/// runs out of VLM queries or of simulated time. The result carries the paper's metrics.
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "airhunt/core/clock.hpp"
+#include "airhunt/core/geometry.hpp"
+#include "airhunt/core/status.hpp"
+#include "airhunt/mission/mission_config.hpp"
+#include "airhunt/world/ray_caster.hpp"
+#include "airhunt/world/scene.hpp"
+
+namespace airhunt::mission {
+
+/// The methods of the benchmark (DESIGN.md §7 names them).
+enum class Method {
+  kAirHunt,        ///< "airhunt": asynchronous dual pathway, SGCP tour
+  kRecTask1,       ///< "rec-task1": most recent frames instead of coverage keyframes for Task 1
+  kRecTask2,       ///< "rec-task2": raw frames asking "target visible within the success distance?"
+  kValueGreedy,    ///< "value-greedy": tour = highest-value cluster first
+  kScalarization,  ///< "scalarization": tour by value / cost
+  kTwoStage,       ///< "two-stage": value threshold, then shortest tour
+  kGeometric,      ///< "geometric": shortest tour, values ignored
+  kSequential,     ///< "sequential": stop-and-infer, hover while any query is in flight
+  kNaiveAsync,     ///< "naive-async": VLM answers become motions, executed late (stale frames)
+};
+[[nodiscard]] const char* MethodName(Method method);
+/// kInvalidArgument naming the bad name and listing the valid ones.
+[[nodiscard]] Result<Method> ParseMethod(std::string_view name);
+/// Every method, in the order above.
+[[nodiscard]] const std::vector<Method>& AllMethods();
+
+/// Why an episode ended (paper §VI failure analysis).
+enum class FailureReason {
+  kSuccess,      ///< stopped within the success radius of the target
+  kCollision,    ///< the drone sphere touched geometry
+  kMaxSteps,     ///< the VLM query budget ran out (or the planner gave up: nowhere left to go)
+  kWrongObject,  ///< stopped near an object that is not the target
+  kTimeout,      ///< the simulated-time limit
+};
+/// "success", "collision", "max_steps", "wrong_object", "timeout".
+[[nodiscard]] const char* FailureReasonName(FailureReason reason);
+
+/// What to run.
+struct EpisodeSpec {
+  std::string family = "downtown";  ///< world family (world::FamilyNames())
+  std::uint64_t world_seed = 1;
+  /// "" → generated from the target object. When set without target_id, the target is the
+  /// scene's object the instruction describes (kInvalidArgument when none matches).
+  std::string instruction;
+  /// Target object instance id; nullopt → picked from the world's objects by run_seed.
+  std::optional<std::uint32_t> target_id;
+  /// Start pose; nullopt → sim::FindSpawnPose with run_seed.
+  std::optional<PoseYaw> start_W;
+  Method method = Method::kAirHunt;
+  std::uint64_t run_seed = 1;  ///< VLM noise, detector noise, spawn, target pick
+};
+
+/// One sample of the flown trajectory.
+struct TrajectorySample {
+  double t_s = 0.0;
+  PoseYaw pose_W;
+  double speed_mps = 0.0;
+};
+
+/// The outcome and the metrics of one episode.
+struct EpisodeResult {
+  bool success = false;
+  bool oracle_success = false;   ///< came within the success radius of the target at some time
+  double spl = 0.0;              ///< success * shortest / max(path, shortest)
+  double dtg_m = 0.0;            ///< distance to the target (its bounds) at the end
+  double flight_time_s = 0.0;    ///< take-off to stop, VLM waits included (FT)
+  double path_length_m = 0.0;
+  double shortest_path_m = 0.0;  ///< start to within success radius of the target
+  /// How shortest_path_m was obtained: "ground_truth" (collision-free search on the scene) or
+  /// "straight_line" (a lower bound: the straight distance minus the success radius).
+  std::string shortest_path_source = "straight_line";
+  int vlm_queries = 0;
+  FailureReason failure = FailureReason::kTimeout;
+  double sim_time_s = 0.0;
+  double sim_speed = 0.0;        ///< simulated seconds per wall second
+  double wall_time_s = 0.0;      ///< episode loop only (world generation excluded)
+  /// Medians per update [ms]: value_map, frontier_viewpoint, global_tour, local_refinement,
+  /// trajectory (the paper's computation-time table).
+  std::map<std::string, double> timing_ms;
+  /// Total wall time per component [s] (lidar, cameras, integration, planning, ...): where the
+  /// episode's time went.
+  std::map<std::string, double> wall_breakdown_s;
+  std::string instruction;
+  std::uint32_t target_id = 0;
+  std::string target_description;
+  std::optional<std::uint32_t> verified_object_id;  ///< the object the mission navigated to
+  PoseYaw start_W;
+  std::vector<TrajectorySample> trajectory;
+  std::string method;
+  std::string family;
+  std::uint64_t world_seed = 0;
+  std::uint64_t run_seed = 0;
+  std::string message;           ///< what ended the episode, for people
+};
+/// Every field above (trajectory as [[t, x, y, z, yaw], ...]).
+[[nodiscard]] nlohmann::json ToJson(const EpisodeResult& result);
+
+/// Observers of a running episode. The replay writer (feature/replay) plugs into on_event.
+struct EpisodeEvent {
+  double t_s = 0.0;
+  std::string kind;        ///< "pose", "state", "vlm_query", "vlm_answer", "tour", "detection", ...
+  nlohmann::json payload;
+};
+
+struct RunHooks {
+  /// Called for every event (in simulated-time order); may be empty.
+  std::function<void(const EpisodeEvent&)> on_event;
+  /// Called about once per simulated second with (sim time, limit); may be empty.
+  std::function<void(double t_s, double limit_s)> progress;
+  /// A scene (and its caster) generated earlier for this spec's family and seed: reused instead
+  /// of generating the world again. Both or neither; they must outlive the call.
+  const world::Scene* cached_scene = nullptr;
+  const world::RayCaster* cached_caster = nullptr;
+  /// Wall clock for sim_speed and timings; nullptr → an internal SteadyClock.
+  const Clock* wall_clock = nullptr;
+  /// Real-time executor only: the VLM back end to use instead of the configured one (tests).
+  std::function<std::unique_ptr<reasoning::VlmBackend>()> make_backend;
+};
+
+/// Runs one episode. Errors: kInvalidArgument (bad config, unknown family, no such target,
+/// instruction matching no object), kInfeasible (no start pose). A failed mission is not an
+/// error: it is a result with success == false and the failure reason.
+[[nodiscard]] Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& config,
+                                               const RunHooks& hooks = {});
+
+}  // namespace airhunt::mission

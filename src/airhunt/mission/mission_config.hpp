@@ -1,0 +1,127 @@
+#pragma once
+/// @file
+/// Every setting of one episode, as one YAML document (STYLE.md habit 4). Sections map 1:1 onto
+/// the Options structs of the modules the mission assembles; `mission:` holds the mission's own.
+///
+/// Mission-level sensor defaults differ from the sensor modules' defaults on purpose: the
+/// benchmark needs sim_speed >= 50 on one core, and at the modules' defaults a LiDAR scan
+/// (20 000 rays at 10 Hz) and three 160 x 92 shaded cameras at 5 Hz alone cost more than the
+/// 20 ms of wall time one simulated second may take. MissionConfig() therefore sets (see
+/// DefaultMissionConfig in mission_config.cpp, and benchmarks/mission for the measurements):
+///   * LiDAR 1 500 rays per scan at 5 Hz: at 2 m/s the drone moves 0.4 m (one voxel) between scans,
+///     and the non-repetitive pattern keeps filling the gaps from scan to scan;
+///   * cameras 96 x 56 px at 2 Hz without shadow rays: keyframes need labels and depth, the
+///     simulated VLM and detector read labels, and a drone at 2 m/s moves 1 m between frames.
+///     RGB shading without shadows is still rendered (the replay and a real VLM get images).
+///   * a 14 x 14 x 6 m local ESDF (7 s of flight at 2 m/s each way) instead of 20 x 20 x 8 m.
+
+#include <cstdint>
+#include <string>
+
+#include "airhunt/core/options.hpp"
+#include "airhunt/map/esdf.hpp"
+#include "airhunt/map/frontier.hpp"
+#include "airhunt/map/occupancy_map.hpp"
+#include "airhunt/map/value_map.hpp"
+#include "airhunt/map/visibility.hpp"
+#include "airhunt/planning/replan_monitor.hpp"
+#include "airhunt/planning/trajectory_planner.hpp"
+#include "airhunt/reasoning/dispatcher.hpp"
+#include "airhunt/reasoning/openai_client.hpp"
+#include "airhunt/sim/camera.hpp"
+#include "airhunt/sim/dynamics.hpp"
+#include "airhunt/sim/episode.hpp"
+#include "airhunt/sim/lidar.hpp"
+#include "airhunt/world/generator.hpp"
+#include "airhunt/mission/exploration.hpp"
+#include "airhunt/mission/reasoning_pathway.hpp"
+
+namespace airhunt::mission {
+
+/// Which executor drives the pathways (DESIGN.md §4).
+enum class ExecutorKind { kSim, kRealTime };
+
+/// The mission's own settings.
+struct MissionOptions {
+  double success_radius_m = 5.0;    ///< paper §VI-A: stop within 5 m of the target
+  int max_vlm_queries = 50;         ///< paper §VI: at most 50 VLM queries per episode
+  /// Simulated-time limit [s]. The paper gives none; 600 s of flight at 2 m/s covers 1.2 km,
+  /// more than any start-target distance the spawner picks (<= 150 m) needs.
+  double sim_time_limit_s = 600.0;
+  ExecutorKind executor = ExecutorKind::kSim;
+  double planning_rate_hz = 10.0;   ///< planning pathway tick (DESIGN.md §4)
+  /// Initialisation: rotate this much in place before searching (paper §III-B: 360°).
+  double initial_rotation_rad = 6.283185307179586;
+  /// The drone has "stopped" when slower than this [m/s] (success is tested on a stop).
+  double stop_speed_mps = 0.1;
+  /// Navigation goal: a viewpoint this far from the verified object's centre [m], well inside
+  /// the success radius so tracking error cannot spoil a success.
+  double goal_standoff_m = 2.5;
+  /// Sequential mode: the drone hovers while any VLM query is in flight.
+  /// Naive-async mode: an answer turns into a straight move of this length [m] along the
+  /// best-valued keyframe's viewing direction, from the pose the keyframe was taken at.
+  double naive_async_step_m = 12.0;
+  /// rec-task2: a raw frame goes to the VLM this often [s].
+  double rec_task2_period_s = 5.0;
+  /// Trajectory samples kept in the result (every this many seconds).
+  double trajectory_sample_s = 0.5;
+  [[nodiscard]] std::string Validate() const;
+};
+void VisitFields(FieldVisitor& v, MissionOptions& o);
+
+/// Simulated sensors and the drone.
+struct SimSensorOptions {
+  sim::DroneOptions drone;
+  sim::LidarOptions lidar;
+  sim::CameraOptions camera;
+  sim::SpawnOptions spawn;
+  [[nodiscard]] std::string Validate() const;
+};
+void VisitFields(FieldVisitor& v, SimSensorOptions& o);
+
+/// The maps of the planning pathway (and the value map, the pathways' meeting point).
+struct MapOptions {
+  map::OccupancyOptions occupancy;
+  map::EsdfOptions esdf;
+  map::ValueMapOptions value;
+  map::VisibilityOptions visibility;
+  [[nodiscard]] std::string Validate() const;
+};
+void VisitFields(FieldVisitor& v, MapOptions& o);
+
+/// Which VLM answers, and the dispatcher in front of it.
+struct VlmOptions {
+  /// "simulated" (in-process, deterministic latency model) or "openai" (an OpenAI-compatible
+  /// server; needs the real-time executor, since its answers take real seconds).
+  std::string backend = "simulated";
+  reasoning::DispatcherOptions dispatcher;
+  SimulatedVlmOptions simulated;
+  reasoning::OpenAiClientOptions openai;
+  [[nodiscard]] std::string Validate() const;
+};
+void VisitFields(FieldVisitor& v, VlmOptions& o);
+
+/// Everything one episode needs. `world.family` / `world.seed` are overridden by the episode spec.
+struct MissionConfig {
+  world::GeneratorOptions world;
+  SimSensorOptions sim;
+  MapOptions maps;
+  ExplorationSettings exploration;
+  planning::TrajectoryPlannerOptions trajectory;
+  planning::ReplanMonitorOptions replan;
+  ReasoningOptions perception;
+  VlmOptions vlm;
+  MissionOptions mission;
+
+  /// The mission defaults (see the file comment); differs from a value-initialised config.
+  MissionConfig();
+  /// "" when valid, else "section.field = value: why".
+  [[nodiscard]] std::string Validate() const;
+};
+void VisitFields(FieldVisitor& v, MissionConfig& o);
+
+/// Reads a YAML file over the defaults; unknown keys and bad values are errors naming the key and
+/// line; Validate() failures are kInvalidArgument.
+[[nodiscard]] Result<MissionConfig> LoadMissionConfig(const std::string& path);
+
+}  // namespace airhunt::mission
