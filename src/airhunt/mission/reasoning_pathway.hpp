@@ -198,6 +198,7 @@ class ReasoningPathway {
   PathwayTimings timings_;
   int task1_sent_ = 0;
   int task2_sent_ = 0;
+  double last_task1_s_ = 0.0;
 };
 
 }  // namespace airhunt::mission

@@ -1,0 +1,119 @@
+// `airhunt run`: one episode (DESIGN.md §7). Flags → EpisodeSpec + MissionConfig → RunEpisode.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "airhunt/core/logging.hpp"
+#include "airhunt/mission/episode_runner.hpp"
+#include "command.hpp"
+
+namespace airhunt::app {
+namespace {
+
+struct RunFlags {
+  std::string family;
+  std::uint64_t seed = 1;
+  std::optional<std::uint64_t> run_seed;
+  std::string instruction;
+  std::optional<std::uint32_t> target_id;
+  std::string method = "airhunt";
+  std::string config_file;
+  bool json = false;
+  std::string out_dir;
+};
+
+Status WriteText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+  if (!f) return IoError("cannot write '" + path.string() + "'");
+  return Status::Ok();
+}
+
+int RunRun(const RunFlags& flags) {
+  Result<mission::Method> method = mission::ParseMethod(flags.method);
+  if (!method.ok()) return ReportError(method.status().WithContext("--method"));
+  mission::MissionConfig config;
+  if (!flags.config_file.empty()) {
+    Result<mission::MissionConfig> loaded = mission::LoadMissionConfig(flags.config_file);
+    if (!loaded.ok()) return ReportError(loaded.status());
+    config = std::move(*loaded);
+  }
+  mission::EpisodeSpec spec;
+  spec.family = flags.family;
+  spec.world_seed = flags.seed;
+  spec.run_seed = flags.run_seed.value_or(flags.seed);
+  spec.instruction = flags.instruction;
+  spec.target_id = flags.target_id;
+  spec.method = *method;
+
+  std::ofstream events;
+  mission::RunHooks hooks;
+  if (!flags.out_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(flags.out_dir, ec);
+    if (ec) return ReportError(IoError("--out '" + flags.out_dir + "': " + ec.message()));
+    config.world.family = spec.family;
+    config.world.seed = spec.world_seed;
+    if (Status s = WriteText(std::filesystem::path(flags.out_dir) / "config.yaml", DumpOptionsToYaml(config)); !s.ok()) {
+      return ReportError(s);
+    }
+    // Replay log: one JSON event per line (until the replay module's writer is merged).
+    events.open(std::filesystem::path(flags.out_dir) / "replay.jsonl");
+    if (!events) return ReportError(IoError("cannot write the replay log in '" + flags.out_dir + "'"));
+    hooks.on_event = [&events](const mission::EpisodeEvent& e) {
+      events << nlohmann::json{{"t", e.t_s}, {"kind", e.kind}, {"data", e.payload}}.dump() << '\n';
+    };
+  }
+  hooks.progress = [](double t, double limit) {
+    if (static_cast<int>(t) % 30 == 0) Logger().debug("episode: t = {:.0f} / {:.0f} s", t, limit);
+  };
+  Logger().info("run: {} seed {} method {}", spec.family, spec.world_seed, flags.method);
+  Result<mission::EpisodeResult> result = mission::RunEpisode(spec, config, hooks);
+  if (!result.ok()) return ReportError(result.status());
+  const nlohmann::json j = mission::ToJson(*result);
+  if (!flags.out_dir.empty()) {
+    if (Status s = WriteText(std::filesystem::path(flags.out_dir) / "result.json", j.dump(2) + "\n"); !s.ok()) {
+      return ReportError(s);
+    }
+  }
+  if (flags.json) {
+    std::cout << j.dump() << "\n";
+  } else {
+    const mission::EpisodeResult& r = *result;
+    std::printf("episode   %s seed %llu, method %s\n", r.family.c_str(), static_cast<unsigned long long>(r.world_seed),
+                r.method.c_str());
+    std::printf("task      \"%s\" (target %u: %s)\n", r.instruction.c_str(), r.target_id, r.target_description.c_str());
+    std::printf("outcome   %s (%s)\n", r.success ? "SUCCESS" : "failure", mission::FailureReasonName(r.failure));
+    std::printf("metrics   SPL %.3f, DTG %.1f m, FT %.1f s, path %.1f m (shortest %.1f m), %d VLM queries\n", r.spl,
+                r.dtg_m, r.flight_time_s, r.path_length_m, r.shortest_path_m, r.vlm_queries);
+    std::printf("speed     %.1fx real time (%.1f s wall)\n", r.sim_speed, r.wall_time_s);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App& app, Action* action) {
+  auto flags = std::make_shared<RunFlags>();
+  CLI::App* cmd = app.add_subcommand("run", "Run one episode: a world, an instruction, a method");
+  cmd->add_option("--world", flags->family, "world family (downtown, cabinlake, neighborhood, venice)")->required();
+  cmd->add_option("--seed", flags->seed, "world seed (also the run seed unless --run-seed)")->required();
+  cmd->add_option("--run-seed", flags->run_seed, "seed of the VLM, detector, spawn and target pick");
+  cmd->add_option("--instruction", flags->instruction, "what to find; default: generated for a target picked by the seed");
+  cmd->add_option("--target-id", flags->target_id, "target object instance id");
+  cmd->add_option("--method", flags->method,
+                  "airhunt, rec-task1, rec-task2, value-greedy, scalarization, two-stage, geometric, sequential, naive-async")
+      ->capture_default_str();
+  cmd->add_option("--config", flags->config_file, "YAML config (configs/default.yaml lists every key)");
+  cmd->add_flag("--json", flags->json, "print the result as one JSON object");
+  cmd->add_option("--out", flags->out_dir, "write config.yaml, result.json and the replay log here");
+  cmd->callback([action, flags] { *action = [flags] { return RunRun(*flags); }; });
+}
+
+}  // namespace airhunt::app

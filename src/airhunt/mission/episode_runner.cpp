@@ -1,0 +1,645 @@
+#include "airhunt/mission/episode_runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "airhunt/map/esdf.hpp"
+#include "airhunt/map/frontier.hpp"
+#include "airhunt/map/occupancy_map.hpp"
+#include "airhunt/map/value_map.hpp"
+#include "airhunt/mission/executor.hpp"
+#include "airhunt/mission/exploration.hpp"
+#include "airhunt/mission/reasoning_pathway.hpp"
+#include "airhunt/mission/state_machine.hpp"
+#include "airhunt/planning/map_adapters.hpp"
+#include "airhunt/planning/replan_monitor.hpp"
+#include "airhunt/planning/trajectory_planner.hpp"
+#include "airhunt/reasoning/dispatcher.hpp"
+#include "airhunt/sim/camera.hpp"
+#include "airhunt/sim/collision.hpp"
+#include "airhunt/sim/dynamics.hpp"
+#include "airhunt/sim/episode.hpp"
+#include "airhunt/sim/lidar.hpp"
+#include "airhunt/world/catalog.hpp"
+#include "airhunt/world/generator.hpp"
+
+namespace airhunt::mission {
+
+namespace {
+
+struct MethodEntry {
+  Method method;
+  const char* name;
+};
+constexpr MethodEntry kMethods[] = {
+    {Method::kAirHunt, "airhunt"},          {Method::kRecTask1, "rec-task1"},
+    {Method::kRecTask2, "rec-task2"},       {Method::kValueGreedy, "value-greedy"},
+    {Method::kScalarization, "scalarization"}, {Method::kTwoStage, "two-stage"},
+    {Method::kGeometric, "geometric"},      {Method::kSequential, "sequential"},
+    {Method::kNaiveAsync, "naive-async"},
+};
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string GenerateInstructionText(const world::SceneObject& o) {
+  std::string cat(world::CategoryInfoOf(o.category).name);
+  std::replace(cat.begin(), cat.end(), '_', ' ');
+  std::string surface(world::NameOf(o.surface));
+  std::replace(surface.begin(), surface.end(), '_', ' ');
+  std::string text = "fly to the ";
+  if (!o.colour.empty()) text += o.colour + " ";
+  text += cat;
+  if (o.surface != world::SurfaceClass::kUnknown) text += " on the " + surface;
+  return text;
+}
+
+// Accumulates wall time into a named bucket.
+class WallTimer {
+ public:
+  WallTimer(const Clock& clock, double* bucket) : clock_(clock), bucket_(bucket), start_(clock.NowSeconds()) {}
+  ~WallTimer() { *bucket_ += clock_.NowSeconds() - start_; }
+  WallTimer(const WallTimer&) = delete;
+  WallTimer& operator=(const WallTimer&) = delete;
+
+ private:
+  const Clock& clock_;
+  double* bucket_;
+  double start_;
+};
+
+}  // namespace
+
+const char* MethodName(Method method) {
+  for (const MethodEntry& e : kMethods) {
+    if (e.method == method) return e.name;
+  }
+  return "unknown";
+}
+
+Result<Method> ParseMethod(std::string_view name) {
+  std::string valid;
+  for (const MethodEntry& e : kMethods) {
+    if (name == e.name) return e.method;
+    valid += valid.empty() ? "" : ", ";
+    valid += e.name;
+  }
+  return InvalidArgument("unknown method '" + std::string(name) + "' (valid: " + valid + ")");
+}
+
+const std::vector<Method>& AllMethods() {
+  static const std::vector<Method> all = [] {
+    std::vector<Method> v;
+    for (const MethodEntry& e : kMethods) v.push_back(e.method);
+    return v;
+  }();
+  return all;
+}
+
+const char* FailureReasonName(FailureReason reason) {
+  switch (reason) {
+    case FailureReason::kSuccess: return "success";
+    case FailureReason::kCollision: return "collision";
+    case FailureReason::kMaxSteps: return "max_steps";
+    case FailureReason::kWrongObject: return "wrong_object";
+    case FailureReason::kTimeout: return "timeout";
+  }
+  return "unknown";
+}
+
+nlohmann::json ToJson(const EpisodeResult& r) {
+  nlohmann::json j;
+  j["success"] = r.success;
+  j["oracle_success"] = r.oracle_success;
+  j["spl"] = r.spl;
+  j["dtg_m"] = r.dtg_m;
+  j["flight_time_s"] = r.flight_time_s;
+  j["path_length_m"] = r.path_length_m;
+  j["shortest_path_m"] = r.shortest_path_m;
+  j["shortest_path_source"] = r.shortest_path_source;
+  j["vlm_queries"] = r.vlm_queries;
+  j["failure"] = FailureReasonName(r.failure);
+  j["sim_time_s"] = r.sim_time_s;
+  j["sim_speed"] = r.sim_speed;
+  j["wall_time_s"] = r.wall_time_s;
+  j["timing_ms"] = r.timing_ms;
+  j["wall_breakdown_s"] = r.wall_breakdown_s;
+  j["instruction"] = r.instruction;
+  j["target_id"] = r.target_id;
+  j["target_description"] = r.target_description;
+  j["verified_object_id"] = r.verified_object_id ? nlohmann::json(*r.verified_object_id) : nlohmann::json(nullptr);
+  j["start"] = {r.start_W.p_W.x(), r.start_W.p_W.y(), r.start_W.p_W.z(), r.start_W.yaw_rad};
+  j["method"] = r.method;
+  j["family"] = r.family;
+  j["world_seed"] = r.world_seed;
+  j["run_seed"] = r.run_seed;
+  j["message"] = r.message;
+  nlohmann::json traj = nlohmann::json::array();
+  for (const TrajectorySample& s : r.trajectory) {
+    traj.push_back({s.t_s, s.pose_W.p_W.x(), s.pose_W.p_W.y(), s.pose_W.p_W.z(), s.pose_W.yaw_rad});
+  }
+  j["trajectory"] = traj;
+  return j;
+}
+
+Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& config_in, const RunHooks& hooks) {
+  MissionConfig config = config_in;
+  const auto& families = world::FamilyNames();
+  if (std::find(families.begin(), families.end(), spec.family) == families.end()) {
+    std::string valid;
+    for (const std::string& f : families) valid += (valid.empty() ? "" : ", ") + f;
+    return InvalidArgument("unknown world family '" + spec.family + "' (valid: " + valid + ")");
+  }
+  config.world.family = spec.family;
+  config.world.seed = spec.world_seed;
+  config.vlm.dispatcher.query_budget = config.mission.max_vlm_queries;
+  switch (spec.method) {
+    case Method::kValueGreedy: config.exploration.strategy = TourStrategyName::kValueGreedy; break;
+    case Method::kScalarization: config.exploration.strategy = TourStrategyName::kScalarization; break;
+    case Method::kTwoStage: config.exploration.strategy = TourStrategyName::kTwoStage; break;
+    case Method::kGeometric: config.exploration.strategy = TourStrategyName::kGeometric; break;
+    default: config.exploration.strategy = TourStrategyName::kSgcp; break;
+  }
+  if (const std::string why = config.Validate(); !why.empty()) return InvalidArgument("config: " + why);
+  if ((hooks.cached_scene == nullptr) != (hooks.cached_caster == nullptr)) {
+    return InvalidArgument("RunHooks: cached_scene and cached_caster go together");
+  }
+  const bool realtime = config.mission.executor == ExecutorKind::kRealTime;
+  if (config.vlm.backend == "openai" && !hooks.make_backend) {
+    return InvalidArgument("vlm.backend = 'openai': the caller must supply the back end (RunHooks::make_backend)");
+  }
+
+  SteadyClock own_wall;
+  const Clock& wall = hooks.wall_clock != nullptr ? *hooks.wall_clock : own_wall;
+
+  // --- world --------------------------------------------------------------------------------
+  std::optional<world::Scene> own_scene;
+  std::unique_ptr<world::RayCaster> own_caster;
+  const world::Scene* scene = hooks.cached_scene;
+  const world::RayCaster* caster = hooks.cached_caster;
+  if (scene == nullptr) {
+    Result<world::Scene> generated = world::GenerateScene(config.world);
+    if (!generated.ok()) return generated.status();
+    own_scene = std::move(*generated);
+    scene = &*own_scene;
+    Result<std::unique_ptr<world::RayCaster>> made = world::RayCaster::Create(*scene);
+    if (!made.ok()) return made.status();
+    own_caster = std::move(*made);
+    caster = own_caster.get();
+  }
+  if (scene->objects.empty()) return InvalidArgument("world '" + spec.family + "' has no objects");
+  const RngStreams streams(spec.run_seed);
+
+  // --- target and instruction ----------------------------------------------------------------
+  const world::SceneObject* target = nullptr;
+  if (spec.target_id) {
+    target = scene->FindObject(*spec.target_id);
+    if (target == nullptr) {
+      return InvalidArgument("target id " + std::to_string(*spec.target_id) + ": no such object in world '" +
+                             spec.family + "' seed " + std::to_string(spec.world_seed));
+    }
+  } else if (!spec.instruction.empty()) {
+    const InstructionKeywords kw = MatchInstruction(spec.instruction);
+    for (const world::SceneObject& o : scene->objects) {
+      if (o.category != kw.category || (!kw.colour.empty() && o.colour != kw.colour)) continue;
+      const bool surface_ok = kw.surfaces.empty() || std::find(kw.surfaces.begin(), kw.surfaces.end(),
+                                                               world::LabelOf(o.surface)) != kw.surfaces.end();
+      if (target == nullptr || (surface_ok && target->distractor_of != world::kNoInstance)) target = &o;
+      if (surface_ok && o.distractor_of == world::kNoInstance) break;
+    }
+    if (target == nullptr) {
+      return InvalidArgument("instruction '" + spec.instruction + "': no object in world '" + spec.family +
+                             "' seed " + std::to_string(spec.world_seed) + " matches it");
+    }
+  } else {
+    Rng pick = streams.Stream("target");
+    std::vector<const world::SceneObject*> primary;
+    for (const world::SceneObject& o : scene->objects) {
+      if (o.distractor_of == world::kNoInstance) primary.push_back(&o);
+    }
+    if (primary.empty()) primary.push_back(&scene->objects.front());
+    target = primary[static_cast<std::size_t>(pick.UniformInt(0, static_cast<std::int64_t>(primary.size()) - 1))];
+  }
+  const std::string instruction = spec.instruction.empty() ? GenerateInstructionText(*target) : spec.instruction;
+
+  PoseYaw start;
+  if (spec.start_W) {
+    start = *spec.start_W;
+  } else {
+    Rng spawn_rng = streams.Stream("spawn");
+    Result<PoseYaw> s = sim::FindSpawnPose(*scene, *caster, *target, config.sim.spawn, spawn_rng);
+    if (!s.ok()) return s.status();
+    start = *s;
+  }
+
+  EpisodeResult result;
+  result.instruction = instruction;
+  result.target_id = target->instance_id;
+  result.target_description = target->Describe();
+  result.start_W = start;
+  result.method = MethodName(spec.method);
+  result.family = spec.family;
+  result.world_seed = spec.world_seed;
+  result.run_seed = spec.run_seed;
+  const double radius = config.mission.success_radius_m;
+  result.shortest_path_m = std::max(0.0, sim::DistanceToObject(start.p_W, *target) - radius);
+  result.shortest_path_source = "straight_line";
+
+  auto emit = [&](double t, const char* kind, nlohmann::json payload) {
+    if (hooks.on_event) hooks.on_event(EpisodeEvent{t, kind, std::move(payload)});
+  };
+
+  // --- the maps and the pathways ------------------------------------------------------------
+  map::OccupancyMap occupancy(config.maps.occupancy);
+  map::FrontierOptions frontier_options;
+  const Aabb volume = scene->flight_volume.AsAabb();
+  frontier_options.flight_volume_min_m = {volume.min.x(), volume.min.y(), volume.min.z()};
+  frontier_options.flight_volume_max_m = {volume.max.x(), volume.max.y(), volume.max.z()};
+  map::FrontierTracker frontiers(frontier_options);
+  map::LocalEsdf esdf(config.maps.esdf);
+  map::ValueMap values(config.maps.value, occupancy.resolution_m());
+  FrontierGoalSelector selector(config.exploration);
+
+  std::unique_ptr<Executor> executor;
+  if (realtime) executor = std::make_unique<RealTimeExecutor>();
+  else executor = std::make_unique<SimExecutor>();
+
+  std::unique_ptr<reasoning::VlmBackend> backend;
+  if (hooks.make_backend) backend = hooks.make_backend();
+  else backend = std::make_unique<LabelVlm>(config.vlm.simulated, streams.Stream("vlm").Next(), AppearanceTable(*scene));
+  // The dispatcher stamps blocking answers with this clock: the executor's (steady in real time).
+  reasoning::VlmDispatcher dispatcher(std::move(backend), executor->clock(), config.vlm.dispatcher);
+  const KeyframePolicy policy = spec.method == Method::kRecTask1 ? KeyframePolicy::kMostRecent : KeyframePolicy::kCoverage;
+  ReasoningPathway reasoning(config.perception, policy, instruction, &dispatcher, &values);
+
+  const auto rig = sim::ThreeCameraRig(config.sim.camera);
+  const sim::DroneOptions& drone_options = config.sim.drone;
+  const planning::OccupancyMapView occupancy_view(occupancy, drone_options.radius_m, volume);
+  const planning::EsdfDistanceField distance_field(esdf);
+
+  // --- mission state ---------------------------------------------------------------------------
+  sim::DroneState drone;
+  drone.p_W = start.p_W;
+  drone.yaw_rad = start.yaw_rad;
+  Phase phase = Phase::kInitialise;
+  std::optional<Ending> ending;
+  double rotated_rad = 0.0;
+  bool collided = false;
+  bool stop_requested = false;
+  planning::PlannedTrajectory trajectory;
+  bool have_trajectory = false;
+  double trajectory_start_s = 0.0;
+  PoseYaw hold = start;
+  std::optional<ExplorationGoal> goal;
+  std::optional<PoseYaw> nav_goal;
+  double last_goal_selection_s = -1e9;
+  int failed_selections = 0;
+  bool pending_replan = false;
+  bool value_changed = false;
+  planning::ReplanMonitorState monitor;
+  std::uint64_t lidar_index = 0;
+  double next_sample_s = 0.0;
+  double next_raw_frame_s = 0.0;
+  bool hovering_for_vlm = false;
+  std::vector<double> frontier_ms, tour_ms, trajectory_ms;
+  std::map<std::string, double>& wall_s = result.wall_breakdown_s;
+  for (const char* k : {"physics", "lidar", "integration", "cameras", "reasoning", "planning"}) wall_s[k] = 0.0;
+
+  auto trajectory_time = [&](double now) { return now - trajectory_start_s; };
+
+  // Plans a trajectory from the current state to `pose`.
+  auto plan_to = [&](double now, const PoseYaw& pose, bool goal_directed) {
+    planning::TrajectoryRequest req;
+    req.start = {drone.p_W, drone.v_W, drone.a_W};
+    if (have_trajectory && !trajectory.position.empty()) {
+      const planning::KinematicState s = trajectory.position.StateAt(trajectory_time(now));
+      if ((s.p_W - drone.p_W).norm() < 0.5) {
+        req.start = s;
+        req.previous = &trajectory.position;
+        req.previous_time_s = trajectory_time(now);
+      }
+    }
+    req.start_yaw_rad = drone.yaw_rad;
+    req.goal_W = pose.p_W;
+    req.goal_yaw_rad = pose.yaw_rad;
+    req.goal_directed = goal_directed;
+    const double t0 = wall.NowSeconds();
+    planning::PlannedTrajectory planned =
+        planning::PlanTrajectory(req, occupancy_view, distance_field, config.trajectory, wall);
+    trajectory_ms.push_back((wall.NowSeconds() - t0) * 1000.0);
+    if (planned.ok()) {
+      trajectory = std::move(planned);
+      have_trajectory = true;
+      trajectory_start_s = now;
+      planning::HandlePlanSuccess(now, &monitor);
+      return true;
+    }
+    const planning::FailureResponse f =
+        planning::HandlePlanFailure(config.replan, now, {drone.p_W, drone.v_W, drone.a_W}, planned.message, &monitor);
+    trajectory = planning::PlannedTrajectory{};
+    trajectory.status = planning::PlanStatus::kOk;
+    trajectory.position = f.braking_trajectory;
+    have_trajectory = !trajectory.position.empty();
+    trajectory_start_s = now;
+    hold = drone.Pose();
+    return false;
+  };
+
+  // Physics (100 Hz): track the reference, integrate, check collision and the metrics.
+  const double dt = 1.0 / drone_options.rate_hz;
+  executor->AddPeriodic("physics", dt, dt, [&](double now) {
+    WallTimer timer(wall, &wall_s["physics"]);
+    sim::DroneReference ref = sim::DroneReference::Hold(hold);
+    const bool wait_for_vlm = spec.method == Method::kSequential && dispatcher.pending() > 0 && phase != Phase::kDone;
+    if (wait_for_vlm && !hovering_for_vlm) hold = drone.Pose();
+    hovering_for_vlm = wait_for_vlm;
+    if (wait_for_vlm) {
+      ref = sim::DroneReference::Hold(hold);
+      trajectory_start_s += dt;  // the flown trajectory waits with the drone
+    } else if (phase == Phase::kInitialise) {
+      ref = sim::DroneReference::Hold({hold.p_W, WrapAngle(drone.yaw_rad + 1.0)});
+    } else if (have_trajectory) {
+      const double t = trajectory_time(now);
+      ref.p_W = trajectory.position.Position(t);
+      ref.v_W = trajectory.position.Velocity(t);
+      ref.a_W = trajectory.position.Acceleration(t);
+      ref.yaw_rad = trajectory.yaw.empty() ? drone.yaw_rad : trajectory.yaw.Yaw(t);
+      if (t >= trajectory.position.Duration()) {
+        hold = {trajectory.position.Position(t), ref.yaw_rad};
+      }
+    }
+    const Vec3d p_before = drone.p_W;
+    const double yaw_before = drone.yaw_rad;
+    drone = sim::StepDrone(drone, ref, drone_options);
+    drone.t_s = now;
+    result.path_length_m += (drone.p_W - p_before).norm();
+    rotated_rad += AngleDistance(drone.yaw_rad, yaw_before);
+    if (sim::CheckSphere(*caster, drone.p_W, drone_options.radius_m, 0.0).collided) collided = true;
+    if (sim::DistanceToObject(drone.p_W, *target) <= radius) result.oracle_success = true;
+    if (now >= next_sample_s) {
+      next_sample_s += config.mission.trajectory_sample_s;
+      result.trajectory.push_back({now, drone.Pose(), drone.v_W.norm()});
+      emit(now, "pose", {{"p", {drone.p_W.x(), drone.p_W.y(), drone.p_W.z()}}, {"yaw", drone.yaw_rad}});
+    }
+  });
+
+  // LiDAR: rays of the pattern; no-return rays are reported beyond the range (free space).
+  executor->AddPeriodic("lidar", 1.0 / config.sim.lidar.rate_hz, 0.0, [&](double now) {
+    map::Scan scan;
+    {
+      WallTimer timer(wall, &wall_s["lidar"]);
+      const std::vector<Vec3f> dirs_B = sim::LidarDirections_B(config.sim.lidar, lidar_index++);
+      const Eigen::Matrix3f R = Eigen::AngleAxisf(static_cast<float>(drone.yaw_rad), Vec3f::UnitZ()).toRotationMatrix();
+      const Vec3f origin = drone.p_W.cast<float>();
+      std::vector<world::Ray> rays(dirs_B.size());
+      for (std::size_t i = 0; i < dirs_B.size(); ++i) {
+        rays[i].origin_W = origin;
+        rays[i].direction_W = R * dirs_B[i];
+        rays[i].t_min_m = static_cast<float>(config.sim.lidar.min_range_m);
+        rays[i].t_max_m = static_cast<float>(config.sim.lidar.range_m);
+      }
+      std::vector<world::RayHit> hits(rays.size());
+      caster->CastMany(rays, hits);
+      scan.origin_W = origin;
+      scan.max_range_m = static_cast<float>(config.sim.lidar.range_m);
+      scan.points_W.reserve(rays.size());
+      const float beyond = static_cast<float>(config.sim.lidar.range_m + 1.0);
+      for (std::size_t i = 0; i < rays.size(); ++i) {
+        scan.points_W.push_back(hits[i].hit ? hits[i].point_W : Vec3f(origin + rays[i].direction_W * beyond));
+      }
+    }
+    WallTimer timer(wall, &wall_s["integration"]);
+    (void)map::IntegrateScan(scan, &occupancy);
+    const map::FrontierUpdateResult fr = frontiers.Update(occupancy, &wall);
+    frontier_ms.push_back(fr.duration_s * 1000.0);
+    (void)esdf.Update(occupancy, drone.p_W);
+    (void)now;
+  });
+
+  // Cameras: frames to the reasoning pathway.
+  executor->AddPeriodic("cameras", 1.0 / config.sim.camera.rate_hz, 0.05, [&](double now) {
+    std::array<sim::CameraImage, 3> images;
+    {
+      WallTimer timer(wall, &wall_s["cameras"]);
+      images = sim::RenderRig(*caster, drone.Pose(), rig, now);
+    }
+    WallTimer timer(wall, &wall_s["reasoning"]);
+    if (spec.method == Method::kRecTask2) {
+      if (now >= next_raw_frame_s && reasoning.SubmitRawFrame(images[0], now)) {
+        next_raw_frame_s = now + config.mission.rec_task2_period_s;
+      }
+      return;
+    }
+    for (const sim::CameraImage& img : images) reasoning.OnFrame(img, now);
+  });
+
+  auto poll_answers = [&](double now) {
+    WallTimer timer(wall, &wall_s["reasoning"]);
+    const bool had = reasoning.verified().has_value();
+    for (const reasoning::VlmAnswer& a : reasoning.Poll(now, occupancy, &wall)) {
+      if (a.task == reasoning::VlmTask::kTask1 && a.ok()) value_changed = true;
+      emit(now, "vlm_answer",
+           {{"task", reasoning::VlmTaskName(a.task)}, {"status", reasoning::QueryStatusName(a.status)},
+            {"send_time_s", a.send_time_s}, {"receive_time_s", a.receive_time_s}, {"raw", a.raw_text}});
+      if (spec.method == Method::kRecTask2 && a.task == reasoning::VlmTask::kTask2 && a.task2() && a.task2()->found) {
+        stop_requested = true;
+      }
+    }
+    if (!had && reasoning.verified()) {
+      emit(now, "verified", {{"object_id", reasoning.verified()->object_id}});
+      if (spec.method == Method::kRecTask2) stop_requested = true;
+    }
+  };
+  if (!realtime) {
+    executor->SetWakeupSource([&] { return dispatcher.NextDeliveryTime(); }, poll_answers);
+  }
+
+  // Planning pathway (10 Hz): state machine, goals, replanning.
+  executor->AddPeriodic("planning", 1.0 / config.mission.planning_rate_hz, 0.0, [&](double now) {
+    if (realtime) poll_answers(now);
+    WallTimer timer(wall, &wall_s["planning"]);
+    if (phase == Phase::kInitialise && now < 1e-9) reasoning.Start(now);
+    const bool stopped = drone.v_W.norm() < config.mission.stop_speed_mps;
+    PhaseInputs in;
+    in.t_s = now;
+    in.time_limit_s = config.mission.sim_time_limit_s;
+    in.rotated_rad = rotated_rad;
+    in.initial_rotation_rad = config.mission.initial_rotation_rad;
+    in.collided = collided;
+    in.target_verified = reasoning.verified().has_value() && spec.method != Method::kRecTask2;
+    in.stop_requested = stop_requested;
+    if (phase == Phase::kNavigate && nav_goal) {
+      const bool trajectory_done = !have_trajectory || trajectory_time(now) >= trajectory.position.Duration();
+      const double to_goal = (drone.p_W - nav_goal->p_W).norm();
+      const double to_object = (drone.p_W - reasoning.verified()->p_W).norm();
+      in.at_goal_and_stopped = stopped && trajectory_done &&
+                               (to_goal <= config.exploration.reached_distance_m ||
+                                to_object <= radius - 0.5 || monitor.mode == planning::MonitorMode::kGaveUp);
+    }
+    in.budget_exhausted = dispatcher.queries_remaining() <= 0 && dispatcher.pending() == 0 && !reasoning.verified();
+    in.nothing_to_explore = failed_selections >= 30 && !have_trajectory;
+    const PhaseStep step = StepPhase(phase, in);
+    if (step.phase != phase) {
+      emit(now, "state", {{"from", PhaseName(phase)}, {"to", PhaseName(step.phase)}});
+      if (step.phase == Phase::kNavigate) pending_replan = true;
+      if (phase == Phase::kInitialise) hold = drone.Pose();
+      phase = step.phase;
+    }
+    if (step.ending) {
+      ending = step.ending;
+      hold = drone.Pose();
+      have_trajectory = false;
+      return;
+    }
+    if (phase == Phase::kInitialise || hovering_for_vlm) return;
+
+    bool replan = pending_replan;
+    pending_replan = false;
+    bool goal_directed = false;
+    PoseYaw target_pose;
+    if (phase == Phase::kNavigate) {
+      const Vec3d obj = reasoning.verified()->p_W;
+      Vec2d away = drone.p_W.head<2>() - obj.head<2>();
+      if (away.norm() < 1e-3) away = Vec2d(1.0, 0.0);
+      away.normalize();
+      target_pose.p_W = Vec3d(obj.x() + away.x() * config.mission.goal_standoff_m,
+                              obj.y() + away.y() * config.mission.goal_standoff_m,
+                              std::clamp(obj.z() + 2.0, config.exploration.min_goal_altitude_m, config.exploration.max_goal_altitude_m));
+      target_pose.yaw_rad = std::atan2(-away.y(), -away.x());
+      goal_directed = true;
+      if (!nav_goal || (nav_goal->p_W - target_pose.p_W).norm() > 1.0) {
+        nav_goal = target_pose;
+        replan = true;
+      }
+      target_pose = *nav_goal;
+    } else if (spec.method == Method::kNaiveAsync) {
+      // The VLM's answer is the motion: along the best keyframe's view, from where it was taken.
+      const auto fresh = reasoning.TakeNewValues();
+      if (!fresh.empty()) {
+        const auto best = std::max_element(fresh.begin(), fresh.end(),
+                                           [](const auto& a, const auto& b) { return a.value < b.value; });
+        Vec3d forward = best->X_WC.linear().col(2);
+        forward.z() = 0.0;
+        if (forward.norm() > 1e-6) {
+          forward.normalize();
+          const Vec3d from = best->X_WC.translation();
+          Vec3d p = from + forward * config.mission.naive_async_step_m;
+          p.x() = std::clamp(p.x(), volume.min.x() + 1.0, volume.max.x() - 1.0);
+          p.y() = std::clamp(p.y(), volume.min.y() + 1.0, volume.max.y() - 1.0);
+          p.z() = std::clamp(from.z(), config.exploration.min_goal_altitude_m, config.exploration.max_goal_altitude_m);
+          ExplorationGoal g;
+          g.ok = true;
+          g.pose_W = {p, std::atan2(forward.y(), forward.x())};
+          goal = g;
+          replan = true;
+        }
+      }
+      if (!goal) return;
+      target_pose = goal->pose_W;
+    } else {
+      const bool reached = goal && (drone.p_W - goal->pose_W.p_W).norm() <= config.exploration.reached_distance_m;
+      if (reached) selector.Retire(goal->bin);
+      const bool periodic = now - last_goal_selection_s >= (value_changed ? 1.0 : 3.0);
+      if (!goal || reached || periodic || monitor.mode == planning::MonitorMode::kGaveUp) {
+        if (monitor.mode == planning::MonitorMode::kGaveUp) {
+          if (goal) selector.Retire(goal->bin);
+          planning::ResetReplanMonitor(&monitor);
+        }
+        const double t0 = wall.NowSeconds();
+        const ExplorationGoal g = selector.Select(frontiers, values, drone.Pose());
+        tour_ms.push_back((wall.NowSeconds() - t0) * 1000.0);
+        last_goal_selection_s = now;
+        value_changed = false;
+        if (!g.ok) {
+          ++failed_selections;
+          goal.reset();
+          return;
+        }
+        failed_selections = 0;
+        if (!goal || reached || g.bin != goal->bin) {
+          goal = g;
+          replan = true;
+          emit(now, "tour", {{"goal", {g.pose_W.p_W.x(), g.pose_W.p_W.y(), g.pose_W.p_W.z()}},
+                             {"value", g.mean_value}, {"bins", g.candidate_bins}});
+        }
+      }
+      if (!goal) return;
+      target_pose = goal->pose_W;
+    }
+
+    planning::ReplanTickInput tick;
+    tick.now_s = now;
+    tick.events.target_confirmed = replan && phase == Phase::kNavigate;
+    tick.events.value_map_changed_tour = replan && phase != Phase::kNavigate;
+    tick.trajectory = have_trajectory ? &trajectory.position : nullptr;
+    tick.trajectory_time_s = trajectory_time(now);
+    tick.goal_pending = true;
+    tick.latest_field = &distance_field;
+    const planning::ReplanDecision decision = planning::DecideReplan(config.replan, tick, &monitor);
+    const bool finished = have_trajectory && trajectory_time(now) >= trajectory.position.Duration();
+    const bool far = (drone.p_W - target_pose.p_W).norm() > config.exploration.reached_distance_m;
+    if (decision.replan || (replan && monitor.mode != planning::MonitorMode::kBackingOff) || (finished && far &&
+        monitor.mode == planning::MonitorMode::kFollowing && now - monitor.last_replan_time_s > 1.0)) {
+      if (!plan_to(now, target_pose, goal_directed) && phase == Phase::kSearch && goal &&
+          monitor.mode == planning::MonitorMode::kGaveUp) {
+        selector.Retire(goal->bin);
+        goal.reset();
+        planning::ResetReplanMonitor(&monitor);
+      }
+    }
+  });
+
+  const double wall_start = wall.NowSeconds();
+  double last_progress = 0.0;
+  executor->Run(
+      [&] {
+        if (hooks.progress && executor->clock().NowSeconds() - last_progress >= 1.0) {
+          last_progress = executor->clock().NowSeconds();
+          hooks.progress(last_progress, config.mission.sim_time_limit_s);
+        }
+        return ending.has_value();
+      },
+      config.mission.sim_time_limit_s + 1.0);
+  result.wall_time_s = wall.NowSeconds() - wall_start;
+  result.sim_time_s = drone.t_s;
+  if (!ending) ending = Ending::kTimeLimit;
+
+  // --- metrics ----------------------------------------------------------------------------------
+  result.dtg_m = sim::DistanceToObject(drone.p_W, *target);
+  result.flight_time_s = result.sim_time_s;
+  result.vlm_queries = dispatcher.queries_used();
+  if (reasoning.verified()) result.verified_object_id = reasoning.verified()->object_id;
+  switch (*ending) {
+    case Ending::kCollision: result.failure = FailureReason::kCollision; break;
+    case Ending::kTimeLimit: result.failure = FailureReason::kTimeout; break;
+    case Ending::kBudgetExhausted:
+    case Ending::kNothingToExplore: result.failure = FailureReason::kMaxSteps; break;
+    case Ending::kArrived:
+      result.failure = result.dtg_m <= radius ? FailureReason::kSuccess : FailureReason::kWrongObject;
+      break;
+  }
+  result.success = result.failure == FailureReason::kSuccess;
+  if (result.success) result.oracle_success = true;
+  result.spl = result.success ? result.shortest_path_m / std::max(result.path_length_m, result.shortest_path_m) : 0.0;
+  if (result.success && result.shortest_path_m <= 0.0 && result.path_length_m <= 0.0) result.spl = 1.0;
+  result.sim_speed = result.wall_time_s > 0.0 ? result.sim_time_s / result.wall_time_s : 0.0;
+  result.timing_ms["value_map"] = Median(reasoning.timings().value_map_ms);
+  result.timing_ms["frontier_viewpoint"] = Median(frontier_ms);
+  result.timing_ms["global_tour"] = Median(tour_ms);
+  result.timing_ms["local_refinement"] = 0.0;  // the interim goal selector has no refinement step
+  result.timing_ms["trajectory"] = Median(trajectory_ms);
+  std::ostringstream msg;
+  msg << "ended by " << EndingName(*ending) << " at t = " << result.sim_time_s << " s in phase " << PhaseName(phase)
+      << "; " << FailureReasonName(result.failure);
+  result.message = msg.str();
+  emit(result.sim_time_s, "end", {{"ending", EndingName(*ending)}, {"failure", FailureReasonName(result.failure)}});
+  return result;
+}
+
+}  // namespace airhunt::mission

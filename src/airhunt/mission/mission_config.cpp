@@ -1,0 +1,133 @@
+#include "airhunt/mission/mission_config.hpp"
+
+#include <sstream>
+
+namespace airhunt::mission {
+
+std::string MissionOptions::Validate() const {
+  std::ostringstream s;
+  if (!(success_radius_m > 0.0)) s << "success_radius_m = " << success_radius_m << ": must be > 0";
+  else if (max_vlm_queries < 0) s << "max_vlm_queries = " << max_vlm_queries << ": must be >= 0";
+  else if (!(sim_time_limit_s > 0.0)) s << "sim_time_limit_s = " << sim_time_limit_s << ": must be > 0";
+  else if (!(planning_rate_hz > 0.0 && planning_rate_hz <= 1000.0))
+    s << "planning_rate_hz = " << planning_rate_hz << ": must be in (0, 1000]";
+  else if (!(initial_rotation_rad >= 0.0)) s << "initial_rotation_rad = " << initial_rotation_rad << ": must be >= 0";
+  else if (!(stop_speed_mps > 0.0)) s << "stop_speed_mps = " << stop_speed_mps << ": must be > 0";
+  else if (!(goal_standoff_m >= 0.0 && goal_standoff_m < success_radius_m))
+    s << "goal_standoff_m = " << goal_standoff_m << ": must be in [0, success_radius_m)";
+  else if (!(naive_async_step_m > 0.0)) s << "naive_async_step_m = " << naive_async_step_m << ": must be > 0";
+  else if (!(rec_task2_period_s > 0.0)) s << "rec_task2_period_s = " << rec_task2_period_s << ": must be > 0";
+  else if (!(trajectory_sample_s > 0.0)) s << "trajectory_sample_s = " << trajectory_sample_s << ": must be > 0";
+  return s.str();
+}
+
+void VisitFields(FieldVisitor& v, MissionOptions& o) {
+  v.Field("success_radius_m", &o.success_radius_m, "success: stop within this distance of the target [m]");
+  v.Field("max_vlm_queries", &o.max_vlm_queries, "VLM query budget per episode");
+  v.Field("sim_time_limit_s", &o.sim_time_limit_s, "simulated-time limit [s]");
+  v.Enum("executor", &o.executor, {{"sim", ExecutorKind::kSim}, {"realtime", ExecutorKind::kRealTime}},
+         "sim: simulated time, as fast as possible; realtime: wall-clock time (real VLMs)");
+  v.Field("planning_rate_hz", &o.planning_rate_hz, "planning pathway tick rate [Hz]");
+  v.Field("initial_rotation_rad", &o.initial_rotation_rad, "initialisation: rotate this much in place [rad]");
+  v.Field("stop_speed_mps", &o.stop_speed_mps, "slower than this counts as stopped [m/s]");
+  v.Field("goal_standoff_m", &o.goal_standoff_m, "navigation goal distance from the target centre [m]");
+  v.Field("naive_async_step_m", &o.naive_async_step_m, "naive-async: length of one VLM-commanded move [m]");
+  v.Field("rec_task2_period_s", &o.rec_task2_period_s, "rec-task2: a raw frame to the VLM this often [s]");
+  v.Field("trajectory_sample_s", &o.trajectory_sample_s, "result trajectory sample period [s]");
+}
+
+std::string SimSensorOptions::Validate() const {
+  if (std::string w = drone.Validate(); !w.empty()) return "drone." + w;
+  if (std::string w = lidar.Validate(); !w.empty()) return "lidar." + w;
+  if (std::string w = camera.Validate(); !w.empty()) return "camera." + w;
+  if (std::string w = spawn.Validate(); !w.empty()) return "spawn." + w;
+  return "";
+}
+
+void VisitFields(FieldVisitor& v, SimSensorOptions& o) {
+  v.Section("drone", &o.drone, "drone dynamics and limits");
+  v.Section("lidar", &o.lidar, "simulated LiDAR");
+  v.Section("camera", &o.camera, "the three simulated RGB-D cameras");
+  v.Section("spawn", &o.spawn, "start pose selection");
+}
+
+std::string MapOptions::Validate() const {
+  if (std::string w = occupancy.Validate(); !w.empty()) return "occupancy." + w;
+  if (std::string w = esdf.Validate(); !w.empty()) return "esdf." + w;
+  if (std::string w = value.Validate(); !w.empty()) return "value." + w;
+  if (std::string w = visibility.Validate(); !w.empty()) return "visibility." + w;
+  return "";
+}
+
+void VisitFields(FieldVisitor& v, MapOptions& o) {
+  v.Section("occupancy", &o.occupancy, "occupancy map");
+  v.Section("esdf", &o.esdf, "local ESDF for trajectory safety");
+  v.Section("value", &o.value, "semantic value map");
+  v.Section("visibility", &o.visibility, "visible-voxel sets");
+}
+
+std::string VlmOptions::Validate() const {
+  if (backend != "simulated" && backend != "openai")
+    return "backend = '" + backend + "': must be 'simulated' or 'openai'";
+  if (std::string w = dispatcher.Validate(); !w.empty()) return "dispatcher." + w;
+  if (std::string w = simulated.Validate(); !w.empty()) return "simulated." + w;
+  return "";
+}
+
+void VisitFields(FieldVisitor& v, VlmOptions& o) {
+  v.Field("backend", &o.backend, "simulated | openai");
+  v.Section("dispatcher", &o.dispatcher, "VLM request dispatcher");
+  v.Section("simulated", &o.simulated, "in-process simulated VLM");
+  v.Section("openai", &o.openai, "OpenAI-compatible server (backend: openai)");
+}
+
+MissionConfig::MissionConfig() {
+  // See the file comment of mission_config.hpp: these keep one simulated second within 20 ms.
+  sim.lidar.rays_per_scan = 1500;
+  sim.lidar.rate_hz = 5.0;
+  sim.camera.width_px = 96;
+  sim.camera.height_px = 56;
+  sim.camera.rate_hz = 2.0;
+  sim.camera.shadows = false;
+  sim.camera.max_depth_m = 120.0;
+  maps.esdf.box_size_x_m = 14.0;
+  maps.esdf.box_size_y_m = 14.0;
+  maps.esdf.box_size_z_m = 6.0;
+  world.family = "downtown";
+}
+
+std::string MissionConfig::Validate() const {
+  if (std::string w = world.Validate(); !w.empty()) return "world." + w;
+  if (std::string w = sim.Validate(); !w.empty()) return "sim." + w;
+  if (std::string w = maps.Validate(); !w.empty()) return "maps." + w;
+  if (std::string w = exploration.Validate(); !w.empty()) return "exploration." + w;
+  if (std::string w = trajectory.Validate(); !w.empty()) return "trajectory." + w;
+  if (std::string w = replan.Validate(); !w.empty()) return "replan." + w;
+  if (std::string w = perception.Validate(); !w.empty()) return "perception." + w;
+  if (std::string w = vlm.Validate(); !w.empty()) return "vlm." + w;
+  if (std::string w = mission.Validate(); !w.empty()) return "mission." + w;
+  if (mission.executor == ExecutorKind::kSim && vlm.backend == "openai")
+    return "vlm.backend = 'openai' needs mission.executor = 'realtime' (its answers take real seconds)";
+  return "";
+}
+
+void VisitFields(FieldVisitor& v, MissionConfig& o) {
+  v.Section("world", &o.world, "world generator (family and seed come from the episode)");
+  v.Section("sim", &o.sim, "simulated drone and sensors");
+  v.Section("maps", &o.maps, "maps of the planning pathway");
+  v.Section("exploration", &o.exploration, "where to search next");
+  v.Section("trajectory", &o.trajectory, "trajectory planning");
+  v.Section("replan", &o.replan, "replanning policy");
+  v.Section("perception", &o.perception, "keyframes and detection");
+  v.Section("vlm", &o.vlm, "vision-language model");
+  v.Section("mission", &o.mission, "the mission itself");
+}
+
+Result<MissionConfig> LoadMissionConfig(const std::string& path) {
+  MissionConfig config;
+  AIRHUNT_RETURN_IF_ERROR(LoadOptionsFromYamlFile(path, &config));
+  if (const std::string why = config.Validate(); !why.empty()) return InvalidArgument("config '" + path + "': " + why);
+  return config;
+}
+
+}  // namespace airhunt::mission
