@@ -54,7 +54,21 @@ airhunt_cli_test(NAME sop_solve_unknown_config_key RC 2
 airhunt_cli_test(NAME sop_solve_bad_flag_value RC 2
   ARGS sop solve ${CMAKE_SOURCE_DIR}/data/sop/ESC12.sop --time-limit -1)
 
-airhunt_cli_test(NAME demo RC 0 ARGS demo STDOUT "1675")
+airhunt_cli_test(NAME demo RC 0 ARGS demo --figure ${CLI_TMP}/demo.png STDOUT "instruction.*outcome.*figure")
+
+# run: one episode; the JSON contract; bad input exits 2 naming what is wrong.
+airhunt_cli_test(NAME run_json RC 0 JSON
+  ARGS run --world neighborhood --seed 3 --config ${CLI_DATA}/mission_small.yaml --json --out ${CLI_TMP}/run3
+  STDOUT "\"failure\": *\"(success|collision|max_steps|wrong_object|timeout)\".*\"sim_speed\".*\"spl\".*\"timing_ms\": *{.*\"global_tour\".*\"trajectory\".*\"value_map\"")
+airhunt_cli_test(NAME run_unknown_method RC 2
+  ARGS run --world neighborhood --seed 3 --method teleport STDERR "teleport")
+airhunt_cli_test(NAME run_unknown_family RC 2
+  ARGS run --world atlantis --seed 3 STDERR "atlantis")
+airhunt_cli_test(NAME run_unknown_config_key RC 2
+  ARGS run --world neighborhood --seed 3 --config ${CLI_DATA}/mission_unknown_key.yaml STDERR "mission\\.bogus_key")
+airhunt_cli_test(NAME run_missing_config_file RC 2
+  ARGS run --world neighborhood --seed 3 --config ${CLI_DATA}/no_such_config.yaml STDERR "no_such_config")
+airhunt_cli_test(NAME run_requires_world RC 2 ARGS run --seed 3)
 
 # world: generate a small scene, inspect it, render it; a missing scene is bad input.
 airhunt_cli_test(NAME world_generate RC 0

@@ -66,24 +66,24 @@ void SimExecutor::Run(const std::function<bool()>& done, double end_s) {
 }
 
 void RealTimeExecutor::Run(const std::function<bool()>& done, double end_s) {
-  const double start_s = clock_.NowSeconds();
-  for (Periodic& p : tasks_) p.phase_s += start_s;
+  // Times are readings of clock_ (zero when the executor was made), the time base the
+  // dispatcher stamps answers with.
   while (!done()) {
     const int i = EarliestTask();
     if (i < 0) return;
     const double t = tasks_[i].Next();
-    if (t - start_s > end_s) return;
+    if (t > end_s) return;
     const double wait_s = t - clock_.NowSeconds();
     if (wait_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(wait_s));
     const double now = clock_.NowSeconds();
     Periodic& p = tasks_[i];
     // Skip the periods that passed while another task ran long.
     p.k = std::max<std::int64_t>(p.k + 1, static_cast<std::int64_t>(std::floor((now - p.phase_s) / p.period_s)) + 1);
-    Fire(i, now - start_s);
+    Fire(i, now);
     if (wakeup_task_) {
       // Blocking back ends' answers are not predictable: the wake-up task polls every event.
       ++events_;
-      wakeup_task_(clock_.NowSeconds() - start_s);
+      wakeup_task_(clock_.NowSeconds());
     }
   }
 }

@@ -1,0 +1,156 @@
+// Whole episodes on a small world (integration: a few seconds each in Release).
+#include "airhunt/mission/episode_runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "airhunt/world/generator.hpp"
+
+namespace airhunt::mission {
+namespace {
+
+// One small world shared by the tests (generation and the BVH are built once).
+class EpisodeRunnerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    config_ = std::make_unique<MissionConfig>();
+    config_->world.family = kFamily;
+    config_->world.seed = kSeed;
+    config_->world.size_m = 150.0;
+    config_->mission.sim_time_limit_s = 240.0;
+    config_->sim.spawn.min_distance_to_target_m = 20.0;
+    config_->sim.spawn.max_distance_to_target_m = 35.0;
+    Result<world::Scene> scene = world::GenerateScene(config_->world);
+    ASSERT_TRUE(scene.ok()) << scene.status().ToString();
+    scene_ = std::make_unique<world::Scene>(std::move(*scene));
+    Result<std::unique_ptr<world::RayCaster>> caster = world::RayCaster::Create(*scene_);
+    ASSERT_TRUE(caster.ok());
+    caster_ = std::move(*caster);
+  }
+  static void TearDownTestSuite() {
+    caster_.reset();
+    scene_.reset();
+    config_.reset();
+  }
+  static EpisodeSpec Spec(Method m) {
+    EpisodeSpec spec;
+    spec.family = kFamily;
+    spec.world_seed = kSeed;
+    spec.run_seed = kRunSeed;
+    spec.method = m;
+    return spec;
+  }
+  static Result<EpisodeResult> Run(Method m) {
+    RunHooks hooks;
+    hooks.cached_scene = scene_.get();
+    hooks.cached_caster = caster_.get();
+    return RunEpisode(Spec(m), *config_, hooks);
+  }
+  static constexpr const char* kFamily = "neighborhood";
+  static constexpr std::uint64_t kSeed = 3;
+  static constexpr std::uint64_t kRunSeed = 3;
+  static inline std::unique_ptr<MissionConfig> config_;
+  static inline std::unique_ptr<world::Scene> scene_;
+  static inline std::unique_ptr<world::RayCaster> caster_;
+};
+
+TEST_F(EpisodeRunnerTest, AirHuntFindsTheTargetOnASmallWorld) {
+  Result<EpisodeResult> r = Run(Method::kAirHunt);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_TRUE(r->success) << r->message << " (target: " << r->target_description << ", dtg " << r->dtg_m << " m)";
+  EXPECT_EQ(r->failure, FailureReason::kSuccess);
+  EXPECT_LE(r->dtg_m, 5.0);
+  EXPECT_TRUE(r->oracle_success);
+  EXPECT_GT(r->spl, 0.0);
+  EXPECT_LE(r->spl, 1.0);
+  EXPECT_GT(r->vlm_queries, 0);
+  EXPECT_GT(r->path_length_m, r->shortest_path_m * 0.99);
+  EXPECT_EQ(r->instruction.rfind("fly to the ", 0), 0u) << r->instruction;
+}
+
+TEST_F(EpisodeRunnerTest, SameSeedGivesTheSameResult) {
+  Result<EpisodeResult> a = Run(Method::kAirHunt);
+  Result<EpisodeResult> b = Run(Method::kAirHunt);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->success, b->success);
+  EXPECT_EQ(a->flight_time_s, b->flight_time_s);
+  EXPECT_EQ(a->path_length_m, b->path_length_m);
+  EXPECT_EQ(a->vlm_queries, b->vlm_queries);
+  ASSERT_EQ(a->trajectory.size(), b->trajectory.size());
+  for (std::size_t i = 0; i < a->trajectory.size(); ++i) {
+    ASSERT_EQ(a->trajectory[i].pose_W.p_W, b->trajectory[i].pose_W.p_W) << "sample " << i;
+  }
+}
+
+TEST_F(EpisodeRunnerTest, SequentialFliesLongerThanAirHunt) {
+  Result<EpisodeResult> async = Run(Method::kAirHunt);
+  Result<EpisodeResult> sequential = Run(Method::kSequential);
+  ASSERT_TRUE(async.ok() && sequential.ok());
+  ASSERT_TRUE(async->success) << async->message;
+  EXPECT_GT(sequential->flight_time_s, async->flight_time_s)
+      << "sequential " << sequential->message << "; airhunt " << async->message;
+}
+
+TEST_F(EpisodeRunnerTest, EveryMethodRunsToAnEnding) {
+  for (Method m : AllMethods()) {
+    Result<EpisodeResult> r = Run(m);
+    ASSERT_TRUE(r.ok()) << MethodName(m) << ": " << r.status().ToString();
+    EXPECT_EQ(r->method, MethodName(m));
+    EXPECT_GT(r->flight_time_s, 0.0) << MethodName(m);
+    EXPECT_LE(r->flight_time_s, config_->mission.sim_time_limit_s + 1.0) << MethodName(m);
+    EXPECT_EQ(r->timing_ms.count("trajectory"), 1u);
+  }
+}
+
+TEST_F(EpisodeRunnerTest, BadSpecsAreInvalidArgumentsNamingTheProblem) {
+  EpisodeSpec spec = Spec(Method::kAirHunt);
+  spec.family = "atlantis";
+  Result<EpisodeResult> r = RunEpisode(spec, *config_);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(r.status().message().find("atlantis"), std::string::npos);
+
+  RunHooks hooks;
+  hooks.cached_scene = scene_.get();
+  hooks.cached_caster = caster_.get();
+  spec = Spec(Method::kAirHunt);
+  spec.target_id = 999999;
+  r = RunEpisode(spec, *config_, hooks);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("999999"), std::string::npos);
+
+  spec = Spec(Method::kAirHunt);
+  spec.instruction = "find the spaceship";
+  r = RunEpisode(spec, *config_, hooks);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("spaceship"), std::string::npos);
+}
+
+TEST(Methods, NamesRoundTripAndUnknownNamesListTheValidOnes) {
+  for (Method m : AllMethods()) {
+    Result<Method> parsed = ParseMethod(MethodName(m));
+    ASSERT_TRUE(parsed.ok());
+    EXPECT_EQ(*parsed, m);
+  }
+  Result<Method> bad = ParseMethod("teleport");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("teleport"), std::string::npos);
+  EXPECT_NE(bad.status().message().find("naive-async"), std::string::npos);
+  EXPECT_STREQ(FailureReasonName(FailureReason::kMaxSteps), "max_steps");
+  EXPECT_STREQ(FailureReasonName(FailureReason::kWrongObject), "wrong_object");
+}
+
+TEST(EpisodeResult, JsonHasTheContractKeys) {
+  EpisodeResult r;
+  r.timing_ms = {{"value_map", 1.0}, {"trajectory", 2.0}};
+  const nlohmann::json j = ToJson(r);
+  for (const char* key : {"success", "oracle_success", "spl", "dtg_m", "flight_time_s", "path_length_m",
+                          "shortest_path_m", "vlm_queries", "failure", "sim_speed", "timing_ms"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["failure"], "timeout");
+}
+
+}  // namespace
+}  // namespace airhunt::mission

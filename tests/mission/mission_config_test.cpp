@@ -1,0 +1,62 @@
+#include "airhunt/mission/mission_config.hpp"
+
+#include <gtest/gtest.h>
+
+namespace airhunt::mission {
+namespace {
+
+TEST(MissionConfig, DefaultsAreValidAndUseTheMissionSensorSettings) {
+  const MissionConfig dut;
+  EXPECT_EQ(dut.Validate(), "");
+  EXPECT_EQ(dut.mission.success_radius_m, 5.0);
+  EXPECT_EQ(dut.mission.max_vlm_queries, 50);
+  EXPECT_FALSE(dut.sim.camera.shadows);
+  EXPECT_LT(dut.sim.lidar.rays_per_scan, sim::LidarOptions{}.rays_per_scan);
+}
+
+TEST(MissionConfig, LoadsNestedKeys) {
+  MissionConfig dut;
+  ASSERT_TRUE(LoadOptionsFromYaml("mission:\n  success_radius_m: 4.0\n  executor: realtime\n"
+                                  "sim:\n  lidar:\n    rays_per_scan: 900\n",
+                                  "test.yaml", &dut)
+                  .ok());
+  EXPECT_EQ(dut.mission.success_radius_m, 4.0);
+  EXPECT_EQ(dut.mission.executor, ExecutorKind::kRealTime);
+  EXPECT_EQ(dut.sim.lidar.rays_per_scan, 900);
+}
+
+TEST(MissionConfig, UnknownKeyIsAnErrorNamingIt) {
+  MissionConfig dut;
+  const Status s = LoadOptionsFromYaml("mission:\n  succes_radius_m: 4.0\n", "test.yaml", &dut);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("mission.succes_radius_m"), std::string::npos) << s.message();
+}
+
+TEST(MissionConfig, BadEnumValueIsAnError) {
+  MissionConfig dut;
+  const Status s = LoadOptionsFromYaml("mission:\n  executor: warp\n", "test.yaml", &dut);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("warp"), std::string::npos);
+}
+
+TEST(MissionConfig, ValidateNamesSectionAndField) {
+  MissionConfig dut;
+  dut.mission.success_radius_m = -2.0;
+  EXPECT_NE(dut.Validate().find("mission.success_radius_m = -2"), std::string::npos) << dut.Validate();
+  MissionConfig real;
+  real.vlm.backend = "openai";
+  EXPECT_NE(real.Validate().find("realtime"), std::string::npos);
+}
+
+TEST(MissionConfig, DumpedYamlLoadsBackToTheSameConfig) {
+  MissionConfig a;
+  a.mission.sim_time_limit_s = 123.0;
+  a.exploration.strategy = TourStrategyName::kTwoStage;
+  MissionConfig b;
+  ASSERT_TRUE(LoadOptionsFromYaml(DumpOptionsToYaml(a), "dump.yaml", &b).ok());
+  EXPECT_EQ(HashOptions(a), HashOptions(b));
+  EXPECT_EQ(b.mission.sim_time_limit_s, 123.0);
+}
+
+}  // namespace
+}  // namespace airhunt::mission
