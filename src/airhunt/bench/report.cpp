@@ -1,0 +1,304 @@
+#include "airhunt/bench/report.hpp"
+
+#define STB_IMAGE_WRITE_STATIC  // keep stb's symbols private to this file
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#include <stb/stb_image_write.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "airhunt/bench/runner.hpp"
+
+namespace airhunt::bench {
+namespace {
+
+/// t_{0.975} for 1..30 degrees of freedom; 1.96 beyond.
+double TQuantile975(int dof) {
+  static constexpr std::array<double, 30> kT = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+                                                2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+                                                2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+  if (dof < 1) return 0.0;
+  return dof <= 30 ? kT[static_cast<std::size_t>(dof - 1)] : 1.96;
+}
+
+/// The paper's Table I/II numbers (SR, OSR, SPL in %, DTG m, FT s), for comparison in report.md.
+struct PaperRow {
+  const char* method;
+  double sr, osr, spl, dtg, ft;
+};
+constexpr std::array<PaperRow, 6> kPaper = {{{"airhunt", 73.1, 80.5, 42.0, 11.6, 120.8},
+                                             {"rec-task1", 59.3, 68.8, 40.7, 25.6, 128.7},
+                                             {"rec-task2", 31.2, 38.4, 12.5, 65.1, 135.6},
+                                             {"value-greedy", 16.2, 18.3, 5.5, 105.6, 312.7},
+                                             {"scalarization", 33.2, 38.9, 17.5, 54.2, 239.4},
+                                             {"two-stage", 58.9, 63.4, 32.5, 21.4, 198.2}}};
+
+const PaperRow* PaperRowOf(const std::string& method) {
+  for (const PaperRow& r : kPaper) {
+    if (method == r.method) return &r;
+  }
+  return nullptr;
+}
+
+GroupSummary Group(const std::string& method, const std::string& family, const std::vector<const RunRecord*>& rows) {
+  GroupSummary g;
+  g.method = method;
+  g.family = family;
+  g.n_runs = static_cast<int>(rows.size());
+  std::vector<double> sr, osr, spl, dtg, ft;
+  std::map<std::string, std::vector<double>> timings;
+  double queries = 0.0;
+  for (const RunRecord* r : rows) {
+    sr.push_back(r->metrics.success ? 1.0 : 0.0);
+    osr.push_back(r->metrics.oracle_success ? 1.0 : 0.0);
+    spl.push_back(r->metrics.spl);
+    dtg.push_back(r->metrics.dtg_m);
+    ft.push_back(r->metrics.ft_s);
+    ++g.failures[static_cast<std::size_t>(r->metrics.failure)];
+    for (const auto& [k, v] : r->timings_ms) timings[k].push_back(v);
+    queries += r->vlm_queries;
+    g.wall_s += r->wall_s;
+  }
+  g.sr = MeanWithCi(sr);
+  g.osr = MeanWithCi(osr);
+  g.spl = MeanWithCi(spl);
+  g.dtg_m = MeanWithCi(dtg);
+  g.ft_s = MeanWithCi(ft);
+  for (const auto& [k, v] : timings) g.timings_ms[k] = MeanWithCi(v);
+  g.mean_vlm_queries = rows.empty() ? 0.0 : queries / static_cast<double>(rows.size());
+  return g;
+}
+
+std::string Pct(const MeanCi& m) { return fmt::format("{:.1f} ± {:.1f}", 100.0 * m.mean, 100.0 * m.ci95); }
+std::string Num(const MeanCi& m) { return fmt::format("{:.1f} ± {:.1f}", m.mean, m.ci95); }
+
+std::string MetricsRow(const GroupSummary& g, const std::string& label) {
+  return fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", label, g.n_runs, Pct(g.sr), Pct(g.osr), Pct(g.spl),
+                     Num(g.dtg_m), Num(g.ft_s));
+}
+
+constexpr const char* kMetricsHeader =
+    "| method | runs | SR % | OSR % | SPL % | DTG m | FT s |\n|---|---:|---:|---:|---:|---:|---:|\n";
+
+std::string PaperColumns(const std::string& method) {
+  const PaperRow* p = PaperRowOf(method);
+  if (p == nullptr) return "";
+  return fmt::format("| {} (paper) | — | {:.1f} | {:.1f} | {:.1f} | {:.1f} | {:.1f} |\n", method, p->sr, p->osr, p->spl,
+                     p->dtg, p->ft);
+}
+
+}  // namespace
+
+MeanCi MeanWithCi(const std::vector<double>& v) {
+  MeanCi out;
+  if (v.empty()) return out;
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  out.mean = sum / static_cast<double>(v.size());
+  if (v.size() < 2) return out;
+  double ss = 0.0;
+  for (double x : v) ss += (x - out.mean) * (x - out.mean);
+  const double sd = std::sqrt(ss / static_cast<double>(v.size() - 1));
+  out.ci95 = TQuantile975(static_cast<int>(v.size()) - 1) * sd / std::sqrt(static_cast<double>(v.size()));
+  return out;
+}
+
+BenchSummary Summarize(const StoreIdentity& identity, const std::vector<RunRecord>& rows) {
+  BenchSummary s;
+  s.identity = identity;
+  std::vector<std::string> methods;
+  for (const std::string& m : KnownMethods()) {
+    if (std::any_of(rows.begin(), rows.end(), [&](const RunRecord& r) { return r.key.method == m; })) methods.push_back(m);
+  }
+  for (const RunRecord& r : rows) {  // methods a newer airhunt knows, kept after the known ones
+    if (std::find(methods.begin(), methods.end(), r.key.method) == methods.end()) methods.push_back(r.key.method);
+  }
+  std::set<std::string> families;
+  for (const RunRecord& r : rows) families.insert(r.family);
+  for (const std::string& m : methods) {
+    std::vector<const RunRecord*> mine;
+    for (const RunRecord& r : rows) {
+      if (r.key.method == m) mine.push_back(&r);
+    }
+    s.methods.push_back(Group(m, "", mine));
+    for (const std::string& f : families) {
+      std::vector<const RunRecord*> fam;
+      for (const RunRecord* r : mine) {
+        if (r->family == f) fam.push_back(r);
+      }
+      if (!fam.empty()) s.per_family.push_back(Group(m, f, fam));
+    }
+  }
+  return s;
+}
+
+nlohmann::json SummaryToJson(const BenchSummary& s) {
+  nlohmann::json methods = nlohmann::json::object();
+  auto group_json = [](const GroupSummary& g) {
+    nlohmann::json failures = nlohmann::json::object();
+    for (int i = 0; i < sim::kFailureReasonCount; ++i) {
+      failures[sim::FailureReasonName(static_cast<sim::FailureReason>(i))] = g.failures[static_cast<std::size_t>(i)];
+    }
+    nlohmann::json timings = nlohmann::json::object();
+    for (const auto& [k, v] : g.timings_ms) timings[k] = {{"mean", v.mean}, {"ci95", v.ci95}};
+    return nlohmann::json{{"sr", g.sr.mean},       {"sr_ci95", g.sr.ci95},     {"osr", g.osr.mean},
+                          {"osr_ci95", g.osr.ci95}, {"spl", g.spl.mean},       {"spl_ci95", g.spl.ci95},
+                          {"dtg_m", g.dtg_m.mean}, {"dtg_m_ci95", g.dtg_m.ci95}, {"ft_s", g.ft_s.mean},
+                          {"ft_s_ci95", g.ft_s.ci95}, {"n_runs", g.n_runs},    {"failures", failures},
+                          {"timings_ms", timings}, {"mean_vlm_queries", g.mean_vlm_queries}, {"wall_s", g.wall_s}};
+  };
+  for (const GroupSummary& g : s.methods) methods[g.method] = group_json(g);
+  nlohmann::json families = nlohmann::json::object();
+  for (const GroupSummary& g : s.per_family) families[g.family][g.method] = group_json(g);
+  return {{"suite", s.identity.suite},
+          {"suite_seed", s.identity.suite_seed},
+          {"suite_hash", s.identity.suite_hash},
+          {"config_hash", s.identity.config_hash},
+          {"methods", methods},
+          {"families", families}};
+}
+
+std::string ReportMarkdown(const BenchSummary& s) {
+  std::string md = fmt::format("# AirHunt benchmark report\n\nSuite `{}`, seed {}, suite hash `{}`, config hash `{}`.\n"
+                               "Means ± 95 % confidence half widths (Student t over runs). SR, OSR and SPL in %.\n\n",
+                               s.identity.suite, s.identity.suite_seed, s.identity.suite_hash, s.identity.config_hash);
+  md += "## Overall\n\n";
+  md += kMetricsHeader;
+  for (const GroupSummary& g : s.methods) md += MetricsRow(g, g.method);
+  for (const GroupSummary& g : s.methods) md += PaperColumns(g.method);
+
+  md += "\n## Ablation (paper Table II)\n\n";
+  md += kMetricsHeader;
+  bool any = false;
+  for (const std::string& m : AblationMethods()) {
+    for (const GroupSummary& g : s.methods) {
+      if (g.method != m) continue;
+      md += MetricsRow(g, g.method) + PaperColumns(g.method);
+      any = true;
+    }
+  }
+  if (!any) md += "| (no ablation method in this store) | | | | | | |\n";
+
+  md += "\n## Computation time (mean ms per update / planning iteration)\n\n";
+  std::set<std::string> keys;
+  for (const GroupSummary& g : s.per_family) {
+    for (const auto& [k, v] : g.timings_ms) keys.insert(k);
+  }
+  if (keys.empty()) {
+    md += "No component timings were recorded.\n";
+  } else {
+    md += "| method | family |";
+    for (const auto& k : keys) md += " " + k + " |";
+    md += "\n|---|---|";
+    for (std::size_t i = 0; i < keys.size(); ++i) md += "---:|";
+    md += "\n";
+    for (const GroupSummary& g : s.per_family) {
+      md += fmt::format("| {} | {} |", g.method, g.family);
+      for (const auto& k : keys) {
+        const auto it = g.timings_ms.find(k);
+        md += it == g.timings_ms.end() ? " — |" : fmt::format(" {:.2f} |", it->second.mean);
+      }
+      md += "\n";
+    }
+  }
+
+  md += "\n## Per family\n\n| family | method | runs | SR % | OSR % | SPL % | DTG m | FT s |\n"
+        "|---|---|---:|---:|---:|---:|---:|---:|\n";
+  for (const GroupSummary& g : s.per_family) md += "| " + g.family + " " + MetricsRow(g, g.method);
+
+  md += "\n## Failure breakdown\n\n![failure breakdown](failure_breakdown.png)\n\n"
+        "Bars top to bottom follow the table; segments left to right: success (green), collision (red), "
+        "max_steps (orange), wrong_object (purple), timeout (grey).\n\n| method |";
+  for (int i = 0; i < sim::kFailureReasonCount; ++i) md += fmt::format(" {} |", sim::FailureReasonName(static_cast<sim::FailureReason>(i)));
+  md += "\n|---|---:|---:|---:|---:|---:|\n";
+  for (const GroupSummary& g : s.methods) {
+    md += "| " + g.method + " |";
+    for (int c : g.failures) md += fmt::format(" {} |", c);
+    md += "\n";
+  }
+  return md;
+}
+
+std::array<std::uint8_t, 3> Image::At(int x, int y) const {
+  const std::size_t i = 3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x));
+  return {rgb[i], rgb[i + 1], rgb[i + 2]};
+}
+
+std::array<std::uint8_t, 3> FailureColour(sim::FailureReason reason) {
+  switch (reason) {
+    case sim::FailureReason::kSuccess: return {46, 160, 67};
+    case sim::FailureReason::kCollision: return {214, 39, 40};
+    case sim::FailureReason::kMaxSteps: return {255, 127, 14};
+    case sim::FailureReason::kWrongObject: return {148, 103, 189};
+    case sim::FailureReason::kTimeout: return {127, 127, 127};
+  }
+  return {0, 0, 0};
+}
+
+Image FailureChart(const BenchSummary& s) {
+  Image img;
+  img.width = kChartWidth;
+  const int rows = std::max<int>(1, static_cast<int>(s.methods.size()));
+  img.height = kChartMargin + rows * (kChartBarHeight + kChartMargin);
+  img.rgb.assign(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) * 3, 255);
+  auto fill = [&](int x0, int x1, int y0, int y1, const std::array<std::uint8_t, 3>& c) {
+    for (int y = y0; y < y1; ++y) {
+      for (int x = x0; x < x1; ++x) {
+        const std::size_t i = 3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x));
+        img.rgb[i] = c[0];
+        img.rgb[i + 1] = c[1];
+        img.rgb[i + 2] = c[2];
+      }
+    }
+  };
+  const int bar_width = img.width - 2 * kChartMargin;
+  for (std::size_t m = 0; m < s.methods.size(); ++m) {
+    const GroupSummary& g = s.methods[m];
+    const int y0 = kChartMargin + static_cast<int>(m) * (kChartBarHeight + kChartMargin);
+    if (g.n_runs == 0) continue;
+    // Cumulative rounding: segment edges are round(cumulative fraction), so the widths add up.
+    int cumulative = 0;
+    for (int r = 0; r < sim::kFailureReasonCount; ++r) {
+      const int x0 = kChartMargin + static_cast<int>(std::lround(static_cast<double>(cumulative) * bar_width / g.n_runs));
+      cumulative += g.failures[static_cast<std::size_t>(r)];
+      const int x1 = kChartMargin + static_cast<int>(std::lround(static_cast<double>(cumulative) * bar_width / g.n_runs));
+      fill(x0, x1, y0, y0 + kChartBarHeight, FailureColour(static_cast<sim::FailureReason>(r)));
+    }
+  }
+  return img;
+}
+
+Result<BenchSummary> WriteReport(const std::string& dir, const std::string& out_dir) {
+  auto store = Store::OpenExisting(dir);
+  if (!store.ok()) return store.status();
+  auto rows = (*store)->ReadAll();
+  if (!rows.ok()) return rows.status();
+  if (rows->empty()) return InvalidArgument(fmt::format("results store in '{}' has no runs to report", dir));
+  BenchSummary summary = Summarize((*store)->identity(), *rows);
+  const std::filesystem::path out = out_dir.empty() ? std::filesystem::path(dir) : std::filesystem::path(out_dir);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) return IoError(fmt::format("cannot create '{}': {}", out.string(), ec.message()));
+  auto write = [](const std::filesystem::path& p, const std::string& text) -> Status {
+    std::ofstream f(p);
+    f << text;
+    f.close();
+    if (!f) return IoError(fmt::format("cannot write '{}'", p.string()));
+    return Status::Ok();
+  };
+  AIRHUNT_RETURN_IF_ERROR(write(out / "report.md", ReportMarkdown(summary)));
+  AIRHUNT_RETURN_IF_ERROR(write(out / "summary.json", SummaryToJson(summary).dump(2) + "\n"));
+  const Image chart = FailureChart(summary);
+  const std::string png = (out / "failure_breakdown.png").string();
+  if (stbi_write_png(png.c_str(), chart.width, chart.height, 3, chart.rgb.data(), chart.width * 3) == 0) {
+    return IoError(fmt::format("cannot write PNG '{}'", png));
+  }
+  return summary;
+}
+
+}  // namespace airhunt::bench

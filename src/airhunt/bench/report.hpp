@@ -1,0 +1,72 @@
+#pragma once
+/// @file
+/// Summaries and reports of a results store (paper §VI): per method and per (method, family) the
+/// means of SR, OSR, SPL, DTG and FT with 95 % confidence half widths (Student t over runs), run
+/// counts and the failure breakdown; the per-component computation times. `WriteReport` writes
+/// report.md (overall, ablation, computation-time, per-family and failure tables, the paper's
+/// numbers alongside), summary.json and failure_breakdown.png (stacked bars, drawn here).
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "airhunt/bench/store.hpp"
+#include "airhunt/core/status.hpp"
+#include "airhunt/sim/metrics.hpp"
+
+namespace airhunt::bench {
+
+struct MeanCi {
+  double mean = 0.0;
+  double ci95 = 0.0;  ///< half width; 0 with fewer than two runs
+};
+
+/// Mean and 95 % CI half width t_{0.975, n-1} · s / sqrt(n) of the values.
+[[nodiscard]] MeanCi MeanWithCi(const std::vector<double>& values);
+
+struct GroupSummary {
+  std::string method;
+  std::string family;  ///< "" for all families
+  int n_runs = 0;
+  MeanCi sr, osr, spl, dtg_m, ft_s;  ///< sr/osr/spl as fractions in [0, 1]
+  std::array<int, sim::kFailureReasonCount> failures{};
+  std::map<std::string, MeanCi> timings_ms;
+  double mean_vlm_queries = 0.0;
+  double wall_s = 0.0;  ///< total wall time of the runs
+};
+
+struct BenchSummary {
+  StoreIdentity identity;
+  std::vector<GroupSummary> methods;     ///< one per method, in KnownMethods() order
+  std::vector<GroupSummary> per_family;  ///< one per (method, family)
+};
+
+[[nodiscard]] BenchSummary Summarize(const StoreIdentity& identity, const std::vector<RunRecord>& rows);
+
+/// summary.json: {"suite", ..., "methods": {"airhunt": {"sr", "sr_ci95", ..., "n_runs", "failures": {...}}}}.
+[[nodiscard]] nlohmann::json SummaryToJson(const BenchSummary& summary);
+[[nodiscard]] std::string ReportMarkdown(const BenchSummary& summary);
+
+/// RGB image of the failure breakdown: one horizontal bar per method (in summary order), split
+/// into failure reasons in FailureReason order, widths proportional to counts.
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgb;
+  [[nodiscard]] std::array<std::uint8_t, 3> At(int x, int y) const;
+};
+inline constexpr int kChartWidth = 640;
+inline constexpr int kChartBarHeight = 24;
+inline constexpr int kChartMargin = 12;
+[[nodiscard]] Image FailureChart(const BenchSummary& summary);
+/// Colour of each failure reason in the chart.
+[[nodiscard]] std::array<std::uint8_t, 3> FailureColour(sim::FailureReason reason);
+
+/// Reads the store in `dir` and writes report.md, summary.json and failure_breakdown.png there
+/// (or in `out_dir` when not empty). Returns the summary.
+[[nodiscard]] Result<BenchSummary> WriteReport(const std::string& dir, const std::string& out_dir = "");
+
+}  // namespace airhunt::bench

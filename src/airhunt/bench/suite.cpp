@@ -1,0 +1,245 @@
+#include "airhunt/bench/suite.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "airhunt/core/rng.hpp"
+#include "airhunt/sim/episode.hpp"
+#include "airhunt/world/catalog.hpp"
+#include "airhunt/world/ray_caster.hpp"
+
+namespace airhunt::bench {
+namespace {
+
+/// What a suite looks like; the numbers not given by the paper are choices documented here.
+struct SuiteShape {
+  std::string name;
+  std::uint64_t default_seed;
+  std::vector<std::pair<std::string, int>> episodes_per_family;
+  int worlds_per_family;
+  double world_size_m;     ///< 0 = family default (the paper's 160 000–562 500 m²)
+  double min_start_m;      ///< start distance band to the target: far enough to need search
+  double max_start_m;
+  double time_limit_s;     ///< sim time; baselines in the paper average 300–770 s of flight
+};
+
+const std::vector<SuiteShape>& Shapes() {
+  static const std::vector<SuiteShape> shapes = {
+      {"paper", 2026, {{"downtown", 22}, {"cabinlake", 21}, {"neighborhood", 21}, {"venice", 21}}, 2, 0.0, 60.0,
+       180.0, 900.0},
+      {"quick", 7, {{"downtown", 2}, {"cabinlake", 2}, {"neighborhood", 2}, {"venice", 2}}, 1, 0.0, 40.0, 120.0,
+       600.0},
+      {"ci", 1, {{"downtown", 1}, {"neighborhood", 1}}, 1, 150.0, 15.0, 30.0, 120.0},
+  };
+  return shapes;
+}
+
+std::uint64_t Fnv1a(std::string_view text, std::uint64_t h = 0xCBF29CE484222325ULL) {
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001B3ULL;
+  }
+  return h;
+}
+
+std::string Spaced(std::string_view snake) {
+  std::string s(snake);
+  std::replace(s.begin(), s.end(), '_', ' ');
+  return s;
+}
+
+std::string SurfacePhrase(world::SurfaceClass surface, const std::string& family, Rng& rng) {
+  using S = world::SurfaceClass;
+  auto pick = [&rng](std::initializer_list<const char*> options) {
+    const auto i = rng.UniformInt(0, static_cast<std::int64_t>(options.size()) - 1);
+    return std::string(*(options.begin() + i));
+  };
+  switch (surface) {
+    case S::kRoad: return pick({"on the road", "parked on the street"});
+    case S::kSidewalk: return pick({"on the sidewalk", "by the roadside"});
+    case S::kGrass: return pick({"on the grass", "in the park"});
+    case S::kGarden: return pick({"in a garden", "in a backyard"});
+    case S::kBeach: return "on the beach";
+    case S::kWater:
+      if (family == "venice") return "on the canal";
+      if (family == "cabinlake") return "on the lake";
+      return "on the water";
+    case S::kForestFloor: return pick({"in the forest", "among the trees"});
+    case S::kPlaza: return family == "venice" ? "in the campo" : pick({"on the plaza", "in the square"});
+    case S::kParking: return "in the parking lot";
+    case S::kDirtPath: return "on the dirt path";
+    case S::kRoof: return "on a rooftop";
+    case S::kBridgeDeck: return "on the bridge";
+    default: return "";
+  }
+}
+
+std::string Describe(const world::SceneObject& o) {
+  const std::string category = Spaced(world::CategoryInfoOf(o.category).name);
+  const std::string last_word = category.substr(category.rfind(' ') == std::string::npos ? 0 : category.rfind(' ') + 1);
+  std::string d = o.colour.empty() ? "" : o.colour + " ";
+  if (o.type.empty()) return d + category;
+  if (o.type.find(last_word) != std::string::npos) return d + o.type;  // "white motorboat"
+  return d + o.type + " " + category;                                  // "red sedan car"
+}
+
+struct Key3 {
+  int category;
+  std::string colour, type;
+  auto operator<=>(const Key3&) const = default;
+};
+
+}  // namespace
+
+std::uint64_t Suite::Hash() const {
+  std::uint64_t h = Fnv1a(fmt::format("{}|{}|{}", name, seed, episodes.size()));
+  for (const EpisodeSpec& e : episodes) {
+    h = Fnv1a(fmt::format("{}|{}|{}|{:.6f}|{}|{}|{:.6f},{:.6f},{:.6f},{:.6f}|{}|{:.6f}|{}", e.id, e.family,
+                          e.world_seed, e.world_size_m, e.target_instance, e.target_category, e.start.p_W.x(),
+                          e.start.p_W.y(), e.start.p_W.z(), e.start.yaw_rad, e.instruction, e.time_limit_s,
+                          e.max_vlm_queries),
+              h);
+  }
+  return h;
+}
+
+int Suite::CategoryCount() const {
+  std::set<std::string> cats;
+  for (const EpisodeSpec& e : episodes) cats.insert(e.target_category);
+  return static_cast<int>(cats.size());
+}
+
+const std::vector<std::string>& SuiteNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const SuiteShape& s : Shapes()) n.push_back(s.name);
+    return n;
+  }();
+  return names;
+}
+
+std::optional<std::uint64_t> DefaultSuiteSeed(const std::string& name) {
+  for (const SuiteShape& s : Shapes()) {
+    if (s.name == name) return s.default_seed;
+  }
+  return std::nullopt;
+}
+
+world::GeneratorOptions WorldOptionsOf(const EpisodeSpec& e) {
+  world::GeneratorOptions g;
+  g.family = e.family;
+  g.seed = e.world_seed;
+  g.size_m = e.world_size_m;
+  return g;
+}
+
+std::string MakeInstruction(const world::Scene& scene, const world::SceneObject& target, Rng& rng) {
+  static constexpr std::array<const char*, 5> kVerbs = {"Fly to the", "Find the", "Go to the", "Search for the",
+                                                        "Look for the"};
+  const std::string verb = kVerbs[static_cast<std::size_t>(rng.UniformInt(0, kVerbs.size() - 1))];
+  std::string text = verb + " " + Describe(target);
+  const std::string where = SurfacePhrase(target.surface, scene.family, rng);
+  if (!where.empty()) text += " " + where;
+  // A neighbouring object of another category within 15 m anchors the description.
+  const world::SceneObject* nearest = nullptr;
+  double best = 15.0;
+  for (const world::SceneObject& o : scene.objects) {
+    if (o.instance_id == target.instance_id || o.category == target.category) continue;
+    const double d = (o.p_W - target.p_W).head<2>().norm();
+    if (d < best) {
+      best = d;
+      nearest = &o;
+    }
+  }
+  if (nearest != nullptr) text += (rng.Bernoulli(0.5) ? " near the " : " next to a ") + Describe(*nearest);
+  return text + ".";
+}
+
+Result<Suite> BuildSuite(const std::string& name, std::optional<std::uint64_t> seed, const SceneProvider& provider) {
+  const auto shape_it = std::find_if(Shapes().begin(), Shapes().end(), [&](const SuiteShape& s) { return s.name == name; });
+  if (shape_it == Shapes().end()) {
+    std::string known;
+    for (const auto& n : SuiteNames()) known += (known.empty() ? "" : ", ") + n;
+    return InvalidArgument(fmt::format("unknown suite '{}' (known: {})", name, known));
+  }
+  const SuiteShape& shape = *shape_it;
+  Suite suite;
+  suite.name = name;
+  suite.seed = seed.value_or(shape.default_seed);
+  const RngStreams streams(suite.seed);
+  std::vector<int> used(static_cast<std::size_t>(world::CategoryCount()), 0);
+
+  for (const auto& [family, count] : shape.episodes_per_family) {
+    int made = 0;
+    for (int w = 0; w < shape.worlds_per_family; ++w) {
+      const int want = count / shape.worlds_per_family + (w < count % shape.worlds_per_family ? 1 : 0);
+      world::GeneratorOptions g;
+      g.family = family;
+      g.seed = streams.Stream(fmt::format("world/{}/{}", family, w)).Next() % 1000000;
+      g.size_m = shape.world_size_m;
+      auto scene = provider(g);
+      if (!scene.ok()) return scene.status().WithContext(fmt::format("suite '{}' world {} seed {}", name, family, g.seed));
+      auto caster = world::RayCaster::Create(*scene);
+      if (!caster.ok()) return caster.status();
+      Rng rng = streams.Stream(fmt::format("episodes/{}/{}", family, w));
+
+      // Candidates: objects placed for their own sake (not as distractors), preferring those whose
+      // (category, colour, type) is unique in the world so the instruction names one object.
+      std::map<Key3, int> multiplicity;
+      for (const auto& o : scene->objects) ++multiplicity[{o.category, o.colour, o.type}];
+      std::vector<const world::SceneObject*> candidates;
+      for (const auto& o : scene->objects) {
+        if (o.distractor_kind == world::DistractorKind::kNone && multiplicity[{o.category, o.colour, o.type}] == 1) {
+          candidates.push_back(&o);
+        }
+      }
+      sim::SpawnOptions spawn;
+      spawn.min_distance_to_target_m = shape.min_start_m;
+      spawn.max_distance_to_target_m = shape.max_start_m;
+      spawn.max_attempts = 500;
+      for (int e = 0; e < want; ++e) {
+        bool placed = false;
+        while (!placed && !candidates.empty()) {
+          // The least-used category so far across the suite (coverage of ≥ 25 categories), ties
+          // broken at random.
+          int least = std::numeric_limits<int>::max();
+          for (const auto* c : candidates) least = std::min(least, used[static_cast<std::size_t>(c->category)]);
+          std::vector<std::size_t> pool;
+          for (std::size_t i = 0; i < candidates.size(); ++i) {
+            if (used[static_cast<std::size_t>(candidates[i]->category)] == least) pool.push_back(i);
+          }
+          const std::size_t pick = pool[static_cast<std::size_t>(rng.UniformInt(0, pool.size() - 1))];
+          const world::SceneObject& target = *candidates[pick];
+          candidates.erase(candidates.begin() + static_cast<std::ptrdiff_t>(pick));
+          auto start = sim::FindSpawnPose(*scene, **caster, target, spawn, rng);
+          if (!start.ok()) continue;
+          EpisodeSpec ep;
+          ep.id = fmt::format("{}-{:02d}", family, made);
+          ep.family = family;
+          ep.world_seed = g.seed;
+          ep.world_size_m = shape.world_size_m;
+          ep.target_instance = target.instance_id;
+          ep.target_category = std::string(world::CategoryInfoOf(target.category).name);
+          ep.start = *start;
+          ep.instruction = MakeInstruction(*scene, target, rng);
+          ep.time_limit_s = shape.time_limit_s;
+          ep.start_distance_m = (start->p_W - target.p_W).head<2>().norm();
+          suite.episodes.push_back(std::move(ep));
+          ++used[static_cast<std::size_t>(target.category)];
+          ++made;
+          placed = true;
+        }
+        if (!placed) {
+          return Infeasible(fmt::format("suite '{}': world {} seed {} has too few targets with a free start ({} of {})",
+                                        name, family, g.seed, e, want));
+        }
+      }
+    }
+  }
+  return suite;
+}
+
+}  // namespace airhunt::bench

@@ -1,0 +1,100 @@
+#include "airhunt/bench/suite.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "airhunt/core/rng.hpp"
+#include "airhunt/world/mesh_builder.hpp"
+
+namespace airhunt::bench {
+namespace {
+
+// Small worlds keep the test fast; the suite logic does not depend on world size.
+Result<world::Scene> SmallWorld(const world::GeneratorOptions& g) {
+  world::GeneratorOptions small = g;
+  small.size_m = 200.0;
+  return world::GenerateScene(small);
+}
+
+TEST(SuiteTest, UnknownSuiteListsTheKnownOnes) {
+  const auto dut = BuildSuite("huge", std::nullopt, SmallWorld);
+  ASSERT_FALSE(dut.ok());
+  EXPECT_EQ(dut.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(dut.status().message().find("unknown suite 'huge' (known: paper, quick, ci)"), std::string::npos)
+      << dut.status().message();
+}
+
+TEST(SuiteTest, CiSuiteIsTwoShortEpisodesAndDeterministicFromItsSeed) {
+  const auto a = BuildSuite("ci", std::nullopt);
+  ASSERT_TRUE(a.ok()) << a.status().ToString();
+  ASSERT_EQ(a->episodes.size(), 2u);
+  EXPECT_EQ(a->seed, *DefaultSuiteSeed("ci"));
+  for (const EpisodeSpec& e : a->episodes) {
+    EXPECT_LE(e.time_limit_s, 120.0);
+    EXPECT_GE(e.start_distance_m, 15.0 - 1e-9);
+    EXPECT_LE(e.start_distance_m, 30.0 + 1e-9);
+    EXPECT_EQ(e.max_vlm_queries, 50);
+    EXPECT_FALSE(e.instruction.empty());
+  }
+  const auto again = BuildSuite("ci", std::nullopt);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(a->Hash(), again->Hash());
+  const auto other = BuildSuite("ci", 99);
+  ASSERT_TRUE(other.ok());
+  EXPECT_EQ(other->episodes.size(), 2u);
+  EXPECT_NE(other->Hash(), a->Hash());
+}
+
+TEST(SuiteTest, QuickSuiteHasTwoEpisodesPerFamilyWithDistinctTargetsNamedInTheWorld) {
+  const auto dut = BuildSuite("quick", 5, SmallWorld);
+  ASSERT_TRUE(dut.ok()) << dut.status().ToString();
+  ASSERT_EQ(dut->episodes.size(), 8u);
+  std::map<std::string, int> per_family;
+  for (const EpisodeSpec& e : dut->episodes) ++per_family[e.family];
+  EXPECT_EQ(per_family, (std::map<std::string, int>{{"cabinlake", 2}, {"downtown", 2}, {"neighborhood", 2}, {"venice", 2}}));
+  EXPECT_GE(dut->CategoryCount(), 6);  // least-used category first: few repeats in 8 episodes
+  // Each episode's target exists in its regenerated world with the stated category, and the
+  // start is in the distance band.
+  for (const EpisodeSpec& e : dut->episodes) {
+    const auto scene = SmallWorld(WorldOptionsOf(e));
+    ASSERT_TRUE(scene.ok());
+    const world::SceneObject* target = scene->FindObject(e.target_instance);
+    ASSERT_NE(target, nullptr) << e.id;
+    EXPECT_EQ(world::CategoryInfoOf(target->category).name, e.target_category);
+    const double d = (e.start.p_W - target->p_W).head<2>().norm();
+    EXPECT_GE(d, 40.0 - 1e-6) << e.id;
+    EXPECT_LE(d, 120.0 + 1e-6) << e.id;
+    EXPECT_TRUE(scene->flight_volume.Contains(e.start.p_W));
+  }
+}
+
+TEST(SuiteTest, InstructionNamesColourTypeAndSurroundingsInTheFamilysWords) {
+  world::Scene scene;
+  scene.family = "venice";
+  world::SceneObject boat;
+  boat.instance_id = 3;
+  boat.category = *world::CategoryFromName("boat");
+  boat.colour = "white";
+  boat.type = "motorboat";
+  boat.surface = world::SurfaceClass::kWater;
+  boat.p_W = Vec3d(0, 0, 0);
+  world::SceneObject bin;
+  bin.instance_id = 4;
+  bin.category = *world::CategoryFromName("trash_bin");
+  bin.colour = "black";
+  bin.p_W = Vec3d(6, 0, 0);
+  scene.objects = {boat, bin};
+  Rng rng(1);
+  const std::string dut = MakeInstruction(scene, boat, rng);
+  EXPECT_NE(dut.find("white motorboat on the canal"), std::string::npos) << dut;
+  EXPECT_NE(dut.find("black trash bin."), std::string::npos) << dut;
+  scene.family = "cabinlake";
+  scene.objects[1].p_W = Vec3d(60, 0, 0);  // too far to be a landmark
+  const std::string lake = MakeInstruction(scene, boat, rng);
+  EXPECT_NE(lake.find("white motorboat on the lake."), std::string::npos) << lake;
+  EXPECT_EQ(lake.find("trash"), std::string::npos) << lake;
+}
+
+}  // namespace
+}  // namespace airhunt::bench
