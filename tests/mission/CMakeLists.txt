@@ -1,6 +1,5 @@
 airhunt_test(NAME mission_executor SOURCES executor_test.cpp DEPS airhunt::mission)
 airhunt_test(NAME mission_state_machine SOURCES state_machine_test.cpp DEPS airhunt::mission)
-airhunt_test(NAME mission_exploration SOURCES exploration_test.cpp DEPS airhunt::mission)
 airhunt_test(NAME mission_reasoning_pathway SOURCES reasoning_pathway_test.cpp DEPS airhunt::mission)
 airhunt_test(NAME mission_config SOURCES mission_config_test.cpp DEPS airhunt::mission)
 # Whole episodes: seconds each in Release, too slow for the sanitizer pass.

@@ -51,7 +51,7 @@ TEST(MissionConfig, ValidateNamesSectionAndField) {
 TEST(MissionConfig, DumpedYamlLoadsBackToTheSameConfig) {
   MissionConfig a;
   a.mission.sim_time_limit_s = 123.0;
-  a.exploration.strategy = TourStrategyName::kTwoStage;
+  a.exploration.planner.strategy = planning::TourStrategy::kTwoStage;
   MissionConfig b;
   ASSERT_TRUE(LoadOptionsFromYaml(DumpOptionsToYaml(a), "dump.yaml", &b).ok());
   EXPECT_EQ(HashOptions(a), HashOptions(b));

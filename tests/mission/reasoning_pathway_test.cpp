@@ -2,119 +2,159 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include <nlohmann/json.hpp>
 
-#include "airhunt/reasoning/answer_parser.hpp"
-#include "airhunt/world/catalog.hpp"
+#include "airhunt/map/camera.hpp"
 #include "airhunt/world/semantic.hpp"
 
 namespace airhunt::mission {
 namespace {
 
-using world::SurfaceClass;
+// Answers at once with a fixed latency: Task 0 "tent", Task 1 0.8 everywhere, Task 2 the first
+// candidate of the first keyframe.
+class ScriptedVlm final : public reasoning::VlmBackend {
+ public:
+  [[nodiscard]] std::string Name() const override { return "scripted"; }
+  [[nodiscard]] bool IsBlocking() const override { return false; }
+  reasoning::BackendReply Answer(const reasoning::VlmRequest& request, double send_time_s, std::stop_token) override {
+    nlohmann::json j;
+    if (std::holds_alternative<reasoning::Task0Request>(request)) {
+      j["categories"] = {"tent"};
+    } else if (const auto* t1 = std::get_if<reasoning::Task1Request>(&request)) {
+      j["values"] = std::vector<double>(t1->keyframes.size(), 0.8);
+    } else {
+      const auto& t2 = std::get<reasoning::Task2Request>(request);
+      j = {{"found", true}, {"image", 1}, {"object_id", t2.keyframes[0].candidates[0].id}};
+    }
+    reasoning::BackendReply r;
+    r.raw_text = j.dump();
+    r.usage.attempts = 1;
+    r.receive_time_s = send_time_s + kLatency;
+    return r;
+  }
+  static constexpr double kLatency = 2.0;
+};
 
-reasoning::Image LabelledImage(world::Label fill, int w = 20, int h = 10) {
-  reasoning::Image img;
-  img.width = w;
-  img.height = h;
-  img.rgb.assign(static_cast<std::size_t>(w * h * 3), 128);
-  reasoning::PixelLabels labels;
-  labels.class_ids.assign(static_cast<std::size_t>(w * h), fill);
-  labels.instance_ids.assign(static_cast<std::size_t>(w * h), 0);
-  img.labels = labels;
+// Detects a "tent" in the image centre whenever asked for tents.
+class CentreDetector final : public perception::Detector {
+ public:
+  Result<std::vector<perception::Detection>> Detect(const perception::CameraFrame& frame,
+                                                    std::span<const std::string> categories) override {
+    std::vector<perception::Detection> out;
+    if (std::find(categories.begin(), categories.end(), "tent") == categories.end()) return out;
+    perception::Detection d;
+    d.category = "tent";
+    d.score = 0.9;
+    d.camera = frame.camera;
+    d.stamp_s = frame.t_s;
+    for (int v = 8; v < 12; ++v)
+      for (int u = 14; u < 18; ++u) d.mask.push_back(static_cast<std::uint32_t>(frame.Index(u, v)));
+    d.box = perception::BoxOfMask(d.mask, frame.width());
+    out.push_back(d);
+    return out;
+  }
+};
+
+// A 32 x 20 frame looking along +x from (0, y, 3) at a wall 10 m away.
+sim::CameraImage Frame(double t_s, double y_m) {
+  sim::CameraImage img;
+  img.name = "front";
+  img.t_s = t_s;
+  img.width = 32;
+  img.height = 20;
+  img.intrinsics = sim::CameraIntrinsics::FromFov(32, 20, kPi / 2, kPi / 3);
+  img.X_WC = map::CameraPoseLookingAlong(Vec3d(0.0, y_m, 3.0), 0.0);
+  const std::size_t n = 32 * 20;
+  img.depth_m.assign(n, 10.0f);
+  img.class_id.assign(n, world::LabelOf(world::SurfaceClass::kBeach));
+  img.instance_id.assign(n, 0);
+  img.rgb.assign(3 * n, 120);
   return img;
 }
 
-SimulatedVlmOptions Exact() {
-  SimulatedVlmOptions o;
-  o.value_noise = 0.0;
-  o.task2_accuracy = 1.0;
-  o.tail_probability = 0.0;
-  return o;
-}
-
-TEST(MatchInstruction, FindsCategoryColourAndSurfaces) {
-  const InstructionKeywords kw = MatchInstruction("Fly to the orange tent on the beach");
-  EXPECT_EQ(kw.category, *world::CategoryFromName("tent"));
-  EXPECT_EQ(kw.colour, "orange");
-  ASSERT_EQ(kw.surfaces.size(), 1u);
-  EXPECT_EQ(kw.surfaces[0], world::LabelOf(SurfaceClass::kBeach));
-}
-
-TEST(MatchInstruction, PrefersTheLongestCategoryName) {
-  EXPECT_EQ(MatchInstruction("a blue beach umbrella").category, *world::CategoryFromName("beach_umbrella"));
-}
-
-TEST(LabelVlm, Task0NamesTheInstructionsCategoryFirst) {
-  LabelVlm dut(Exact(), 1, {});
-  const reasoning::VlmRequest req = reasoning::Task0Request{"find the red car on the road", 3};
-  const reasoning::BackendReply r = dut.Answer(req, 10.0, {});
-  Result<reasoning::VlmAnswerValue> parsed = reasoning::ParseAnswer(r.raw_text, req);
-  ASSERT_TRUE(parsed.ok()) << r.raw_text;
-  const auto& t0 = std::get<reasoning::Task0Answer>(*parsed);
-  ASSERT_FALSE(t0.categories.empty());
-  EXPECT_EQ(t0.categories[0], "car");
-  ASSERT_TRUE(r.receive_time_s);
-  EXPECT_GT(*r.receive_time_s, 10.0);
-}
-
-TEST(LabelVlm, Task1ValuesTheNamedSurfaceAboveOthers) {
-  LabelVlm dut(Exact(), 1, {});
-  reasoning::Task1Request t1;
-  t1.instruction = "the tent on the beach";
-  t1.keyframes.push_back({1, 0.0, LabelledImage(world::LabelOf(SurfaceClass::kBeach))});
-  t1.keyframes.push_back({2, 0.0, LabelledImage(world::LabelOf(SurfaceClass::kRoad))});
-  const reasoning::VlmRequest req = t1;
-  Result<reasoning::VlmAnswerValue> parsed = reasoning::ParseAnswer(dut.Answer(req, 0.0, {}).raw_text, req);
-  ASSERT_TRUE(parsed.ok());
-  const auto& values = std::get<reasoning::Task1Answer>(*parsed).values;
-  ASSERT_EQ(values.size(), 2u);
-  EXPECT_GT(values[0], values[1] + 0.3);
-}
-
-TEST(LabelVlm, Task2PicksTheCandidateShowingTheNamedObject) {
-  const int tent = *world::CategoryFromName("tent");
-  const int car = *world::CategoryFromName("car");
-  std::map<std::uint32_t, Appearance> table = {{7, {tent, "orange", ""}}, {9, {car, "red", ""}}};
-  LabelVlm dut(Exact(), 1, table);
-  reasoning::Image img = LabelledImage(world::LabelOf(SurfaceClass::kBeach));
-  for (int y = 0; y < 5; ++y)
-    for (int x = 0; x < 5; ++x) img.labels->instance_ids[static_cast<std::size_t>(y * 20 + x)] = 9;
-  for (int y = 0; y < 5; ++y)
-    for (int x = 10; x < 15; ++x) img.labels->instance_ids[static_cast<std::size_t>(y * 20 + x)] = 7;
-  reasoning::Task2Request t2;
-  t2.instruction = "the orange tent";
-  t2.keyframes.push_back({{1, 0.0, img},
-                          {{100, "car", {0, 0, 5, 5}, 0.9}, {200, "tent", {10, 0, 15, 5}, 0.9}}});
-  const reasoning::VlmRequest req = t2;
-  Result<reasoning::VlmAnswerValue> parsed = reasoning::ParseAnswer(dut.Answer(req, 0.0, {}).raw_text, req);
-  ASSERT_TRUE(parsed.ok());
-  const auto& a = std::get<reasoning::Task2Answer>(*parsed);
-  EXPECT_TRUE(a.found);
-  EXPECT_EQ(a.object_id, 200);
-  EXPECT_EQ(a.keyframe_index, 0);
-}
-
-TEST(LabelVlm, SameSeedSameAnswers) {
-  SimulatedVlmOptions o;  // with noise
-  LabelVlm a(o, 42, {});
-  LabelVlm b(o, 42, {});
-  reasoning::Task1Request t1;
-  t1.instruction = "the tent on the beach";
-  t1.keyframes.push_back({1, 0.0, LabelledImage(world::LabelOf(SurfaceClass::kBeach))});
-  const reasoning::VlmRequest req = t1;
-  for (int i = 0; i < 5; ++i) {
-    const auto ra = a.Answer(req, i, {});
-    const auto rb = b.Answer(req, i, {});
-    EXPECT_EQ(ra.raw_text, rb.raw_text);
-    EXPECT_EQ(*ra.receive_time_s, *rb.receive_time_s);
+class ReasoningPathwayTest : public ::testing::Test {
+ protected:
+  ReasoningPathwayTest()
+      : occupancy_(map::OccupancyOptions{}),
+        values_(map::ValueMapOptions{}, occupancy_.resolution_m()),
+        dispatcher_(std::make_unique<ScriptedVlm>(), clock_, reasoning::DispatcherOptions{}) {
+    options_.coverage.capacity = 2;
+    options_.coverage.min_visible_voxels = 1;
+    options_.task.capacity = 1;
   }
+  SimClock clock_;
+  map::OccupancyMap occupancy_;
+  map::ValueMap values_;
+  reasoning::VlmDispatcher dispatcher_;
+  CentreDetector detector_;
+  ReasoningOptions options_;
+};
+
+TEST_F(ReasoningPathwayTest, Task0AnswerArrivesAfterItsLatencyAndNeverEarlier) {
+  ReasoningPathway dut(options_, KeyframePolicy::kCoverage, "the tent on the beach", &dispatcher_, &values_, &detector_);
+  dut.Start(0.0);
+  EXPECT_TRUE(dut.Poll(1.0, occupancy_, nullptr).empty());
+  EXPECT_FALSE(dut.task0_done());
+  EXPECT_EQ(dut.Poll(2.0, occupancy_, nullptr).size(), 1u);
+  EXPECT_TRUE(dut.task0_done());
+}
+
+TEST_F(ReasoningPathwayTest, Task1AnswersReachTheValueMapOnlyWhenDelivered) {
+  ReasoningPathway dut(options_, KeyframePolicy::kCoverage, "the tent on the beach", &dispatcher_, &values_, &detector_);
+  dut.Start(0.0);
+  (void)dut.Poll(2.0, occupancy_, nullptr);
+  // Two frames far apart: no overlap, so both join and the set (capacity 2) fires.
+  dut.OnFrame(Frame(2.0, 0.0), 2.0);
+  dut.OnFrame(Frame(2.5, 40.0), 2.5);
+  const Vec3d seen(9.0, 0.0, 3.0);
+  EXPECT_EQ(values_.Confidence(seen), 0.0);
+  (void)dut.Poll(3.0, occupancy_, nullptr);
+  EXPECT_EQ(values_.Confidence(seen), 0.0) << "the answer is not due yet";
+  (void)dut.Poll(2.5 + ScriptedVlm::kLatency, occupancy_, nullptr);
+  EXPECT_GT(values_.Confidence(seen), 0.0);
+  EXPECT_NEAR(values_.Value(seen), 0.8, 1e-6);
+}
+
+TEST_F(ReasoningPathwayTest, Task2VerdictVerifiesTheDetectedObject) {
+  ReasoningPathway dut(options_, KeyframePolicy::kCoverage, "the tent on the beach", &dispatcher_, &values_, &detector_);
+  dut.Start(0.0);
+  (void)dut.Poll(2.0, occupancy_, nullptr);
+  dut.OnFrame(Frame(2.0, 0.0), 2.0);
+  EXPECT_FALSE(dut.verified());
+  ASSERT_EQ(dut.objects().size(), 1u);
+  (void)dut.Poll(10.0, occupancy_, nullptr);
+  ASSERT_TRUE(dut.verified());
+  EXPECT_EQ(dut.verified()->object_id, dut.objects().objects()[0].id);
+  EXPECT_NEAR(dut.verified()->p_W.x(), 10.0, 0.5) << "the tent is on the wall 10 m ahead";
+  EXPECT_NEAR(dut.verified()->p_W.y(), 0.0, 0.5);
+}
+
+TEST_F(ReasoningPathwayTest, NoDetectionsBeforeTask0NamedTheCategories) {
+  ReasoningPathway dut(options_, KeyframePolicy::kCoverage, "the tent on the beach", &dispatcher_, &values_, &detector_);
+  dut.OnFrame(Frame(0.0, 0.0), 0.0);  // Task 0 is in flight
+  EXPECT_EQ(dut.objects().size(), 0u);
+}
+
+TEST_F(ReasoningPathwayTest, RecentFramePolicySendsTheNewestFrames) {
+  ReasoningPathway dut(options_, KeyframePolicy::kMostRecent, "the tent on the beach", &dispatcher_, &values_, &detector_);
+  dut.Start(0.0);
+  (void)dut.Poll(2.0, occupancy_, nullptr);
+  const int before = dispatcher_.queries_used();
+  // The same view twice: coverage would keep one, the recent-frame policy sends both.
+  dut.OnFrame(Frame(2.0, 0.0), 2.0);
+  dut.OnFrame(Frame(2.5, 0.0), 2.5);
+  EXPECT_GE(dispatcher_.queries_used() - before, 1);
 }
 
 TEST(ReasoningOptions, ValidateNamesTheBadField) {
   ReasoningOptions o;
-  o.coverage_overlap_max = 1.5;
-  EXPECT_NE(o.Validate().find("coverage_overlap_max = 1.5"), std::string::npos);
+  o.value_d_max_m = -3.0;
+  EXPECT_NE(o.Validate().find("value_d_max_m = -3"), std::string::npos);
+  o = ReasoningOptions{};
+  o.coverage.tau_cov = 7.0;
+  EXPECT_EQ(o.Validate().rfind("coverage.", 0), 0u) << o.Validate();
 }
 
 }  // namespace

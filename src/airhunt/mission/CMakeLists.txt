@@ -6,6 +6,9 @@ airhunt_module(NAME mission
     mission_config.cpp
     reasoning_pathway.cpp
     state_machine.cpp
-  DEPS airhunt::core airhunt::world airhunt::sim airhunt::map airhunt::planning airhunt::reasoning
-       nlohmann_json::nlohmann_json
+  DEPS airhunt::core airhunt::world airhunt::sim airhunt::map airhunt::perception airhunt::planning
+       airhunt::reasoning nlohmann_json::nlohmann_json
   PRIVATE_LIBS fmt::fmt)
+# The simulated VLM's affinity table shipped with the project (vlm.affinity_file overrides it).
+target_compile_definitions(airhunt_mission PRIVATE
+  AIRHUNT_MISSION_AFFINITY_FILE="${CMAKE_SOURCE_DIR}/data/affinity/affinity.yaml")

@@ -21,6 +21,10 @@
 #include "airhunt/sim/collision.hpp"
 #include "airhunt/sim/dynamics.hpp"
 #include "airhunt/sim/episode.hpp"
+#include "airhunt/sim/ground_truth_path.hpp"
+#include "airhunt/sim/instruction.hpp"
+#include "airhunt/sim/simulated_vlm.hpp"
+#include "airhunt/planning/exploration_planner.hpp"
 #include "airhunt/sim/lidar.hpp"
 #include "airhunt/world/catalog.hpp"
 #include "airhunt/world/generator.hpp"
@@ -48,17 +52,6 @@ double Median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-std::string GenerateInstructionText(const world::SceneObject& o) {
-  std::string cat(world::CategoryInfoOf(o.category).name);
-  std::replace(cat.begin(), cat.end(), '_', ' ');
-  std::string surface(world::NameOf(o.surface));
-  std::replace(surface.begin(), surface.end(), '_', ' ');
-  std::string text = "fly to the ";
-  if (!o.colour.empty()) text += o.colour + " ";
-  text += cat;
-  if (o.surface != world::SurfaceClass::kUnknown) text += " on the " + surface;
-  return text;
-}
 
 // Accumulates wall time into a named bucket.
 class WallTimer {
@@ -159,12 +152,13 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   config.world.family = spec.family;
   config.world.seed = spec.world_seed;
   config.vlm.dispatcher.query_budget = config.mission.max_vlm_queries;
+  planning::TourStrategy& strategy = config.exploration.planner.strategy;
   switch (spec.method) {
-    case Method::kValueGreedy: config.exploration.strategy = TourStrategyName::kValueGreedy; break;
-    case Method::kScalarization: config.exploration.strategy = TourStrategyName::kScalarization; break;
-    case Method::kTwoStage: config.exploration.strategy = TourStrategyName::kTwoStage; break;
-    case Method::kGeometric: config.exploration.strategy = TourStrategyName::kGeometric; break;
-    default: config.exploration.strategy = TourStrategyName::kSgcp; break;
+    case Method::kValueGreedy: strategy = planning::TourStrategy::kValueGreedy; break;
+    case Method::kScalarization: strategy = planning::TourStrategy::kScalarization; break;
+    case Method::kTwoStage: strategy = planning::TourStrategy::kTwoStage; break;
+    case Method::kGeometric: strategy = planning::TourStrategy::kGeometric; break;
+    default: strategy = planning::TourStrategy::kSgcp; break;
   }
   if (const std::string why = config.Validate(); !why.empty()) return InvalidArgument("config: " + why);
   if ((hooks.cached_scene == nullptr) != (hooks.cached_caster == nullptr)) {
@@ -205,11 +199,12 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
                              spec.family + "' seed " + std::to_string(spec.world_seed));
     }
   } else if (!spec.instruction.empty()) {
-    const InstructionKeywords kw = MatchInstruction(spec.instruction);
+    Result<sim::ParsedInstruction> kw = sim::ParseInstruction(spec.instruction);
+    if (!kw.ok()) return InvalidArgument("instruction: " + kw.status().message());
     for (const world::SceneObject& o : scene->objects) {
-      if (o.category != kw.category || (!kw.colour.empty() && o.colour != kw.colour)) continue;
-      const bool surface_ok = kw.surfaces.empty() || std::find(kw.surfaces.begin(), kw.surfaces.end(),
-                                                               world::LabelOf(o.surface)) != kw.surfaces.end();
+      if (o.category != kw->category || (!kw->colour.empty() && o.colour != kw->colour)) continue;
+      const bool surface_ok = kw->surroundings.empty() || std::find(kw->surroundings.begin(), kw->surroundings.end(),
+                                                                    o.surface) != kw->surroundings.end();
       if (target == nullptr || (surface_ok && target->distractor_of != world::kNoInstance)) target = &o;
       if (surface_ok && o.distractor_of == world::kNoInstance) break;
     }
@@ -226,7 +221,11 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     if (primary.empty()) primary.push_back(&scene->objects.front());
     target = primary[static_cast<std::size_t>(pick.UniformInt(0, static_cast<std::int64_t>(primary.size()) - 1))];
   }
-  const std::string instruction = spec.instruction.empty() ? GenerateInstructionText(*target) : spec.instruction;
+  std::string instruction = spec.instruction;
+  if (instruction.empty()) {
+    Rng words = streams.Stream("instruction");
+    instruction = sim::GenerateInstruction(*scene, *target, words);
+  }
 
   PoseYaw start;
   if (spec.start_W) {
@@ -248,8 +247,20 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   result.world_seed = spec.world_seed;
   result.run_seed = spec.run_seed;
   const double radius = config.mission.success_radius_m;
-  result.shortest_path_m = std::max(0.0, sim::DistanceToObject(start.p_W, *target) - radius);
-  result.shortest_path_source = "straight_line";
+  {
+    sim::GroundTruthPathOptions gt = config.sim.ground_truth;
+    gt.drone_radius_m = config.sim.drone.radius_m;
+    gt.success_radius_m = radius;
+    Result<sim::GroundTruthPath> path = sim::ShortestPathToTarget(*scene, *caster, start.p_W, *target, gt);
+    if (path.ok()) {
+      result.shortest_path_m = path->length_m;
+      result.shortest_path_source = "ground_truth";
+    } else {
+      // A lower bound keeps SPL defined when the lattice search fails (reported in the result).
+      result.shortest_path_m = std::max(0.0, sim::DistanceToObject(start.p_W, *target) - radius);
+      result.shortest_path_source = "straight_line (" + path.status().ToString() + ")";
+    }
+  }
 
   auto emit = [&](double t, const char* kind, nlohmann::json payload) {
     if (hooks.on_event) hooks.on_event(EpisodeEvent{t, kind, std::move(payload)});
@@ -264,7 +275,15 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   map::FrontierTracker frontiers(frontier_options);
   map::LocalEsdf esdf(config.maps.esdf);
   map::ValueMap values(config.maps.value, occupancy.resolution_m());
-  FrontierGoalSelector selector(config.exploration);
+  planning::ExplorationOptions planner_options = config.exploration.planner;
+  planner_options.viewpoints.flight_volume_min_m = frontier_options.flight_volume_min_m;
+  planner_options.viewpoints.flight_volume_max_m = frontier_options.flight_volume_max_m;
+  planner_options.viewpoints.drone_radius_m = config.sim.drone.radius_m;
+  planner_options.costs.drone_radius_m = config.sim.drone.radius_m;
+  if (const std::string why = planner_options.Validate(); !why.empty()) {
+    return InvalidArgument("exploration.planner (with the scene's flight volume): " + why);
+  }
+  planning::ExplorationPlanner planner(planner_options);
 
   std::unique_ptr<Executor> executor;
   if (realtime) executor = std::make_unique<RealTimeExecutor>();
@@ -272,11 +291,19 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
 
   std::unique_ptr<reasoning::VlmBackend> backend;
   if (hooks.make_backend) backend = hooks.make_backend();
-  else backend = std::make_unique<LabelVlm>(config.vlm.simulated, streams.Stream("vlm").Next(), AppearanceTable(*scene));
+  else {
+    const std::string affinity_file =
+        config.vlm.affinity_file.empty() ? std::string(AIRHUNT_MISSION_AFFINITY_FILE) : config.vlm.affinity_file;
+    Result<sim::AffinityTable> affinity = sim::LoadAffinityTableFile(affinity_file);
+    if (!affinity.ok()) return affinity.status();
+    backend = std::make_unique<sim::SimulatedVlm>(config.vlm.simulated, streams.Stream("vlm").Next(),
+                                                  sim::BuildAppearanceTable(*scene), std::move(*affinity));
+  }
+  sim::SimulatedDetector detector(*scene, config.perception.detector, streams.Stream("detector").Next());
   // The dispatcher stamps blocking answers with this clock: the executor's (steady in real time).
   reasoning::VlmDispatcher dispatcher(std::move(backend), executor->clock(), config.vlm.dispatcher);
   const KeyframePolicy policy = spec.method == Method::kRecTask1 ? KeyframePolicy::kMostRecent : KeyframePolicy::kCoverage;
-  ReasoningPathway reasoning(config.perception, policy, instruction, &dispatcher, &values);
+  ReasoningPathway reasoning(config.perception, policy, instruction, &dispatcher, &values, &detector);
 
   const auto rig = sim::ThreeCameraRig(config.sim.camera);
   const sim::DroneOptions& drone_options = config.sim.drone;
@@ -296,9 +323,11 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   bool have_trajectory = false;
   double trajectory_start_s = 0.0;
   PoseYaw hold = start;
-  std::optional<ExplorationGoal> goal;
+  std::optional<PoseYaw> goal;
   std::optional<PoseYaw> nav_goal;
   double last_goal_selection_s = -1e9;
+  std::vector<double> refinement_ms;
+  std::vector<Vec3d> banned;  // viewpoints reached or found unreachable: not chosen again
   int failed_selections = 0;
   bool pending_replan = false;
   bool value_changed = false;
@@ -417,7 +446,8 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     WallTimer timer(wall, &wall_s["integration"]);
     (void)map::IntegrateScan(scan, &occupancy);
     const map::FrontierUpdateResult fr = frontiers.Update(occupancy, &wall);
-    frontier_ms.push_back(fr.duration_s * 1000.0);
+    const planning::ExplorationUpdateResult er = planner.Update(occupancy, frontiers, values, &wall);
+    frontier_ms.push_back(fr.duration_s * 1000.0 + er.duration_ms);
     (void)esdf.Update(occupancy, drone.p_W);
     (void)now;
   });
@@ -452,7 +482,8 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
       }
     }
     if (!had && reasoning.verified()) {
-      emit(now, "verified", {{"object_id", reasoning.verified()->object_id}});
+      emit(now, "verified", {{"object_id", reasoning.verified()->object_id},
+                             {"instance_id", reasoning.verified()->sim_instance_id}});
       if (spec.method == Method::kRecTask2) stop_requested = true;
     }
   };
@@ -533,44 +564,56 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
           p.x() = std::clamp(p.x(), volume.min.x() + 1.0, volume.max.x() - 1.0);
           p.y() = std::clamp(p.y(), volume.min.y() + 1.0, volume.max.y() - 1.0);
           p.z() = std::clamp(from.z(), config.exploration.min_goal_altitude_m, config.exploration.max_goal_altitude_m);
-          ExplorationGoal g;
-          g.ok = true;
-          g.pose_W = {p, std::atan2(forward.y(), forward.x())};
-          goal = g;
+          goal = PoseYaw{p, std::atan2(forward.y(), forward.x())};
           replan = true;
         }
       }
       if (!goal) return;
-      target_pose = goal->pose_W;
+      target_pose = *goal;
     } else {
-      const bool reached = goal && (drone.p_W - goal->pose_W.p_W).norm() <= config.exploration.reached_distance_m;
-      if (reached) selector.Retire(goal->bin);
-      const bool periodic = now - last_goal_selection_s >= (value_changed ? 1.0 : 3.0);
-      if (!goal || reached || periodic || monitor.mode == planning::MonitorMode::kGaveUp) {
-        if (monitor.mode == planning::MonitorMode::kGaveUp) {
-          if (goal) selector.Retire(goal->bin);
+      const bool reached = goal && (drone.p_W - goal->p_W).norm() <= config.exploration.reached_distance_m;
+      if (reached) banned.push_back(goal->p_W);  // a viewpoint is visited once
+      const bool periodic = now - last_goal_selection_s >= config.exploration.replan_period_s;
+      const bool values_new = value_changed && now - last_goal_selection_s >= 0.5;
+      const bool gave_up = monitor.mode == planning::MonitorMode::kGaveUp;
+      if (!goal || reached || periodic || values_new || gave_up) {
+        if (gave_up) {
+          if (goal) banned.push_back(goal->p_W);
           planning::ResetReplanMonitor(&monitor);
         }
-        const double t0 = wall.NowSeconds();
-        const ExplorationGoal g = selector.Select(frontiers, values, drone.Pose());
-        tour_ms.push_back((wall.NowSeconds() - t0) * 1000.0);
+        const planning::ExplorationPlan plan = planner.Plan(drone.Pose(), occupancy, &wall);
+        tour_ms.push_back(plan.timings.global_tour_ms);
+        refinement_ms.push_back(plan.timings.local_refinement_ms);
         last_goal_selection_s = now;
         value_changed = false;
-        if (!g.ok) {
+        const planning::Viewpoint* next = nullptr;
+        for (const planning::Viewpoint& vp : plan.route) {
+          const bool is_banned = std::any_of(banned.begin(), banned.end(), [&](const Vec3d& b) {
+            return (b - vp.pose_W.p_W).norm() <= config.exploration.reached_distance_m;
+          });
+          if (!is_banned) {
+            next = &vp;
+            break;
+          }
+        }
+        if (next == nullptr) {
           ++failed_selections;
           goal.reset();
           return;
         }
         failed_selections = 0;
-        if (!goal || reached || g.bin != goal->bin) {
-          goal = g;
+        const bool changed = !goal || (goal->p_W - next->pose_W.p_W).norm() > 0.5 ||
+                             AngleDistance(goal->yaw_rad, next->pose_W.yaw_rad) > 0.3;
+        if (changed) {
+          goal = next->pose_W;
           replan = true;
-          emit(now, "tour", {{"goal", {g.pose_W.p_W.x(), g.pose_W.p_W.y(), g.pose_W.p_W.z()}},
-                             {"value", g.mean_value}, {"bins", g.candidate_bins}});
+          emit(now, "tour", {{"goal", {goal->p_W.x(), goal->p_W.y(), goal->p_W.z(), goal->yaw_rad}},
+                             {"clusters", plan.clusters_total}, {"route", plan.route.size()},
+                             {"strategy", planning::TourStrategyName(plan.strategy)}});
         }
       }
       if (!goal) return;
-      target_pose = goal->pose_W;
+      target_pose = *goal;
     }
 
     planning::ReplanTickInput tick;
@@ -588,7 +631,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
         monitor.mode == planning::MonitorMode::kFollowing && now - monitor.last_replan_time_s > 1.0)) {
       if (!plan_to(now, target_pose, goal_directed) && phase == Phase::kSearch && goal &&
           monitor.mode == planning::MonitorMode::kGaveUp) {
-        selector.Retire(goal->bin);
+        banned.push_back(goal->p_W);
         goal.reset();
         planning::ResetReplanMonitor(&monitor);
       }
@@ -614,7 +657,9 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   result.dtg_m = sim::DistanceToObject(drone.p_W, *target);
   result.flight_time_s = result.sim_time_s;
   result.vlm_queries = dispatcher.queries_used();
-  if (reasoning.verified()) result.verified_object_id = reasoning.verified()->object_id;
+  if (reasoning.verified() && reasoning.verified()->sim_instance_id != 0) {
+    result.verified_object_id = reasoning.verified()->sim_instance_id;
+  }
   switch (*ending) {
     case Ending::kCollision: result.failure = FailureReason::kCollision; break;
     case Ending::kTimeLimit: result.failure = FailureReason::kTimeout; break;
@@ -629,10 +674,10 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   result.spl = result.success ? result.shortest_path_m / std::max(result.path_length_m, result.shortest_path_m) : 0.0;
   if (result.success && result.shortest_path_m <= 0.0 && result.path_length_m <= 0.0) result.spl = 1.0;
   result.sim_speed = result.wall_time_s > 0.0 ? result.sim_time_s / result.wall_time_s : 0.0;
-  result.timing_ms["value_map"] = Median(reasoning.timings().value_map_ms);
+  result.timing_ms["value_map"] = Median(reasoning.value_map_ms());
   result.timing_ms["frontier_viewpoint"] = Median(frontier_ms);
   result.timing_ms["global_tour"] = Median(tour_ms);
-  result.timing_ms["local_refinement"] = 0.0;  // the interim goal selector has no refinement step
+  result.timing_ms["local_refinement"] = Median(refinement_ms);
   result.timing_ms["trajectory"] = Median(trajectory_ms);
   std::ostringstream msg;
   msg << "ended by " << EndingName(*ending) << " at t = " << result.sim_time_s << " s in phase " << PhaseName(phase)

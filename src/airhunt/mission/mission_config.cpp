@@ -41,6 +41,7 @@ std::string SimSensorOptions::Validate() const {
   if (std::string w = lidar.Validate(); !w.empty()) return "lidar." + w;
   if (std::string w = camera.Validate(); !w.empty()) return "camera." + w;
   if (std::string w = spawn.Validate(); !w.empty()) return "spawn." + w;
+  if (std::string w = ground_truth.Validate(); !w.empty()) return "ground_truth." + w;
   return "";
 }
 
@@ -49,6 +50,7 @@ void VisitFields(FieldVisitor& v, SimSensorOptions& o) {
   v.Section("lidar", &o.lidar, "simulated LiDAR");
   v.Section("camera", &o.camera, "the three simulated RGB-D cameras");
   v.Section("spawn", &o.spawn, "start pose selection");
+  v.Section("ground_truth", &o.ground_truth, "ground-truth shortest path (SPL)");
 }
 
 std::string MapOptions::Validate() const {
@@ -78,6 +80,7 @@ void VisitFields(FieldVisitor& v, VlmOptions& o) {
   v.Field("backend", &o.backend, "simulated | openai");
   v.Section("dispatcher", &o.dispatcher, "VLM request dispatcher");
   v.Section("simulated", &o.simulated, "in-process simulated VLM");
+  v.Field("affinity_file", &o.affinity_file, "simulated VLM affinity table; empty = data/affinity/affinity.yaml");
   v.Section("openai", &o.openai, "OpenAI-compatible server (backend: openai)");
 }
 
@@ -94,6 +97,10 @@ MissionConfig::MissionConfig() {
   maps.esdf.box_size_y_m = 14.0;
   maps.esdf.box_size_z_m = 6.0;
   world.family = "downtown";
+  // The SOP's wall-clock budget must never bind in simulated time (results would depend on the
+  // machine's load): 0.25 s lets the iteration cap end every solve, which keeps episodes
+  // deterministic per seed while Plan() still reports its real timings.
+  exploration.planner.tour.sop_time_budget_s = 0.25;
 }
 
 std::string MissionConfig::Validate() const {

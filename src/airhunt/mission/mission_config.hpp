@@ -31,7 +31,9 @@
 #include "airhunt/sim/camera.hpp"
 #include "airhunt/sim/dynamics.hpp"
 #include "airhunt/sim/episode.hpp"
+#include "airhunt/sim/ground_truth_path.hpp"
 #include "airhunt/sim/lidar.hpp"
+#include "airhunt/sim/simulated_vlm.hpp"
 #include "airhunt/world/generator.hpp"
 #include "airhunt/mission/exploration.hpp"
 #include "airhunt/mission/reasoning_pathway.hpp"
@@ -75,6 +77,8 @@ struct SimSensorOptions {
   sim::LidarOptions lidar;
   sim::CameraOptions camera;
   sim::SpawnOptions spawn;
+  /// Ground-truth shortest path for SPL (its drone and success radii follow drone/mission).
+  sim::GroundTruthPathOptions ground_truth;
   [[nodiscard]] std::string Validate() const;
 };
 void VisitFields(FieldVisitor& v, SimSensorOptions& o);
@@ -95,7 +99,9 @@ struct VlmOptions {
   /// server; needs the real-time executor, since its answers take real seconds).
   std::string backend = "simulated";
   reasoning::DispatcherOptions dispatcher;
-  SimulatedVlmOptions simulated;
+  sim::SimulatedVlmOptions simulated;
+  /// Affinity table of the simulated VLM; "" = the project's data/affinity/affinity.yaml.
+  std::string affinity_file;
   reasoning::OpenAiClientOptions openai;
   [[nodiscard]] std::string Validate() const;
 };
