@@ -25,6 +25,7 @@ struct RunFlags {
   std::string method = "airhunt";
   std::string config_file;
   bool json = false;
+  bool print_config = false;
   std::string out_dir;
 };
 
@@ -43,6 +44,12 @@ int RunRun(const RunFlags& flags) {
     Result<mission::MissionConfig> loaded = mission::LoadMissionConfig(flags.config_file);
     if (!loaded.ok()) return ReportError(loaded.status());
     config = std::move(*loaded);
+  }
+  if (flags.print_config) {
+    config.world.family = flags.family;
+    config.world.seed = flags.seed;
+    std::cout << DumpOptionsToYaml(config);
+    return kExitOk;
   }
   mission::EpisodeSpec spec;
   spec.family = flags.family;
@@ -112,6 +119,7 @@ void AddRunCommand(CLI::App& app, Action* action) {
       ->capture_default_str();
   cmd->add_option("--config", flags->config_file, "YAML config (configs/default.yaml lists every key)");
   cmd->add_flag("--json", flags->json, "print the result as one JSON object");
+  cmd->add_flag("--print-config", flags->print_config, "print the effective config as YAML and exit");
   cmd->add_option("--out", flags->out_dir, "write config.yaml, result.json and the replay log here");
   cmd->callback([action, flags] { *action = [flags] { return RunRun(*flags); }; });
 }

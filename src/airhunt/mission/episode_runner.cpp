@@ -514,7 +514,8 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
                                 to_object <= radius - 0.5 || monitor.mode == planning::MonitorMode::kGaveUp);
     }
     in.budget_exhausted = dispatcher.queries_remaining() <= 0 && dispatcher.pending() == 0 && !reasoning.verified();
-    in.nothing_to_explore = failed_selections >= 30 && !have_trajectory;
+    // 5 s of planning ticks without any reachable viewpoint (not a momentary gap between clusters).
+    in.nothing_to_explore = failed_selections >= 50;
     const PhaseStep step = StepPhase(phase, in);
     if (step.phase != phase) {
       emit(now, "state", {{"from", PhaseName(phase)}, {"to", PhaseName(step.phase)}});
