@@ -327,6 +327,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   std::optional<PoseYaw> nav_goal;
   double last_goal_selection_s = -1e9;
   std::vector<double> refinement_ms;
+  double frontier_update_ms = 0.0;  // frontier-tracker time since the last planner update
   std::vector<Vec3d> banned;  // viewpoints reached or found unreachable: not chosen again
   int failed_selections = 0;
   bool pending_replan = false;
@@ -446,8 +447,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     WallTimer timer(wall, &wall_s["integration"]);
     (void)map::IntegrateScan(scan, &occupancy);
     const map::FrontierUpdateResult fr = frontiers.Update(occupancy, &wall);
-    const planning::ExplorationUpdateResult er = planner.Update(occupancy, frontiers, values, &wall);
-    frontier_ms.push_back(fr.duration_s * 1000.0 + er.duration_ms);
+    frontier_update_ms += fr.duration_s * 1000.0;
     (void)esdf.Update(occupancy, drone.p_W);
     (void)now;
   });
@@ -582,8 +582,17 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
           if (goal) banned.push_back(goal->p_W);
           planning::ResetReplanMonitor(&monitor);
         }
-        const planning::ExplorationPlan plan = planner.Plan(drone.Pose(), occupancy, &wall);
-        tour_ms.push_back(plan.timings.global_tour_ms);
+        // Clusters and viewpoints are brought up to date only when a tour is wanted (they are
+        // read nowhere else), so their cost is paid at the tour rate, not the LiDAR rate.
+        const planning::ExplorationUpdateResult er = planner.Update(occupancy, frontiers, values, &wall);
+        frontier_ms.push_back(frontier_update_ms + er.duration_ms);
+        frontier_update_ms = 0.0;
+        // The planner's clock bounds the SOP: in simulated time it is the sim clock, which does
+        // not move during the call, so the SOP's iteration cap ends it and the tour does not
+        // depend on the machine's load. The tour's wall time is measured around the call.
+        const double t_plan = wall.NowSeconds();
+        const planning::ExplorationPlan plan = planner.Plan(drone.Pose(), occupancy, realtime ? &wall : &executor->clock());
+        tour_ms.push_back(realtime ? plan.timings.global_tour_ms : 1000.0 * (wall.NowSeconds() - t_plan));
         refinement_ms.push_back(plan.timings.local_refinement_ms);
         last_goal_selection_s = now;
         value_changed = false;
@@ -682,7 +691,9 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   result.timing_ms["trajectory"] = Median(trajectory_ms);
   std::ostringstream msg;
   msg << "ended by " << EndingName(*ending) << " at t = " << result.sim_time_s << " s in phase " << PhaseName(phase)
-      << "; " << FailureReasonName(result.failure);
+      << "; " << FailureReasonName(result.failure) << "; target at (" << target->Center().transpose() << ")";
+  if (reasoning.verified()) msg << ", verified object at (" << reasoning.verified()->p_W.transpose() << ")";
+  msg << ", stopped at (" << drone.p_W.transpose() << ")";
   result.message = msg.str();
   emit(result.sim_time_s, "end", {{"ending", EndingName(*ending)}, {"failure", FailureReasonName(result.failure)}});
   return result;

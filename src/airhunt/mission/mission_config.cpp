@@ -97,10 +97,9 @@ MissionConfig::MissionConfig() {
   maps.esdf.box_size_y_m = 14.0;
   maps.esdf.box_size_z_m = 6.0;
   world.family = "downtown";
-  // The SOP's wall-clock budget must never bind in simulated time (results would depend on the
-  // machine's load): 0.25 s lets the iteration cap end every solve, which keeps episodes
-  // deterministic per seed while Plan() still reports its real timings.
-  exploration.planner.tour.sop_time_budget_s = 0.25;
+  // In simulated time the SOP is ended by its iteration cap (see episode_runner.cpp); 500
+  // iterations keep a tour within a few milliseconds at the cluster counts of an episode.
+  exploration.planner.tour.sop_max_iterations = 500;
 }
 
 std::string MissionConfig::Validate() const {

@@ -28,6 +28,8 @@ std::string ReasoningOptions::Validate() const {
   else if (visibility_stride_px < 1) s << "visibility_stride_px = " << visibility_stride_px << ": must be >= 1";
   else if (!(value_d_max_m > 0.0)) s << "value_d_max_m = " << value_d_max_m << ": must be > 0";
   else if (max_task1_in_flight < 1) s << "max_task1_in_flight = " << max_task1_in_flight << ": must be >= 1";
+  else if (!(min_task1_interval_s >= 0.0)) s << "min_task1_interval_s = " << min_task1_interval_s << ": must be >= 0";
+  else if (!(min_task2_interval_s >= 0.0)) s << "min_task2_interval_s = " << min_task2_interval_s << ": must be >= 0";
   return s.str();
 }
 
@@ -40,6 +42,8 @@ void VisitFields(FieldVisitor& v, ReasoningOptions& o) {
   v.Field("visibility_stride_px", &o.visibility_stride_px, "pixel stride for a frame's visible-voxel set");
   v.Field("value_d_max_m", &o.value_d_max_m, "d_max of the value confidence [m]");
   v.Field("max_task1_in_flight", &o.max_task1_in_flight, "Task-1 queries in flight at most");
+  v.Field("min_task1_interval_s", &o.min_task1_interval_s, "at least this long between Task-1 queries [s]");
+  v.Field("min_task2_interval_s", &o.min_task2_interval_s, "at least this long between Task-2 queries [s]");
 }
 
 ReasoningPathway::ReasoningPathway(const ReasoningOptions& options, KeyframePolicy policy, std::string instruction,
@@ -68,12 +72,25 @@ void ReasoningPathway::Start(double now_s) {
 
 void ReasoningPathway::SubmitTask1(std::vector<perception::CoverageKeyframe> batch, double now_s) {
   if (batch.empty() || dispatcher_->queries_remaining() <= 0) return;
+  if (now_s - last_task1_s_ < options_.min_task1_interval_s ||
+      static_cast<int>(task1_in_flight_.size()) >= options_.max_task1_in_flight) {
+    waiting_task1_ = std::move(batch);
+    return;
+  }
+  last_task1_s_ = now_s;
+  waiting_task1_.clear();
   const reasoning::Ticket t = dispatcher_->Submit(perception::MakeTask1Request(instruction_, batch), now_s);
   task1_in_flight_[t.id] = std::move(batch);
 }
 
 void ReasoningPathway::SubmitTask2(std::vector<perception::TaskKeyframe> batch, double now_s) {
   if (batch.empty() || dispatcher_->queries_remaining() <= 0 || verified_) return;
+  if (now_s - last_task2_s_ < options_.min_task2_interval_s || !task2_in_flight_.empty()) {
+    waiting_task2_ = std::move(batch);
+    return;
+  }
+  last_task2_s_ = now_s;
+  waiting_task2_.clear();
   const reasoning::Ticket t = dispatcher_->Submit(perception::MakeTask2Request(instruction_, batch), now_s);
   task2_in_flight_[t.id] = std::move(batch);
 }
@@ -82,6 +99,8 @@ void ReasoningPathway::OnFrame(const sim::CameraImage& image, double now_s) {
   if (!task0_done_) Start(now_s);
   const std::uint64_t id = next_frame_id_++;
   perception::CameraFrame frame = sim::ToCameraFrame(image);
+  if (!waiting_task1_.empty()) SubmitTask1(std::exchange(waiting_task1_, {}), now_s);
+  if (!waiting_task2_.empty()) SubmitTask2(std::exchange(waiting_task2_, {}), now_s);
 
   // Detections feed the object map and the task-aware keyframes (after Task 0 named the categories).
   if (task0_done_ && !categories_.empty()) {
@@ -135,7 +154,10 @@ bool ReasoningPathway::SubmitRawFrame(const sim::CameraImage& image, double now_
     Start(now_s);
     return false;
   }
-  if (dispatcher_->queries_remaining() <= 0 || !task2_in_flight_.empty()) return false;
+  if (dispatcher_->queries_remaining() <= 0 || !task2_in_flight_.empty() ||
+      now_s - last_task2_s_ < options_.min_task2_interval_s) {
+    return false;
+  }
   const std::uint64_t id = next_frame_id_++;
   perception::CameraFrame frame = sim::ToCameraFrame(image);
   Result<std::vector<perception::Detection>> detections = detector_->Detect(frame, categories_);

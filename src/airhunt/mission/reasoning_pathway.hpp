@@ -39,10 +39,16 @@ struct ReasoningOptions {
   /// Pixel stride when a frame's depth image becomes its visible-voxel set V(I).
   int visibility_stride_px = 3;
   /// d_max of the value map's confidence (paper §IV-C) [m]. Camera keyframes see farther than the
-  /// 10 m LiDAR; 30 m weights what the image shows clearly.
-  double value_d_max_m = 30.0;
+  /// 10 m LiDAR; 20 m weights what the image shows clearly, and the update's cost grows with d^3
+  /// (30 m measured 33 ms per keyframe, 20 m about a third of it).
+  double value_d_max_m = 20.0;
   /// At most this many Task-1 queries in flight (the dispatcher runs two workers).
   int max_task1_in_flight = 2;
+  /// Query pacing: the paper's budget is 50 queries per episode (§VI) and a 600 s episode must
+  /// not spend it in the first minute (a 360° turn makes every frame a new keyframe). A batch
+  /// that fires sooner waits, replaced by any newer batch, until the interval has passed.
+  double min_task1_interval_s = 10.0;
+  double min_task2_interval_s = 4.0;
   [[nodiscard]] std::string Validate() const;
 };
 void VisitFields(FieldVisitor& v, ReasoningOptions& o);
@@ -105,6 +111,10 @@ class ReasoningPathway {
   perception::TaskKeyframeSet task_;
   perception::ObjectMap objects_;
   std::vector<perception::CoverageKeyframe> recent_;
+  std::vector<perception::CoverageKeyframe> waiting_task1_;
+  std::vector<perception::TaskKeyframe> waiting_task2_;
+  double last_task1_s_ = -1e9;
+  double last_task2_s_ = -1e9;
   double last_recent_query_s_ = -1e9;
   std::vector<std::string> categories_;
   bool task0_pending_ = false;
