@@ -587,11 +587,11 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
         const planning::ExplorationUpdateResult er = planner.Update(occupancy, frontiers, values, &wall);
         frontier_ms.push_back(frontier_update_ms + er.duration_ms);
         frontier_update_ms = 0.0;
-        // The planner's clock bounds the SOP: in simulated time it is the sim clock, which does
-        // not move during the call, so the SOP's iteration cap ends it and the tour does not
-        // depend on the machine's load. The tour's wall time is measured around the call.
+        // The planner's clock bounds the SOP. In simulated time it gets none, so the SOP's
+        // iteration cap alone ends it and the tour does not depend on the machine's load; the
+        // tour's wall time is measured around the call instead.
         const double t_plan = wall.NowSeconds();
-        const planning::ExplorationPlan plan = planner.Plan(drone.Pose(), occupancy, realtime ? &wall : &executor->clock());
+        const planning::ExplorationPlan plan = planner.Plan(drone.Pose(), occupancy, realtime ? &wall : nullptr);
         tour_ms.push_back(realtime ? plan.timings.global_tour_ms : 1000.0 * (wall.NowSeconds() - t_plan));
         refinement_ms.push_back(plan.timings.local_refinement_ms);
         last_goal_selection_s = now;

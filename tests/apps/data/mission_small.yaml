@@ -2,7 +2,7 @@
 world:
   size_m: 150
 mission:
-  sim_time_limit_s: 120
+  sim_time_limit_s: 60
 sim:
   spawn:
     min_distance_to_target_m: 20
