@@ -27,7 +27,7 @@ struct DemoFlags {
   double size_m = 160.0;
   std::string method = "airhunt";
   std::string figure = "airhunt_demo.png";
-  double time_limit_s = 300.0;
+  double time_limit_s = 60.0;  // keeps `make demo` bounded while episodes run at ~1.5x real time
 };
 
 void DrawDisc(world::RgbImage* img, int cx, int cy, int r, const world::Rgb& c) {
