@@ -33,5 +33,6 @@ void AddWorldCommand(CLI::App& app, Action* action);
 void AddVlmCommand(CLI::App& app, Action* action);
 void AddFigureCommand(CLI::App& app, Action* action);
 void AddViewCommand(CLI::App& app, Action* action);
+void AddRunCommand(CLI::App& app, Action* action);
 
 }  // namespace airhunt::app

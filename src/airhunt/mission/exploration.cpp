@@ -1,0 +1,26 @@
+#include "airhunt/mission/exploration.hpp"
+
+#include <sstream>
+
+namespace airhunt::mission {
+
+std::string ExplorationSettings::Validate() const {
+  if (std::string w = planner.Validate(); !w.empty()) return "planner." + w;
+  std::ostringstream s;
+  if (!(replan_period_s > 0.0)) s << "replan_period_s = " << replan_period_s << ": must be > 0";
+  else if (!(reached_distance_m > 0.0)) s << "reached_distance_m = " << reached_distance_m << ": must be > 0";
+  else if (!(min_goal_altitude_m > 0.0 && max_goal_altitude_m >= min_goal_altitude_m))
+    s << "min/max_goal_altitude_m = " << min_goal_altitude_m << ", " << max_goal_altitude_m
+      << ": need 0 < min <= max";
+  return s.str();
+}
+
+void VisitFields(FieldVisitor& v, ExplorationSettings& o) {
+  v.Section("planner", &o.planner, "SGCP exploration planner (strategy set by the method)");
+  v.Field("replan_period_s", &o.replan_period_s, "re-plan the tour at least this often while searching [s]");
+  v.Field("reached_distance_m", &o.reached_distance_m, "a goal this close is reached [m]");
+  v.Field("min_goal_altitude_m", &o.min_goal_altitude_m, "mission-made goals: lowest altitude [m]");
+  v.Field("max_goal_altitude_m", &o.max_goal_altitude_m, "mission-made goals: highest altitude [m]");
+}
+
+}  // namespace airhunt::mission

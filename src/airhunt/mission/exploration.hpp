@@ -1,0 +1,31 @@
+#pragma once
+/// @file
+/// The mission's settings around the exploration planner (planning::ExplorationPlanner, paper
+/// §V): how often the tour is re-planned, when a goal counts as reached, and the altitude band of
+/// the goals the mission makes itself (the verified target's viewpoint, naive-async moves).
+
+#include <string>
+
+#include "airhunt/core/options.hpp"
+#include "airhunt/planning/exploration_planner.hpp"
+
+namespace airhunt::mission {
+
+struct ExplorationSettings {
+  /// The planner. Its strategy is overridden by the episode's method (airhunt → sgcp, ...), and
+  /// its flight volumes by the scene's.
+  planning::ExplorationOptions planner;
+  /// Plan() again at least this often while searching [s] (new frontiers and value-map updates
+  /// change the tour); also whenever the goal is reached or a VLM answer changed the values.
+  double replan_period_s = 2.0;
+  /// A goal closer than this is reached [m].
+  double reached_distance_m = 1.5;
+  /// Altitude band of mission-made goals [m above z = 0]. The paper gives none; 3-8 m keeps the
+  /// 10 m LiDAR on the ground and the cameras above cars and fences.
+  double min_goal_altitude_m = 3.0;
+  double max_goal_altitude_m = 8.0;
+  [[nodiscard]] std::string Validate() const;
+};
+void VisitFields(FieldVisitor& v, ExplorationSettings& o);
+
+}  // namespace airhunt::mission
