@@ -31,5 +31,6 @@ void AddSopCommand(CLI::App& app, Action* action);
 void AddDemoCommand(CLI::App& app, Action* action);
 void AddWorldCommand(CLI::App& app, Action* action);
 void AddVlmCommand(CLI::App& app, Action* action);
+void AddBenchCommand(CLI::App& app, Action* action);
 
 }  // namespace airhunt::app

@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   AddDemoCommand(app, &action);
   AddWorldCommand(app, &action);
   AddVlmCommand(app, &action);
+  AddBenchCommand(app, &action);
 
   try {
     app.parse(argc, argv);

@@ -69,3 +69,32 @@ airhunt_cli_test(NAME world_info_missing_scene RC 2
   ARGS world info ${CLI_TMP}/no_such_scene STDERR "no_such_scene")
 airhunt_cli_test(NAME world_generate_unknown_family RC 2
   ARGS world generate --family atlantis --seed 1 --out ${CLI_TMP}/atlantis STDERR "atlantis")
+
+# bench: bad input is exit 2 with the offending value; the ci suite end to end with the oracle
+# method (the planner's methods need the mission module), then report and merge of its results.
+if(TARGET airhunt::bench)
+  airhunt_cli_test(NAME bench_unknown_suite RC 2 ARGS bench --suite huge --out ${CLI_TMP}/b0
+    STDERR "unknown suite 'huge' \\(known: paper, quick, ci\\)")
+  airhunt_cli_test(NAME bench_bad_shard RC 2 ARGS bench --suite ci --shard 3/2 --out ${CLI_TMP}/b0
+    STDERR "--shard '3/2' must be k/n")
+  airhunt_cli_test(NAME bench_unknown_method RC 2 ARGS bench --suite ci --methods airhunt,teleport --out ${CLI_TMP}/b0
+    STDERR "unknown method 'teleport'")
+  airhunt_cli_test(NAME bench_missing_out RC 2 ARGS bench --suite ci STDERR "--out DIR is required")
+  airhunt_cli_test(NAME bench_ci_oracle RC 0 JSON
+    ARGS bench --suite ci --methods oracle --runs 2 --jobs 2 --out ${CLI_TMP}/bench_ci --json
+    STDOUT "\"failed\":0.*\"planned\":4")
+  airhunt_cli_test(NAME bench_other_suite_refused RC 2
+    ARGS bench --suite ci --suite-seed 5 --methods oracle --runs 1 --out ${CLI_TMP}/bench_ci
+    STDERR "holds suite 'ci' seed 1 .*refusing to add suite 'ci' seed 5")
+  set_tests_properties(cli.bench_other_suite_refused PROPERTIES DEPENDS cli.bench_ci_oracle)
+  airhunt_cli_test(NAME bench_report_json RC 0 JSON ARGS bench report ${CLI_TMP}/bench_ci --json
+    STDOUT "\"oracle\":\\{.*\"n_runs\":4.*\"sr\":1\\.0")
+  set_tests_properties(cli.bench_report_json PROPERTIES DEPENDS cli.bench_ci_oracle)
+  airhunt_cli_test(NAME bench_merge RC 0 ARGS bench merge ${CLI_TMP}/bench_ci_merged ${CLI_TMP}/bench_ci
+    STDOUT "merged 1 directories")
+  set_tests_properties(cli.bench_merge PROPERTIES DEPENDS cli.bench_ci_oracle)
+  airhunt_cli_test(NAME bench_report_missing_store RC 2 ARGS bench report ${CLI_TMP}/no_such_results
+    STDERR "no results store in")
+  airhunt_cli_test(NAME bench_suite_lists_episodes RC 0 JSON ARGS bench suite --suite ci
+    STDOUT "\"suite\": *\"ci\"")
+endif()

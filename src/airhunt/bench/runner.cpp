@@ -13,7 +13,7 @@ namespace airhunt::bench {
 
 const std::vector<std::string>& KnownMethods() {
   static const std::vector<std::string> m = {"airhunt",       "rec-task1", "rec-task2", "value-greedy", "scalarization",
-                                             "two-stage",     "geometric", "sequential", "naive-async"};
+                                             "two-stage",     "geometric", "sequential", "naive-async", "oracle"};
   return m;
 }
 

@@ -27,7 +27,8 @@
 
 namespace airhunt::bench {
 
-/// The method names of DESIGN.md §6–7 (AirHunt, its ablations and baselines).
+/// The method names of DESIGN.md §6–7 (AirHunt, its ablations and baselines), plus `oracle`:
+/// the ground-truth path flown at v_max (a reference upper bound, see episode_world.hpp).
 [[nodiscard]] const std::vector<std::string>& KnownMethods();
 /// The methods of the paper's ablation table (Table II) in its row order.
 [[nodiscard]] const std::vector<std::string>& AblationMethods();

@@ -82,8 +82,9 @@ std::string Describe(const world::SceneObject& o) {
   const std::string last_word = category.substr(category.rfind(' ') == std::string::npos ? 0 : category.rfind(' ') + 1);
   std::string d = o.colour.empty() ? "" : o.colour + " ";
   if (o.type.empty()) return d + category;
-  if (o.type.find(last_word) != std::string::npos) return d + o.type;  // "white motorboat"
-  return d + o.type + " " + category;                                  // "red sedan car"
+  const std::string type = Spaced(o.type);
+  if (type.find(last_word) != std::string::npos) return d + type;  // "white motorboat"
+  return d + type + " " + category;                                // "red sedan car"
 }
 
 struct Key3 {

@@ -108,6 +108,9 @@ Result<GroundTruthPath> ShortestPathToTarget(const world::Scene& scene, const wo
   }
   const double r = o.drone_radius_m;
   const double R = o.success_radius_m;
+  // End points are aimed 1 µm inside the goal region so that rounding cannot leave them just
+  // outside it (the success test is DistanceToObject <= radius).
+  const double R_aim = R - 1e-6;
   if (Clearance(caster, start, r + 1.0) <= r) {
     return InvalidArgument(fmt::format("ground-truth path: start ({:.2f}, {:.2f}, {:.2f}) is in collision",
                                        start.x(), start.y(), start.z()));
@@ -123,7 +126,7 @@ Result<GroundTruthPath> ShortestPathToTarget(const world::Scene& scene, const wo
     return out;
   };
 
-  const Vec3d direct = NearestGoalPoint(start, target, R);
+  const Vec3d direct = NearestGoalPoint(start, target, R_aim);
   if (fv.Contains(direct) && SegmentIsFree(caster, start, direct, r)) {
     out.straight = true;
     return finish(direct == start ? std::vector<Vec3d>{start} : std::vector<Vec3d>{start, direct});
@@ -213,7 +216,7 @@ Result<GroundTruthPath> ShortestPathToTarget(const world::Scene& scene, const wo
   // stop where the last leg first enters it (bisection on the leg).
   if (pulled.size() >= 2) {
     const Vec3d a = pulled[pulled.size() - 2];
-    const Vec3d g = NearestGoalPoint(a, target, R);
+    const Vec3d g = NearestGoalPoint(a, target, R_aim);
     if (fv.Contains(g) && SegmentIsFree(caster, a, g, r)) {
       pulled.back() = g;
     } else {

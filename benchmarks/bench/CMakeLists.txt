@@ -1,0 +1,1 @@
+airhunt_benchmark(NAME bench SOURCES bench_benchmark.cpp DEPS airhunt::bench)
