@@ -32,5 +32,6 @@ void AddDemoCommand(CLI::App& app, Action* action);
 void AddWorldCommand(CLI::App& app, Action* action);
 void AddVlmCommand(CLI::App& app, Action* action);
 void AddBenchCommand(CLI::App& app, Action* action);
+void AddRunCommand(CLI::App& app, Action* action);
 
 }  // namespace airhunt::app

@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   AddWorldCommand(app, &action);
   AddVlmCommand(app, &action);
   AddBenchCommand(app, &action);
+  AddRunCommand(app, &action);
 
   try {
     app.parse(argc, argv);
