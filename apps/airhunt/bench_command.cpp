@@ -11,13 +11,16 @@
 #include <sstream>
 
 #include "airhunt/bench/episode_world.hpp"
+#include "airhunt/bench/mission_episode.hpp"
 #include "airhunt/bench/report.hpp"
 #include "airhunt/bench/runner.hpp"
 #include "airhunt/bench/store.hpp"
 #include "airhunt/bench/suite.hpp"
 #include "airhunt/core/clock.hpp"
 #include "airhunt/core/logging.hpp"
+#include "airhunt/core/options.hpp"
 #include "airhunt/core/version.hpp"
+#include "airhunt/mission/mission_config.hpp"
 #include "airhunt/world/scene.hpp"
 #include "command.hpp"
 
@@ -53,35 +56,6 @@ std::vector<std::string> SplitComma(const std::string& text) {
   return out;
 }
 
-Result<std::string> ConfigHash(const std::string& path) {
-  if (path.empty()) return std::string("default");
-  std::ifstream f(path);
-  if (!f) return NotFound(fmt::format("--config '{}': cannot open the file", path));
-  std::stringstream text;
-  text << f.rdbuf();
-  // FNV-1a of the file text. When the mission module lands this becomes HashOptions of the
-  // loaded MissionConfig (so comments and key order stop mattering).
-  std::uint64_t h = 0xCBF29CE484222325ULL;
-  for (const char c : text.str()) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001B3ULL;
-  }
-  return world::HashToHex(h);
-}
-
-/// The episode function for the requested methods. `oracle` runs in the bench module itself;
-/// the paper's methods need mission::RunEpisode (feature/mission), not in this build yet.
-Result<bench::EpisodeFunction> MakeEpisodeFunction(const std::vector<std::string>& methods, bench::WorldCache* cache) {
-  for (const std::string& m : methods) {
-    if (m != "oracle") {
-      return Unavailable(fmt::format("method '{}' needs the mission module (mission::RunEpisode), which this build "
-                                     "does not have yet; only 'oracle' can run",
-                                     m));
-    }
-  }
-  return bench::MakeOracleEpisodeFunction(cache);
-}
-
 int RunBench(const BenchArgs& a) {
   if (a.suite.empty()) return ReportError(InvalidArgument("bench: --suite is required (paper, quick or ci)"));
   if (a.out.empty()) return ReportError(InvalidArgument("bench: --out DIR is required"));
@@ -95,12 +69,17 @@ int RunBench(const BenchArgs& a) {
   if (std::find(bench::SuiteNames().begin(), bench::SuiteNames().end(), a.suite) == bench::SuiteNames().end()) {
     return ReportError(bench::BuildSuite(a.suite, a.suite_seed).status());
   }
-  auto config_hash = ConfigHash(a.config);
-  if (!config_hash.ok()) return ReportError(config_hash.status());
+  mission::MissionConfig config;
+  if (!a.config.empty()) {
+    auto loaded = mission::LoadMissionConfig(a.config);
+    if (!loaded.ok()) return ReportError(loaded.status());
+    config = std::move(loaded).value();
+  }
+  // The effective config's hash keys the results directory (comments and key order don't count).
+  const std::string config_hash = world::HashToHex(HashOptions(config));
   SteadyClock clock;
-  bench::WorldCache cache(world::GenerateScene, std::max(3, a.jobs + 1), {}, &clock);
-  auto episode_fn = MakeEpisodeFunction(o.methods, &cache);
-  if (!episode_fn.ok()) return ReportError(episode_fn.status());
+  bench::WorldCache cache(world::GenerateScene, std::max(3, a.jobs + 1), bench::GroundTruthOptionsOf(config), &clock);
+  const bench::EpisodeFunction episode_fn = bench::MakeMissionEpisodeFunction(&cache, config, &clock);
 
   const double t0 = clock.NowSeconds();
   Logger().info("building suite '{}'…", a.suite);
@@ -108,7 +87,7 @@ int RunBench(const BenchArgs& a) {
   if (!suite.ok()) return ReportError(suite.status());
   Logger().info("suite '{}' seed {}: {} episodes, {} target categories ({:.1f} s)", suite->name, suite->seed,
                  suite->episodes.size(), suite->CategoryCount(), clock.NowSeconds() - t0);
-  const bench::StoreIdentity identity{suite->name, suite->seed, world::HashToHex(suite->Hash()), *config_hash};
+  const bench::StoreIdentity identity{suite->name, suite->seed, world::HashToHex(suite->Hash()), config_hash};
   auto store = bench::Store::Open(a.out, identity);
   if (!store.ok()) return ReportError(store.status());
   {
@@ -121,6 +100,8 @@ int RunBench(const BenchArgs& a) {
                       {"instruction", e.instruction}, {"time_limit_s", e.time_limit_s}});
     }
     episodes << list.dump(2) << "\n";
+    std::ofstream effective(a.out + "/config.yaml");  // the effective config next to the results
+    effective << DumpOptionsToYaml(config);
   }
 
   const bool tty = isatty(STDERR_FILENO) != 0;
@@ -139,7 +120,7 @@ int RunBench(const BenchArgs& a) {
   std::signal(SIGINT, OnInterrupt);
   std::signal(SIGTERM, OnInterrupt);
   const std::string version = fmt::format("{} ({})", kVersion, kGitSha);
-  auto summary = bench::RunSweep(*suite, o, *episode_fn, store->get(), clock, version, progress, &g_stop);
+  auto summary = bench::RunSweep(*suite, o, episode_fn, store->get(), clock, version, progress, &g_stop);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (!summary.ok()) return ReportError(summary.status());

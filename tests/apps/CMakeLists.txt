@@ -85,7 +85,8 @@ airhunt_cli_test(NAME world_generate_unknown_family RC 2
   ARGS world generate --family atlantis --seed 1 --out ${CLI_TMP}/atlantis STDERR "atlantis")
 
 # bench: bad input is exit 2 with the offending value; the ci suite end to end with the oracle
-# method (the planner's methods need the mission module), then report and merge of its results.
+# method (seconds; the planner's methods run in tests/bench/mission_episode_test), then report
+# and merge of its results.
 if(TARGET airhunt::bench)
   airhunt_cli_test(NAME bench_unknown_suite RC 2 ARGS bench --suite huge --out ${CLI_TMP}/b0
     STDERR "unknown suite 'huge' \\(known: paper, quick, ci\\)")
@@ -94,9 +95,16 @@ if(TARGET airhunt::bench)
   airhunt_cli_test(NAME bench_unknown_method RC 2 ARGS bench --suite ci --methods airhunt,teleport --out ${CLI_TMP}/b0
     STDERR "unknown method 'teleport'")
   airhunt_cli_test(NAME bench_missing_out RC 2 ARGS bench --suite ci STDERR "--out DIR is required")
+  airhunt_cli_test(NAME bench_bad_config RC 2
+    ARGS bench --suite ci --methods oracle --config ${CLI_DATA}/mission_unknown_key.yaml --out ${CLI_TMP}/b0
+    STDERR "unknown key")
+  # A fresh results directory each time (a rebuilt binary may hash its config differently).
+  add_test(NAME cli.bench_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${CLI_TMP}/bench_ci ${CLI_TMP}/bench_ci_merged)
+  set_tests_properties(cli.bench_clean PROPERTIES LABELS integration FIXTURES_SETUP bench_results)
   airhunt_cli_test(NAME bench_ci_oracle RC 0 JSON
     ARGS bench --suite ci --methods oracle --runs 2 --jobs 2 --out ${CLI_TMP}/bench_ci --json
-    STDOUT "\"failed\":0.*\"planned\":4")
+    STDOUT "\"completed\":4,.*\"failed\":0.*\"planned\":4")
+  set_tests_properties(cli.bench_ci_oracle PROPERTIES FIXTURES_REQUIRED bench_results)
   airhunt_cli_test(NAME bench_other_suite_refused RC 2
     ARGS bench --suite ci --suite-seed 5 --methods oracle --runs 1 --out ${CLI_TMP}/bench_ci
     STDERR "holds suite 'ci' seed 1 .*refusing to add suite 'ci' seed 5")

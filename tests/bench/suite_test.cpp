@@ -4,8 +4,7 @@
 
 #include <map>
 
-#include "airhunt/core/rng.hpp"
-#include "airhunt/world/mesh_builder.hpp"
+#include "airhunt/sim/instruction.hpp"
 
 namespace airhunt::bench {
 namespace {
@@ -69,31 +68,18 @@ TEST(SuiteTest, QuickSuiteHasTwoEpisodesPerFamilyWithDistinctTargetsNamedInTheWo
   }
 }
 
-TEST(SuiteTest, InstructionNamesColourTypeAndSurroundingsInTheFamilysWords) {
-  world::Scene scene;
-  scene.family = "venice";
-  world::SceneObject boat;
-  boat.instance_id = 3;
-  boat.category = *world::CategoryFromName("boat");
-  boat.colour = "white";
-  boat.type = "motorboat";
-  boat.surface = world::SurfaceClass::kWater;
-  boat.p_W = Vec3d(0, 0, 0);
-  world::SceneObject bin;
-  bin.instance_id = 4;
-  bin.category = *world::CategoryFromName("trash_bin");
-  bin.colour = "black";
-  bin.p_W = Vec3d(6, 0, 0);
-  scene.objects = {boat, bin};
-  Rng rng(1);
-  const std::string dut = MakeInstruction(scene, boat, rng);
-  EXPECT_NE(dut.find("white motorboat on the canal"), std::string::npos) << dut;
-  EXPECT_NE(dut.find("black trash bin."), std::string::npos) << dut;
-  scene.family = "cabinlake";
-  scene.objects[1].p_W = Vec3d(60, 0, 0);  // too far to be a landmark
-  const std::string lake = MakeInstruction(scene, boat, rng);
-  EXPECT_NE(lake.find("white motorboat on the lake."), std::string::npos) << lake;
-  EXPECT_EQ(lake.find("trash"), std::string::npos) << lake;
+TEST(SuiteTest, InstructionsNameTheTargetsCategoryAndColour) {
+  const auto dut = BuildSuite("quick", 3, SmallWorld);
+  ASSERT_TRUE(dut.ok()) << dut.status().ToString();
+  for (const EpisodeSpec& e : dut->episodes) {
+    const auto scene = SmallWorld(WorldOptionsOf(e));
+    ASSERT_TRUE(scene.ok());
+    const world::SceneObject& target = *scene->FindObject(e.target_instance);
+    const auto parsed = sim::ParseInstruction(e.instruction);
+    ASSERT_TRUE(parsed.ok()) << e.instruction;
+    EXPECT_EQ(parsed->category, target.category) << e.instruction;
+    EXPECT_EQ(parsed->colour, target.colour) << e.instruction;
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "airhunt/core/rng.hpp"
 #include "airhunt/sim/episode.hpp"
+#include "airhunt/sim/instruction.hpp"
 #include "airhunt/world/catalog.hpp"
 #include "airhunt/world/ray_caster.hpp"
 
@@ -43,48 +44,6 @@ std::uint64_t Fnv1a(std::string_view text, std::uint64_t h = 0xCBF29CE484222325U
     h *= 0x100000001B3ULL;
   }
   return h;
-}
-
-std::string Spaced(std::string_view snake) {
-  std::string s(snake);
-  std::replace(s.begin(), s.end(), '_', ' ');
-  return s;
-}
-
-std::string SurfacePhrase(world::SurfaceClass surface, const std::string& family, Rng& rng) {
-  using S = world::SurfaceClass;
-  auto pick = [&rng](std::initializer_list<const char*> options) {
-    const auto i = rng.UniformInt(0, static_cast<std::int64_t>(options.size()) - 1);
-    return std::string(*(options.begin() + i));
-  };
-  switch (surface) {
-    case S::kRoad: return pick({"on the road", "parked on the street"});
-    case S::kSidewalk: return pick({"on the sidewalk", "by the roadside"});
-    case S::kGrass: return pick({"on the grass", "in the park"});
-    case S::kGarden: return pick({"in a garden", "in a backyard"});
-    case S::kBeach: return "on the beach";
-    case S::kWater:
-      if (family == "venice") return "on the canal";
-      if (family == "cabinlake") return "on the lake";
-      return "on the water";
-    case S::kForestFloor: return pick({"in the forest", "among the trees"});
-    case S::kPlaza: return family == "venice" ? "in the campo" : pick({"on the plaza", "in the square"});
-    case S::kParking: return "in the parking lot";
-    case S::kDirtPath: return "on the dirt path";
-    case S::kRoof: return "on a rooftop";
-    case S::kBridgeDeck: return "on the bridge";
-    default: return "";
-  }
-}
-
-std::string Describe(const world::SceneObject& o) {
-  const std::string category = Spaced(world::CategoryInfoOf(o.category).name);
-  const std::string last_word = category.substr(category.rfind(' ') == std::string::npos ? 0 : category.rfind(' ') + 1);
-  std::string d = o.colour.empty() ? "" : o.colour + " ";
-  if (o.type.empty()) return d + category;
-  const std::string type = Spaced(o.type);
-  if (type.find(last_word) != std::string::npos) return d + type;  // "white motorboat"
-  return d + type + " " + category;                                // "red sedan car"
 }
 
 struct Key3 {
@@ -135,28 +94,6 @@ world::GeneratorOptions WorldOptionsOf(const EpisodeSpec& e) {
   g.seed = e.world_seed;
   g.size_m = e.world_size_m;
   return g;
-}
-
-std::string MakeInstruction(const world::Scene& scene, const world::SceneObject& target, Rng& rng) {
-  static constexpr std::array<const char*, 5> kVerbs = {"Fly to the", "Find the", "Go to the", "Search for the",
-                                                        "Look for the"};
-  const std::string verb = kVerbs[static_cast<std::size_t>(rng.UniformInt(0, kVerbs.size() - 1))];
-  std::string text = verb + " " + Describe(target);
-  const std::string where = SurfacePhrase(target.surface, scene.family, rng);
-  if (!where.empty()) text += " " + where;
-  // A neighbouring object of another category within 15 m anchors the description.
-  const world::SceneObject* nearest = nullptr;
-  double best = 15.0;
-  for (const world::SceneObject& o : scene.objects) {
-    if (o.instance_id == target.instance_id || o.category == target.category) continue;
-    const double d = (o.p_W - target.p_W).head<2>().norm();
-    if (d < best) {
-      best = d;
-      nearest = &o;
-    }
-  }
-  if (nearest != nullptr) text += (rng.Bernoulli(0.5) ? " near the " : " next to a ") + Describe(*nearest);
-  return text + ".";
 }
 
 Result<Suite> BuildSuite(const std::string& name, std::optional<std::uint64_t> seed, const SceneProvider& provider) {
@@ -225,7 +162,7 @@ Result<Suite> BuildSuite(const std::string& name, std::optional<std::uint64_t> s
           ep.target_instance = target.instance_id;
           ep.target_category = std::string(world::CategoryInfoOf(target.category).name);
           ep.start = *start;
-          ep.instruction = MakeInstruction(*scene, target, rng);
+          ep.instruction = sim::GenerateInstruction(*scene, target, rng);
           ep.time_limit_s = shape.time_limit_s;
           ep.start_distance_m = (start->p_W - target.p_W).head<2>().norm();
           suite.episodes.push_back(std::move(ep));

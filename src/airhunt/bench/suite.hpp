@@ -3,7 +3,8 @@
 /// Benchmark suites (paper §VI-A): lists of episodes built deterministically from a suite seed.
 /// `paper` — 85 episodes over the four families (22 downtown, 21 each of the others, two worlds
 /// per family), as many target categories as the worlds hold (≥ 25), instructions that use the
-/// target's surroundings, starts 60–180 m from the target; `quick` — 8 episodes, two per family;
+/// target's surroundings (sim::GenerateInstruction, which the simulated VLM parses back), starts
+/// 60–180 m from the target; `quick` — 8 episodes, two per family;
 /// `ci` — 2 short episodes on small worlds with a small time limit. Another suite seed gives a
 /// fresh suite of the same shape (episodes nobody tuned for).
 
@@ -62,11 +63,6 @@ using SceneProvider = std::function<Result<world::Scene>(const world::GeneratorO
 /// targets with a free start pose; the provider's errors.
 [[nodiscard]] Result<Suite> BuildSuite(const std::string& name, std::optional<std::uint64_t> seed,
                                        const SceneProvider& provider = world::GenerateScene);
-
-/// "Fly to the red sedan on the road near the lamp post." — the instruction for `target` in
-/// `scene`, phrased from its colour, type, the surface it is on (in the family's words: a canal
-/// in venice, a lake in cabinlake) and, when one is within 15 m, a neighbouring object.
-[[nodiscard]] std::string MakeInstruction(const world::Scene& scene, const world::SceneObject& target, Rng& rng);
 
 /// The generator options of an episode's world.
 [[nodiscard]] world::GeneratorOptions WorldOptionsOf(const EpisodeSpec& episode);

@@ -1,0 +1,70 @@
+#include "airhunt/bench/mission_episode.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "airhunt/mission/episode_runner.hpp"
+#include "airhunt/sim/episode.hpp"
+
+namespace airhunt::bench {
+
+sim::GroundTruthPathOptions GroundTruthOptionsOf(const mission::MissionConfig& config) {
+  sim::GroundTruthPathOptions gt = config.sim.ground_truth;
+  gt.drone_radius_m = config.sim.drone.radius_m;
+  gt.success_radius_m = config.mission.success_radius_m;
+  return gt;
+}
+
+EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const mission::MissionConfig& config,
+                                           const Clock* wall_clock) {
+  EpisodeFunction oracle = MakeOracleEpisodeFunction(cache);
+  return [cache, config, wall_clock, oracle](const EpisodeSpec& e, const std::string& method,
+                                             std::uint64_t run_seed) -> Result<EpisodeRunOutput> {
+    if (method == "oracle") return oracle(e, method, run_seed);
+    auto parsed = mission::ParseMethod(method);
+    if (!parsed.ok()) return parsed.status();
+    auto world = cache->World(e);
+    if (!world.ok()) return world.status();
+    mission::EpisodeSpec spec;
+    spec.family = e.family;
+    spec.world_seed = e.world_seed;
+    spec.instruction = e.instruction;
+    spec.target_id = e.target_instance;
+    spec.start_W = e.start;
+    spec.method = *parsed;
+    spec.run_seed = run_seed;
+    mission::MissionConfig c = config;
+    c.mission.sim_time_limit_s = e.time_limit_s;
+    c.mission.max_vlm_queries = e.max_vlm_queries;
+    mission::RunHooks hooks;
+    hooks.cached_scene = &(*world)->scene;
+    hooks.cached_caster = (*world)->caster.get();
+    hooks.wall_clock = wall_clock;
+    auto r = mission::RunEpisode(spec, c, hooks);
+    if (!r.ok()) return r.status().WithContext(fmt::format("episode {} method {}", e.id, method));
+    const auto failure = sim::FailureReasonFromName(mission::FailureReasonName(r->failure));
+    if (!failure) return Internal(fmt::format("mission failure reason '{}' unknown to the bench", mission::FailureReasonName(r->failure)));
+    EpisodeRunOutput out;
+    out.metrics.success = r->success;
+    out.metrics.oracle_success = r->oracle_success;
+    out.metrics.spl = r->spl;
+    out.metrics.dtg_m = r->dtg_m;
+    out.metrics.ft_s = r->flight_time_s;
+    out.metrics.path_length_m = r->path_length_m;
+    out.metrics.shortest_path_m = r->shortest_path_m;
+    out.metrics.failure = *failure;
+    // Closest approach from the flown trajectory (the mission reports only the OSR flag).
+    const world::SceneObject& target = *(*world)->scene.FindObject(e.target_instance);
+    double closest = std::numeric_limits<double>::infinity();
+    for (const auto& s : r->trajectory) closest = std::min(closest, sim::DistanceToObject(s.pose_W.p_W, target));
+    out.metrics.min_distance_m = std::isfinite(closest) ? closest : r->dtg_m;
+    out.vlm_queries = r->vlm_queries;
+    out.timings_ms = r->timing_ms;
+    return out;
+  };
+}
+
+}  // namespace airhunt::bench

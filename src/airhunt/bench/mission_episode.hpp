@@ -1,0 +1,24 @@
+#pragma once
+/// @file
+/// The runner's episode function for the paper's methods: one bench episode becomes a
+/// mission::EpisodeSpec (world, target, start and instruction fixed by the suite; method and run
+/// seed from the runner) run by mission::RunEpisode on the cached world, with the suite's
+/// sim-time limit and VLM query budget. `oracle` is served by MakeOracleEpisodeFunction.
+
+#include "airhunt/bench/episode_world.hpp"
+#include "airhunt/bench/runner.hpp"
+#include "airhunt/core/clock.hpp"
+#include "airhunt/mission/mission_config.hpp"
+
+namespace airhunt::bench {
+
+/// The ground-truth path options the mission uses (its lattice options, drone radius and success
+/// radius), for a WorldCache whose oracle and SPL must agree with the mission's.
+[[nodiscard]] sim::GroundTruthPathOptions GroundTruthOptionsOf(const mission::MissionConfig& config);
+
+/// `cache` and `wall_clock` (may be null) must outlive the function. Methods are parsed with
+/// mission::ParseMethod (kInvalidArgument for unknown names); "oracle" is routed to the oracle.
+[[nodiscard]] EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const mission::MissionConfig& config,
+                                                         const Clock* wall_clock = nullptr);
+
+}  // namespace airhunt::bench
