@@ -36,7 +36,9 @@ TEST(MissionEpisodeTest, ShortAirHuntEpisodeRunsOnTheSuitesWorldWithItsLimits) {
   EXPECT_NEAR(out->metrics.shortest_path_m, path->length_m, 1e-6);  // the same ground truth
   EXPECT_GE(out->metrics.min_distance_m, 0.0);
   EXPECT_LE(out->metrics.min_distance_m, out->metrics.dtg_m + 1e-9);
-  if (!out->metrics.success) EXPECT_DOUBLE_EQ(out->metrics.spl, 0.0);
+  if (!out->metrics.success) {
+    EXPECT_DOUBLE_EQ(out->metrics.spl, 0.0);
+  }
 }
 
 }  // namespace

@@ -3,8 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
-#include <limits>
 
 #include "airhunt/mission/episode_runner.hpp"
 #include "airhunt/sim/episode.hpp"
@@ -56,11 +54,12 @@ EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const mission::Mis
     out.metrics.path_length_m = r->path_length_m;
     out.metrics.shortest_path_m = r->shortest_path_m;
     out.metrics.failure = *failure;
-    // Closest approach from the flown trajectory (the mission reports only the OSR flag).
+    // Closest approach over the logged trajectory and the stop point (the mission reports only
+    // the OSR flag, and its log is sparser than physics, so the stop may be missing from it).
     const world::SceneObject& target = *(*world)->scene.FindObject(e.target_instance);
-    double closest = std::numeric_limits<double>::infinity();
+    double closest = r->dtg_m;
     for (const auto& s : r->trajectory) closest = std::min(closest, sim::DistanceToObject(s.pose_W.p_W, target));
-    out.metrics.min_distance_m = std::isfinite(closest) ? closest : r->dtg_m;
+    out.metrics.min_distance_m = closest;
     out.vlm_queries = r->vlm_queries;
     out.timings_ms = r->timing_ms;
     return out;
