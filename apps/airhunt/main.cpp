@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   AddVlmCommand(app, &action);
   AddFigureCommand(app, &action);
   AddViewCommand(app, &action);
+  AddBenchCommand(app, &action);
   AddRunCommand(app, &action);
 
   try {
