@@ -1,7 +1,8 @@
 # AirHunt top-level entry points. `make demo` and `make test` work on a fresh Debian machine:
 # each installs what is missing (scripts/install-deps, apt-get only), builds, and runs.
 #   make demo    build and run the main job
-#   make test    build and run every test, then the unit tests again under ASan+UBSan
+#   make test    build and run every test: unit tests under ASan+UBSan, integration and
+#                concurrency tests in Release, concurrency tests again under TSan
 #   make bench   build and run the benchmarks (SOP table over ../shared/data/sop, micro-benchmarks)
 #   make build   configure and build (Release, warnings as errors)
 JOBS ?= $(shell nproc)
@@ -11,7 +12,7 @@ ASAN_DIR ?= build-asan
 TSAN_DIR ?= build-tsan
 CMAKE_FLAGS ?=
 
-.PHONY: all deps build demo test test-fast test-asan test-tsan bench clean
+.PHONY: all deps build demo test test-fast test-release test-asan test-tsan bench clean
 
 all: build
 
@@ -47,7 +48,17 @@ test-tsan: deps
 	cd $(TSAN_DIR) && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -j $(JOBS) -L concurrency \
 	  --no-tests=ignore --timeout 900
 
-test: test-fast test-asan test-tsan
+# What `make test` (and CI) runs: every test once, with the least compiling. Unit tests run under
+# ASan+UBSan only (test-asan); the Release build compiles the binary, the benchmarks and the
+# integration and concurrency tests and runs those; concurrency tests run again under TSan.
+# Compiling the ~100 unit-test files a second time at -O3 would only add a run of the same tests
+# without sanitizers. `make test-fast` still builds and runs everything in Release (the edit loop).
+test-release: deps
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DAIRHUNT_WERROR=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target airhunt benchmarks tests_integration tests_concurrency
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) -L 'integration|concurrency' --timeout 600
+
+test: test-release test-asan test-tsan
 
 bench: build
 	$(BUILD_DIR)/bin/airhunt sop bench ../shared/data/sop --time-limit 1 --large-time-limit 10

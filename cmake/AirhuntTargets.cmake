@@ -58,6 +58,15 @@ function(airhunt_add_test_group_targets)
   endforeach()
 endfunction()
 
+# Aggregate target `benchmarks`: every Google Benchmark executable (CI compiles them in Release).
+function(airhunt_add_benchmark_group_target)
+  get_property(targets GLOBAL PROPERTY AIRHUNT_BENCHMARK_TARGETS)
+  add_custom_target(benchmarks)
+  if(targets)
+    add_dependencies(benchmarks ${targets})
+  endif()
+endfunction()
+
 # airhunt_benchmark(NAME sop_solver SOURCES solver_benchmark.cpp DEPS airhunt::sop)
 function(airhunt_benchmark)
   cmake_parse_arguments(B "" "NAME" "SOURCES;DEPS" ${ARGN})

@@ -6,6 +6,8 @@ airhunt_test(NAME replay_size_budget SOURCES size_budget_test.cpp DEPS airhunt::
 # Fixture writer for the viewer's browser test (web/CMakeLists.txt); not a gtest.
 add_executable(replay_fixture make_fixture.cpp)
 target_link_libraries(replay_fixture PRIVATE airhunt::replay airhunt_warnings)
+# The browser test (web/, label integration) runs it: build it with the integration tests.
+set_property(GLOBAL APPEND PROPERTY AIRHUNT_TESTS_integration replay_fixture)
 airhunt_test(NAME replay_world_raster SOURCES world_raster_test.cpp DEPS airhunt::replay)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
