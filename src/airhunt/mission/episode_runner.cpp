@@ -325,6 +325,8 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   PoseYaw hold = start;
   std::optional<PoseYaw> goal;
   std::optional<PoseYaw> nav_goal;
+  bool nav_goal_final = false;  // nav_goal lies within the success radius (not a waypoint toward it)
+  std::vector<Vec3d> nav_banned;  // navigation goals the trajectory planner gave up on
   double last_goal_selection_s = -1e9;
   std::vector<double> refinement_ms;
   double frontier_update_ms = 0.0;  // frontier-tracker time since the last planner update
@@ -342,6 +344,14 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   for (const char* k : {"physics", "lidar", "integration", "cameras", "reasoning", "planning"}) wall_s[k] = 0.0;
 
   auto trajectory_time = [&](double now) { return now - trajectory_start_s; };
+  // The verified object's current estimate: the object map keeps fusing detections after the
+  // verification (closer views, better depth), so the snapshot taken at verification time can be
+  // metres off; navigation follows the live estimate.
+  auto verified_position = [&]() -> Vec3d {
+    const VerifiedTarget& v = *reasoning.verified();
+    if (const perception::MapObject* o = reasoning.objects().Find(v.object_id)) return o->p_W;
+    return v.p_W;
+  };
 
   // Plans a trajectory from the current state to `pose`.
   auto plan_to = [&](double now, const PoseYaw& pose, bool goal_directed) {
@@ -370,6 +380,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
       planning::HandlePlanSuccess(now, &monitor);
       return true;
     }
+    emit(now, "plan_failed", {{"goal", {pose.p_W.x(), pose.p_W.y(), pose.p_W.z()}}, {"message", planned.message}});
     const planning::FailureResponse f =
         planning::HandlePlanFailure(config.replan, now, {drone.p_W, drone.v_W, drone.a_W}, planned.message, &monitor);
     trajectory = planning::PlannedTrajectory{};
@@ -379,6 +390,54 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     trajectory_start_s = now;
     hold = drone.Pose();
     return false;
+  };
+
+  // Navigation goal near the verified object `obj`: a free viewpoint within the success radius
+  // (rings at the standoff and nearby distances, a few heights), the one nearest the drone. When
+  // none is known to be free yet (the object's surroundings are still unknown), a free waypoint
+  // on the straight line toward the object, as far along as is known free, so the LiDAR maps the
+  // goal area on the way; the planning tick asks again until a final goal is found.
+  auto navigation_goal = [&](const Vec3d& obj) -> PoseYaw {
+    const auto usable = [&](const Vec3d& p) {
+      if (!occupancy_view.IsFree(p)) return false;
+      return std::none_of(nav_banned.begin(), nav_banned.end(), [&](const Vec3d& b) { return (b - p).norm() < 0.5; });
+    };
+    const double lo = config.exploration.min_goal_altitude_m;
+    const double hi = config.exploration.max_goal_altitude_m;
+    const double reach = radius - 0.5;
+    std::optional<Vec3d> best;
+    double best_cost = 0.0;
+    for (const double dz : {2.0, 1.0, 3.0, 0.0, 4.0}) {
+      const double z = std::clamp(obj.z() + dz, lo, hi);
+      for (const double d : {config.mission.goal_standoff_m, 2.0, 3.0, 1.5, 3.5, 1.0, 4.0}) {
+        if (std::hypot(d, z - obj.z()) > reach) continue;
+        for (int k = 0; k < 16; ++k) {
+          const double a = 2.0 * M_PI * k / 16.0;
+          const Vec3d p(obj.x() + d * std::cos(a), obj.y() + d * std::sin(a), z);
+          if (!usable(p)) continue;
+          const double cost = (p - drone.p_W).norm();
+          if (!best || cost < best_cost) {
+            best = p;
+            best_cost = cost;
+          }
+        }
+      }
+    }
+    nav_goal_final = best.has_value();
+    if (!best) {
+      const Vec3d aim(obj.x(), obj.y(), std::clamp(obj.z() + 2.0, lo, hi));
+      const Vec3d from = drone.p_W;
+      const double length = (aim - from).norm();
+      best = from;
+      for (double s = 1.0; s <= length; s += 0.5) {
+        const Vec3d p = from + (aim - from) * (s / length);
+        if (!occupancy_view.IsKnown(p) || !occupancy_view.IsFree(p)) break;
+        if (usable(p)) best = p;
+      }
+    }
+    const Vec2d look = obj.head<2>() - best->head<2>();
+    const double yaw = look.norm() > 1e-3 ? std::atan2(look.y(), look.x()) : drone.yaw_rad;
+    return PoseYaw{*best, yaw};
   };
 
   // Physics (100 Hz): track the reference, integrate, check collision and the metrics.
@@ -508,10 +567,10 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     if (phase == Phase::kNavigate && nav_goal) {
       const bool trajectory_done = !have_trajectory || trajectory_time(now) >= trajectory.position.Duration();
       const double to_goal = (drone.p_W - nav_goal->p_W).norm();
-      const double to_object = (drone.p_W - reasoning.verified()->p_W).norm();
+      const double to_object = (drone.p_W - verified_position()).norm();
       in.at_goal_and_stopped = stopped && trajectory_done &&
-                               (to_goal <= config.exploration.reached_distance_m ||
-                                to_object <= radius - 0.5 || monitor.mode == planning::MonitorMode::kGaveUp);
+                               ((nav_goal_final && to_goal <= config.exploration.reached_distance_m) ||
+                                to_object <= radius - 0.5);
     }
     in.budget_exhausted = dispatcher.queries_remaining() <= 0 && dispatcher.pending() == 0 && !reasoning.verified();
     // 5 s of planning ticks without any reachable viewpoint (not a momentary gap between clusters).
@@ -536,18 +595,21 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     bool goal_directed = false;
     PoseYaw target_pose;
     if (phase == Phase::kNavigate) {
-      const Vec3d obj = reasoning.verified()->p_W;
-      Vec2d away = drone.p_W.head<2>() - obj.head<2>();
-      if (away.norm() < 1e-3) away = Vec2d(1.0, 0.0);
-      away.normalize();
-      target_pose.p_W = Vec3d(obj.x() + away.x() * config.mission.goal_standoff_m,
-                              obj.y() + away.y() * config.mission.goal_standoff_m,
-                              std::clamp(obj.z() + 2.0, config.exploration.min_goal_altitude_m, config.exploration.max_goal_altitude_m));
-      target_pose.yaw_rad = std::atan2(-away.y(), -away.x());
+      if (monitor.mode == planning::MonitorMode::kGaveUp) {
+        // The goal could not be reached: try another candidate (this one is not picked again).
+        if (nav_goal) nav_banned.push_back(nav_goal->p_W);
+        planning::ResetReplanMonitor(&monitor);
+        nav_goal.reset();
+      }
       goal_directed = true;
-      if (!nav_goal || (nav_goal->p_W - target_pose.p_W).norm() > 1.0) {
-        nav_goal = target_pose;
-        replan = true;
+      const bool current_ok = nav_goal && nav_goal_final && occupancy_view.IsFree(nav_goal->p_W) &&
+                              (nav_goal->p_W - verified_position()).norm() <= radius - 0.5;
+      if (!current_ok) {
+        const PoseYaw candidate = navigation_goal(verified_position());
+        if (!nav_goal || (nav_goal->p_W - candidate.p_W).norm() > 1.0) {
+          nav_goal = candidate;
+          replan = true;
+        }
       }
       target_pose = *nav_goal;
     } else if (spec.method == Method::kNaiveAsync) {

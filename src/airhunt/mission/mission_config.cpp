@@ -97,9 +97,8 @@ MissionConfig::MissionConfig() {
   maps.esdf.box_size_y_m = 14.0;
   maps.esdf.box_size_z_m = 6.0;
   world.family = "downtown";
-  // In simulated time the SOP is ended by its iteration cap (see episode_runner.cpp); 500
-  // iterations keep a tour within a few milliseconds at the cluster counts of an episode.
-  exploration.planner.tour.sop_max_iterations = 500;
+  // In simulated time the SOP is ended by its iteration cap alone (see episode_runner.cpp); the
+  // planner's defaults (50 iterations, no beam) are kept: 500 made every tour ~10x slower.
 }
 
 std::string MissionConfig::Validate() const {
