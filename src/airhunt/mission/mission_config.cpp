@@ -99,6 +99,11 @@ MissionConfig::MissionConfig() {
   world.family = "downtown";
   // In simulated time the SOP is ended by its iteration cap alone (see episode_runner.cpp); the
   // planner's defaults (50 iterations, no beam) are kept: 500 made every tour ~10x slower.
+  // Frontier clusters up to 14 m across instead of the planner's 8 m: the SOP's cost grows
+  // steeply with the cluster count, and at 8 m a 100 s search of a 600 m neighbourhood left ~140
+  // clusters (global tour median 128 ms) against ~40 at 14 m (15 ms); a 14 m cluster is still
+  // covered by one viewpoint ring of the 10 m LiDAR and the cameras.
+  exploration.planner.clusters.max_cluster_extent_m = 14.0;
 }
 
 std::string MissionConfig::Validate() const {
