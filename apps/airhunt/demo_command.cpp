@@ -27,7 +27,7 @@ struct DemoFlags {
   double size_m = 160.0;
   std::string method = "airhunt";
   std::string figure = "airhunt_demo.png";
-  double time_limit_s = 60.0;  // keeps `make demo` bounded while episodes run at ~1.5x real time
+  double time_limit_s = 200.0;  // episodes run at ~25-45x real time: `make demo` stays within ~10 s
 };
 
 void DrawDisc(world::RgbImage* img, int cx, int cy, int r, const world::Rgb& c) {
