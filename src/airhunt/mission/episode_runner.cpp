@@ -399,11 +399,13 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   // goal area on the way; the planning tick asks again until a final goal is found.
   auto navigation_goal = [&](const Vec3d& obj) -> PoseYaw {
     const auto usable = [&](const Vec3d& p) {
-      if (!occupancy_view.IsFree(p)) return false;
+      // Known and free: an unobserved cell may be inside a roof or a tree.
+      if (!occupancy_view.IsKnown(p) || !occupancy_view.IsFree(p)) return false;
       return std::none_of(nav_banned.begin(), nav_banned.end(), [&](const Vec3d& b) { return (b - p).norm() < 0.5; });
     };
     const double lo = config.exploration.min_goal_altitude_m;
-    const double hi = config.exploration.max_goal_altitude_m;
+    // Objects on roofs sit above the usual goal band: the band is raised to reach them from above.
+    const double hi = std::max(config.exploration.max_goal_altitude_m, obj.z() + 4.0);
     const double reach = radius - 0.5;
     std::optional<Vec3d> best;
     double best_cost = 0.0;
