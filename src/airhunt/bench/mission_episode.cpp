@@ -43,8 +43,6 @@ EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const mission::Mis
     hooks.wall_clock = wall_clock;
     auto r = mission::RunEpisode(spec, c, hooks);
     if (!r.ok()) return r.status().WithContext(fmt::format("episode {} method {}", e.id, method));
-    const auto failure = sim::FailureReasonFromName(mission::FailureReasonName(r->failure));
-    if (!failure) return Internal(fmt::format("mission failure reason '{}' unknown to the bench", mission::FailureReasonName(r->failure)));
     EpisodeRunOutput out;
     out.metrics.success = r->success;
     out.metrics.oracle_success = r->oracle_success;
@@ -53,7 +51,7 @@ EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const mission::Mis
     out.metrics.ft_s = r->flight_time_s;
     out.metrics.path_length_m = r->path_length_m;
     out.metrics.shortest_path_m = r->shortest_path_m;
-    out.metrics.failure = *failure;
+    out.metrics.failure = r->failure;
     // Closest approach over the logged trajectory and the stop point (the mission reports only
     // the OSR flag, and its log is sparser than physics, so the stop may be missing from it).
     const world::SceneObject& target = *(*world)->scene.FindObject(e.target_instance);

@@ -95,17 +95,6 @@ const std::vector<Method>& AllMethods() {
   return all;
 }
 
-const char* FailureReasonName(FailureReason reason) {
-  switch (reason) {
-    case FailureReason::kSuccess: return "success";
-    case FailureReason::kCollision: return "collision";
-    case FailureReason::kMaxSteps: return "max_steps";
-    case FailureReason::kWrongObject: return "wrong_object";
-    case FailureReason::kTimeout: return "timeout";
-  }
-  return "unknown";
-}
-
 nlohmann::json ToJson(const EpisodeResult& r) {
   nlohmann::json j;
   j["success"] = r.success;

@@ -18,6 +18,7 @@
 #include "airhunt/core/geometry.hpp"
 #include "airhunt/core/status.hpp"
 #include "airhunt/mission/mission_config.hpp"
+#include "airhunt/sim/metrics.hpp"
 #include "airhunt/world/ray_caster.hpp"
 #include "airhunt/world/scene.hpp"
 
@@ -41,16 +42,11 @@ enum class Method {
 /// Every method, in the order above.
 [[nodiscard]] const std::vector<Method>& AllMethods();
 
-/// Why an episode ended (paper §VI failure analysis).
-enum class FailureReason {
-  kSuccess,      ///< stopped within the success radius of the target
-  kCollision,    ///< the drone sphere touched geometry
-  kMaxSteps,     ///< the VLM query budget ran out (or the planner gave up: nowhere left to go)
-  kWrongObject,  ///< stopped near an object that is not the target
-  kTimeout,      ///< the simulated-time limit
-};
-/// "success", "collision", "max_steps", "wrong_object", "timeout".
-[[nodiscard]] const char* FailureReasonName(FailureReason reason);
+/// Why an episode ended (paper §VI failure analysis): the simulator's metric type, so the mission,
+/// the benchmark store and the report share one enum and one set of names. kMaxSteps also covers
+/// "the planner gave up: nowhere left to go".
+using FailureReason = sim::FailureReason;
+using sim::FailureReasonName;
 
 /// What to run.
 struct EpisodeSpec {
