@@ -47,8 +47,37 @@ TEST(ReportTest, MeanWithCiUsesStudentT) {
   EXPECT_DOUBLE_EQ(dut.mean, 0.5);
   // s = sqrt(1/3), t(0.975, 3) = 3.182: 3.182 * 0.57735 / 2.
   EXPECT_NEAR(dut.ci95, 3.182 * std::sqrt(1.0 / 3.0) / 2.0, 1e-9);
+  EXPECT_NEAR(dut.lo, 0.5 - dut.ci95, 1e-12);
+  EXPECT_NEAR(dut.hi, 0.5 + dut.ci95, 1e-12);
   EXPECT_DOUBLE_EQ(MeanWithCi({7}).ci95, 0.0);
   EXPECT_DOUBLE_EQ(MeanWithCi({}).mean, 0.0);
+}
+
+TEST(ReportTest, MeanWithCiStaysInsideTheMetricRange) {
+  // SPL-like values near 0: the t interval 0.1 ± 0.318·... would go below 0.
+  const MeanCi dut = MeanWithCi({0.0, 0.0, 0.0, 0.4}, 0.0, 1.0);
+  EXPECT_DOUBLE_EQ(dut.mean, 0.1);
+  EXPECT_DOUBLE_EQ(dut.lo, 0.0);
+  // s = 0.2, half = 3.182 · 0.2 / 2 = 0.3182 → hi = 0.4182, reported half width (hi - lo) / 2.
+  EXPECT_NEAR(dut.hi, 0.1 + 3.182 * 0.2 / 2.0, 1e-9);
+  EXPECT_NEAR(dut.ci95, dut.hi / 2.0, 1e-12);
+}
+
+TEST(ReportTest, ProportionUsesTheWilsonInterval) {
+  // Published Wilson 95 % intervals: 1 of 8 → [0.0224, 0.4709]; 0 of 10 → [0, 0.2775];
+  // 10 of 10 → [0.7225, 1].
+  const MeanCi one_of_eight = ProportionWithCi(1, 8);
+  EXPECT_DOUBLE_EQ(one_of_eight.mean, 0.125);
+  EXPECT_NEAR(one_of_eight.lo, 0.0224, 5e-4);
+  EXPECT_NEAR(one_of_eight.hi, 0.4709, 5e-4);
+  EXPECT_NEAR(one_of_eight.ci95, (0.4709 - 0.0224) / 2.0, 5e-4);
+  const MeanCi none = ProportionWithCi(0, 10);
+  EXPECT_DOUBLE_EQ(none.lo, 0.0);
+  EXPECT_NEAR(none.hi, 0.2775, 5e-4);
+  const MeanCi all = ProportionWithCi(10, 10);
+  EXPECT_NEAR(all.lo, 0.7225, 5e-4);
+  EXPECT_DOUBLE_EQ(all.hi, 1.0);
+  EXPECT_DOUBLE_EQ(ProportionWithCi(0, 0).mean, 0.0);
 }
 
 TEST(ReportTest, SummaryGroupsByMethodAndFamily) {
@@ -72,7 +101,7 @@ TEST(ReportTest, SummaryJsonHoldsTheContractKeys) {
   const nlohmann::json j = SummaryToJson(Summarize(kId, TinyRows()));
   const auto& a = j.at("methods").at("airhunt");
   for (const char* key : {"sr", "osr", "spl", "dtg_m", "ft_s", "sr_ci95", "osr_ci95", "spl_ci95", "dtg_m_ci95",
-                          "ft_s_ci95", "n_runs", "failures"}) {
+                          "ft_s_ci95", "sr_ci95_lo", "sr_ci95_hi", "n_runs", "failures"}) {
     EXPECT_TRUE(a.contains(key)) << key;
   }
   EXPECT_EQ(a.at("n_runs").get<int>(), 4);
@@ -86,9 +115,10 @@ TEST(ReportTest, MarkdownHasEveryTableAndThePaperNumbers) {
   for (const char* heading : {"## Overall", "## Ablation", "## Computation time", "## Per family", "## Failure breakdown"}) {
     EXPECT_NE(md.find(heading), std::string::npos) << heading;
   }
-  EXPECT_NE(md.find("| airhunt | 4 | 75.0 ± "), std::string::npos) << md;
+  // 3 of 4 successes: Wilson [30.06 %, 95.44 %] (hand computed).
+  EXPECT_NE(md.find("| airhunt | 4 | 75.0 [30.1, 95.4] | "), std::string::npos) << md;
   EXPECT_NE(md.find("| airhunt (paper) | — | 73.1 | 80.5 | 42.0 | 11.6 | 120.8 |"), std::string::npos);
-  EXPECT_NE(md.find("| venice | airhunt | 2 | 50.0 ± "), std::string::npos);
+  EXPECT_NE(md.find("| venice | airhunt | 2 | 50.0 [9.5, 90.5] | "), std::string::npos) << md;
   EXPECT_NE(md.find("| geometric | 0 | 0 | 2 | 0 | 0 |"), std::string::npos);
 }
 

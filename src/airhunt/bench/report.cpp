@@ -64,18 +64,22 @@ GroupSummary Group(const std::string& method, const std::string& family, const s
     queries += r->vlm_queries;
     g.wall_s += r->wall_s;
   }
-  g.sr = MeanWithCi(sr);
-  g.osr = MeanWithCi(osr);
-  g.spl = MeanWithCi(spl);
-  g.dtg_m = MeanWithCi(dtg);
-  g.ft_s = MeanWithCi(ft);
-  for (const auto& [k, v] : timings) g.timings_ms[k] = MeanWithCi(v);
+  const auto count = [](const std::vector<double>& v) { return static_cast<int>(std::count(v.begin(), v.end(), 1.0)); };
+  g.sr = ProportionWithCi(count(sr), g.n_runs);
+  g.osr = ProportionWithCi(count(osr), g.n_runs);
+  g.spl = MeanWithCi(spl, 0.0, 1.0);
+  g.dtg_m = MeanWithCi(dtg, 0.0);
+  g.ft_s = MeanWithCi(ft, 0.0);
+  for (const auto& [k, v] : timings) g.timings_ms[k] = MeanWithCi(v, 0.0);
   g.mean_vlm_queries = rows.empty() ? 0.0 : queries / static_cast<double>(rows.size());
   return g;
 }
 
-std::string Pct(const MeanCi& m) { return fmt::format("{:.1f} ± {:.1f}", 100.0 * m.mean, 100.0 * m.ci95); }
-std::string Num(const MeanCi& m) { return fmt::format("{:.1f} ± {:.1f}", m.mean, m.ci95); }
+// "mean [lo, hi]": the interval is clipped to the metric's range and so may be asymmetric.
+std::string Pct(const MeanCi& m) {
+  return fmt::format("{:.1f} [{:.1f}, {:.1f}]", 100.0 * m.mean, 100.0 * m.lo, 100.0 * m.hi);
+}
+std::string Num(const MeanCi& m) { return fmt::format("{:.1f} [{:.1f}, {:.1f}]", m.mean, m.lo, m.hi); }
 
 std::string MetricsRow(const GroupSummary& g, const std::string& label) {
   return fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", label, g.n_runs, Pct(g.sr), Pct(g.osr), Pct(g.spl),
@@ -94,17 +98,37 @@ std::string PaperColumns(const std::string& method) {
 
 }  // namespace
 
-MeanCi MeanWithCi(const std::vector<double>& v) {
+MeanCi MeanWithCi(const std::vector<double>& v, double lower_bound, double upper_bound) {
   MeanCi out;
   if (v.empty()) return out;
   double sum = 0.0;
   for (double x : v) sum += x;
   out.mean = sum / static_cast<double>(v.size());
+  out.lo = out.hi = out.mean;
   if (v.size() < 2) return out;
   double ss = 0.0;
   for (double x : v) ss += (x - out.mean) * (x - out.mean);
   const double sd = std::sqrt(ss / static_cast<double>(v.size() - 1));
-  out.ci95 = TQuantile975(static_cast<int>(v.size()) - 1) * sd / std::sqrt(static_cast<double>(v.size()));
+  const double half = TQuantile975(static_cast<int>(v.size()) - 1) * sd / std::sqrt(static_cast<double>(v.size()));
+  out.lo = std::max(lower_bound, out.mean - half);
+  out.hi = std::min(upper_bound, out.mean + half);
+  out.ci95 = 0.5 * (out.hi - out.lo);
+  return out;
+}
+
+MeanCi ProportionWithCi(int successes, int trials) {
+  MeanCi out;
+  if (trials <= 0) return out;
+  constexpr double kZ = 1.959964;
+  const double n = trials;
+  const double p = successes / n;
+  const double denom = 1.0 + kZ * kZ / n;
+  const double centre = (p + kZ * kZ / (2.0 * n)) / denom;
+  const double half = kZ * std::sqrt(p * (1.0 - p) / n + kZ * kZ / (4.0 * n * n)) / denom;
+  out.mean = p;
+  out.lo = std::max(0.0, centre - half);
+  out.hi = std::min(1.0, centre + half);
+  out.ci95 = 0.5 * (out.hi - out.lo);
   return out;
 }
 
@@ -146,11 +170,21 @@ nlohmann::json SummaryToJson(const BenchSummary& s) {
     }
     nlohmann::json timings = nlohmann::json::object();
     for (const auto& [k, v] : g.timings_ms) timings[k] = {{"mean", v.mean}, {"ci95", v.ci95}};
-    return nlohmann::json{{"sr", g.sr.mean},       {"sr_ci95", g.sr.ci95},     {"osr", g.osr.mean},
-                          {"osr_ci95", g.osr.ci95}, {"spl", g.spl.mean},       {"spl_ci95", g.spl.ci95},
-                          {"dtg_m", g.dtg_m.mean}, {"dtg_m_ci95", g.dtg_m.ci95}, {"ft_s", g.ft_s.mean},
-                          {"ft_s_ci95", g.ft_s.ci95}, {"n_runs", g.n_runs},    {"failures", failures},
-                          {"timings_ms", timings}, {"mean_vlm_queries", g.mean_vlm_queries}, {"wall_s", g.wall_s}};
+    nlohmann::json j{{"n_runs", g.n_runs},
+                     {"failures", failures},
+                     {"timings_ms", timings},
+                     {"mean_vlm_queries", g.mean_vlm_queries},
+                     {"wall_s", g.wall_s}};
+    // "<metric>", "<metric>_ci95" (half width) and the interval itself, "<metric>_ci95_lo/_hi".
+    for (const auto& [name, m] : {std::pair{"sr", &g.sr}, std::pair{"osr", &g.osr}, std::pair{"spl", &g.spl},
+                                  std::pair{"dtg_m", &g.dtg_m}, std::pair{"ft_s", &g.ft_s}}) {
+      const std::string key = name;
+      j[key] = m->mean;
+      j[key + "_ci95"] = m->ci95;
+      j[key + "_ci95_lo"] = m->lo;
+      j[key + "_ci95_hi"] = m->hi;
+    }
+    return j;
   };
   for (const GroupSummary& g : s.methods) methods[g.method] = group_json(g);
   nlohmann::json families = nlohmann::json::object();
@@ -165,7 +199,8 @@ nlohmann::json SummaryToJson(const BenchSummary& s) {
 
 std::string ReportMarkdown(const BenchSummary& s) {
   std::string md = fmt::format("# AirHunt benchmark report\n\nSuite `{}`, seed {}, suite hash `{}`, config hash `{}`.\n"
-                               "Means ± 95 % confidence half widths (Student t over runs). SR, OSR and SPL in %.\n\n",
+                               "Means with 95 % confidence intervals [lo, hi] over runs: Wilson score for SR and OSR, Student t "
+                               "clipped to the metric's range for SPL, DTG and FT. SR, OSR and SPL in %.\n\n",
                                s.identity.suite, s.identity.suite_seed, s.identity.suite_hash, s.identity.config_hash);
   md += "## Overall\n\n";
   md += kMetricsHeader;

@@ -1,12 +1,14 @@
 #pragma once
 /// @file
 /// Summaries and reports of a results store (paper §VI): per method and per (method, family) the
-/// means of SR, OSR, SPL, DTG and FT with 95 % confidence half widths (Student t over runs), run
+/// means of SR, OSR, SPL, DTG and FT with 95 % confidence intervals (Wilson for the rates SR/OSR,
+/// Student t clipped to the metric's range for the others), run
 /// counts and the failure breakdown; the per-component computation times. `WriteReport` writes
 /// report.md (overall, ablation, computation-time, per-family and failure tables, the paper's
 /// numbers alongside), summary.json and failure_breakdown.png (stacked bars, drawn here).
 
 #include <array>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -19,13 +21,25 @@
 
 namespace airhunt::bench {
 
+/// A mean and its 95 % confidence interval [lo, hi]. The interval is kept inside the metric's
+/// range (SR in [0, 1], DTG >= 0, ...), so it need not be symmetric about the mean; `ci95` is its
+/// half width (hi - lo) / 2, the figure summary.json and the tables report as "±".
 struct MeanCi {
   double mean = 0.0;
-  double ci95 = 0.0;  ///< half width; 0 with fewer than two runs
+  double ci95 = 0.0;  ///< (hi - lo) / 2; 0 with fewer than two runs
+  double lo = 0.0;
+  double hi = 0.0;
 };
 
-/// Mean and 95 % CI half width t_{0.975, n-1} · s / sqrt(n) of the values.
-[[nodiscard]] MeanCi MeanWithCi(const std::vector<double>& values);
+/// Mean and Student-t 95 % interval mean ± t_{0.975, n-1} · s / sqrt(n), clipped to
+/// [lower_bound, upper_bound] (the range the metric can take).
+[[nodiscard]] MeanCi MeanWithCi(const std::vector<double>& values,
+                                double lower_bound = -std::numeric_limits<double>::infinity(),
+                                double upper_bound = std::numeric_limits<double>::infinity());
+
+/// A success rate with the Wilson score 95 % interval (z = 1.96): inside [0, 1] by construction
+/// and still informative at 0 or n successes, where the normal/t interval collapses to a point.
+[[nodiscard]] MeanCi ProportionWithCi(int successes, int trials);
 
 struct GroupSummary {
   std::string method;
