@@ -74,6 +74,7 @@ SimulatedDetectorOptions NoErrors() {
   o.lookalike_rate = 0.0;
   o.surface_confusion_rate = 0.0;
   o.hallucination_rate = 0.0;
+  o.reference_width_px = 0;  // the pixel counts in this file are the frame's own
   return o;
 }
 
@@ -119,6 +120,30 @@ TEST(SimulatedDetectorTest, HalfHiddenObjectIsDetectedAtTheRampRate) {
   // g_area = (50 - 6) / (60 - 6), g_vis = (0.5 - 0.15) / (0.6 - 0.15).
   const double expected = (44.0 / 54.0) * (0.35 / 0.45);
   EXPECT_NEAR(static_cast<double>(hits) / n, expected, 0.035);
+}
+
+TEST(SimulatedDetectorTest, PixelThresholdsReferToTheReferenceCamera) {
+  // The 40 px frame stands for an 80 px camera: every pixel counts (80 / 40)² = 4 times.
+  SimulatedDetectorOptions o = NoErrors();
+  o.reference_width_px = 80;
+  SimulatedDetector dut(TentScene(), o, 7);
+  const perception::CameraFrame frame = TentFrame(5);  // 50 px here = 200 reference px
+  int hits = 0;
+  const int n = 3000;
+  for (int i = 0; i < n; ++i) hits += static_cast<int>(dut.Detect(frame, {})->size());
+  // g_area = 1 (200 >= 60), g_vis unchanged = (0.5 - 0.15) / (0.6 - 0.15).
+  EXPECT_NEAR(static_cast<double>(hits) / n, 0.35 / 0.45, 0.035);
+
+  // A 2 px fence region is 8 reference px: above min_pixels = 6, so it can be confused now.
+  o.surface_confusion_rate = 1.0;
+  SimulatedDetector confusing(TentScene(), o, 13);
+  perception::CameraFrame fence = GrassFrame();
+  Paint(fence, 20, 3, 22, 4, world::LabelOf(world::SurfaceClass::kFence), 0);
+  const std::vector<std::string> wanted{"bridge"};
+  const Result<std::vector<perception::Detection>> r = confusing.Detect(fence, wanted);
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(r->size(), 1u);
+  EXPECT_EQ(r->front().mask.size(), 2u);
 }
 
 TEST(SimulatedDetectorTest, MostlyHiddenObjectIsNeverDetected) {

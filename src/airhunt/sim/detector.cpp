@@ -64,6 +64,7 @@ std::string SimulatedDetectorOptions::Validate() const {
   }
   if (min_pixels < 1) return fmt::format("min_pixels = {}: must be >= 1", min_pixels);
   if (full_pixels < min_pixels) return fmt::format("full_pixels = {}: must be >= min_pixels = {}", full_pixels, min_pixels);
+  if (reference_width_px < 0) return fmt::format("reference_width_px = {}: must be >= 0 (0 = the frame's width)", reference_width_px);
   if (full_visible_fraction < min_visible_fraction) {
     return fmt::format("full_visible_fraction = {}: must be >= min_visible_fraction = {}", full_visible_fraction,
                        min_visible_fraction);
@@ -80,6 +81,8 @@ void VisitFields(FieldVisitor& v, SimulatedDetectorOptions& o) {
   v.Field("max_range_m", &o.max_range_m, "range at which the probability reaches 0 [m]");
   v.Field("min_pixels", &o.min_pixels, "instances with fewer pixels are never detected");
   v.Field("full_pixels", &o.full_pixels, "instances with this many pixels are not penalised for size");
+  v.Field("reference_width_px", &o.reference_width_px,
+          "camera width [px] the pixel thresholds refer to; frame pixel counts are scaled by (this / width)^2 (0 = no scaling)");
   v.Field("min_visible_fraction", &o.min_visible_fraction, "visible fraction below which nothing is detected");
   v.Field("full_visible_fraction", &o.full_visible_fraction, "visible fraction from which occlusion does not matter");
   v.Field("base_score", &o.base_score, "score of a best-case detection before noise");
@@ -133,6 +136,13 @@ Result<std::vector<perception::Detection>> SimulatedDetector::Detect(const perce
   const std::size_t n = frame.PixelCount();
   const double fx = frame.intrinsics.fx, fy = frame.intrinsics.fy;
   const Vec3d p_WC = frame.X_WC.translation();
+  // Pixels of this frame → pixels of the reference camera (see reference_width_px).
+  const double px_scale = options_.reference_width_px > 0
+                              ? std::pow(static_cast<double>(options_.reference_width_px) / width, 2)
+                              : 1.0;
+  const auto reference_pixels = [&](std::size_t count) {
+    return static_cast<int>(std::min(1e9, std::round(static_cast<double>(count) * px_scale)));
+  };
 
   auto make = [&](std::string category, std::vector<std::uint32_t> mask, double score, std::uint32_t instance) {
     perception::Detection d;
@@ -167,7 +177,7 @@ Result<std::vector<perception::Detection>> SimulatedDetector::Detect(const perce
     const double top = info.size_m.x() * info.size_m.y();
     const double expected_px = std::max(1.0, (side * cos_elev + top * sin_elev) * fx * fy / (range * range));
     const double visible = std::min(1.0, static_cast<double>(mask.size()) / expected_px);
-    const double p = DetectionProbability(range, static_cast<int>(mask.size()), visible);
+    const double p = DetectionProbability(range, reference_pixels(mask.size()), visible);
     if (!rng_.Bernoulli(p)) continue;
     const double quality = p / options_.max_detection_probability;
     int reported = info.category;
@@ -214,7 +224,7 @@ Result<std::vector<perception::Detection>> SimulatedDetector::Detect(const perce
         stack.push_back(static_cast<std::uint32_t>(j));
       }
     }
-    if (static_cast<int>(region.size()) < options_.min_pixels) continue;
+    if (reference_pixels(region.size()) < options_.min_pixels) continue;
     if (!rng_.Bernoulli(options_.surface_confusion_rate)) continue;
     const std::optional<int> category = world::CategoryFromName(lookalike);
     if (!category || !Requested(requested, *category)) continue;
@@ -234,7 +244,7 @@ Result<std::vector<perception::Detection>> SimulatedDetector::Detect(const perce
         if (frame.depth_m[frame.Index(u, v)] > 0.0f) mask.push_back(static_cast<std::uint32_t>(frame.Index(u, v)));
       }
     }
-    if (static_cast<int>(mask.size()) >= options_.min_pixels) {
+    if (reference_pixels(mask.size()) >= options_.min_pixels) {
       out.push_back(make(std::string(world::CategoryInfoOf(category).name), std::move(mask),
                          options_.false_positive_score, 0));
     }

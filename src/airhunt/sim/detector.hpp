@@ -41,6 +41,12 @@ struct SimulatedDetectorOptions {
   double max_range_m = 70.0;                ///< ... falling linearly to 0 here
   int min_pixels = 6;                       ///< g_area = 0 below this many instance pixels ...
   int full_pixels = 60;                     ///< ... 1 from here on
+  /// Width [px] of the camera the pixel thresholds describe. The simulator renders small frames
+  /// (160 px wide by default) to stay fast; a real detector sees a 640 px (or larger) image, where
+  /// an object covers (640 / 160)² = 16× as many pixels. Pixel counts of a frame of width w are
+  /// scaled by (reference_width_px / w)² before the area ramp, so the detection range does not
+  /// shrink with the render resolution. 0: use the frame's own pixels.
+  int reference_width_px = 640;
   double min_visible_fraction = 0.15;       ///< g_vis = 0 below this visible fraction ...
   double full_visible_fraction = 0.6;       ///< ... 1 from here on
   double base_score = 0.85;                 ///< score of a best-case detection before noise
