@@ -327,25 +327,139 @@ std::map<std::int64_t, double> PickRates(SimulatedVlm& dut, const reasoning::Tas
   return rates;
 }
 
-TEST(SimulatedVlmTask2Test, TrueMatchIsPickedWithTheConfiguredProbability) {
+// The test images are 20 px wide: every painted box is "seen large" (q = 1) at the 640 px reference.
+TEST(SimulatedVlmTask2Test, TrueMatchSeenLargeIsPickedWithTheConfiguredProbability) {
   SimulatedVlm dut(SimulatedVlmOptions{}, 9, Appearances(), LoadTable());
   auto rates = PickRates(dut, Task2("the orange tent on the beach", {Candidate(11, 0)}), 2000);
-  EXPECT_NEAR(rates[11], 0.9, 0.02);
-  EXPECT_NEAR(rates[0], 0.1, 0.02);
+  EXPECT_NEAR(rates[11], 0.95, 0.015);
+  EXPECT_NEAR(rates[0], 0.05, 0.015);
 }
 
-TEST(SimulatedVlmTask2Test, LookAlikesAndNearMissesFoolItAtTheirRates) {
-  SimulatedVlm dut(SimulatedVlmOptions{}, 9, Appearances(), LoadTable());
-  auto lookalike = PickRates(dut, Task2("the orange tent on the beach", {Candidate(12, 4)}), 2000);
-  EXPECT_NEAR(lookalike[12], 0.25, 0.03);
-  auto near_miss = PickRates(dut, Task2("the orange tent on the beach", {Candidate(13, 8)}), 2000);
-  EXPECT_NEAR(near_miss[13], 0.2, 0.03);
+// Which of the test's instances are confusable for this seed, found through the public query.
+TEST(SimulatedVlmTask2Test, ConfusabilityIsDrawnOncePerInstanceAtTheConfiguredShare) {
+  SimulatedVlm a(SimulatedVlmOptions{}, 21, Appearances(), LoadTable());
+  int near_miss = 0, lookalike = 0;
+  constexpr int kInstances = 4000;
+  for (std::uint64_t id = 1; id <= kInstances; ++id) {
+    near_miss += a.IsConfusable(id, true) ? 1 : 0;
+    lookalike += a.IsConfusable(id, false) ? 1 : 0;
+  }
+  EXPECT_NEAR(near_miss / double(kInstances), 0.3, 0.025);
+  EXPECT_NEAR(lookalike / double(kInstances), 0.35, 0.025);
+  // Fixed by the seed and the instance, not by how many requests came before.
+  SimulatedVlm b(SimulatedVlmOptions{}, 21, Appearances(), LoadTable());
+  (void)b.Answer(Task2("the orange tent", {Candidate(11, 0)}), 0.0, {});
+  SimulatedVlm c(SimulatedVlmOptions{}, 22, Appearances(), LoadTable());
+  int same = 0, differ = 0;
+  for (std::uint64_t id = 1; id <= 200; ++id) {
+    same += a.IsConfusable(id, true) == b.IsConfusable(id, true) ? 1 : 0;
+    differ += a.IsConfusable(id, true) != c.IsConfusable(id, true) ? 1 : 0;
+  }
+  EXPECT_EQ(same, 200);
+  EXPECT_GT(differ, 20);
+}
+
+// A near-miss or look-alike fools the model only when that instance is confusable, and then at
+// the seen-large rate; a non-confusable one never does, however often it is asked about.
+TEST(SimulatedVlmTask2Test, OnlyConfusableInstancesFoolItAtTheirRate) {
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    SimulatedVlm dut(SimulatedVlmOptions{}, seed, Appearances(), LoadTable());
+    const bool umbrella = dut.IsConfusable(kUmbrella, false);
+    const bool green = dut.IsConfusable(kGreenTent, true);
+    auto lookalike = PickRates(dut, Task2("the orange tent on the beach", {Candidate(12, 4)}), 200);
+    auto near_miss = PickRates(dut, Task2("the orange tent on the beach", {Candidate(13, 8)}), 200);
+    if (!umbrella) {
+      EXPECT_EQ(lookalike[12], 0.0) << "seed " << seed;
+    }
+    if (!green) {
+      EXPECT_EQ(near_miss[13], 0.0) << "seed " << seed;
+    }
+    // A fence read as a bridge (surface look-alike, no object in the box): keyed by the candidate.
+    reasoning::CandidateObject fence{15, "bridge", {16, 0, 20, 10}, 0.5};
+    auto bridge = PickRates(dut, Task2("the brown bridge over the canal", {fence}), 100);
+    if (!dut.IsConfusable((std::uint64_t{1} << 63) | 15u, false)) {
+      EXPECT_EQ(bridge[15], 0.0) << "seed " << seed;
+    }
+  }
+  // A seed where both are confusable: the seen-large rate p_fooled_large.
+  std::uint64_t seed = 1;
+  while (!(SimulatedVlm(SimulatedVlmOptions{}, seed, Appearances(), LoadTable()).IsConfusable(kUmbrella, false) &&
+           SimulatedVlm(SimulatedVlmOptions{}, seed, Appearances(), LoadTable()).IsConfusable(kGreenTent, true))) {
+    ++seed;
+    ASSERT_LT(seed, 1000u);
+  }
+  SimulatedVlm dut(SimulatedVlmOptions{}, seed, Appearances(), LoadTable());
+  auto lookalike = PickRates(dut, Task2("the orange tent on the beach", {Candidate(12, 4)}), 4000);
+  EXPECT_NEAR(lookalike[12], 0.03, 0.01);
+  auto near_miss = PickRates(dut, Task2("the orange tent on the beach", {Candidate(13, 8)}), 4000);
+  EXPECT_NEAR(near_miss[13], 0.03, 0.01);
   auto other = PickRates(dut, Task2("the orange tent on the beach", {Candidate(14, 12)}), 2000);
   EXPECT_NEAR(other[14], 0.02, 0.01);
-  // A fence read as a bridge (surface look-alike, no object in the box).
-  reasoning::CandidateObject fence{15, "bridge", {16, 0, 20, 10}, 0.5};
-  auto bridge = PickRates(dut, Task2("the brown bridge over the canal", {fence}), 2000);
-  EXPECT_NEAR(bridge[15], 0.25, 0.03);
+}
+
+// Apparent size: a 64 x 64 image over sand with one square instance; the tests set the reference
+// width to 64 px, so pixel counts are apparent sizes as they are (a 640 px image is slow to copy).
+constexpr int kWide = 64;
+SimulatedVlmOptions WideOptions() {
+  SimulatedVlmOptions o;
+  o.reference_width_px = kWide;
+  return o;
+}
+reasoning::Image WideBeachWith(std::uint32_t instance, const char* category, int side_px) {
+  reasoning::Image image;
+  image.width = kWide;
+  image.height = kWide;
+  image.rgb.assign(3 * kWide * kWide, 120);
+  image.labels = reasoning::PixelLabels{std::vector<std::uint32_t>(kWide * kWide, world::LabelOf(SurfaceClass::kBeach)),
+                                        std::vector<std::uint32_t>(kWide * kWide, 0)};
+  const std::uint32_t label = world::LabelOfCategory(*world::CategoryFromName(category));
+  for (int v = 4; v < 4 + side_px; ++v) {
+    for (int u = 4; u < 4 + side_px; ++u) {
+      image.labels->class_ids[static_cast<std::size_t>(v * kWide + u)] = label;
+      image.labels->instance_ids[static_cast<std::size_t>(v * kWide + u)] = instance;
+    }
+  }
+  return image;
+}
+
+reasoning::Task2Request WideTask2(std::uint32_t instance, const char* category, int side_px) {
+  reasoning::Task2Request r;
+  r.instruction = "the orange tent on the beach";
+  const double lo = 3.0, hi = 5.0 + side_px;
+  r.keyframes.push_back(reasoning::TaskKeyframe{reasoning::Keyframe{1, 0.0, WideBeachWith(instance, category, side_px)},
+                                                {reasoning::CandidateObject{31, "tent", {lo, lo, hi, hi}, 0.6}}});
+  return r;
+}
+
+TEST(SimulatedVlmCalibrationTest, ViewQualityFollowsTheApparentSize) {
+  const SimulatedVlmOptions o;
+  EXPECT_DOUBLE_EQ(o.ViewQuality(30.0, 640), 0.0);
+  EXPECT_DOUBLE_EQ(o.ViewQuality(2000.0, 640), 1.0);
+  EXPECT_NEAR(o.ViewQuality(std::sqrt(30.0 * 2000.0), 640), 0.5, 1e-9);
+  // The same angular size in a 96 px image covers (96/640)^2 of the pixels.
+  EXPECT_NEAR(o.ViewQuality(2000.0 * (96.0 / 640.0) * (96.0 / 640.0), 96), 1.0, 1e-9);
+  EXPECT_DOUBLE_EQ(o.ViewQuality(0.0, 96), 0.0);
+}
+
+TEST(SimulatedVlmCalibrationTest, SmallTargetsAreMissedMoreOftenThanLargeOnes) {
+  SimulatedVlm dut(WideOptions(), 5, Appearances(), LoadTable());
+  auto small = PickRates(dut, WideTask2(kOrangeTent, "tent", 5), 2000);   // 25 px: q = 0
+  auto large = PickRates(dut, WideTask2(kOrangeTent, "tent", 50), 2000);  // 2500 px: q = 1
+  EXPECT_NEAR(small[31], 0.6, 0.03);
+  EXPECT_NEAR(large[31], 0.95, 0.015);
+}
+
+TEST(SimulatedVlmCalibrationTest, ConfusableNearMissFoolsItFarAndNotClose) {
+  std::uint64_t seed = 1;
+  while (!SimulatedVlm(WideOptions(), seed, Appearances(), LoadTable()).IsConfusable(kGreenTent, true)) {
+    ++seed;
+    ASSERT_LT(seed, 1000u);
+  }
+  SimulatedVlm dut(WideOptions(), seed, Appearances(), LoadTable());
+  auto far = PickRates(dut, WideTask2(kGreenTent, "tent", 5), 2000);
+  auto close = PickRates(dut, WideTask2(kGreenTent, "tent", 50), 2000);
+  EXPECT_NEAR(far[31], 0.5, 0.03);
+  EXPECT_NEAR(close[31], 0.03, 0.01);
 }
 
 TEST(SimulatedVlmTask2Test, WithAllCandidatesTheMatchWinsMostOften) {
@@ -353,15 +467,15 @@ TEST(SimulatedVlmTask2Test, WithAllCandidatesTheMatchWinsMostOften) {
   auto rates = PickRates(dut, Task2("the orange tent on the beach",
                                     {Candidate(11, 0), Candidate(12, 4), Candidate(13, 8), Candidate(14, 12)}),
                          2000);
-  EXPECT_GT(rates[11], 0.85);
-  EXPECT_LT(rates[12] + rates[13], 0.12);
+  EXPECT_GT(rates[11], 0.9);
+  EXPECT_LT(rates[12] + rates[13], 0.06);
 }
 
 TEST(SimulatedVlmTask2Test, ColourDecidesWhichTentMatches) {
   SimulatedVlmOptions options;
   options.p_correct = 1.0;
-  options.p_fooled_by_near_miss = 0.0;
-  options.p_fooled_by_lookalike = 0.0;
+  options.p_confusable_near_miss = 0.0;
+  options.p_confusable_lookalike = 0.0;
   SimulatedVlm dut(options, 9, Appearances(), LoadTable());
   auto green = PickRates(dut, Task2("the green tent on the beach", {Candidate(11, 0), Candidate(13, 8)}), 50);
   EXPECT_DOUBLE_EQ(green[13], 1.0);

@@ -234,10 +234,19 @@ std::string SimulatedVlmOptions::Validate() const {
                          std::pair{"related_object_bonus", related_object_bonus},
                          std::pair{"target_in_view_value", target_in_view_value},
                          std::pair{"no_evidence_value", no_evidence_value}, std::pair{"p_correct", p_correct},
-                         std::pair{"p_fooled_by_lookalike", p_fooled_by_lookalike},
-                         std::pair{"p_fooled_by_near_miss", p_fooled_by_near_miss},
+                         std::pair{"p_correct_small", p_correct_small},
+                         std::pair{"p_confusable_lookalike", p_confusable_lookalike},
+                         std::pair{"p_confusable_near_miss", p_confusable_near_miss},
+                         std::pair{"p_fooled_small", p_fooled_small}, std::pair{"p_fooled_large", p_fooled_large},
                          std::pair{"p_false_positive", p_false_positive}}) {
     if (std::string why = ProbabilityError(name, p); !why.empty()) return why;
+  }
+  if (!(reference_width_px >= 1.0) || !std::isfinite(reference_width_px)) {
+    return fmt::format("reference_width_px = {}: must be finite and >= 1", reference_width_px);
+  }
+  if (!(small_apparent_px >= 1.0 && large_apparent_px > small_apparent_px) || !std::isfinite(large_apparent_px)) {
+    return fmt::format("small_apparent_px, large_apparent_px = {}, {}: need 1 <= small < large (finite)",
+                       small_apparent_px, large_apparent_px);
   }
   if (min_object_pixels < 1) return fmt::format("min_object_pixels = {}: must be >= 1", min_object_pixels);
   return "";
@@ -255,9 +264,18 @@ void VisitFields(FieldVisitor& v, SimulatedVlmOptions& o) {
   v.Field("target_in_view_value", &o.target_in_view_value, "Task 1: least value of an image showing the target category");
   v.Field("min_object_pixels", &o.min_object_pixels, "instances with fewer pixels go unnoticed");
   v.Field("no_evidence_value", &o.no_evidence_value, "Task 1: value of an image without labels or ground");
-  v.Field("p_correct", &o.p_correct, "Task 2: probability of picking a true match that is present");
-  v.Field("p_fooled_by_lookalike", &o.p_fooled_by_lookalike, "Task 2: per look-alike candidate");
-  v.Field("p_fooled_by_near_miss", &o.p_fooled_by_near_miss, "Task 2: per colour/type near-miss candidate");
+  v.Field("reference_width_px", &o.reference_width_px,
+          "Task 2: apparent sizes are pixel counts rescaled to an image this wide (same field of view) [px]");
+  v.Field("small_apparent_px", &o.small_apparent_px, "Task 2: apparent size of view quality 0 [px]");
+  v.Field("large_apparent_px", &o.large_apparent_px, "Task 2: apparent size of view quality 1 [px]");
+  v.Field("p_correct", &o.p_correct, "Task 2: probability of picking a present true match seen large");
+  v.Field("p_correct_small", &o.p_correct_small, "Task 2: the same, seen small");
+  v.Field("p_confusable_lookalike", &o.p_confusable_lookalike,
+          "Task 2: share of look-alike instances that confuse the model (drawn once per episode)");
+  v.Field("p_confusable_near_miss", &o.p_confusable_near_miss,
+          "Task 2: share of colour/type near-miss instances that confuse the model (drawn once per episode)");
+  v.Field("p_fooled_small", &o.p_fooled_small, "Task 2: per query, a confusable candidate seen small fools it");
+  v.Field("p_fooled_large", &o.p_fooled_large, "Task 2: per query, a confusable candidate seen large fools it");
   v.Field("p_false_positive", &o.p_false_positive, "Task 2: naming an unrelated candidate when nothing matches");
 }
 
@@ -272,6 +290,19 @@ SimulatedVlm::SimulatedVlm(SimulatedVlmOptions options, std::uint64_t seed, Appe
   }
 }
 
+double SimulatedVlmOptions::ViewQuality(double pixels, int image_width_px) const {
+  if (!(pixels > 0.0) || image_width_px <= 0) return 0.0;
+  const double scale = reference_width_px / static_cast<double>(image_width_px);
+  const double apparent = pixels * scale * scale;
+  const double q = std::log(apparent / small_apparent_px) / std::log(large_apparent_px / small_apparent_px);
+  return std::clamp(q, 0.0, 1.0);
+}
+
+bool SimulatedVlm::IsConfusable(std::uint64_t key, bool near_miss) const {
+  Rng rng = RngStreams(seed_).Stream(near_miss ? "sim.vlm.confusable.near_miss" : "sim.vlm.confusable.lookalike", key);
+  return rng.Uniform01() < (near_miss ? options_.p_confusable_near_miss : options_.p_confusable_lookalike);
+}
+
 std::string SimulatedVlm::Name() const { return fmt::format("simulated(seed={})", seed_); }
 
 namespace {
@@ -281,6 +312,8 @@ struct Judged {
   int keyframe = 0;
   std::int64_t id = 0;
   double score = 0.0;
+  double quality = 0.0;       // view quality of what the box shows
+  std::uint64_t key = 0;      // confusability key: the instance id, or the candidate id for surfaces
   std::string shows;  // what the box shows, for the reason text
 };
 
@@ -408,6 +441,8 @@ reasoning::BackendReply SimulatedVlm::Answer(const reasoning::VlmRequest& reques
             }
           }
           if (shown) {
+            j.quality = options_.ViewQuality(static_cast<double>(best_pixels), image.width);
+            j.key = best_instance;
             j.shows = (appearance.colour.empty() ? "" : appearance.colour + " ") +
                       (appearance.type.empty() ? "" : appearance.type + " ") + appearance.category;
             if (*shown == target) {
@@ -424,6 +459,9 @@ reasoning::BackendReply SimulatedVlm::Answer(const reasoning::VlmRequest& reques
               const std::size_t px = counts.surface[static_cast<std::size_t>(s)];
               if (px <= best_surface_pixels) continue;
               best_surface_pixels = px;
+              j.quality = options_.ViewQuality(static_cast<double>(px), image.width);
+              // Surfaces have no instance: the candidate's (object-map) id names "this fence".
+              j.key = (std::uint64_t{1} << 63) | static_cast<std::uint64_t>(j.id);
               j.shows = std::string(world::NameOf(static_cast<world::SurfaceClass>(s)));
               const std::string_view lookalike = world::InfoOf(static_cast<world::SurfaceClass>(s)).confusable_with;
               j.kind = !lookalike.empty() && world::CategoryFromName(lookalike) == target ? Judged::kLookAlike : Judged::kOther;
@@ -436,19 +474,23 @@ reasoning::BackendReply SimulatedVlm::Answer(const reasoning::VlmRequest& reques
     const Judged* pick = nullptr;
     const Judged* best_match = nullptr;
     for (const Judged& j : judged) {
-      if (j.kind == Judged::kMatch && (best_match == nullptr || j.score > best_match->score)) best_match = &j;
+      // Of several views of matches, the clearest one decides (then the detector's score).
+      if (j.kind == Judged::kMatch &&
+          (best_match == nullptr || j.quality > best_match->quality ||
+           (j.quality == best_match->quality && j.score > best_match->score))) {
+        best_match = &j;
+      }
     }
     std::string why;
-    if (best_match != nullptr && rng.Bernoulli(options_.p_correct)) {
+    if (best_match != nullptr && rng.Bernoulli(options_.CorrectProbability(best_match->quality))) {
       pick = best_match;
       why = "it shows a " + pick->shows + ", as the instruction asks";
     }
     if (pick == nullptr) {
       for (const Judged& j : judged) {
-        const double p = j.kind == Judged::kLookAlike ? options_.p_fooled_by_lookalike
-                         : j.kind == Judged::kNearMiss ? options_.p_fooled_by_near_miss
-                                                       : 0.0;
-        if (p > 0.0 && rng.Bernoulli(p)) {
+        if (j.kind != Judged::kLookAlike && j.kind != Judged::kNearMiss) continue;
+        if (!IsConfusable(j.key, j.kind == Judged::kNearMiss)) continue;
+        if (rng.Bernoulli(options_.FooledProbability(j.quality))) {
           pick = &j;
           why = "it looks like the " + parsed->category_name + " described";
           break;

@@ -20,8 +20,10 @@
 ///  - Task 2: every candidate is judged by what its box shows (the instance with the most pixels
 ///    in the box): a match (category and the attributes named), an attribute near-miss (right
 ///    category, wrong colour/type), a look-alike (a catalogue or surface look-alike), or other.
-///    A present match is picked with probability `p_correct`; a near-miss or look-alike fools it
-///    with its own rate; otherwise the answer is "none", with a small false-positive rate.
+///    A present match is picked with a probability rising with its apparent size; a near-miss or
+///    look-alike fools it only if that instance is confusable (drawn once per episode per
+///    instance), and then less often the better it is seen; otherwise the answer is "none", with
+///    a small false-positive rate.
 
 #include <cstdint>
 #include <map>
@@ -97,13 +99,41 @@ struct SimulatedVlmOptions {
   /// Value of an image without labels or with only sky (nothing to judge).
   double no_evidence_value = 0.2;
 
-  /// Task 2: probability of picking a true match when one is among the candidates.
-  double p_correct = 0.9;
-  /// Probability, per candidate, that a look-alike / an attribute near-miss is taken for the target.
-  double p_fooled_by_lookalike = 0.25;
-  double p_fooled_by_near_miss = 0.2;
+  /// Task 2 accuracy depends on how well a candidate is seen. Its apparent size is the pixels the
+  /// shown instance covers inside the box (occluded parts do not count), rescaled to an image
+  /// `reference_width_px` wide with the same field of view: it measures the object's angular size,
+  /// not the render resolution the simulator happens to use for speed (96 px cameras would
+  /// otherwise make every object "tiny"). The view quality q rises log-linearly from 0 at
+  /// `small_apparent_px` to 1 at `large_apparent_px`: a 0.5 m hydrant at 40 m covers ~30 px of a
+  /// 640 px, 90° image, at 8 m ~2000 px.
+  double reference_width_px = 640.0;
+  double small_apparent_px = 30.0;
+  double large_apparent_px = 2000.0;
+  /// Probability of picking a true match that is among the candidates, seen large (q = 1) and
+  /// seen small (q = 0); interpolated linearly in q. Ours: a real VLM rarely misses a target that
+  /// fills the view, and often misses one of a few pixels.
+  double p_correct = 0.95;
+  double p_correct_small = 0.6;
+  /// Real VLM errors are correlated per object: a given orange umbrella either looks like the
+  /// orange tent to the model or it does not. Whether an instance is confusable is drawn once per
+  /// episode from the seed and the instance id (for a surface look-alike: the candidate's id), a
+  /// look-alike (catalogue or surface) with `p_confusable_lookalike`, a near-miss (right
+  /// category, wrong colour/type) with `p_confusable_near_miss`. Ours.
+  double p_confusable_lookalike = 0.35;
+  double p_confusable_near_miss = 0.3;
+  /// A confusable candidate is taken for the target, per query, with this probability seen small
+  /// (q = 0) and seen large (q = 1), interpolated linearly in q: at close range the colour or
+  /// shape that tells it apart is plain to see. Non-confusable candidates never fool it.
+  double p_fooled_small = 0.5;
+  double p_fooled_large = 0.03;
   /// Probability of naming an unrelated candidate when nothing matches.
   double p_false_positive = 0.02;
+
+  /// View quality q in [0, 1] of `pixels` instance pixels in an image `image_width_px` wide.
+  [[nodiscard]] double ViewQuality(double pixels, int image_width_px) const;
+  /// The per-query probabilities at view quality q.
+  [[nodiscard]] double CorrectProbability(double q) const { return p_correct_small + (p_correct - p_correct_small) * q; }
+  [[nodiscard]] double FooledProbability(double q) const { return p_fooled_small + (p_fooled_large - p_fooled_small) * q; }
 
   [[nodiscard]] std::string Validate() const;
 };
@@ -126,6 +156,10 @@ class SimulatedVlm final : public reasoning::VlmBackend {
   [[nodiscard]] Result<double> ExpectedValue(const std::string& instruction, const reasoning::Image& image) const;
 
   [[nodiscard]] const SimulatedVlmOptions& options() const { return options_; }
+
+  /// Whether this instance (or, for a surface look-alike, this candidate id) confuses the model
+  /// this episode: fixed by the seed and the key, independent of the request order.
+  [[nodiscard]] bool IsConfusable(std::uint64_t key, bool near_miss) const;
 
  private:
   SimulatedVlmOptions options_;
