@@ -483,6 +483,22 @@ TEST(SimulatedVlmTask2Test, ColourDecidesWhichTentMatches) {
   EXPECT_DOUBLE_EQ(orange[11], 1.0);
 }
 
+TEST(SimulatedVlmTask2Test, NamedSurroundingsDecideWhichTentMatches) {
+  SimulatedVlmOptions options;
+  options.p_correct = 1.0;
+  options.p_confusable_near_miss = 0.0;
+  options.p_confusable_lookalike = 0.0;
+  AppearanceTable appearances = Appearances();
+  appearances[kOrangeTent].surface = SurfaceClass::kGrass;
+  SimulatedVlm dut(options, 9, appearances, LoadTable());
+  auto on_beach = PickRates(dut, Task2("the orange tent on the beach", {Candidate(11, 0)}), 50);
+  EXPECT_DOUBLE_EQ(on_beach[0], 1.0);  // an orange tent, but on the grass
+  auto on_grass = PickRates(dut, Task2("the orange tent on the grass", {Candidate(11, 0)}), 50);
+  EXPECT_DOUBLE_EQ(on_grass[11], 1.0);
+  auto anywhere = PickRates(dut, Task2("the orange tent", {Candidate(11, 0)}), 50);
+  EXPECT_DOUBLE_EQ(anywhere[11], 1.0);
+}
+
 // Determinism, errors, dispatcher ---------------------------------------------------------------
 
 TEST(SimulatedVlmTest, SameSeedSameAnswers) {

@@ -328,6 +328,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   double next_sample_s = 0.0;
   double next_raw_frame_s = 0.0;
   bool hovering_for_vlm = false;
+  const bool confirm = config.mission.confirm_on_arrival && spec.method != Method::kRecTask2;
   std::vector<double> frontier_ms, tour_ms, trajectory_ms;
   std::map<std::string, double>& wall_s = result.wall_breakdown_s;
   for (const char* k : {"physics", "lidar", "integration", "cameras", "reasoning", "planning"}) wall_s[k] = 0.0;
@@ -354,6 +355,14 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
         req.previous_time_s = trajectory_time(now);
       }
     }
+    // The tracking controller may momentarily exceed the planner's limits (a = 1.6 against
+    // a_max = 1.5 was measured); a start state beyond them makes every plan infeasible however
+    // slowly it flies, so it is clipped to just inside them (the controller absorbs the step).
+    const auto clip = [](Vec3d* x, double limit) {
+      if (x->norm() > limit) *x *= limit / x->norm();
+    };
+    clip(&req.start.v_W, 0.98 * config.trajectory.optimizer.max_velocity_m_s);
+    clip(&req.start.a_W, 0.9 * config.trajectory.optimizer.max_acceleration_m_s2);
     req.start_yaw_rad = drone.yaw_rad;
     req.goal_W = pose.p_W;
     req.goal_yaw_rad = pose.yaw_rad;
@@ -392,10 +401,11 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
       if (!occupancy_view.IsKnown(p) || !occupancy_view.IsFree(p)) return false;
       return std::none_of(nav_banned.begin(), nav_banned.end(), [&](const Vec3d& b) { return (b - p).norm() < 0.5; });
     };
-    const double lo = config.exploration.min_goal_altitude_m;
+    const double lo = std::min(config.exploration.min_goal_altitude_m, config.mission.approach_min_altitude_m);
     // Objects on roofs sit above the usual goal band: the band is raised to reach them from above.
     const double hi = std::max(config.exploration.max_goal_altitude_m, obj.z() + 4.0);
     const double reach = radius - 0.5;
+    const double half_vfov_rad = 0.5 * config.sim.camera.vfov_deg * M_PI / 180.0;
     std::optional<Vec3d> best;
     double best_cost = 0.0;
     for (const double dz : {2.0, 1.0, 3.0, 0.0, 4.0}) {
@@ -406,7 +416,10 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
           const double a = 2.0 * M_PI * k / 16.0;
           const Vec3d p(obj.x() + d * std::cos(a), obj.y() + d * std::sin(a), z);
           if (!usable(p)) continue;
-          const double cost = (p - drone.p_W).norm();
+          // The cameras look level (±vfov/2): a goal from which the object's centre is in view
+          // lets the confirmation's close frame show it; others only when no such goal is free.
+          const bool in_view = std::atan2(std::abs(z - obj.z()), d) <= 0.8 * half_vfov_rad;
+          const double cost = (p - drone.p_W).norm() + (in_view ? 0.0 : 1000.0);
           if (!best || cost < best_cost) {
             best = p;
             best_cost = cost;
@@ -522,6 +535,9 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   auto poll_answers = [&](double now) {
     WallTimer timer(wall, &wall_s["reasoning"]);
     const bool had = reasoning.verified().has_value();
+    const std::int64_t had_id = had ? reasoning.verified()->object_id : 0;
+    const Confirmation had_confirmation = reasoning.confirmation();
+    const std::size_t had_rejected = reasoning.rejected().size();
     for (const reasoning::VlmAnswer& a : reasoning.Poll(now, occupancy, &wall)) {
       if (a.task == reasoning::VlmTask::kTask1 && a.ok()) value_changed = true;
       emit(now, "vlm_answer",
@@ -531,7 +547,13 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
         stop_requested = true;
       }
     }
-    if (!had && reasoning.verified()) {
+    if (reasoning.rejected().size() > had_rejected) {
+      emit(now, "rejected", {{"object_id", reasoning.rejected().back()}});
+    }
+    if (had_confirmation != Confirmation::kConfirmed && reasoning.confirmation() == Confirmation::kConfirmed) {
+      emit(now, "confirmed", {{"object_id", reasoning.verified()->object_id}});
+    }
+    if (reasoning.verified() && (!had || reasoning.verified()->object_id != had_id)) {
       emit(now, "verified", {{"object_id", reasoning.verified()->object_id},
                              {"instance_id", reasoning.verified()->sim_instance_id}});
       if (spec.method == Method::kRecTask2) stop_requested = true;
@@ -562,6 +584,15 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
       in.at_goal_and_stopped = stopped && trajectory_done &&
                                ((nav_goal_final && to_goal <= config.exploration.reached_distance_m) ||
                                 to_object <= radius - 0.5);
+      // Confirmation on arrival (our addition; mission.confirm_on_arrival = false is the paper):
+      // hold beside the object until a close view agrees, or resume the search when it does not.
+      if (in.at_goal_and_stopped && confirm && reasoning.confirmation() != Confirmation::kConfirmed) {
+        if (reasoning.confirmation() == Confirmation::kNone) {
+          reasoning.RequestConfirmation(now);
+          emit(now, "confirm_request", {{"object_id", reasoning.verified()->object_id}});
+        }
+        in.at_goal_and_stopped = false;
+      }
     }
     in.budget_exhausted = dispatcher.queries_remaining() <= 0 && dispatcher.pending() == 0 && !reasoning.verified();
     // 5 s of planning ticks without any reachable viewpoint (not a momentary gap between clusters).
@@ -570,6 +601,14 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     if (step.phase != phase) {
       emit(now, "state", {{"from", PhaseName(phase)}, {"to", PhaseName(step.phase)}});
       if (step.phase == Phase::kNavigate) pending_replan = true;
+      if (phase == Phase::kNavigate && step.phase == Phase::kSearch) {
+        // The verified object was rejected: explore again from here.
+        nav_goal.reset();
+        nav_banned.clear();
+        goal.reset();
+        planning::ResetReplanMonitor(&monitor);
+        last_goal_selection_s = -1e9;
+      }
       if (phase == Phase::kInitialise) hold = drone.Pose();
       phase = step.phase;
     }

@@ -15,6 +15,8 @@ std::string MissionOptions::Validate() const {
   else if (!(stop_speed_mps > 0.0)) s << "stop_speed_mps = " << stop_speed_mps << ": must be > 0";
   else if (!(goal_standoff_m >= 0.0 && goal_standoff_m < success_radius_m))
     s << "goal_standoff_m = " << goal_standoff_m << ": must be in [0, success_radius_m)";
+  else if (!(approach_min_altitude_m > 0.0))
+    s << "approach_min_altitude_m = " << approach_min_altitude_m << ": must be > 0";
   else if (!(naive_async_step_m > 0.0)) s << "naive_async_step_m = " << naive_async_step_m << ": must be > 0";
   else if (!(rec_task2_period_s > 0.0)) s << "rec_task2_period_s = " << rec_task2_period_s << ": must be > 0";
   else if (!(trajectory_sample_s > 0.0)) s << "trajectory_sample_s = " << trajectory_sample_s << ": must be > 0";
@@ -31,8 +33,12 @@ void VisitFields(FieldVisitor& v, MissionOptions& o) {
   v.Field("initial_rotation_rad", &o.initial_rotation_rad, "initialisation: rotate this much in place [rad]");
   v.Field("stop_speed_mps", &o.stop_speed_mps, "slower than this counts as stopped [m/s]");
   v.Field("goal_standoff_m", &o.goal_standoff_m, "navigation goal distance from the target centre [m]");
+  v.Field("approach_min_altitude_m", &o.approach_min_altitude_m,
+          "the navigation goal beside the verified object may be this low (known free space) [m]");
   v.Field("naive_async_step_m", &o.naive_async_step_m, "naive-async: length of one VLM-commanded move [m]");
   v.Field("rec_task2_period_s", &o.rec_task2_period_s, "rec-task2: a raw frame to the VLM this often [s]");
+  v.Field("confirm_on_arrival", &o.confirm_on_arrival,
+          "our addition: a close-view Task 2 confirms the verified object on arrival (false = the paper)");
   v.Field("trajectory_sample_s", &o.trajectory_sample_s, "result trajectory sample period [s]");
 }
 
@@ -104,6 +110,12 @@ MissionConfig::MissionConfig() {
   // clusters (global tour median 128 ms) against ~40 at 14 m (15 ms); a 14 m cluster is still
   // covered by one viewpoint ring of the 10 m LiDAR and the cameras.
   exploration.planner.clusters.max_cluster_extent_m = 14.0;
+  // The optimiser's default of 3 knot-span re-allocations ends with the limits a few per cent
+  // exceeded on many replans from a moving start (measured: 10 of ~60 plans in 60 s rejected at
+  // a = 1.56-2.1 against 1.5, each leaving the drone braking); 8 rounds left none rejected at the
+  // same trajectory median time. (Stretching the spline without re-optimising was tried: the
+  // start points re-fitted to the start state kink the curve and make it worse.)
+  trajectory.optimizer.max_time_reallocations = 8;
 }
 
 std::string MissionConfig::Validate() const {

@@ -59,12 +59,23 @@ struct MissionOptions {
   /// Navigation goal: a viewpoint this far from the verified object's centre [m], well inside
   /// the success radius so tracking error cannot spoil a success.
   double goal_standoff_m = 2.5;
+  /// The navigation goal beside the verified object may come down to this altitude [m] (in known
+  /// free space only), below the exploration band (exploration.min_goal_altitude_m, 3 m): the
+  /// cameras look level with ±30° vertical field of view, so from 3 m a ground object within the
+  /// 5 m success radius is below the image, and the confirmation's close frame could not show it.
+  double approach_min_altitude_m = 1.5;
   /// Sequential mode: the drone hovers while any VLM query is in flight.
   /// Naive-async mode: an answer turns into a straight move of this length [m] along the
   /// best-valued keyframe's viewing direction, from the pose the keyframe was taken at.
   double naive_async_step_m = 12.0;
   /// rec-task2: a raw frame goes to the VLM this often [s].
   double rec_task2_period_s = 5.0;
+  /// Confirmation on arrival: OUR ADDITION to the paper's pipeline, which stops at the first
+  /// "found". When the drone holds at the viewpoint beside the verified object, one more Task 2 on
+  /// a close frame must agree before the mission declares success; a "no" rejects the object
+  /// (never verified again) and the search resumes (ReasoningPathway::RequestConfirmation). The
+  /// query counts against max_vlm_queries. false = the paper's behaviour.
+  bool confirm_on_arrival = true;
   /// Trajectory samples kept in the result (every this many seconds).
   double trajectory_sample_s = 0.5;
   [[nodiscard]] std::string Validate() const;

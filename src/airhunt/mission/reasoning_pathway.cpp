@@ -30,6 +30,8 @@ std::string ReasoningOptions::Validate() const {
   else if (max_task1_in_flight < 1) s << "max_task1_in_flight = " << max_task1_in_flight << ": must be >= 1";
   else if (!(min_task1_interval_s >= 0.0)) s << "min_task1_interval_s = " << min_task1_interval_s << ": must be >= 0";
   else if (!(min_task2_interval_s >= 0.0)) s << "min_task2_interval_s = " << min_task2_interval_s << ": must be >= 0";
+  else if (!(confirm_view_timeout_s >= 0.0)) s << "confirm_view_timeout_s = " << confirm_view_timeout_s << ": must be >= 0";
+  else if (!(rejudge_area_factor >= 1.0)) s << "rejudge_area_factor = " << rejudge_area_factor << ": must be >= 1";
   return s.str();
 }
 
@@ -44,6 +46,20 @@ void VisitFields(FieldVisitor& v, ReasoningOptions& o) {
   v.Field("max_task1_in_flight", &o.max_task1_in_flight, "Task-1 queries in flight at most");
   v.Field("min_task1_interval_s", &o.min_task1_interval_s, "at least this long between Task-1 queries [s]");
   v.Field("min_task2_interval_s", &o.min_task2_interval_s, "at least this long between Task-2 queries [s]");
+  v.Field("confirm_view_timeout_s", &o.confirm_view_timeout_s,
+          "confirmation on arrival: wait this long for a close frame showing the object [s]");
+  v.Field("rejudge_area_factor", &o.rejudge_area_factor,
+          "Task 2 asks about an object again only with a box this many times larger than before");
+}
+
+const char* ConfirmationName(Confirmation c) {
+  switch (c) {
+    case Confirmation::kNone: return "none";
+    case Confirmation::kWaiting: return "waiting";
+    case Confirmation::kInFlight: return "in_flight";
+    case Confirmation::kConfirmed: return "confirmed";
+  }
+  return "unknown";
 }
 
 ReasoningPathway::ReasoningPathway(const ReasoningOptions& options, KeyframePolicy policy, std::string instruction,
@@ -83,12 +99,115 @@ void ReasoningPathway::SubmitTask1(std::vector<perception::CoverageKeyframe> bat
   task1_in_flight_[t.id] = std::move(batch);
 }
 
-void ReasoningPathway::SubmitTask2(std::vector<perception::TaskKeyframe> batch, double now_s) {
+bool ReasoningPathway::IsRejected(std::int64_t object_id) const {
+  return std::find(rejected_.begin(), rejected_.end(), object_id) != rejected_.end();
+}
+
+void ReasoningPathway::DropRejected(std::vector<perception::TaskKeyframe>* batch) const {
+  if (rejected_.empty()) return;
+  for (perception::TaskKeyframe& k : *batch) {
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < k.detections.size(); ++i) {
+      if (IsRejected(k.object_ids[i])) continue;
+      if (kept != i) k.detections[kept] = std::move(k.detections[i]);
+      k.object_ids[kept] = k.object_ids[i];
+      ++kept;
+    }
+    k.detections.resize(kept);
+    k.object_ids.resize(kept);
+  }
+  std::erase_if(*batch, [](const perception::TaskKeyframe& k) { return k.detections.empty(); });
+}
+
+namespace {
+double BoxArea(const reasoning::PixelBox& b) {
+  return std::max(0.0, b.x_max - b.x_min) * std::max(0.0, b.y_max - b.y_min);
+}
+}  // namespace
+
+void ReasoningPathway::DropJudged(std::vector<perception::TaskKeyframe>* batch) {
+  std::erase_if(*batch, [&](const perception::TaskKeyframe& k) {
+    for (std::size_t i = 0; i < k.detections.size(); ++i) {
+      auto it = judged_area_px_.find(k.object_ids[i]);
+      if (it == judged_area_px_.end() || BoxArea(k.detections[i].box) >= options_.rejudge_area_factor * it->second) {
+        return false;
+      }
+    }
+    return true;
+  });
+  for (const perception::TaskKeyframe& k : *batch) {
+    for (std::size_t i = 0; i < k.detections.size(); ++i) {
+      double& area = judged_area_px_[k.object_ids[i]];
+      area = std::max(area, BoxArea(k.detections[i].box));
+    }
+  }
+}
+
+void ReasoningPathway::RequestConfirmation(double now_s) {
+  if (!verified_ || confirmation_ != Confirmation::kNone) return;
+  confirm_fallback_.reset();
+  confirm_since_s_ = now_s;
+  confirmation_ = Confirmation::kWaiting;
+}
+
+void ReasoningPathway::SubmitConfirmation(perception::TaskKeyframe keyframe, double now_s) {
+  confirm_fallback_.reset();
+  if (dispatcher_->queries_remaining() <= 0) {
+    confirmation_ = Confirmation::kConfirmed;  // nothing left to ask with: the paper's behaviour
+    return;
+  }
+  confirm_sim_ids_.clear();
+  for (std::size_t i = 0; i < keyframe.detections.size(); ++i) {
+    confirm_sim_ids_[keyframe.object_ids[i]] = keyframe.detections[i].sim_instance_id;
+  }
+  std::vector<perception::TaskKeyframe> batch;
+  batch.push_back(std::move(keyframe));
+  const reasoning::Ticket t = dispatcher_->Submit(perception::MakeTask2Request(instruction_, batch), now_s);
+  confirm_ticket_ = t.id;
+  confirmation_ = Confirmation::kInFlight;
+}
+
+void ReasoningPathway::RejectVerified(double now_s) {
+  (void)now_s;
+  if (verified_ && !IsRejected(verified_->object_id)) rejected_.push_back(verified_->object_id);
+  verified_.reset();
+  confirmation_ = Confirmation::kNone;
+  confirm_fallback_.reset();
+}
+
+void ReasoningPathway::OfferConfirmationFrame(std::uint64_t id, const perception::CameraFrame& frame,
+                                              const std::vector<perception::Detection>& detections,
+                                              const std::vector<std::int64_t>& object_ids, double now_s) {
+  if (confirmation_ != Confirmation::kWaiting || !verified_) return;
+  perception::TaskKeyframe k;
+  k.id = id;
+  bool shows_verified = false;
+  for (std::size_t i = 0; i < detections.size() && i < object_ids.size(); ++i) {
+    if (object_ids[i] == 0 || IsRejected(object_ids[i])) continue;
+    k.detections.push_back(detections[i]);
+    k.object_ids.push_back(object_ids[i]);
+    shows_verified = shows_verified || object_ids[i] == verified_->object_id;
+  }
+  if (shows_verified) {
+    k.frame = frame;
+    SubmitConfirmation(std::move(k), now_s);
+    return;
+  }
+  if (!k.detections.empty() && (!confirm_fallback_ || k.detections.size() > confirm_fallback_->detections.size())) {
+    k.frame = frame;
+    confirm_fallback_ = std::move(k);
+  }
+}
+
+void ReasoningPathway::SubmitTask2(std::vector<perception::TaskKeyframe> batch, double now_s, bool skip_judged) {
+  DropRejected(&batch);
   if (batch.empty() || dispatcher_->queries_remaining() <= 0 || verified_) return;
   if (now_s - last_task2_s_ < options_.min_task2_interval_s || !task2_in_flight_.empty()) {
     waiting_task2_ = std::move(batch);
     return;
   }
+  if (skip_judged) DropJudged(&batch);
+  if (batch.empty()) return;
   last_task2_s_ = now_s;
   waiting_task2_.clear();
   const reasoning::Ticket t = dispatcher_->Submit(perception::MakeTask2Request(instruction_, batch), now_s);
@@ -107,6 +226,7 @@ void ReasoningPathway::OnFrame(const sim::CameraImage& image, double now_s) {
     Result<std::vector<perception::Detection>> detections = detector_->Detect(frame, categories_);
     if (detections.ok() && !detections->empty()) {
       const perception::IntegrateResult ir = objects_.Integrate(*detections, frame, id);
+      OfferConfirmationFrame(id, frame, *detections, ir.object_ids, now_s);
       if (!verified_) {
         perception::TaskOffer offer = task_.Offer(id, frame, *detections, ir.object_ids);
         if (!offer.batch.empty()) SubmitTask2(std::move(offer.batch), now_s);
@@ -116,6 +236,12 @@ void ReasoningPathway::OnFrame(const sim::CameraImage& image, double now_s) {
       std::vector<perception::TaskKeyframe> due = task_.CheckTimeout(now_s);
       if (!due.empty()) SubmitTask2(std::move(due), now_s);
     }
+  }
+  if (confirmation_ == Confirmation::kWaiting && now_s - confirm_since_s_ >= options_.confirm_view_timeout_s) {
+    // No close frame showed the object: ask about the best close frame of other candidates, or,
+    // with none, reject it (beside where the map puts it, nothing of the kind is to be seen).
+    if (confirm_fallback_) SubmitConfirmation(std::move(*confirm_fallback_), now_s);
+    else RejectVerified(now_s);
   }
 
   // Coverage-aware keyframes (§IV-A): V(I) from the frame's depth.
@@ -170,7 +296,7 @@ bool ReasoningPathway::SubmitRawFrame(const sim::CameraImage& image, double now_
   k.object_ids = ir.object_ids;
   std::vector<perception::TaskKeyframe> batch;
   batch.push_back(std::move(k));
-  SubmitTask2(std::move(batch), now_s);
+  SubmitTask2(std::move(batch), now_s, /*skip_judged=*/false);
   return true;
 }
 
@@ -206,9 +332,24 @@ std::vector<reasoning::VlmAnswer> ReasoningPathway::Poll(double now_s, const map
       task1_in_flight_.erase(it);
       continue;
     }
+    if (confirmation_ == Confirmation::kInFlight && a.ticket.id == confirm_ticket_) {
+      const auto* t2 = a.task2();
+      if (t2 == nullptr) {
+        confirm_since_s_ = now_s;  // the query failed: wait for another close frame
+        confirmation_ = Confirmation::kWaiting;
+      } else if (t2->found && verified_ && t2->object_id == verified_->object_id) {
+        confirmation_ = Confirmation::kConfirmed;
+      } else {
+        const perception::MapObject* other =
+            t2->found && !IsRejected(t2->object_id) ? objects_.Find(t2->object_id) : nullptr;
+        RejectVerified(now_s);
+        if (other != nullptr) verified_ = VerifiedTarget{other->id, other->p_W, confirm_sim_ids_[other->id], now_s};
+      }
+      continue;
+    }
     auto it = task2_in_flight_.find(a.ticket.id);
     if (it == task2_in_flight_.end()) continue;
-    if (const auto* t2 = a.task2(); t2 != nullptr && t2->found && !verified_) {
+    if (const auto* t2 = a.task2(); t2 != nullptr && t2->found && !verified_ && !IsRejected(t2->object_id)) {
       if (const perception::MapObject* o = objects_.Find(t2->object_id)) {
         VerifiedTarget v;
         v.object_id = o->id;

@@ -49,6 +49,17 @@ struct ReasoningOptions {
   /// that fires sooner waits, replaced by any newer batch, until the interval has passed.
   double min_task1_interval_s = 10.0;
   double min_task2_interval_s = 4.0;
+  /// Confirmation on arrival (see ReasoningPathway::RequestConfirmation): how long to wait for a
+  /// frame in which the detector finds the verified object before asking about the best frame
+  /// seen meanwhile, or rejecting the object when no frame showed a relevant object [s]. 6 s is
+  /// 12 frames of each camera at 2 Hz while the drone holds its pose beside the object.
+  double confirm_view_timeout_s = 6.0;
+  /// Task 2 asks about an object again only when it is seen clearly better than at any earlier
+  /// query: its box at least this many times the largest box it was asked about with. Without
+  /// this the task-aware keyframes offer the same parked cars every few seconds and the 50-query
+  /// budget goes on answers already given (measured: 31 of 50 queries on one episode, all "none").
+  /// 2: twice the pixels, about 0.7 times the distance.
+  double rejudge_area_factor = 2.0;
   [[nodiscard]] std::string Validate() const;
 };
 void VisitFields(FieldVisitor& v, ReasoningOptions& o);
@@ -60,6 +71,15 @@ struct VerifiedTarget {
   std::uint32_t sim_instance_id = 0;  ///< what the detector saw (simulation only; for the log)
   double t_s = 0.0;
 };
+
+/// Where the confirmation of the verified target stands (RequestConfirmation).
+enum class Confirmation {
+  kNone,       ///< not asked for (or reset by a new verified target)
+  kWaiting,    ///< waiting for a close frame that shows the object
+  kInFlight,   ///< the confirmation Task 2 is out
+  kConfirmed,  ///< the close view agreed (or no query was left to ask: accepted as verified)
+};
+[[nodiscard]] const char* ConfirmationName(Confirmation c);
 
 /// Which frames go to Task 1.
 enum class KeyframePolicy {
@@ -85,6 +105,18 @@ class ReasoningPathway {
   std::vector<reasoning::VlmAnswer> Poll(double now_s, const map::OccupancyMap& occupancy, const Clock* wall);
 
   [[nodiscard]] const std::optional<VerifiedTarget>& verified() const { return verified_; }
+
+  /// Confirmation on arrival, our addition to the paper's pipeline (the paper stops at the first
+  /// "found"): the mission calls this when the drone holds at the viewpoint beside the verified
+  /// object. The next frame whose detections include that object goes to Task 2 alone (a close
+  /// view, counted against the query budget). "Found, this object" confirms it; "none" rejects
+  /// it (never verified again: its detections are left out of every later Task-2 request) and
+  /// clears the verified target, so the mission resumes the search; "found, another object"
+  /// rejects it and verifies the other one. No query left: accepted as verified.
+  void RequestConfirmation(double now_s);
+  [[nodiscard]] Confirmation confirmation() const { return confirmation_; }
+  /// Object-map ids the confirmation rejected, in order.
+  [[nodiscard]] const std::vector<std::int64_t>& rejected() const { return rejected_; }
   [[nodiscard]] const perception::ObjectMap& objects() const { return objects_; }
   [[nodiscard]] bool task0_done() const { return task0_done_; }
   [[nodiscard]] const std::vector<double>& value_map_ms() const { return value_map_ms_; }
@@ -99,7 +131,20 @@ class ReasoningPathway {
 
  private:
   void SubmitTask1(std::vector<perception::CoverageKeyframe> batch, double now_s);
-  void SubmitTask2(std::vector<perception::TaskKeyframe> batch, double now_s);
+  /// `skip_judged`: leave out what was already asked about (DropJudged); rec-task2's raw frames
+  /// are sent as they are.
+  void SubmitTask2(std::vector<perception::TaskKeyframe> batch, double now_s, bool skip_judged = true);
+  [[nodiscard]] bool IsRejected(std::int64_t object_id) const;
+  /// Drops detections of rejected objects (and keyframes left without any).
+  void DropRejected(std::vector<perception::TaskKeyframe>* batch) const;
+  void OfferConfirmationFrame(std::uint64_t id, const perception::CameraFrame& frame,
+                              const std::vector<perception::Detection>& detections,
+                              const std::vector<std::int64_t>& object_ids, double now_s);
+  void SubmitConfirmation(perception::TaskKeyframe keyframe, double now_s);
+  void RejectVerified(double now_s);
+  /// Keeps the keyframes that show an object not yet asked about, or seen clearly better than at
+  /// its last query, and records the boxes of what is sent.
+  void DropJudged(std::vector<perception::TaskKeyframe>* batch);
 
   ReasoningOptions options_;
   KeyframePolicy policy_;
@@ -123,6 +168,13 @@ class ReasoningPathway {
   std::map<std::uint64_t, std::vector<perception::CoverageKeyframe>> task1_in_flight_;
   std::map<std::uint64_t, std::vector<perception::TaskKeyframe>> task2_in_flight_;
   std::optional<VerifiedTarget> verified_;
+  Confirmation confirmation_ = Confirmation::kNone;
+  double confirm_since_s_ = 0.0;
+  std::uint64_t confirm_ticket_ = 0;
+  std::map<std::int64_t, std::uint32_t> confirm_sim_ids_;  // object id -> detector's instance (log)
+  std::optional<perception::TaskKeyframe> confirm_fallback_;  // best close frame while waiting
+  std::vector<std::int64_t> rejected_;
+  std::map<std::int64_t, double> judged_area_px_;  // object id -> largest box area Task 2 was asked with
   std::vector<ValuedKeyframe> new_values_;
   std::vector<double> value_map_ms_;
 };

@@ -30,6 +30,7 @@ PhaseStep StepPhase(Phase current, const PhaseInputs& in) {
   if (in.t_s >= in.time_limit_s) return done(Ending::kTimeLimit);
   if (in.stop_requested) return done(Ending::kArrived);
   if (current == Phase::kNavigate) {
+    if (!in.target_verified) return {Phase::kSearch, std::nullopt};  // the close view rejected it
     if (in.at_goal_and_stopped) return done(Ending::kArrived);
     return {Phase::kNavigate, std::nullopt};
   }

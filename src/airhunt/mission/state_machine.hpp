@@ -41,7 +41,8 @@ struct PhaseStep {
   std::optional<Ending> ending;  ///< set exactly when phase == kDone
 };
 
-/// One transition. Order of checks: collision, time limit, arrival, target verified (search →
+/// One transition. Order of checks: collision, time limit, stop request; in navigate: target no
+/// longer verified (rejected on arrival → search), arrival; target verified (search →
 /// navigate), initialisation done, budget, nothing to explore.
 [[nodiscard]] PhaseStep StepPhase(Phase current, const PhaseInputs& in);
 

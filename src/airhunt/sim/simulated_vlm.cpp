@@ -93,7 +93,7 @@ double DrawLatency(const LatencyModel& m, Rng& rng) {
 AppearanceTable BuildAppearanceTable(const world::Scene& scene) {
   AppearanceTable table;
   for (const world::SceneObject& o : scene.objects) {
-    table[o.instance_id] = Appearance{std::string(world::CategoryInfoOf(o.category).name), o.colour, o.type};
+    table[o.instance_id] = Appearance{std::string(world::CategoryInfoOf(o.category).name), o.colour, o.type, o.surface};
   }
   return table;
 }
@@ -448,7 +448,11 @@ reasoning::BackendReply SimulatedVlm::Answer(const reasoning::VlmRequest& reques
             if (*shown == target) {
               const bool colour_ok = parsed->colour.empty() || parsed->colour == appearance.colour;
               const bool type_ok = parsed->type.empty() || parsed->type == appearance.type;
-              j.kind = colour_ok && type_ok ? Judged::kMatch : Judged::kNearMiss;
+              // "the yellow hydrant on the pavement" is not the yellow hydrant on the lawn.
+              const bool place_ok = parsed->surroundings.empty() || appearance.surface == world::SurfaceClass::kUnknown ||
+                                    std::find(parsed->surroundings.begin(), parsed->surroundings.end(),
+                                              appearance.surface) != parsed->surroundings.end();
+              j.kind = colour_ok && type_ok && place_ok ? Judged::kMatch : Judged::kNearMiss;
             } else if (IsLookAlike(*shown, target)) {
               j.kind = Judged::kLookAlike;
             }

@@ -18,8 +18,9 @@
 ///    term adds `related_object_bonus` x affinity for related objects in view, and an instance
 ///    of the target category in view lifts v to at least `target_in_view_value`.
 ///  - Task 2: every candidate is judged by what its box shows (the instance with the most pixels
-///    in the box): a match (category and the attributes named), an attribute near-miss (right
-///    category, wrong colour/type), a look-alike (a catalogue or surface look-alike), or other.
+///    in the box): a match (category, the attributes named and, when the instruction names
+///    surroundings, standing on one of them), a near-miss (right category, wrong colour/type or
+///    surroundings), a look-alike (a catalogue or surface look-alike), or other.
 ///    A present match is picked with a probability rising with its apparent size; a near-miss or
 ///    look-alike fools it only if that instance is confusable (drawn once per episode per
 ///    instance), and then less often the better it is seen; otherwise the answer is "none", with
@@ -43,6 +44,8 @@ struct Appearance {
   std::string category;  ///< catalogue name
   std::string colour;
   std::string type;      ///< "" when the category has no types
+  /// What it stands or floats on (visible around it in the image); kUnknown = not judged.
+  world::SurfaceClass surface = world::SurfaceClass::kUnknown;
 };
 
 /// Appearance per instance id (instances absent from it look like their class label only).
