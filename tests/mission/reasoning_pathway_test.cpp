@@ -12,10 +12,19 @@
 namespace airhunt::mission {
 namespace {
 
+// What the scripted VLM does with Task 2 and how often it was asked (shared with the test).
+struct Task2Script {
+  bool found = true;
+  int task1_asked = 0;
+  int task2_asked = 0;
+};
+
 // Answers at once with a fixed latency: Task 0 "tent", Task 1 0.8 everywhere, Task 2 the first
-// candidate of the first keyframe.
+// candidate of the first keyframe (or "none" when the script says so).
 class ScriptedVlm final : public reasoning::VlmBackend {
  public:
+  explicit ScriptedVlm(std::shared_ptr<Task2Script> script = std::make_shared<Task2Script>())
+      : script_(std::move(script)) {}
   [[nodiscard]] std::string Name() const override { return "scripted"; }
   [[nodiscard]] bool IsBlocking() const override { return false; }
   reasoning::BackendReply Answer(const reasoning::VlmRequest& request, double send_time_s, std::stop_token) override {
@@ -23,10 +32,16 @@ class ScriptedVlm final : public reasoning::VlmBackend {
     if (std::holds_alternative<reasoning::Task0Request>(request)) {
       j["categories"] = {"tent"};
     } else if (const auto* t1 = std::get_if<reasoning::Task1Request>(&request)) {
+      ++script_->task1_asked;
       j["values"] = std::vector<double>(t1->keyframes.size(), 0.8);
     } else {
       const auto& t2 = std::get<reasoning::Task2Request>(request);
-      j = {{"found", true}, {"image", 1}, {"object_id", t2.keyframes[0].candidates[0].id}};
+      ++script_->task2_asked;
+      if (script_->found) {
+        j = {{"found", true}, {"image", 1}, {"object_id", t2.keyframes[0].candidates[0].id}};
+      } else {
+        j = {{"found", false}, {"reason", "no"}};
+      }
     }
     reasoning::BackendReply r;
     r.raw_text = j.dump();
@@ -35,14 +50,19 @@ class ScriptedVlm final : public reasoning::VlmBackend {
     return r;
   }
   static constexpr double kLatency = 2.0;
+
+ private:
+  std::shared_ptr<Task2Script> script_;
 };
 
 // Detects a "tent" in the image centre whenever asked for tents.
 class CentreDetector final : public perception::Detector {
  public:
+  bool enabled = true;
   Result<std::vector<perception::Detection>> Detect(const perception::CameraFrame& frame,
                                                     std::span<const std::string> categories) override {
     std::vector<perception::Detection> out;
+    if (!enabled) return out;
     if (std::find(categories.begin(), categories.end(), "tent") == categories.end()) return out;
     perception::Detection d;
     d.category = "tent";
@@ -79,11 +99,12 @@ class ReasoningPathwayTest : public ::testing::Test {
   ReasoningPathwayTest()
       : occupancy_(map::OccupancyOptions{}),
         values_(map::ValueMapOptions{}, occupancy_.resolution_m()),
-        dispatcher_(std::make_unique<ScriptedVlm>(), clock_, reasoning::DispatcherOptions{}) {
+        dispatcher_(std::make_unique<ScriptedVlm>(script_), clock_, reasoning::DispatcherOptions{}) {
     options_.coverage.capacity = 2;
     options_.coverage.min_visible_voxels = 1;
     options_.task.capacity = 1;
   }
+  std::shared_ptr<Task2Script> script_ = std::make_shared<Task2Script>();
   SimClock clock_;
   map::OccupancyMap occupancy_;
   map::ValueMap values_;
@@ -146,6 +167,100 @@ TEST_F(ReasoningPathwayTest, RecentFramePolicySendsTheNewestFrames) {
   dut.OnFrame(Frame(2.0, 0.0), 2.0);
   dut.OnFrame(Frame(2.5, 0.0), 2.5);
   EXPECT_GE(dispatcher_.queries_used() - before, 1);
+}
+
+// Verified at t = 2 + latency; returns the pathway with the tent verified.
+std::unique_ptr<ReasoningPathway> Verified(const ReasoningOptions& options, reasoning::VlmDispatcher* dispatcher,
+                                           map::ValueMap* values, perception::Detector* detector,
+                                           const map::OccupancyMap& occupancy) {
+  auto dut = std::make_unique<ReasoningPathway>(options, KeyframePolicy::kCoverage, "the tent on the beach", dispatcher,
+                                                values, detector);
+  dut->Start(0.0);
+  (void)dut->Poll(2.0, occupancy, nullptr);
+  dut->OnFrame(Frame(2.0, 0.0), 2.0);
+  (void)dut->Poll(10.0, occupancy, nullptr);
+  return dut;
+}
+
+TEST_F(ReasoningPathwayTest, ConfirmationOnACloseViewThatAgrees) {
+  auto dut = Verified(options_, &dispatcher_, &values_, &detector_, occupancy_);
+  ASSERT_TRUE(dut->verified());
+  EXPECT_EQ(dut->confirmation(), Confirmation::kNone);
+  const int asked = script_->task2_asked;
+  dut->RequestConfirmation(10.0);
+  EXPECT_EQ(dut->confirmation(), Confirmation::kWaiting);
+  dut->OnFrame(Frame(10.5, 0.0), 10.5);  // shows the tent again
+  EXPECT_EQ(dut->confirmation(), Confirmation::kInFlight);
+  EXPECT_EQ(script_->task2_asked, asked + 1) << "one close-view query, counted like any other";
+  (void)dut->Poll(20.0, occupancy_, nullptr);
+  EXPECT_EQ(dut->confirmation(), Confirmation::kConfirmed);
+  ASSERT_TRUE(dut->verified());
+  EXPECT_TRUE(dut->rejected().empty());
+}
+
+TEST_F(ReasoningPathwayTest, ConfirmationThatDisagreesRejectsTheObjectForGood) {
+  auto dut = Verified(options_, &dispatcher_, &values_, &detector_, occupancy_);
+  ASSERT_TRUE(dut->verified());
+  const std::int64_t id = dut->verified()->object_id;
+  script_->found = false;
+  dut->RequestConfirmation(10.0);
+  dut->OnFrame(Frame(10.5, 0.0), 10.5);
+  (void)dut->Poll(20.0, occupancy_, nullptr);
+  EXPECT_FALSE(dut->verified());
+  ASSERT_EQ(dut->rejected().size(), 1u);
+  EXPECT_EQ(dut->rejected()[0], id);
+  EXPECT_EQ(dut->confirmation(), Confirmation::kNone);
+  // Even a VLM that would now say "yes" is never asked about it again.
+  script_->found = true;
+  const int asked = script_->task2_asked;
+  for (int i = 0; i < 10; ++i) dut->OnFrame(Frame(21.0 + 5.0 * i, 0.0), 21.0 + 5.0 * i);
+  (void)dut->Poll(100.0, occupancy_, nullptr);
+  EXPECT_EQ(script_->task2_asked, asked);
+  EXPECT_FALSE(dut->verified());
+}
+
+TEST_F(ReasoningPathwayTest, ConfirmationWithoutAViewRejectsAfterTheTimeout) {
+  auto dut = Verified(options_, &dispatcher_, &values_, &detector_, occupancy_);
+  ASSERT_TRUE(dut->verified());
+  const int asked = script_->task2_asked;
+  detector_.enabled = false;  // beside where the map puts it, nothing is seen
+  dut->RequestConfirmation(10.0);
+  dut->OnFrame(Frame(12.0, 0.0), 12.0);
+  EXPECT_EQ(dut->confirmation(), Confirmation::kWaiting);
+  dut->OnFrame(Frame(10.0 + options_.confirm_view_timeout_s, 0.0), 10.0 + options_.confirm_view_timeout_s);
+  EXPECT_FALSE(dut->verified());
+  EXPECT_EQ(dut->rejected().size(), 1u);
+  EXPECT_EQ(script_->task2_asked, asked) << "nothing to ask about";
+}
+
+TEST_F(ReasoningPathwayTest, AnObjectAlreadyJudgedIsNotAskedAboutAgainFromASimilarView) {
+  script_->found = false;
+  ReasoningPathway dut(options_, KeyframePolicy::kCoverage, "the tent on the beach", &dispatcher_, &values_, &detector_);
+  dut.Start(0.0);
+  (void)dut.Poll(2.0, occupancy_, nullptr);
+  dut.OnFrame(Frame(2.0, 0.0), 2.0);
+  (void)dut.Poll(10.0, occupancy_, nullptr);
+  EXPECT_EQ(script_->task2_asked, 1);
+  for (int i = 0; i < 10; ++i) dut.OnFrame(Frame(11.0 + 5.0 * i, 0.0), 11.0 + 5.0 * i);
+  (void)dut.Poll(100.0, occupancy_, nullptr);
+  EXPECT_EQ(script_->task2_asked, 1) << "the same box of the same tent: the answer is known";
+}
+
+TEST_F(ReasoningPathwayTest, Task1LeavesTheReserveToTask2) {
+  reasoning::DispatcherOptions small;
+  small.query_budget = 10;
+  reasoning::VlmDispatcher dispatcher(std::make_unique<ScriptedVlm>(script_), clock_, small);
+  options_.task2_reserve_queries = 8;
+  options_.min_task1_interval_s = 0.0;
+  detector_.enabled = false;  // no Task 2 in this test
+  ReasoningPathway dut(options_, KeyframePolicy::kCoverage, "the tent on the beach", &dispatcher, &values_, &detector_);
+  dut.Start(0.0);  // Task 0: 1 query
+  (void)dut.Poll(2.0, occupancy_, nullptr);
+  for (int i = 0; i < 20; ++i) {
+    dut.OnFrame(Frame(2.0 + i, 40.0 * i), 2.0 + i);
+    (void)dut.Poll(2.0 + i, occupancy_, nullptr);
+  }
+  EXPECT_EQ(script_->task1_asked, 1) << "10 - 1 (Task 0) - 8 reserved";
 }
 
 TEST(ReasoningOptions, ValidateNamesTheBadField) {

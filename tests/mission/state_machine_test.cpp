@@ -39,6 +39,15 @@ TEST(StepPhase, ArrivalEndsNavigation) {
   EXPECT_EQ(*s.ending, Ending::kArrived);
 }
 
+TEST(StepPhase, RejectedTargetResumesTheSearch) {
+  PhaseInputs in = Base();
+  in.target_verified = false;  // the confirmation on arrival said "no"
+  in.at_goal_and_stopped = true;
+  const PhaseStep s = StepPhase(Phase::kNavigate, in);
+  EXPECT_EQ(s.phase, Phase::kSearch);
+  EXPECT_FALSE(s.ending);
+}
+
 TEST(StepPhase, CollisionWinsOverEverything) {
   PhaseInputs in = Base();
   in.collided = true;

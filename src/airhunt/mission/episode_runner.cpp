@@ -293,6 +293,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   reasoning::VlmDispatcher dispatcher(std::move(backend), executor->clock(), config.vlm.dispatcher);
   const KeyframePolicy policy = spec.method == Method::kRecTask1 ? KeyframePolicy::kMostRecent : KeyframePolicy::kCoverage;
   ReasoningPathway reasoning(config.perception, policy, instruction, &dispatcher, &values, &detector);
+  reasoning.SetQueryHorizon(config.mission.sim_time_limit_s);
 
   const auto rig = sim::ThreeCameraRig(config.sim.camera);
   const sim::DroneOptions& drone_options = config.sim.drone;

@@ -32,6 +32,7 @@ std::string ReasoningOptions::Validate() const {
   else if (!(min_task2_interval_s >= 0.0)) s << "min_task2_interval_s = " << min_task2_interval_s << ": must be >= 0";
   else if (!(confirm_view_timeout_s >= 0.0)) s << "confirm_view_timeout_s = " << confirm_view_timeout_s << ": must be >= 0";
   else if (!(rejudge_area_factor >= 1.0)) s << "rejudge_area_factor = " << rejudge_area_factor << ": must be >= 1";
+  else if (task2_reserve_queries < 0) s << "task2_reserve_queries = " << task2_reserve_queries << ": must be >= 0";
   return s.str();
 }
 
@@ -50,6 +51,9 @@ void VisitFields(FieldVisitor& v, ReasoningOptions& o) {
           "confirmation on arrival: wait this long for a close frame showing the object [s]");
   v.Field("rejudge_area_factor", &o.rejudge_area_factor,
           "Task 2 asks about an object again only with a box this many times larger than before");
+  v.Field("task2_reserve_queries", &o.task2_reserve_queries, "Task 1 leaves the last this-many queries to Task 2");
+  v.Field("pace_task1_to_horizon", &o.pace_task1_to_horizon,
+          "spread Task-1 queries over the time left before the episode's limit");
 }
 
 const char* ConfirmationName(Confirmation c) {
@@ -87,8 +91,11 @@ void ReasoningPathway::Start(double now_s) {
 }
 
 void ReasoningPathway::SubmitTask1(std::vector<perception::CoverageKeyframe> batch, double now_s) {
-  if (batch.empty() || dispatcher_->queries_remaining() <= 0) return;
-  if (now_s - last_task1_s_ < options_.min_task1_interval_s ||
+  const int share = dispatcher_->queries_remaining() - options_.task2_reserve_queries;
+  if (batch.empty() || share <= 0) return;
+  double interval = options_.min_task1_interval_s;
+  if (options_.pace_task1_to_horizon && horizon_s_) interval = std::max(interval, (*horizon_s_ - now_s) / share);
+  if (now_s - last_task1_s_ < interval ||
       static_cast<int>(task1_in_flight_.size()) >= options_.max_task1_in_flight) {
     waiting_task1_ = std::move(batch);
     return;

@@ -60,6 +60,14 @@ struct ReasoningOptions {
   /// budget goes on answers already given (measured: 31 of 50 queries on one episode, all "none").
   /// 2: twice the pixels, about 0.7 times the distance.
   double rejudge_area_factor = 2.0;
+  /// Task 1 never takes the last this-many queries of the budget: they stay for Task 2 and the
+  /// confirmation (a search that found its target but cannot ask about it is lost). 8: two
+  /// verifications with a confirmation each, twice over.
+  int task2_reserve_queries = 8;
+  /// Task 1 spreads the rest of its share over the time left (SetQueryHorizon): at least
+  /// (time left) / (queries left - reserve) between Task-1 queries, never less than
+  /// min_task1_interval_s. At a fixed 10 s a 600 s episode would need 60 Task-1 queries of 50.
+  bool pace_task1_to_horizon = true;
   [[nodiscard]] std::string Validate() const;
 };
 void VisitFields(FieldVisitor& v, ReasoningOptions& o);
@@ -92,6 +100,9 @@ class ReasoningPathway {
   /// `dispatcher`, `values` and `detector` must outlive the pathway.
   ReasoningPathway(const ReasoningOptions& options, KeyframePolicy policy, std::string instruction,
                    reasoning::VlmDispatcher* dispatcher, map::ValueMap* values, perception::Detector* detector);
+
+  /// The time by which the episode ends (its limit) [s], for Task-1 pacing; none = no pacing.
+  void SetQueryHorizon(double end_s) { horizon_s_ = end_s; }
 
   /// Task 0 (once; again after a failed answer).
   void Start(double now_s);
@@ -159,6 +170,7 @@ class ReasoningPathway {
   std::vector<perception::CoverageKeyframe> waiting_task1_;
   std::vector<perception::TaskKeyframe> waiting_task2_;
   double last_task1_s_ = -1e9;
+  std::optional<double> horizon_s_;
   double last_task2_s_ = -1e9;
   double last_recent_query_s_ = -1e9;
   std::vector<std::string> categories_;
