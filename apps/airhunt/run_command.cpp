@@ -9,8 +9,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "airhunt/core/clock.hpp"
 #include "airhunt/core/logging.hpp"
 #include "airhunt/mission/episode_runner.hpp"
+#include "airhunt/reasoning/openai_client.hpp"
+#include "airhunt/reasoning/prompt_template.hpp"
 #include "command.hpp"
 
 namespace airhunt::app {
@@ -27,7 +30,50 @@ struct RunFlags {
   bool json = false;
   bool print_config = false;
   std::string out_dir;
+  // VLM back end (overrides vlm.* of the config when given).
+  std::string vlm;
+  std::string vlm_url;
+  std::string vlm_model;
+  std::string prompts_dir = std::string(AIRHUNT_SOURCE_DIR) + "/data/prompts";
 };
+
+// --vlm openai: the real back end under the real-time executor. The CLI reads the API key from
+// the environment (the library never does) and asks one Task-0 question before the episode, so a
+// server that is down or rejects the key fails here, at once and naming the URL, instead of
+// after minutes of an episode whose every query fails.
+Status SetUpOpenAi(const RunFlags& flags, const std::string& instruction, mission::MissionConfig* config,
+                   mission::RunHooks* hooks, const Clock& clock) {
+  namespace rs = reasoning;
+  config->vlm.backend = "openai";
+  config->mission.executor = mission::ExecutorKind::kRealTime;
+  if (!flags.vlm_url.empty()) config->vlm.openai.base_url = flags.vlm_url;
+  if (!flags.vlm_model.empty()) config->vlm.openai.model = flags.vlm_model;
+  const rs::OpenAiClientOptions options = config->vlm.openai;
+  if (const std::string why = options.Validate(); !why.empty()) return InvalidArgument("vlm.openai: " + why);
+  std::string api_key;
+  if (!options.api_key_env.empty()) {
+    if (const char* value = std::getenv(options.api_key_env.c_str()); value != nullptr) {
+      api_key = value;
+    } else {
+      Logger().warn("environment variable '{}' is not set; sending no API key", options.api_key_env);
+    }
+  }
+  Result<rs::PromptSet> prompts = rs::LoadPromptSet(flags.prompts_dir);
+  if (!prompts.ok()) return prompts.status();
+  rs::OpenAiCompatibleVlm probe(options, *prompts, api_key, clock);
+  Logger().info("checking the VLM server at {}", probe.Endpoint());
+  const rs::Task0Request question{instruction.empty() ? std::string("the red car") : instruction, 3};
+  const rs::BackendReply reply = probe.Answer(question, clock.NowSeconds(), std::stop_token{});
+  if (!reply.status.ok()) {
+    return Status(reply.status.code() == StatusCode::kInvalidArgument ? StatusCode::kUnavailable : reply.status.code(),
+                  "VLM server " + probe.Endpoint() + " (model '" + options.model + "') did not answer: " +
+                      reply.status.message());
+  }
+  hooks->make_backend = [options, prompts = *prompts, api_key, &clock]() -> std::unique_ptr<rs::VlmBackend> {
+    return std::make_unique<rs::OpenAiCompatibleVlm>(options, prompts, api_key, clock);
+  };
+  return Status::Ok();
+}
 
 Status WriteText(const std::filesystem::path& path, const std::string& text) {
   std::ofstream f(path);
@@ -45,6 +91,15 @@ int RunRun(const RunFlags& flags) {
     if (!loaded.ok()) return ReportError(loaded.status());
     config = std::move(*loaded);
   }
+  if (!flags.vlm.empty()) {
+    if (flags.vlm != "simulated" && flags.vlm != "openai") {
+      return ReportError(InvalidArgument("--vlm '" + flags.vlm + "': must be simulated or openai"));
+    }
+    config.vlm.backend = flags.vlm;
+  }
+  if ((!flags.vlm_url.empty() || !flags.vlm_model.empty()) && config.vlm.backend != "openai") {
+    return ReportError(InvalidArgument("--vlm-url / --vlm-model need --vlm openai"));
+  }
   if (flags.print_config) {
     config.world.family = flags.family;
     config.world.seed = flags.seed;
@@ -61,6 +116,10 @@ int RunRun(const RunFlags& flags) {
 
   std::ofstream events;
   mission::RunHooks hooks;
+  SteadyClock vlm_clock;  // outlives the episode's back ends
+  if (config.vlm.backend == "openai") {
+    if (Status s = SetUpOpenAi(flags, spec.instruction, &config, &hooks, vlm_clock); !s.ok()) return ReportError(s);
+  }
   if (!flags.out_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(flags.out_dir, ec);
@@ -121,6 +180,12 @@ void AddRunCommand(CLI::App& app, Action* action) {
   cmd->add_flag("--json", flags->json, "print the result as one JSON object");
   cmd->add_flag("--print-config", flags->print_config, "print the effective config as YAML and exit");
   cmd->add_option("--out", flags->out_dir, "write config.yaml, result.json and the replay log here");
+  cmd->add_option("--vlm", flags->vlm,
+                  "VLM back end: simulated (default) or openai (an OpenAI-compatible server, real time; "
+                  "API key from the variable named by vlm.openai.api_key_env)");
+  cmd->add_option("--vlm-url", flags->vlm_url, "--vlm openai: server base URL (without /chat/completions)");
+  cmd->add_option("--vlm-model", flags->vlm_model, "--vlm openai: model name");
+  cmd->add_option("--prompts", flags->prompts_dir, "--vlm openai: prompt directory")->capture_default_str();
   cmd->callback([action, flags] { *action = [flags] { return RunRun(*flags); }; });
 }
 

@@ -69,6 +69,11 @@ airhunt_cli_test(NAME run_unknown_config_key RC 2
 airhunt_cli_test(NAME run_missing_config_file RC 2
   ARGS run --world neighborhood --seed 3 --config ${CLI_DATA}/no_such_config.yaml STDERR "no_such_config")
 airhunt_cli_test(NAME run_requires_world RC 2 ARGS run --seed 3)
+# --vlm openai: a server that is down fails at once (exit 1) naming the URL; a bad back end is bad input.
+airhunt_cli_test(NAME run_vlm_server_down RC 1
+  ARGS run --world downtown --seed 3 --vlm openai --vlm-url http://127.0.0.1:9/v1 --vlm-model test
+  STDERR "127\\.0\\.0\\.1:9/v1/chat/completions")
+airhunt_cli_test(NAME run_vlm_unknown_backend RC 2 ARGS run --world downtown --seed 3 --vlm gpt9 STDERR "--vlm 'gpt9'")
 
 # world: generate a small scene, inspect it, render it; a missing scene is bad input.
 airhunt_cli_test(NAME world_generate RC 0

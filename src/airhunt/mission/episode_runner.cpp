@@ -319,7 +319,6 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   std::vector<Vec3d> nav_banned;  // navigation goals the trajectory planner gave up on
   double last_goal_selection_s = -1e9;
   std::vector<double> refinement_ms;
-  double frontier_update_ms = 0.0;  // frontier-tracker time since the last planner update
   std::vector<Vec3d> banned;  // viewpoints reached or found unreachable: not chosen again
   int failed_selections = 0;
   bool pending_replan = false;
@@ -331,6 +330,8 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   bool hovering_for_vlm = false;
   const bool confirm = config.mission.confirm_on_arrival && spec.method != Method::kRecTask2;
   std::vector<double> frontier_ms, tour_ms, trajectory_ms;
+  std::vector<double> frontier_scan_ms;  // the tracker's per-scan frontier detection
+  std::vector<Vec3d> flown_W{start.p_W};  // every physics step, for sim::ComputeMetrics
   std::map<std::string, double>& wall_s = result.wall_breakdown_s;
   for (const char* k : {"physics", "lidar", "integration", "cameras", "reasoning", "planning"}) wall_s[k] = 0.0;
 
@@ -472,10 +473,9 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     const double yaw_before = drone.yaw_rad;
     drone = sim::StepDrone(drone, ref, drone_options);
     drone.t_s = now;
-    result.path_length_m += (drone.p_W - p_before).norm();
+    if ((drone.p_W - p_before).squaredNorm() > 0.0) flown_W.push_back(drone.p_W);
     rotated_rad += AngleDistance(drone.yaw_rad, yaw_before);
     if (sim::CheckSphere(*caster, drone.p_W, drone_options.radius_m, 0.0).collided) collided = true;
-    if (sim::DistanceToObject(drone.p_W, *target) <= radius) result.oracle_success = true;
     if (now >= next_sample_s) {
       next_sample_s += config.mission.trajectory_sample_s;
       result.trajectory.push_back({now, drone.Pose(), drone.v_W.norm()});
@@ -511,7 +511,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     WallTimer timer(wall, &wall_s["integration"]);
     (void)map::IntegrateScan(scan, &occupancy);
     const map::FrontierUpdateResult fr = frontiers.Update(occupancy, &wall);
-    frontier_update_ms += fr.duration_s * 1000.0;
+    frontier_scan_ms.push_back(fr.duration_s * 1000.0);
     (void)esdf.Update(occupancy, drone.p_W);
     (void)now;
   });
@@ -677,9 +677,10 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
         }
         // Clusters and viewpoints are brought up to date only when a tour is wanted (they are
         // read nowhere else), so their cost is paid at the tour rate, not the LiDAR rate.
+        // The paper's "Front.+VP." is this update (clusters and viewpoints); the tracker's
+        // per-scan frontier detection is reported apart (timing_ms.frontier_detection).
         const planning::ExplorationUpdateResult er = planner.Update(occupancy, frontiers, values, &wall);
-        frontier_ms.push_back(frontier_update_ms + er.duration_ms);
-        frontier_update_ms = 0.0;
+        frontier_ms.push_back(er.duration_ms);
         // The planner's clock bounds the SOP. In simulated time it gets none, so the SOP's
         // iteration cap alone ends it and the tour does not depend on the machine's load; the
         // tour's wall time is measured around the call instead.
@@ -756,29 +757,37 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   result.sim_time_s = drone.t_s;
   if (!ending) ending = Ending::kTimeLimit;
 
-  // --- metrics ----------------------------------------------------------------------------------
-  result.dtg_m = sim::DistanceToObject(drone.p_W, *target);
+  // --- metrics: sim::ComputeMetrics, the definition the benchmark uses too -----------------------
   result.flight_time_s = result.sim_time_s;
   result.vlm_queries = dispatcher.queries_used();
   if (reasoning.verified() && reasoning.verified()->sim_instance_id != 0) {
     result.verified_object_id = reasoning.verified()->sim_instance_id;
   }
+  sim::MetricsInput metrics_in;
+  metrics_in.trajectory_W = std::move(flown_W);
   switch (*ending) {
-    case Ending::kCollision: result.failure = FailureReason::kCollision; break;
-    case Ending::kTimeLimit: result.failure = FailureReason::kTimeout; break;
+    case Ending::kCollision: metrics_in.termination = sim::Termination::kCollision; break;
+    case Ending::kTimeLimit: metrics_in.termination = sim::Termination::kTimeLimit; break;
     case Ending::kBudgetExhausted:
-    case Ending::kNothingToExplore: result.failure = FailureReason::kMaxSteps; break;
-    case Ending::kArrived:
-      result.failure = result.dtg_m <= radius ? FailureReason::kSuccess : FailureReason::kWrongObject;
-      break;
+    case Ending::kNothingToExplore: metrics_in.termination = sim::Termination::kQueryBudget; break;  // max_steps
+    case Ending::kArrived: metrics_in.termination = sim::Termination::kStopped; break;
   }
-  result.success = result.failure == FailureReason::kSuccess;
-  if (result.success) result.oracle_success = true;
-  result.spl = result.success ? result.shortest_path_m / std::max(result.path_length_m, result.shortest_path_m) : 0.0;
-  if (result.success && result.shortest_path_m <= 0.0 && result.path_length_m <= 0.0) result.spl = 1.0;
+  metrics_in.flight_time_s = result.flight_time_s;
+  metrics_in.shortest_path_m = result.shortest_path_m;
+  sim::MetricsOptions metrics_options;
+  metrics_options.success_radius_m = radius;
+  Result<sim::EpisodeMetrics> metrics = sim::ComputeMetrics(metrics_in, *target, metrics_options);
+  if (!metrics.ok()) return metrics.status().WithContext("episode metrics");
+  result.success = metrics->success;
+  result.oracle_success = metrics->oracle_success;
+  result.spl = metrics->spl;
+  result.dtg_m = metrics->dtg_m;
+  result.path_length_m = metrics->path_length_m;
+  result.failure = metrics->failure;
   result.sim_speed = result.wall_time_s > 0.0 ? result.sim_time_s / result.wall_time_s : 0.0;
   result.timing_ms["value_map"] = Median(reasoning.value_map_ms());
   result.timing_ms["frontier_viewpoint"] = Median(frontier_ms);
+  result.timing_ms["frontier_detection"] = Median(frontier_scan_ms);
   result.timing_ms["global_tour"] = Median(tour_ms);
   result.timing_ms["local_refinement"] = Median(refinement_ms);
   result.timing_ms["trajectory"] = Median(trajectory_ms);

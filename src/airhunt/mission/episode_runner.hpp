@@ -87,8 +87,9 @@ struct EpisodeResult {
   double sim_time_s = 0.0;
   double sim_speed = 0.0;        ///< simulated seconds per wall second
   double wall_time_s = 0.0;      ///< episode loop only (world generation excluded)
-  /// Medians per update [ms]: value_map, frontier_viewpoint, global_tour, local_refinement,
-  /// trajectory (the paper's computation-time table).
+  /// Medians per update [ms]: value_map, frontier_viewpoint (clusters + viewpoints, the paper's
+  /// "Front.+VP."), global_tour, local_refinement, trajectory (the paper's computation-time
+  /// table), and frontier_detection (the frontier tracker's per-LiDAR-scan update, not in the paper).
   std::map<std::string, double> timing_ms;
   /// Total wall time per component [s] (lidar, cameras, integration, planning, ...): where the
   /// episode's time went.
