@@ -293,6 +293,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   reasoning::VlmDispatcher dispatcher(std::move(backend), executor->clock(), config.vlm.dispatcher);
   const KeyframePolicy policy = spec.method == Method::kRecTask1 ? KeyframePolicy::kMostRecent : KeyframePolicy::kCoverage;
   ReasoningPathway reasoning(config.perception, policy, instruction, &dispatcher, &values, &detector);
+  reasoning.SetQueryHorizon(config.mission.sim_time_limit_s);
 
   const auto rig = sim::ThreeCameraRig(config.sim.camera);
   const sim::DroneOptions& drone_options = config.sim.drone;
@@ -318,7 +319,6 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   std::vector<Vec3d> nav_banned;  // navigation goals the trajectory planner gave up on
   double last_goal_selection_s = -1e9;
   std::vector<double> refinement_ms;
-  double frontier_update_ms = 0.0;  // frontier-tracker time since the last planner update
   std::vector<Vec3d> banned;  // viewpoints reached or found unreachable: not chosen again
   int failed_selections = 0;
   bool pending_replan = false;
@@ -328,7 +328,10 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   double next_sample_s = 0.0;
   double next_raw_frame_s = 0.0;
   bool hovering_for_vlm = false;
+  const bool confirm = config.mission.confirm_on_arrival && spec.method != Method::kRecTask2;
   std::vector<double> frontier_ms, tour_ms, trajectory_ms;
+  std::vector<double> frontier_scan_ms;  // the tracker's per-scan frontier detection
+  std::vector<Vec3d> flown_W{start.p_W};  // every physics step, for sim::ComputeMetrics
   std::map<std::string, double>& wall_s = result.wall_breakdown_s;
   for (const char* k : {"physics", "lidar", "integration", "cameras", "reasoning", "planning"}) wall_s[k] = 0.0;
 
@@ -354,6 +357,14 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
         req.previous_time_s = trajectory_time(now);
       }
     }
+    // The tracking controller may momentarily exceed the planner's limits (a = 1.6 against
+    // a_max = 1.5 was measured); a start state beyond them makes every plan infeasible however
+    // slowly it flies, so it is clipped to just inside them (the controller absorbs the step).
+    const auto clip = [](Vec3d* x, double limit) {
+      if (x->norm() > limit) *x *= limit / x->norm();
+    };
+    clip(&req.start.v_W, 0.98 * config.trajectory.optimizer.max_velocity_m_s);
+    clip(&req.start.a_W, 0.9 * config.trajectory.optimizer.max_acceleration_m_s2);
     req.start_yaw_rad = drone.yaw_rad;
     req.goal_W = pose.p_W;
     req.goal_yaw_rad = pose.yaw_rad;
@@ -392,10 +403,11 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
       if (!occupancy_view.IsKnown(p) || !occupancy_view.IsFree(p)) return false;
       return std::none_of(nav_banned.begin(), nav_banned.end(), [&](const Vec3d& b) { return (b - p).norm() < 0.5; });
     };
-    const double lo = config.exploration.min_goal_altitude_m;
+    const double lo = std::min(config.exploration.min_goal_altitude_m, config.mission.approach_min_altitude_m);
     // Objects on roofs sit above the usual goal band: the band is raised to reach them from above.
     const double hi = std::max(config.exploration.max_goal_altitude_m, obj.z() + 4.0);
     const double reach = radius - 0.5;
+    const double half_vfov_rad = 0.5 * config.sim.camera.vfov_deg * M_PI / 180.0;
     std::optional<Vec3d> best;
     double best_cost = 0.0;
     for (const double dz : {2.0, 1.0, 3.0, 0.0, 4.0}) {
@@ -406,7 +418,10 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
           const double a = 2.0 * M_PI * k / 16.0;
           const Vec3d p(obj.x() + d * std::cos(a), obj.y() + d * std::sin(a), z);
           if (!usable(p)) continue;
-          const double cost = (p - drone.p_W).norm();
+          // The cameras look level (±vfov/2): a goal from which the object's centre is in view
+          // lets the confirmation's close frame show it; others only when no such goal is free.
+          const bool in_view = std::atan2(std::abs(z - obj.z()), d) <= 0.8 * half_vfov_rad;
+          const double cost = (p - drone.p_W).norm() + (in_view ? 0.0 : 1000.0);
           if (!best || cost < best_cost) {
             best = p;
             best_cost = cost;
@@ -458,10 +473,9 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     const double yaw_before = drone.yaw_rad;
     drone = sim::StepDrone(drone, ref, drone_options);
     drone.t_s = now;
-    result.path_length_m += (drone.p_W - p_before).norm();
+    if ((drone.p_W - p_before).squaredNorm() > 0.0) flown_W.push_back(drone.p_W);
     rotated_rad += AngleDistance(drone.yaw_rad, yaw_before);
     if (sim::CheckSphere(*caster, drone.p_W, drone_options.radius_m, 0.0).collided) collided = true;
-    if (sim::DistanceToObject(drone.p_W, *target) <= radius) result.oracle_success = true;
     if (now >= next_sample_s) {
       next_sample_s += config.mission.trajectory_sample_s;
       result.trajectory.push_back({now, drone.Pose(), drone.v_W.norm()});
@@ -497,7 +511,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     WallTimer timer(wall, &wall_s["integration"]);
     (void)map::IntegrateScan(scan, &occupancy);
     const map::FrontierUpdateResult fr = frontiers.Update(occupancy, &wall);
-    frontier_update_ms += fr.duration_s * 1000.0;
+    frontier_scan_ms.push_back(fr.duration_s * 1000.0);
     (void)esdf.Update(occupancy, drone.p_W);
     (void)now;
   });
@@ -522,6 +536,9 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   auto poll_answers = [&](double now) {
     WallTimer timer(wall, &wall_s["reasoning"]);
     const bool had = reasoning.verified().has_value();
+    const std::int64_t had_id = had ? reasoning.verified()->object_id : 0;
+    const Confirmation had_confirmation = reasoning.confirmation();
+    const std::size_t had_rejected = reasoning.rejected().size();
     for (const reasoning::VlmAnswer& a : reasoning.Poll(now, occupancy, &wall)) {
       if (a.task == reasoning::VlmTask::kTask1 && a.ok()) value_changed = true;
       emit(now, "vlm_answer",
@@ -531,7 +548,13 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
         stop_requested = true;
       }
     }
-    if (!had && reasoning.verified()) {
+    if (reasoning.rejected().size() > had_rejected) {
+      emit(now, "rejected", {{"object_id", reasoning.rejected().back()}});
+    }
+    if (had_confirmation != Confirmation::kConfirmed && reasoning.confirmation() == Confirmation::kConfirmed) {
+      emit(now, "confirmed", {{"object_id", reasoning.verified()->object_id}});
+    }
+    if (reasoning.verified() && (!had || reasoning.verified()->object_id != had_id)) {
       emit(now, "verified", {{"object_id", reasoning.verified()->object_id},
                              {"instance_id", reasoning.verified()->sim_instance_id}});
       if (spec.method == Method::kRecTask2) stop_requested = true;
@@ -562,6 +585,15 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
       in.at_goal_and_stopped = stopped && trajectory_done &&
                                ((nav_goal_final && to_goal <= config.exploration.reached_distance_m) ||
                                 to_object <= radius - 0.5);
+      // Confirmation on arrival (our addition; mission.confirm_on_arrival = false is the paper):
+      // hold beside the object until a close view agrees, or resume the search when it does not.
+      if (in.at_goal_and_stopped && confirm && reasoning.confirmation() != Confirmation::kConfirmed) {
+        if (reasoning.confirmation() == Confirmation::kNone) {
+          reasoning.RequestConfirmation(now);
+          emit(now, "confirm_request", {{"object_id", reasoning.verified()->object_id}});
+        }
+        in.at_goal_and_stopped = false;
+      }
     }
     in.budget_exhausted = dispatcher.queries_remaining() <= 0 && dispatcher.pending() == 0 && !reasoning.verified();
     // 5 s of planning ticks without any reachable viewpoint (not a momentary gap between clusters).
@@ -570,6 +602,14 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     if (step.phase != phase) {
       emit(now, "state", {{"from", PhaseName(phase)}, {"to", PhaseName(step.phase)}});
       if (step.phase == Phase::kNavigate) pending_replan = true;
+      if (phase == Phase::kNavigate && step.phase == Phase::kSearch) {
+        // The verified object was rejected: explore again from here.
+        nav_goal.reset();
+        nav_banned.clear();
+        goal.reset();
+        planning::ResetReplanMonitor(&monitor);
+        last_goal_selection_s = -1e9;
+      }
       if (phase == Phase::kInitialise) hold = drone.Pose();
       phase = step.phase;
     }
@@ -637,9 +677,10 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
         }
         // Clusters and viewpoints are brought up to date only when a tour is wanted (they are
         // read nowhere else), so their cost is paid at the tour rate, not the LiDAR rate.
+        // The paper's "Front.+VP." is this update (clusters and viewpoints); the tracker's
+        // per-scan frontier detection is reported apart (timing_ms.frontier_detection).
         const planning::ExplorationUpdateResult er = planner.Update(occupancy, frontiers, values, &wall);
-        frontier_ms.push_back(frontier_update_ms + er.duration_ms);
-        frontier_update_ms = 0.0;
+        frontier_ms.push_back(er.duration_ms);
         // The planner's clock bounds the SOP. In simulated time it gets none, so the SOP's
         // iteration cap alone ends it and the tour does not depend on the machine's load; the
         // tour's wall time is measured around the call instead.
@@ -716,29 +757,37 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   result.sim_time_s = drone.t_s;
   if (!ending) ending = Ending::kTimeLimit;
 
-  // --- metrics ----------------------------------------------------------------------------------
-  result.dtg_m = sim::DistanceToObject(drone.p_W, *target);
+  // --- metrics: sim::ComputeMetrics, the definition the benchmark uses too -----------------------
   result.flight_time_s = result.sim_time_s;
   result.vlm_queries = dispatcher.queries_used();
   if (reasoning.verified() && reasoning.verified()->sim_instance_id != 0) {
     result.verified_object_id = reasoning.verified()->sim_instance_id;
   }
+  sim::MetricsInput metrics_in;
+  metrics_in.trajectory_W = std::move(flown_W);
   switch (*ending) {
-    case Ending::kCollision: result.failure = FailureReason::kCollision; break;
-    case Ending::kTimeLimit: result.failure = FailureReason::kTimeout; break;
+    case Ending::kCollision: metrics_in.termination = sim::Termination::kCollision; break;
+    case Ending::kTimeLimit: metrics_in.termination = sim::Termination::kTimeLimit; break;
     case Ending::kBudgetExhausted:
-    case Ending::kNothingToExplore: result.failure = FailureReason::kMaxSteps; break;
-    case Ending::kArrived:
-      result.failure = result.dtg_m <= radius ? FailureReason::kSuccess : FailureReason::kWrongObject;
-      break;
+    case Ending::kNothingToExplore: metrics_in.termination = sim::Termination::kQueryBudget; break;  // max_steps
+    case Ending::kArrived: metrics_in.termination = sim::Termination::kStopped; break;
   }
-  result.success = result.failure == FailureReason::kSuccess;
-  if (result.success) result.oracle_success = true;
-  result.spl = result.success ? result.shortest_path_m / std::max(result.path_length_m, result.shortest_path_m) : 0.0;
-  if (result.success && result.shortest_path_m <= 0.0 && result.path_length_m <= 0.0) result.spl = 1.0;
+  metrics_in.flight_time_s = result.flight_time_s;
+  metrics_in.shortest_path_m = result.shortest_path_m;
+  sim::MetricsOptions metrics_options;
+  metrics_options.success_radius_m = radius;
+  Result<sim::EpisodeMetrics> metrics = sim::ComputeMetrics(metrics_in, *target, metrics_options);
+  if (!metrics.ok()) return metrics.status().WithContext("episode metrics");
+  result.success = metrics->success;
+  result.oracle_success = metrics->oracle_success;
+  result.spl = metrics->spl;
+  result.dtg_m = metrics->dtg_m;
+  result.path_length_m = metrics->path_length_m;
+  result.failure = metrics->failure;
   result.sim_speed = result.wall_time_s > 0.0 ? result.sim_time_s / result.wall_time_s : 0.0;
   result.timing_ms["value_map"] = Median(reasoning.value_map_ms());
   result.timing_ms["frontier_viewpoint"] = Median(frontier_ms);
+  result.timing_ms["frontier_detection"] = Median(frontier_scan_ms);
   result.timing_ms["global_tour"] = Median(tour_ms);
   result.timing_ms["local_refinement"] = Median(refinement_ms);
   result.timing_ms["trajectory"] = Median(trajectory_ms);
