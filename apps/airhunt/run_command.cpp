@@ -11,6 +11,7 @@
 
 #include "airhunt/core/logging.hpp"
 #include "airhunt/mission/episode_runner.hpp"
+#include "airhunt/replay/episode_recorder.hpp"
 #include "command.hpp"
 
 namespace airhunt::app {
@@ -59,7 +60,7 @@ int RunRun(const RunFlags& flags) {
   spec.target_id = flags.target_id;
   spec.method = *method;
 
-  std::ofstream events;
+  std::unique_ptr<replay::EpisodeRecorder> recorder;
   mission::RunHooks hooks;
   if (!flags.out_dir.empty()) {
     std::error_code ec;
@@ -70,12 +71,11 @@ int RunRun(const RunFlags& flags) {
     if (Status s = WriteText(std::filesystem::path(flags.out_dir) / "config.yaml", DumpOptionsToYaml(config)); !s.ok()) {
       return ReportError(s);
     }
-    // Replay log: one JSON event per line (until the replay module's writer is merged).
-    events.open(std::filesystem::path(flags.out_dir) / "replay.jsonl");
-    if (!events) return ReportError(IoError("cannot write the replay log in '" + flags.out_dir + "'"));
-    hooks.on_event = [&events](const mission::EpisodeEvent& e) {
-      events << nlohmann::json{{"t", e.t_s}, {"kind", e.kind}, {"data", e.payload}}.dump() << '\n';
-    };
+    // The replay (src/airhunt/replay/README.md): `airhunt view|figure DIR/episode.replay.gz`.
+    recorder = std::make_unique<replay::EpisodeRecorder>(
+        (std::filesystem::path(flags.out_dir) / "episode.replay.gz").string(), replay::RecorderOptions{},
+        nlohmann::json{{"command", "run"}});
+    hooks.observer = recorder.get();
   }
   hooks.progress = [](double t, double limit) {
     if (static_cast<int>(t) % 30 == 0) Logger().debug("episode: t = {:.0f} / {:.0f} s", t, limit);
@@ -89,6 +89,16 @@ int RunRun(const RunFlags& flags) {
       return ReportError(s);
     }
   }
+  // A recording that failed (disk full, ...) loses the replay's tail only: the result above is
+  // written and printed, and the exit code says that something went wrong.
+  const bool replay_failed = recorder && !recorder->status().ok();
+  if (replay_failed) {
+    Logger().error("{} (the records before the error are readable with --allow-truncated; result.json is complete)",
+                   recorder->status().ToString());
+  } else if (recorder) {
+    Logger().info("replay: {} ({} records); open it with `airhunt view {}`", recorder->path(),
+                  recorder->records_written(), recorder->path());
+  }
   if (flags.json) {
     std::cout << j.dump() << "\n";
   } else {
@@ -100,8 +110,9 @@ int RunRun(const RunFlags& flags) {
     std::printf("metrics   SPL %.3f, DTG %.1f m, FT %.1f s, path %.1f m (shortest %.1f m), %d VLM queries\n", r.spl,
                 r.dtg_m, r.flight_time_s, r.path_length_m, r.shortest_path_m, r.vlm_queries);
     std::printf("speed     %.1fx real time (%.1f s wall)\n", r.sim_speed, r.wall_time_s);
+    if (recorder && !replay_failed) std::printf("replay    %s\n", recorder->path().c_str());
   }
-  return kExitOk;
+  return replay_failed ? kExitFailure : kExitOk;
 }
 
 }  // namespace
@@ -120,7 +131,7 @@ void AddRunCommand(CLI::App& app, Action* action) {
   cmd->add_option("--config", flags->config_file, "YAML config (configs/default.yaml lists every key)");
   cmd->add_flag("--json", flags->json, "print the result as one JSON object");
   cmd->add_flag("--print-config", flags->print_config, "print the effective config as YAML and exit");
-  cmd->add_option("--out", flags->out_dir, "write config.yaml, result.json and the replay log here");
+  cmd->add_option("--out", flags->out_dir, "write config.yaml, result.json and the replay episode.replay.gz here");
   cmd->callback([action, flags] { *action = [flags] { return RunRun(*flags); }; });
 }
 

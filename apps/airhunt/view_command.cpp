@@ -47,7 +47,13 @@ void AddViewCommand(CLI::App& app, Action* action) {
         const nlohmann::json j = {{"replay", a->replay},         {"records", log->record_count},
                                   {"complete", log->complete},   {"duration_s", log->Duration()},
                                   {"poses", log->poses.size()},  {"vlm_queries", log->vlm_queries.size()},
-                                  {"frames", log->frames.size()}, {"value_snapshots", log->values.size()}};
+                                  {"frames", log->frames.size()}, {"value_snapshots", log->values.size()},
+                                  {"tours", log->tours.size()},  {"cluster_sets", log->clusters.size()},
+                                  {"transitions", log->transitions.size()}, {"objects", log->objects.size()},
+                                  {"detections", log->detections.size()},
+                                  {"format_version", log->header.format_version},
+                                  {"world_primitives", log->world ? static_cast<long>(log->world->primitives.size()) : -1},
+                                  {"outcome", log->end ? log->end->outcome : ""}};
         std::cout << (a->json ? j.dump() : j.dump(2)) << "\n";
         return kExitOk;
       }

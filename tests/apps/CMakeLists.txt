@@ -60,6 +60,14 @@ airhunt_cli_test(NAME demo RC 0 ARGS demo --figure ${CLI_TMP}/demo.png STDOUT "i
 airhunt_cli_test(NAME run_json RC 0 JSON
   ARGS run --world neighborhood --seed 3 --config ${CLI_DATA}/mission_small.yaml --json --out ${CLI_TMP}/run3
   STDOUT "\"failure\": *\"(success|collision|max_steps|wrong_object|timeout)\".*\"sim_speed\".*\"spl\".*\"timing_ms\": *{.*\"global_tour\".*\"trajectory\".*\"value_map\"")
+# run --out writes DIR/episode.replay.gz (src/airhunt/replay/README.md) that view and figure read.
+airhunt_cli_test(NAME run_out_replay_is_readable RC 0 JSON
+  ARGS view ${CLI_TMP}/run3/episode.replay.gz --check --json
+  STDOUT "\"complete\": *true.*\"format_version\": *2.*\"poses\": *[1-9].*\"tours\": *[1-9].*\"vlm_queries\": *[1-9].*\"world_primitives\": *[1-9]")
+airhunt_cli_test(NAME run_out_replay_figure RC 0 JSON
+  ARGS figure ${CLI_TMP}/run3/episode.replay.gz --out ${CLI_TMP}/run3/figure.png --json STDOUT "\"complete\": *true")
+set_tests_properties(cli.run_json PROPERTIES FIXTURES_SETUP run3_replay)
+set_tests_properties(cli.run_out_replay_is_readable cli.run_out_replay_figure PROPERTIES FIXTURES_REQUIRED run3_replay)
 airhunt_cli_test(NAME run_unknown_method RC 2
   ARGS run --world neighborhood --seed 3 --method teleport STDERR "teleport")
 airhunt_cli_test(NAME run_unknown_family RC 2

@@ -12,3 +12,6 @@ airhunt_test(NAME replay_world_raster SOURCES world_raster_test.cpp DEPS airhunt
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 airhunt_test(NAME replay_viewer_server SOURCES viewer_server_test.cpp DEPS airhunt::replay PkgConfig::CPPHTTPLIB)
+airhunt_test(NAME replay_world_record SOURCES world_record_test.cpp DEPS airhunt::replay)
+airhunt_test(NAME replay_episode_recorder SOURCES episode_recorder_test.cpp DEPS airhunt::replay)
+airhunt_test(NAME replay_episode_recording SOURCES episode_recording_test.cpp DEPS airhunt::replay LABELS integration)

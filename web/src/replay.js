@@ -1,8 +1,8 @@
 // Reads a replay (gzip'd JSON lines, src/airhunt/replay/README.md) in the browser. Errors name
 // the record (line) where reading stopped, as the C++ reader's do.
 
-export const FORMAT_VERSION = 1;
-const TYPES = new Set(['header', 'pose', 'tour', 'clusters', 'values', 'detection', 'object', 'vlm',
+export const FORMAT_VERSION = 2;  // 2: the `world` record
+const TYPES = new Set(['header', 'world', 'pose', 'tour', 'clusters', 'values', 'detection', 'object', 'vlm',
   'transition', 'frame', 'end']);
 
 export class ReplayError extends Error {
@@ -15,7 +15,7 @@ export class ReplayError extends Error {
 
 function emptyLog() {
   return { header: null, poses: [], tours: [], clusters: [], values: [], detections: [], objects: [],
-    vlm: [], transitions: [], frames: [], end: null, records: 0 };
+    vlm: [], transitions: [], frames: [], end: null, world: null, records: 0 };
 }
 
 function addRecord(log, rec, lineNo) {
@@ -35,6 +35,16 @@ function addRecord(log, rec, lineNo) {
       need('format_version', 'number');
       if (rec.format_version > FORMAT_VERSION) throw new ReplayError(`${where}: format_version ${rec.format_version} is newer than this viewer's ${FORMAT_VERSION}`, 0);
       log.header = rec; break;
+    case 'world': {
+      if (log.world) throw new ReplayError(`${where}: a second world record`, log.records);
+      need('ground', 'object'); need('prims', 'array'); need('palette', 'array');
+      const g = rec.ground;
+      if (!Array.isArray(g.rle) || g.rle.length % 2 !== 0) throw new ReplayError(`${where} (world): field 'ground.rle' must be pairs of integers`, log.records);
+      let cells = 0;
+      for (let i = 1; i < g.rle.length; i += 2) cells += g.rle[i];
+      if (cells !== g.nx * g.ny) throw new ReplayError(`${where} (world): 'ground.rle' covers ${cells} cells, the raster has ${g.nx * g.ny}`, log.records);
+      log.world = rec; break;
+    }
     case 'pose': need('t', 'number'); need('p', 'array'); log.poses.push(rec); break;
     case 'tour': need('t', 'number'); need('wp', 'array'); log.tours.push(rec); break;
     case 'clusters': need('t', 'number'); need('c', 'array'); log.clusters.push(rec); break;

@@ -83,6 +83,67 @@ function buildWorld(w) {
   status.world = true;
 }
 
+// The replay's own world (format 2): the ground raster as a texture on z = 0, structures as
+// instanced boxes, trees as trunk cylinders and crown cones, objects as boxes.
+function buildWorldRecord(w) {
+  const g = w.ground;
+  const group = new THREE.Group();
+  const palette = new Map(w.palette.map(([label, rgb]) => [label, rgb]));
+  const pixels = new Uint8Array(g.nx * g.ny * 4);
+  let k = 0;
+  for (let i = 0; i < g.rle.length; i += 2) {
+    const rgb = palette.get(g.rle[i]) ?? 0x5a5a5a;
+    for (let n = 0; n < g.rle[i + 1]; ++n, ++k) {
+      pixels[4 * k] = (rgb >> 16) & 255; pixels[4 * k + 1] = (rgb >> 8) & 255; pixels[4 * k + 2] = rgb & 255; pixels[4 * k + 3] = 255;
+    }
+  }
+  const tex = new THREE.DataTexture(pixels, g.nx, g.ny, THREE.RGBAFormat);
+  tex.magFilter = THREE.NearestFilter;
+  tex.colorSpace = THREE.SRGBColorSpace;
+  tex.needsUpdate = true;
+  // Row 0 of the raster is at min y, which is the texture's v = 0: no flip.
+  const ground = new THREE.Mesh(new THREE.PlaneGeometry(g.nx * g.cell_m, g.ny * g.cell_m),
+    new THREE.MeshLambertMaterial({ map: tex }));
+  ground.position.set(g.min_xy[0] + 0.5 * g.nx * g.cell_m, g.min_xy[1] + 0.5 * g.ny * g.cell_m, -0.02);
+  group.add(ground);
+
+  const boxes = w.prims.filter((p) => p[0] !== 1);
+  const trees = w.prims.filter((p) => p[0] === 1);
+  const colour = (rgb) => new THREE.Color().setRGB(((rgb >> 16) & 255) / 255, ((rgb >> 8) & 255) / 255, (rgb & 255) / 255, THREE.SRGBColorSpace);
+  const m = new THREE.Matrix4(), q = new THREE.Quaternion(), z = new THREE.Vector3(0, 0, 1);
+  if (boxes.length) {
+    const geo = new THREE.BoxGeometry(1, 1, 1);
+    geo.translate(0, 0, 0.5);  // base at the origin
+    const mesh = new THREE.InstancedMesh(geo, new THREE.MeshLambertMaterial({ color: 0xffffff }), boxes.length);
+    boxes.forEach((p, i) => {
+      q.setFromAxisAngle(z, p[7]);
+      m.compose(new THREE.Vector3(p[1], p[2], p[3]), q, new THREE.Vector3(Math.max(p[4], 0.05), Math.max(p[5], 0.05), Math.max(p[6], 0.05)));
+      mesh.setMatrixAt(i, m);
+      mesh.setColorAt(i, colour(p[0] === 0 ? p[9] : p[8]));
+    });
+    group.add(mesh);
+  }
+  if (trees.length) {
+    const trunkGeo = new THREE.CylinderGeometry(0.1, 0.1, 1, 6);
+    trunkGeo.rotateX(Math.PI / 2); trunkGeo.translate(0, 0, 0.5);
+    const crownGeo = new THREE.ConeGeometry(0.5, 1, 8);
+    crownGeo.rotateX(Math.PI / 2); crownGeo.translate(0, 0, 0.5);
+    const trunks = new THREE.InstancedMesh(trunkGeo, new THREE.MeshLambertMaterial({ color: 0xffffff }), trees.length);
+    const crowns = new THREE.InstancedMesh(crownGeo, new THREE.MeshLambertMaterial({ color: 0xffffff }), trees.length);
+    trees.forEach((p, i) => {
+      const d = Math.max(p[4], 0.5), h = Math.max(p[6], 0.5);
+      m.compose(new THREE.Vector3(p[1], p[2], p[3]), q.identity(), new THREE.Vector3(d, d, 0.45 * h));
+      trunks.setMatrixAt(i, m); trunks.setColorAt(i, colour(p[8]));
+      m.compose(new THREE.Vector3(p[1], p[2], p[3] + 0.3 * h), q.identity(), new THREE.Vector3(d, d, 0.7 * h));
+      crowns.setMatrixAt(i, m); crowns.setColorAt(i, colour(p[9]));
+    });
+    group.add(trunks, crowns);
+  }
+  scene.add(group);
+  status.world = true;
+  status.worldPrimitives = w.prims.length;
+}
+
 let log = null;
 let total = 0;
 const layers = {};
@@ -280,6 +341,7 @@ async function loadLog(buffer, source) {
     `outcome: ${log.end ? log.end.outcome : '—'} · ${log.records} records · ${log.vlm.length} VLM queries`,
   ];
   for (const l of lines) { const d = document.createElement('div'); d.textContent = l; $('info').appendChild(d); }
+  if (log.world) buildWorldRecord(log.world);
   setupLayers();
   setTime(total);
   return true;

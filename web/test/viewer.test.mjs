@@ -125,6 +125,35 @@ test('the page loads a replay, renders without console errors, and the screensho
   await page.close();
 });
 
+test('a replay recorded by `airhunt run --out` shows its own world (primitives) and the episode', async () => {
+  // A real episode on a small world (tests/apps/data/mission_small.yaml: 150 m, 60 s limit).
+  const out = join(TMP, 'recorded');
+  const config = join(import.meta.dirname ?? new URL('.', import.meta.url).pathname, '..', '..', 'tests', 'apps', 'data', 'mission_small.yaml');
+  const run = spawnSync(BIN, ['run', '--world', 'neighborhood', '--seed', '3', '--config', config, '--out', out, '--json'],
+    { encoding: 'utf8', timeout: 240000 });
+  assert.equal(run.status, 0, `airhunt run: ${run.stderr}`);
+  const url = await serve(join(out, 'episode.replay.gz'));
+  const { page, problems } = await openPage(url);
+  const st = await page.evaluate(() => ({ ...window.__airhunt }));
+  assert.equal(st.error, null, `page error: ${st.error}`);
+  assert.equal(st.world, true, 'world drawn');
+  assert.ok(st.worldPrimitives > 20, `world primitives from the replay: ${st.worldPrimitives}`);
+  assert.ok(st.records > 100, `records ${st.records}`);
+  assert.ok(st.voxels > 0, `value voxels shown: ${st.voxels}`);
+  const png = decodePng(await page.locator('#scene canvas').screenshot({ path: join(TMP, 'viewer-recorded.png') }));
+  const total = png.width * png.height;
+  const magenta = countPixels(png, isMagenta);
+  const background = countPixels(png, isBackground);
+  assert.ok(magenta > 100, `trajectory pixels: ${magenta}`);
+  assert.ok(background < 0.8 * total, `the world covers the view: ${background} of ${total} background`);
+  // More than two colours of world: ground classes and structures, not one flat plane.
+  const buckets = new Set();
+  for (let i = 0; i < total; i += 7) buckets.add(((png.rgba[4 * i] >> 5) << 6) | ((png.rgba[4 * i + 1] >> 5) << 3) | (png.rgba[4 * i + 2] >> 5));
+  assert.ok(buckets.size > 12, `distinct colours in the view: ${buckets.size}`);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('a killed run served with --allow-truncated shows its truncation in the page', async () => {
   const url = await serve(join(TMP, 'killed.replay.gz'), ['--allow-truncated']);
   const { page, problems } = await openPage(url);

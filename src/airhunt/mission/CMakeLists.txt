@@ -1,5 +1,6 @@
 airhunt_module(NAME mission
   SOURCES
+    episode_observer.cpp
     episode_runner.cpp
     executor.cpp
     exploration.cpp

@@ -9,6 +9,7 @@
 #include "airhunt/map/frontier.hpp"
 #include "airhunt/map/occupancy_map.hpp"
 #include "airhunt/map/value_map.hpp"
+#include "airhunt/mission/episode_observer.hpp"
 #include "airhunt/mission/executor.hpp"
 #include "airhunt/mission/exploration.hpp"
 #include "airhunt/mission/reasoning_pathway.hpp"
@@ -273,6 +274,11 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     return InvalidArgument("exploration.planner (with the scene's flight volume): " + why);
   }
   planning::ExplorationPlanner planner(planner_options);
+  if (hooks.observer) {
+    hooks.observer->OnStart({spec.family, spec.world_seed, config.world.size_m, instruction, MethodName(spec.method),
+                             spec.run_seed, target->instance_id, target->Describe(), target->Bounds(), start,
+                             values.geometry().resolution_m(), world::HashToHex(HashOptions(config)), scene});
+  }
 
   std::unique_ptr<Executor> executor;
   if (realtime) executor = std::make_unique<RealTimeExecutor>();
@@ -289,10 +295,11 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
                                                   sim::BuildAppearanceTable(*scene), std::move(*affinity));
   }
   sim::SimulatedDetector detector(*scene, config.perception.detector, streams.Stream("detector").Next());
+  ObservedDetector observed_detector(&detector, hooks.observer);
   // The dispatcher stamps blocking answers with this clock: the executor's (steady in real time).
   reasoning::VlmDispatcher dispatcher(std::move(backend), executor->clock(), config.vlm.dispatcher);
   const KeyframePolicy policy = spec.method == Method::kRecTask1 ? KeyframePolicy::kMostRecent : KeyframePolicy::kCoverage;
-  ReasoningPathway reasoning(config.perception, policy, instruction, &dispatcher, &values, &detector);
+  ReasoningPathway reasoning(config.perception, policy, instruction, &dispatcher, &values, &observed_detector);
 
   const auto rig = sim::ThreeCameraRig(config.sim.camera);
   const sim::DroneOptions& drone_options = config.sim.drone;
@@ -462,6 +469,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     rotated_rad += AngleDistance(drone.yaw_rad, yaw_before);
     if (sim::CheckSphere(*caster, drone.p_W, drone_options.radius_m, 0.0).collided) collided = true;
     if (sim::DistanceToObject(drone.p_W, *target) <= radius) result.oracle_success = true;
+    if (hooks.observer) hooks.observer->OnPose(now, drone.Pose(), drone.v_W);
     if (now >= next_sample_s) {
       next_sample_s += config.mission.trajectory_sample_s;
       result.trajectory.push_back({now, drone.Pose(), drone.v_W.norm()});
@@ -516,20 +524,36 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
       }
       return;
     }
-    for (const sim::CameraImage& img : images) reasoning.OnFrame(img, now);
+    for (const sim::CameraImage& img : images) {
+      const int queries_before = dispatcher.queries_used();
+      reasoning.OnFrame(img, now);
+      if (hooks.observer && dispatcher.queries_used() > queries_before) {
+        hooks.observer->OnKeyframe(now, img, "a VLM query was sent at this frame");
+      }
+    }
+    if (hooks.observer) {
+      hooks.observer->OnObjects(now, reasoning.objects(), reasoning.verified()
+                                                              ? std::optional<std::int64_t>(reasoning.verified()->object_id)
+                                                              : std::nullopt);
+    }
   });
 
+  std::size_t observed_queries = 0;  // dispatcher log entries shown to hooks.observer
   auto poll_answers = [&](double now) {
     WallTimer timer(wall, &wall_s["reasoning"]);
     const bool had = reasoning.verified().has_value();
     for (const reasoning::VlmAnswer& a : reasoning.Poll(now, occupancy, &wall)) {
       if (a.task == reasoning::VlmTask::kTask1 && a.ok()) value_changed = true;
+      if (hooks.observer && a.task == reasoning::VlmTask::kTask1 && a.ok()) hooks.observer->OnValueMap(now, values);
       emit(now, "vlm_answer",
            {{"task", reasoning::VlmTaskName(a.task)}, {"status", reasoning::QueryStatusName(a.status)},
             {"send_time_s", a.send_time_s}, {"receive_time_s", a.receive_time_s}, {"raw", a.raw_text}});
       if (spec.method == Method::kRecTask2 && a.task == reasoning::VlmTask::kTask2 && a.task2() && a.task2()->found) {
         stop_requested = true;
       }
+    }
+    for (; hooks.observer && observed_queries < dispatcher.log().size(); ++observed_queries) {
+      hooks.observer->OnVlmQuery(dispatcher.log()[observed_queries]);
     }
     if (!had && reasoning.verified()) {
       emit(now, "verified", {{"object_id", reasoning.verified()->object_id},
@@ -569,6 +593,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     const PhaseStep step = StepPhase(phase, in);
     if (step.phase != phase) {
       emit(now, "state", {{"from", PhaseName(phase)}, {"to", PhaseName(step.phase)}});
+      if (hooks.observer) hooks.observer->OnTransition(now, PhaseName(phase), PhaseName(step.phase), TransitionReason(phase, step));
       if (step.phase == Phase::kNavigate) pending_replan = true;
       if (phase == Phase::kInitialise) hold = drone.Pose();
       phase = step.phase;
@@ -638,6 +663,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
         // Clusters and viewpoints are brought up to date only when a tour is wanted (they are
         // read nowhere else), so their cost is paid at the tour rate, not the LiDAR rate.
         const planning::ExplorationUpdateResult er = planner.Update(occupancy, frontiers, values, &wall);
+        if (hooks.observer) hooks.observer->OnClusters(now, planner.clusters());
         frontier_ms.push_back(frontier_update_ms + er.duration_ms);
         frontier_update_ms = 0.0;
         // The planner's clock bounds the SOP. In simulated time it gets none, so the SOP's
@@ -673,6 +699,14 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
           emit(now, "tour", {{"goal", {goal->p_W.x(), goal->p_W.y(), goal->p_W.z(), goal->yaw_rad}},
                              {"clusters", plan.clusters_total}, {"route", plan.route.size()},
                              {"strategy", planning::TourStrategyName(plan.strategy)}});
+          if (hooks.observer) {
+            TourInfo tour{now, {drone.Pose()}, {}, plan.tour_cost_s, planning::TourStrategyName(plan.strategy)};
+            for (std::size_t i = 0; i < plan.route.size(); ++i) {
+              tour.waypoints.push_back(plan.route[i].pose_W);
+              tour.cluster_ids.push_back(i < plan.cluster_order.size() ? static_cast<std::int64_t>(plan.cluster_order[i]) : -1);
+            }
+            hooks.observer->OnTour(tour);
+          }
         }
       }
       if (!goal) return;
@@ -749,6 +783,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   msg << ", stopped at (" << drone.p_W.transpose() << ")";
   result.message = msg.str();
   emit(result.sim_time_s, "end", {{"ending", EndingName(*ending)}, {"failure", FailureReasonName(result.failure)}});
+  if (hooks.observer) hooks.observer->OnEnd(result);
   return result;
 }
 

@@ -24,6 +24,8 @@
 
 namespace airhunt::mission {
 
+class EpisodeObserver;  // episode_observer.hpp
+
 /// The methods of the benchmark (DESIGN.md §7 names them).
 enum class Method {
   kAirHunt,        ///< "airhunt": asynchronous dual pathway, SGCP tour
@@ -118,6 +120,9 @@ struct EpisodeEvent {
 struct RunHooks {
   /// Called for every event (in simulated-time order); may be empty.
   std::function<void(const EpisodeEvent&)> on_event;
+  /// Typed observer (episode_observer.hpp; the replay recorder), called in simulated-time order;
+  /// may be null. It must outlive the call.
+  EpisodeObserver* observer = nullptr;
   /// Called about once per simulated second with (sim time, limit); may be empty.
   std::function<void(double t_s, double limit_s)> progress;
   /// A scene (and its caster) generated earlier for this spec's family and seed: reused instead

@@ -144,6 +144,47 @@ json Encode(const ReplayHeader& r) {
           {"metadata", r.metadata}};
 }
 
+namespace {
+
+std::uint32_t PackRgb(const std::array<std::uint8_t, 3>& c) {
+  return (static_cast<std::uint32_t>(c[0]) << 16) | (static_cast<std::uint32_t>(c[1]) << 8) | c[2];
+}
+std::array<std::uint8_t, 3> UnpackRgb(std::uint32_t v) {
+  return {static_cast<std::uint8_t>((v >> 16) & 255), static_cast<std::uint8_t>((v >> 8) & 255),
+          static_cast<std::uint8_t>(v & 255)};
+}
+double Cm(double x) { return Round(x, 1e-2); }
+
+// Largest ground raster a reader accepts (a 750 m scene at 0.25 m cells).
+constexpr std::int64_t kMaxWorldCells = std::int64_t{3000} * 3000;
+
+}  // namespace
+
+json Encode(const WorldRecord& r) {
+  json rle = json::array();
+  for (std::size_t i = 0; i < r.ground_labels.size();) {
+    std::size_t j = i;
+    while (j < r.ground_labels.size() && r.ground_labels[j] == r.ground_labels[i]) ++j;
+    rle.push_back(r.ground_labels[i]);
+    rle.push_back(j - i);
+    i = j;
+  }
+  json palette = json::array();
+  for (const auto& [label, rgb] : r.palette) palette.push_back({label, PackRgb(rgb)});
+  json prims = json::array();
+  for (const WorldPrimitive& p : r.primitives) {
+    prims.push_back({static_cast<int>(p.kind), Cm(p.base_W.x()), Cm(p.base_W.y()), Cm(p.base_W.z()), Cm(p.size_m.x()),
+                     Cm(p.size_m.y()), Cm(p.size_m.z()), Round(p.yaw_rad, 1e-3), PackRgb(p.rgb), PackRgb(p.top_rgb),
+                     p.label, p.instance_id});
+  }
+  return {{"type", "world"},
+          {"size", {r.size_x_m, r.size_y_m}},
+          {"ground", {{"cell_m", r.cell_m}, {"nx", r.nx}, {"ny", r.ny}, {"min_xy", {Mm(r.min_xy.x()), Mm(r.min_xy.y())}},
+                      {"rle", rle}}},
+          {"palette", palette},
+          {"prims", prims}};
+}
+
 json Encode(const PoseSample& r) {
   return {{"type", "pose"}, {"t", Ms(r.t_s)}, {"p", Pose(r.pose)}, {"v", Vec(r.velocity_W)}};
 }
@@ -253,6 +294,74 @@ Status DecodeInto(const json& j, bool skip_frame_bytes, ReplayLog* log) {
     h.value_resolution_m = f.Number("value_resolution_m");
     if (const json* m = f.Get("metadata", false); m != nullptr) h.metadata = *m;
     return f.status();
+  }
+  if (type == "world") {
+    if (log->world) return ParseError("a second world record");
+    WorldRecord w;
+    const json* size = f.Get("size");
+    const json* ground = f.Get("ground");
+    const json* palette = f.Get("palette");
+    const json* prims = f.Get("prims");
+    AIRHUNT_RETURN_IF_ERROR(f.status());
+    const auto sz = f.Numbers(*size, "size", 2);
+    w.size_x_m = sz[0];
+    w.size_y_m = sz[1];
+    if (!ground->is_object()) return ParseError("field 'ground' must be an object");
+    Fields g(*ground);
+    w.cell_m = g.Number("cell_m");
+    const std::int64_t nx = g.Integer("nx"), ny = g.Integer("ny");
+    const json* min_xy = g.Get("min_xy");
+    const json* rle = g.Get("rle");
+    AIRHUNT_RETURN_IF_ERROR(g.status().WithContext("ground"));
+    const auto mn = g.Numbers(*min_xy, "min_xy", 2);
+    w.min_xy = Vec2d(mn[0], mn[1]);
+    AIRHUNT_RETURN_IF_ERROR(g.status().WithContext("ground"));
+    if (!(w.cell_m > 0.0) || nx < 0 || ny < 0 || nx * ny > kMaxWorldCells) {
+      return ParseError(fmt::format("ground raster {} x {} cells of {} m: needs cell_m > 0 and at most {} cells", nx, ny,
+                                    w.cell_m, kMaxWorldCells));
+    }
+    w.nx = static_cast<int>(nx);
+    w.ny = static_cast<int>(ny);
+    if (!rle->is_array() || rle->size() % 2 != 0) return ParseError("ground: field 'rle' must be pairs of integers");
+    w.ground_labels.reserve(static_cast<std::size_t>(nx * ny));
+    for (std::size_t i = 0; i < rle->size(); i += 2) {
+      const json& l = (*rle)[i];
+      const json& n = (*rle)[i + 1];
+      if (!l.is_number_unsigned() || !n.is_number_unsigned() || l.get<std::uint64_t>() > 0xFFFF ||
+          w.ground_labels.size() + n.get<std::uint64_t>() > static_cast<std::uint64_t>(nx * ny)) {
+        return ParseError(fmt::format("ground: run {} of 'rle' ({}, {}) is not a label and a count within {} cells",
+                                      i / 2, l.dump(), n.dump(), nx * ny));
+      }
+      w.ground_labels.insert(w.ground_labels.end(), n.get<std::size_t>(), l.get<std::uint16_t>());
+    }
+    if (w.ground_labels.size() != static_cast<std::size_t>(nx * ny)) {
+      return ParseError(fmt::format("ground: 'rle' covers {} cells, the raster has {}", w.ground_labels.size(), nx * ny));
+    }
+    if (!palette->is_array()) return ParseError("field 'palette' must be an array");
+    for (const json& e : *palette) {
+      if (!e.is_array() || e.size() != 2 || !e[0].is_number_unsigned() || !e[1].is_number_unsigned()) {
+        return ParseError("palette: entries must be [label, rgb], got " + Fields::Snippet(e));
+      }
+      w.palette.emplace_back(e[0].get<std::uint16_t>(), UnpackRgb(e[1].get<std::uint32_t>()));
+    }
+    if (!prims->is_array()) return ParseError("field 'prims' must be an array");
+    for (std::size_t i = 0; i < prims->size(); ++i) {
+      const auto a = f.Numbers((*prims)[i], "prims", 12);
+      AIRHUNT_RETURN_IF_ERROR(f.status().WithContext(fmt::format("primitive {}", i)));
+      if (a[0] != 0 && a[0] != 1 && a[0] != 2) return ParseError(fmt::format("primitive {}: kind {} is not 0, 1 or 2", i, a[0]));
+      WorldPrimitive p;
+      p.kind = static_cast<WorldPrimitive::Kind>(static_cast<int>(a[0]));
+      p.base_W = Vec3d(a[1], a[2], a[3]);
+      p.size_m = Vec3d(a[4], a[5], a[6]);
+      p.yaw_rad = a[7];
+      p.rgb = UnpackRgb(static_cast<std::uint32_t>(a[8]));
+      p.top_rgb = UnpackRgb(static_cast<std::uint32_t>(a[9]));
+      p.label = static_cast<std::uint16_t>(a[10]);
+      p.instance_id = static_cast<std::uint32_t>(a[11]);
+      w.primitives.push_back(p);
+    }
+    log->world = std::move(w);
+    return Status::Ok();
   }
   if (type == "pose") {
     PoseSample r;

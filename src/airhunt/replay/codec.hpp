@@ -13,6 +13,7 @@
 namespace airhunt::replay::internal {
 
 nlohmann::json Encode(const ReplayHeader& r);
+nlohmann::json Encode(const WorldRecord& r);
 nlohmann::json Encode(const PoseSample& r);
 nlohmann::json Encode(const TourRecord& r);
 nlohmann::json Encode(const ClusterRecord& r);

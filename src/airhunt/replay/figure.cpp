@@ -55,6 +55,53 @@ void Disc(RgbImage* img, const Vec2d& centre, double radius, const Rgb& c, bool 
   }
 }
 
+// The replay's own world (format 2) from above: ground classes, then structures from the lowest
+// top to the highest so that a taller roof covers what it overhangs.
+void DrawWorldRecord(const WorldRecord& w, const FigureFrame& fr, RgbImage* img) {
+  for (int y = 0; y < fr.height; ++y) {
+    const double wy = fr.min_xy.y() + (fr.height - y - 0.5) * fr.metres_per_pixel;
+    const int j = static_cast<int>(std::floor((wy - w.min_xy.y()) / w.cell_m));
+    for (int x = 0; x < fr.width; ++x) {
+      const double wx = fr.min_xy.x() + (x + 0.5) * fr.metres_per_pixel;
+      const int i = static_cast<int>(std::floor((wx - w.min_xy.x()) / w.cell_m));
+      if (i < 0 || j < 0 || i >= w.nx || j >= w.ny) continue;
+      img->Set(x, y, w.GroundColour(w.ground_labels[static_cast<std::size_t>(j) * w.nx + i]));
+    }
+  }
+  std::vector<const WorldPrimitive*> order;
+  for (const WorldPrimitive& p : w.primitives) order.push_back(&p);
+  std::stable_sort(order.begin(), order.end(), [](const WorldPrimitive* a, const WorldPrimitive* b) {
+    return a->base_W.z() + a->size_m.z() < b->base_W.z() + b->size_m.z();
+  });
+  for (const WorldPrimitive* p : order) {
+    const double c = std::cos(p->yaw_rad), s = std::sin(p->yaw_rad);
+    const bool tree = p->kind == WorldPrimitive::Kind::kTree;
+    const double hl = 0.5 * p->size_m.x(), hw = 0.5 * p->size_m.y();
+    const double reach = std::hypot(hl, hw);
+    const Vec2d a = fr.PixelOf(p->base_W - Vec3d(reach, -reach, 0.0));
+    const Vec2d b = fr.PixelOf(p->base_W + Vec3d(reach, -reach, 0.0));
+    const int x0 = std::max(0, static_cast<int>(std::floor(a.x()))), x1 = std::min(fr.width - 1, static_cast<int>(std::ceil(b.x())));
+    const int y0 = std::max(0, static_cast<int>(std::floor(a.y()))), y1 = std::min(fr.height - 1, static_cast<int>(std::ceil(b.y())));
+    // Structures smaller than a pixel still show as one pixel (lamp posts at 1 m/px).
+    bool drawn = false;
+    for (int y = y0; y <= y1; ++y) {
+      const double dy = fr.min_xy.y() + (fr.height - y - 0.5) * fr.metres_per_pixel - p->base_W.y();
+      for (int x = x0; x <= x1; ++x) {
+        const double dx = fr.min_xy.x() + (x + 0.5) * fr.metres_per_pixel - p->base_W.x();
+        const bool inside = tree ? dx * dx + dy * dy <= hl * hl
+                                 : std::abs(c * dx + s * dy) <= hl && std::abs(-s * dx + c * dy) <= hw;
+        if (!inside) continue;
+        img->Set(x, y, p->top_rgb);
+        drawn = true;
+      }
+    }
+    if (!drawn) {
+      const Vec2d q = fr.PixelOf(p->base_W);
+      img->Set(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())), p->top_rgb);
+    }
+  }
+}
+
 }  // namespace
 
 std::string FigureOptions::Validate() const {
@@ -102,6 +149,9 @@ Result<FigureFrame> FigureFrameFor(const ReplayLog& log, const FigureOptions& op
   if (scene != nullptr) {
     lo = Vec2d(-0.5 * scene->size_x_m, -0.5 * scene->size_y_m);
     hi = -lo;
+  } else if (log.world && options.draw_world) {
+    lo = log.world->min_xy;
+    hi = lo + Vec2d(log.world->size_x_m, log.world->size_y_m);
   } else {
     lo = Vec2d::Constant(std::numeric_limits<double>::infinity());
     hi = -lo;
@@ -147,6 +197,7 @@ Result<RgbImage> RenderTopDownFigure(const ReplayLog& log, const FigureOptions& 
     img.width = fr.width;
     img.height = fr.height;
     img.pixels.assign(static_cast<std::size_t>(fr.width) * fr.height * 3, 40);
+    if (scene == nullptr && log.world && options.draw_world) DrawWorldRecord(*log.world, fr, &img);
   }
   const double t_end = options.at_time_s < 0.0 ? std::numeric_limits<double>::infinity() : options.at_time_s;
 
@@ -201,7 +252,8 @@ Result<RgbImage> RenderTopDownFigure(const ReplayLog& log, const FigureOptions& 
 
 Status WriteTopDownFigure(const ReplayLog& log, const FigureOptions& options, const std::string& png_path) {
   std::optional<world::Scene> scene;
-  if (options.draw_world && !log.header.world_family.empty()) {
+  // A format-2 replay carries its world; only older ones need the generator.
+  if (options.draw_world && !log.world && !log.header.world_family.empty()) {
     world::GeneratorOptions g;
     g.family = log.header.world_family;
     g.seed = log.header.world_seed;

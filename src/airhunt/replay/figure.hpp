@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// Paper-style top-down figure of an episode: the world's top-down render (regenerated from the
-/// header's family and seed), the value map seen from above, the flown trajectory, the start and
-/// the target.
+/// Paper-style top-down figure of an episode: the world from above (the replay's `world` record,
+/// or for a format-1 replay the world regenerated from the header's family and seed), the value
+/// map seen from above, the last tour, the flown trajectory, the start and the target.
 
 #include <string>
 
@@ -39,8 +39,8 @@ inline constexpr world::Rgb kTourColour{255, 255, 255};      ///< white (last pl
 /// Value-map colour ramp (value 0 -> dark blue, 1 -> yellow).
 [[nodiscard]] world::Rgb ValueColour(double value);
 
-/// Renders the figure. `scene` is the regenerated world (nullptr: no world underneath, area from
-/// the records). Errors: invalid options, an image above max_side_px (kInvalidArgument).
+/// Renders the figure. `scene` is the regenerated world; nullptr: the log's world record when it
+/// has one (and options.draw_world), else no world underneath and the area from the records. Errors: invalid options, an image above max_side_px (kInvalidArgument).
 [[nodiscard]] Result<world::RgbImage> RenderTopDownFigure(const ReplayLog& log, const FigureOptions& options,
                                                           const world::Scene* scene);
 
@@ -58,7 +58,8 @@ struct FigureFrame {
 [[nodiscard]] Result<FigureFrame> FigureFrameFor(const ReplayLog& log, const FigureOptions& options,
                                                  const world::Scene* scene);
 
-/// Regenerates the world when the header names a family and options.draw_world, renders and
+/// Regenerates the world when options.draw_world and the log has no world record but its header
+/// names a family, renders and
 /// writes a PNG. Errors: as above, generator errors, kIoError when the PNG cannot be written.
 Status WriteTopDownFigure(const ReplayLog& log, const FigureOptions& options, const std::string& png_path);
 

@@ -18,6 +18,13 @@ VlmQueryRecord FromQueryLog(const reasoning::QueryLogRecord& record) {
   return r;
 }
 
+std::array<std::uint8_t, 3> WorldRecord::GroundColour(std::uint16_t label) const {
+  for (const auto& [l, rgb] : palette) {
+    if (l == label) return rgb;
+  }
+  return {90, 90, 90};
+}
+
 std::optional<PoseSample> ReplayLog::PoseAt(double t_s) const {
   if (poses.empty()) return std::nullopt;
   auto it = std::upper_bound(poses.begin(), poses.end(), t_s, [](double t, const PoseSample& p) { return t < p.t_s; });

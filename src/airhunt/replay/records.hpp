@@ -21,7 +21,9 @@ struct QueryLogRecord;
 namespace airhunt::replay {
 
 /// Version of the on-disk format; a reader refuses files with a newer major version.
-inline constexpr int kFormatVersion = 1;
+/// 2: adds the `world` record (the world's geometry inside the file; version-1 readers reject
+/// it as an unknown type). Files of version 1 are still read.
+inline constexpr int kFormatVersion = 2;
 
 /// First record of every file: what episode this is and how to regenerate its world.
 struct ReplayHeader {
@@ -39,6 +41,43 @@ struct ReplayHeader {
   std::string config_hash;              ///< HashOptions of the effective config (hex)
   double value_resolution_m = 0.4;      ///< voxel edge of the value snapshots
   nlohmann::json metadata = nlohmann::json::object();  ///< free-form extras (run seed, suite, ...)
+};
+
+/// One solid of the world as the viewer and the figures draw it.
+struct WorldPrimitive {
+  enum class Kind {
+    kBox,     ///< building, fence, lamp post, ...: a yawed box standing at base_W
+    kTree,    ///< a tree: trunk and crown, radius 0.5 * size_m.x(), height size_m.z()
+    kObject,  ///< a target-category object (catalogue): a yawed box
+  };
+  Kind kind = Kind::kBox;
+  Vec3d base_W = Vec3d::Zero();   ///< centre of the bottom face
+  Vec3d size_m = Vec3d::Zero();   ///< length (along yaw), width, height
+  double yaw_rad = 0.0;
+  std::array<std::uint8_t, 3> rgb{0, 0, 0};      ///< side colour
+  std::array<std::uint8_t, 3> top_rgb{0, 0, 0};  ///< top colour (a building's roof)
+  std::uint16_t label = 0;        ///< world::Label (semantic class or object category)
+  std::uint32_t instance_id = 0;  ///< scene instance id
+
+  friend bool operator==(const WorldPrimitive&, const WorldPrimitive&) = default;
+};
+
+/// The world's geometry, recorded so that a replay needs no world generator: the ground's
+/// semantic classes as a raster (the ground is the plane z = 0) and every structure as a
+/// primitive.
+struct WorldRecord {
+  double size_x_m = 0.0;
+  double size_y_m = 0.0;
+  double cell_m = 1.0;            ///< ground raster cell edge
+  int nx = 0;                     ///< cells along +x
+  int ny = 0;                     ///< cells along +y
+  Vec2d min_xy = Vec2d::Zero();   ///< corner of cell (0, 0)
+  std::vector<std::uint16_t> ground_labels;  ///< ny rows of nx (row 0 at min y); 0 = unknown
+  /// Colour of each ground label that occurs (label, rgb).
+  std::vector<std::pair<std::uint16_t, std::array<std::uint8_t, 3>>> palette;
+  std::vector<WorldPrimitive> primitives;
+
+  [[nodiscard]] std::array<std::uint8_t, 3> GroundColour(std::uint16_t label) const;
 };
 
 /// One sample of the drone's state (the writer's caller decimates, e.g. to 10 Hz).
@@ -155,6 +194,7 @@ struct EpisodeEnd {
 /// Everything read from one replay file, each kind in file order.
 struct ReplayLog {
   ReplayHeader header;
+  std::optional<WorldRecord> world;  ///< from the `world` record (format 2), when the file has one
   std::vector<PoseSample> poses;
   std::vector<TourRecord> tours;
   std::vector<ClusterRecord> clusters;

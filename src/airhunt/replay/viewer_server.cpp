@@ -46,8 +46,11 @@ Result<std::unique_ptr<ViewerServer>> ViewerServer::Create(const std::string& re
                 {"complete", log.complete},
                 {"truncation", log.truncation},
                 {"records", log.record_count},
-                {"world", !log.header.world_family.empty()}};
-  if (!log.header.world_family.empty()) {
+                {"world", !log.world && !log.header.world_family.empty()},
+                {"world_in_replay", log.world.has_value()}};
+  // A format-2 replay carries its world (the page draws the `world` record); older ones name a
+  // generated world, regenerated here.
+  if (!log.world && !log.header.world_family.empty()) {
     world::GeneratorOptions g;
     g.family = log.header.world_family;
     g.seed = log.header.world_seed;

@@ -67,6 +67,7 @@ Result<ReplayWriter> ReplayWriter::Open(const std::string& path, const ReplayHea
   return ReplayWriter(std::move(impl));
 }
 
+Status ReplayWriter::Write(const WorldRecord& r) { return impl_->WriteLine(internal::Encode(r), 0.0); }
 Status ReplayWriter::Write(const PoseSample& r) { return impl_->WriteLine(internal::Encode(r), r.t_s); }
 Status ReplayWriter::Write(const TourRecord& r) { return impl_->WriteLine(internal::Encode(r), r.t_s); }
 Status ReplayWriter::Write(const ClusterRecord& r) { return impl_->WriteLine(internal::Encode(r), r.t_s); }

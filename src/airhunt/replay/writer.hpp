@@ -30,6 +30,8 @@ class ReplayWriter {
 
   /// Append one record. Errors: kIoError (disk full, closed writer); kInvalidArgument for a
   /// record with a non-finite number or an empty frame.
+  /// The world's geometry (at most once, right after the header).
+  Status Write(const WorldRecord& r);
   Status Write(const PoseSample& r);
   Status Write(const TourRecord& r);
   Status Write(const ClusterRecord& r);

@@ -1,0 +1,111 @@
+#pragma once
+/// @file
+/// Typed observer of a running episode: the runner calls it in simulated-time order with what
+/// happened (poses, tours, frontier clusters, value-map changes, detections, the object map, VLM
+/// queries, state transitions, keyframe images, the end). The replay recorder
+/// (replay::EpisodeRecorder) implements it; the mission never depends on the replay module, so
+/// every argument is a plain value or a type of a module the mission already uses.
+///
+/// Every callback has an empty default, so an observer overrides only what it needs. The
+/// callbacks run on the executor's thread (the planning/simulation thread) and must be quick:
+/// heavy work (JPEG encoding, value-map snapshots) is the observer's to decimate.
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "airhunt/core/geometry.hpp"
+#include "airhunt/map/value_map.hpp"
+#include "airhunt/mission/state_machine.hpp"
+#include "airhunt/perception/camera_frame.hpp"
+#include "airhunt/perception/detection.hpp"
+#include "airhunt/perception/object_map.hpp"
+#include "airhunt/planning/frontier_clusters.hpp"
+#include "airhunt/reasoning/dispatcher.hpp"
+#include "airhunt/sim/camera.hpp"
+#include "airhunt/world/scene.hpp"
+
+namespace airhunt::mission {
+
+struct EpisodeResult;
+
+/// What the episode is, known once the target, instruction and start pose are chosen.
+struct EpisodeStartInfo {
+  std::string family;             ///< world family
+  std::uint64_t world_seed = 0;
+  double world_size_m = 0.0;      ///< generator size_m (0 = the family default)
+  std::string instruction;
+  std::string method;             ///< MethodName()
+  std::uint64_t run_seed = 0;
+  std::uint32_t target_id = 0;    ///< scene instance id of the target
+  std::string target_description;
+  Aabb target_box;                ///< ground-truth bounds of the target
+  PoseYaw start_W;
+  double value_resolution_m = 0.0;  ///< voxel edge of the value map
+  std::string config_hash;          ///< HashOptions(MissionConfig) as hex
+  /// The episode's world (valid during the call only): an observer may record its geometry.
+  const world::Scene* scene = nullptr;
+};
+
+/// A global tour as the planner ordered it.
+struct TourInfo {
+  double t_s = 0.0;
+  std::vector<PoseYaw> waypoints;         ///< the drone's pose first, then the route's viewpoints
+  std::vector<std::int64_t> cluster_ids;  ///< cluster of each waypoint after the first (-1 unknown)
+  double cost_s = 0.0;                    ///< the planner's tour cost
+  std::string strategy;                   ///< TourStrategyName()
+};
+
+class EpisodeObserver {
+ public:
+  virtual ~EpisodeObserver() = default;
+
+  /// Once, before the first simulated step.
+  virtual void OnStart(const EpisodeStartInfo& /*info*/) {}
+  /// Every physics step (100 Hz): decimation is the observer's job.
+  virtual void OnPose(double /*t_s*/, const PoseYaw& /*pose_W*/, const Vec3d& /*velocity_W*/) {}
+  /// When the planner picked a new goal (a changed tour).
+  virtual void OnTour(const TourInfo& /*tour*/) {}
+  /// After every planner update: the complete set of frontier clusters.
+  virtual void OnClusters(double /*t_s*/, std::span<const planning::FrontierCluster> /*clusters*/) {}
+  /// After VLM answers changed the value map.
+  virtual void OnValueMap(double /*t_s*/, const map::ValueMap& /*values*/) {}
+  /// Every detector call with its output (possibly empty) on `frame`.
+  virtual void OnDetections(const perception::CameraFrame& /*frame*/,
+                            std::span<const perception::Detection> /*detections*/) {}
+  /// After each camera tick: the object map and the verified object (object-map id), if any.
+  virtual void OnObjects(double /*t_s*/, const perception::ObjectMap& /*objects*/,
+                         std::optional<std::int64_t> /*verified_object_id*/) {}
+  /// Each delivered VLM answer, as the dispatcher logged it (send and receive times inside).
+  virtual void OnVlmQuery(const reasoning::QueryLogRecord& /*record*/) {}
+  /// A state-machine transition.
+  virtual void OnTransition(double /*t_s*/, std::string_view /*from*/, std::string_view /*to*/,
+                            std::string_view /*reason*/) {}
+  /// A camera image at which a VLM query (Task 1 or Task 2 keyframe batch) was sent.
+  virtual void OnKeyframe(double /*t_s*/, const sim::CameraImage& /*image*/, std::string_view /*note*/) {}
+  /// Once, with the finished result (metrics, failure reason).
+  virtual void OnEnd(const EpisodeResult& /*result*/) {}
+};
+
+/// Why the state machine took `step` from `from` ("initial rotation done", "target verified",
+/// or the ending's name): the reason of an OnTransition call.
+[[nodiscard]] std::string TransitionReason(Phase from, const PhaseStep& step);
+
+/// A detector that forwards to `inner` and shows every call to `observer` (nullptr: forwards only).
+class ObservedDetector final : public perception::Detector {
+ public:
+  ObservedDetector(perception::Detector* inner, EpisodeObserver* observer) : inner_(inner), observer_(observer) {}
+  Result<std::vector<perception::Detection>> Detect(const perception::CameraFrame& frame,
+                                                    std::span<const std::string> categories) override;
+
+ private:
+  perception::Detector* inner_;
+  EpisodeObserver* observer_;
+};
+
+}  // namespace airhunt::mission

@@ -1,0 +1,259 @@
+#include "airhunt/replay/episode_recorder.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "airhunt/mission/episode_runner.hpp"
+
+namespace airhunt::replay {
+
+std::string RecorderOptions::Validate() const {
+  if (!(pose_rate_hz > 0.0 && pose_rate_hz <= 1000.0)) return fmt::format("pose_rate_hz = {} must be in (0, 1000]", pose_rate_hz);
+  if (!(full_values_period_s > 0.0)) return fmt::format("full_values_period_s = {} must be > 0", full_values_period_s);
+  if (!(clusters_period_s >= 0.0)) return fmt::format("clusters_period_s = {} must be >= 0", clusters_period_s);
+  if (!(detection_period_s >= 0.0)) return fmt::format("detection_period_s = {} must be >= 0", detection_period_s);
+  if (!(object_period_s >= 0.0)) return fmt::format("object_period_s = {} must be >= 0", object_period_s);
+  if (max_frames < 0) return fmt::format("max_frames = {} must be >= 0", max_frames);
+  if (!(min_frame_interval_s >= 0.0)) return fmt::format("min_frame_interval_s = {} must be >= 0", min_frame_interval_s);
+  if (std::string w = world.Validate(); !w.empty()) return "world." + w;
+  if (std::string w = frame.Validate(); !w.empty()) return "frame." + w;
+  return "";
+}
+
+void VisitFields(FieldVisitor& v, RecorderOptions& o) {
+  v.Field("pose_rate_hz", &o.pose_rate_hz, "pose samples per second in the replay");
+  v.Field("full_values_period_s", &o.full_values_period_s, "a complete value-map snapshot at least this often [s]");
+  v.Field("clusters_period_s", &o.clusters_period_s, "frontier cluster sets at most this often [s]");
+  v.Field("detection_period_s", &o.detection_period_s, "per camera, detections at most this often [s]");
+  v.Field("object_period_s", &o.object_period_s, "per object, a record at most this often unless its status changes [s]");
+  v.Field("max_frames", &o.max_frames, "keyframe images kept");
+  v.Field("min_frame_interval_s", &o.min_frame_interval_s, "at least this long between kept keyframe images [s]");
+  v.Field("record_world", &o.record_world, "write the world's geometry (ground raster and primitives)");
+  v.Section("world", &o.world, "the world record");
+  v.Section("frame", &o.frame, "keyframe image encoding");
+}
+
+EpisodeRecorder::EpisodeRecorder(std::string path, const RecorderOptions& options, nlohmann::json metadata)
+    : path_(std::move(path)), options_(options), metadata_(std::move(metadata)) {
+  if (const std::string why = options.Validate(); !why.empty()) throw std::invalid_argument("RecorderOptions: " + why);
+  if (!metadata_.is_object()) throw std::invalid_argument("EpisodeRecorder: metadata must be a JSON object");
+}
+
+EpisodeRecorder::~EpisodeRecorder() = default;
+
+std::size_t EpisodeRecorder::records_written() const {
+  return writer_ ? writer_->records_written() : records_at_failure_;
+}
+
+void EpisodeRecorder::Fail(Status s) {
+  if (!status_.ok()) return;
+  status_ = s.WithContext("replay recording stopped");
+  if (writer_) records_at_failure_ = writer_->records_written();
+  writer_.reset();  // closes the file without an end record: it reads as truncated
+}
+
+template <class R>
+void EpisodeRecorder::Put(const R& record) {
+  if (!writer_) return;
+  if (Status s = writer_->Write(record); !s.ok()) Fail(std::move(s));
+}
+
+void EpisodeRecorder::OnStart(const mission::EpisodeStartInfo& info) {
+  if (writer_ || !status_.ok()) return;
+  ReplayHeader h;
+  h.world_family = info.family;
+  h.world_seed = info.world_seed;
+  h.world_size_m = info.world_size_m;
+  h.instruction = info.instruction;
+  h.method = info.method;
+  h.target_instance_id = info.target_id;
+  h.target_description = info.target_description;
+  h.target_box = info.target_box;
+  h.start_pose = info.start_W;
+  h.config_hash = info.config_hash;
+  h.value_resolution_m = info.value_resolution_m;
+  h.metadata = metadata_;
+  h.metadata["run_seed"] = info.run_seed;
+  Result<ReplayWriter> w = ReplayWriter::Open(path_, h);
+  if (!w.ok()) {
+    Fail(w.status());
+    return;
+  }
+  writer_.emplace(std::move(w).value());
+  if (options_.record_world && info.scene != nullptr) {
+    Result<WorldRecord> world = MakeWorldRecord(*info.scene, options_.world);
+    if (!world.ok()) {
+      Fail(world.status());
+      return;
+    }
+    Put(*world);
+  }
+}
+
+void EpisodeRecorder::OnPose(double t_s, const PoseYaw& pose_W, const Vec3d& velocity_W) {
+  last_pose_ = PoseSample{t_s, pose_W, velocity_W};
+  last_pose_written_ = false;
+  // Half a physics step of slack: 100 Hz times do not land exactly on 0.1 s.
+  if (t_s + 1e-6 < next_pose_s_) return;
+  next_pose_s_ = t_s + 1.0 / options_.pose_rate_hz - 1e-3;
+  Put(*last_pose_);
+  last_pose_written_ = true;
+}
+
+void EpisodeRecorder::OnTour(const mission::TourInfo& tour) {
+  FlushClusters();
+  TourRecord r;
+  r.t_s = tour.t_s;
+  r.waypoints = tour.waypoints;
+  for (const std::int64_t id : tour.cluster_ids) r.cluster_ids.push_back(static_cast<int>(id));
+  r.cost_s = tour.cost_s;
+  r.strategy = tour.strategy;
+  Put(r);
+}
+
+void EpisodeRecorder::OnClusters(double t_s, std::span<const planning::FrontierCluster> clusters) {
+  ClusterRecord r;
+  r.t_s = t_s;
+  r.clusters.reserve(clusters.size());
+  for (const planning::FrontierCluster& c : clusters) {
+    FrontierCluster out;
+    out.id = static_cast<int>(c.id);
+    out.centroid_W = c.centroid_W;
+    out.value = c.mean_value;
+    out.voxel_count = static_cast<int>(c.cells.size());
+    if (!c.viewpoints.empty()) out.viewpoint = c.viewpoints.front().pose_W;
+    r.clusters.push_back(std::move(out));
+  }
+  pending_clusters_ = std::move(r);
+  if (t_s - last_clusters_s_ >= options_.clusters_period_s) FlushClusters();
+}
+
+void EpisodeRecorder::FlushClusters() {
+  if (!pending_clusters_) return;
+  last_clusters_s_ = pending_clusters_->t_s;
+  Put(*pending_clusters_);
+  pending_clusters_.reset();
+}
+
+void EpisodeRecorder::OnValueMap(double t_s, const map::ValueMap& values) {
+  if (!writer_) return;
+  if (!values_ || t_s - last_full_values_s_ >= options_.full_values_period_s) {
+    values_ = std::make_unique<ValueDeltaTracker>();  // a fresh tracker makes a full snapshot
+    last_full_values_s_ = t_s;
+  }
+  ValueSnapshot snap = values_->Take(values, t_s);
+  if (snap.full || !snap.voxels.empty()) Put(snap);
+}
+
+void EpisodeRecorder::OnDetections(const perception::CameraFrame& frame,
+                                   std::span<const perception::Detection> detections) {
+  if (!writer_ || detections.empty()) return;
+  auto [it, inserted] = last_detection_s_.try_emplace(frame.camera, -1e300);
+  if (frame.t_s - it->second < options_.detection_period_s) return;
+  it->second = frame.t_s;
+  for (const perception::Detection& d : detections) {
+    DetectionRecord r;
+    r.t_s = frame.t_s;
+    r.camera = d.camera.empty() ? frame.camera : d.camera;
+    r.category = d.category;
+    r.score = d.score;
+    r.box_px = {static_cast<int>(std::lround(d.box.x_min)), static_cast<int>(std::lround(d.box.y_min)),
+                static_cast<int>(std::lround(d.box.x_max)), static_cast<int>(std::lround(d.box.y_max))};
+    r.instance_id = d.sim_instance_id;
+    // Centre: the depth at the mask's middle pixel (the mask is sorted, so this is a pixel of
+    // its middle row), else the box centre's.
+    std::optional<Vec3d> p;
+    if (!d.mask.empty() && frame.width() > 0) {
+      const std::uint32_t m = d.mask[d.mask.size() / 2];
+      p = frame.Unproject(static_cast<int>(m % static_cast<std::uint32_t>(frame.width())),
+                          static_cast<int>(m / static_cast<std::uint32_t>(frame.width())));
+    }
+    if (!p) {
+      p = frame.Unproject(static_cast<int>(0.5 * (d.box.x_min + d.box.x_max)),
+                          static_cast<int>(0.5 * (d.box.y_min + d.box.y_max)));
+    }
+    if (!p) continue;  // no depth: nowhere to draw it
+    r.p_W = *p;
+    Put(r);
+  }
+}
+
+void EpisodeRecorder::OnObjects(double t_s, const perception::ObjectMap& objects, std::optional<std::int64_t> verified) {
+  if (!writer_) return;
+  for (const perception::MapObject& o : objects.objects()) {
+    const std::string status = verified && *verified == o.id ? "verified"
+                               : rejected_.count(o.id) != 0  ? "rejected"
+                                                             : "candidate";
+    auto [it, inserted] = objects_.try_emplace(o.id);
+    ObjectState& s = it->second;
+    const bool status_changed = s.status != status;
+    const bool grew = s.observations != o.observations && t_s - s.t_s >= options_.object_period_s;
+    if (!inserted && !status_changed && !grew) continue;
+    s = ObjectState{o.observations, status, t_s};
+    ObjectRecord r;
+    r.t_s = t_s;
+    r.object_id = static_cast<int>(o.id);
+    r.category = o.category;
+    r.p_W = o.p_W;
+    r.confidence = o.score;
+    r.observations = o.observations;
+    r.status = status;
+    Put(r);
+  }
+}
+
+void EpisodeRecorder::OnVlmQuery(const reasoning::QueryLogRecord& record) {
+  // A Task-2 answer rejects the candidates it did not pick (object-map ids in the summary).
+  if (record.answer.task == reasoning::VlmTask::kTask2 && record.answer.ok()) {
+    const reasoning::Task2Answer* a = record.answer.task2();
+    const nlohmann::json& candidates = record.request_summary.value("candidates", nlohmann::json::array());
+    for (const nlohmann::json& per_frame : candidates) {
+      for (const nlohmann::json& c : per_frame) {
+        if (!c.contains("id") || !c["id"].is_number_integer()) continue;
+        const std::int64_t id = c["id"].get<std::int64_t>();
+        if (a == nullptr || !a->found || a->object_id != id) rejected_.insert(id);
+      }
+    }
+  }
+  Put(FromQueryLog(record));
+}
+
+void EpisodeRecorder::OnTransition(double t_s, std::string_view from, std::string_view to, std::string_view reason) {
+  Put(StateTransition{t_s, std::string(from), std::string(to), std::string(reason)});
+}
+
+void EpisodeRecorder::OnKeyframe(double t_s, const sim::CameraImage& image, std::string_view note) {
+  if (!writer_ || frames_ >= options_.max_frames || t_s - last_frame_s_ < options_.min_frame_interval_s) return;
+  Result<FrameRecord> r = MakeFrameRecord(image, options_.frame, std::string(note));
+  if (!r.ok()) {
+    Fail(r.status().WithContext("keyframe image"));
+    return;
+  }
+  r->t_s = t_s;
+  ++frames_;
+  last_frame_s_ = t_s;
+  Put(*r);
+}
+
+void EpisodeRecorder::OnEnd(const mission::EpisodeResult& result) {
+  if (!writer_) return;
+  FlushClusters();
+  if (last_pose_ && !last_pose_written_) Put(*last_pose_);
+  EpisodeEnd end;
+  end.t_s = result.sim_time_s;
+  end.outcome = mission::FailureReasonName(result.failure);
+  end.metrics = mission::ToJson(result);
+  end.metrics.erase("trajectory");  // the pose records hold it
+  if (!writer_) return;
+  if (Status s = writer_->Close(end); !s.ok()) {
+    Fail(std::move(s));
+    return;
+  }
+  finished_ = true;
+  records_at_failure_ = writer_->records_written();
+}
+
+}  // namespace airhunt::replay

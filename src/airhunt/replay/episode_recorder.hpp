@@ -1,0 +1,111 @@
+#pragma once
+/// @file
+/// Records a running episode into a replay file (README.md in this folder): a
+/// mission::EpisodeObserver that decimates what the runner reports and writes it with
+/// ReplayWriter. Pass it as RunHooks::observer.
+///
+/// A write error (disk full, a removed directory) stops the recording: status() keeps the
+/// first error, the records written before it stay readable (the file reads as truncated), and
+/// the episode itself goes on undisturbed.
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "airhunt/core/options.hpp"
+#include "airhunt/core/status.hpp"
+#include "airhunt/mission/episode_observer.hpp"
+#include "airhunt/replay/frame.hpp"
+#include "airhunt/replay/value_delta.hpp"
+#include "airhunt/replay/world_record.hpp"
+#include "airhunt/replay/writer.hpp"
+
+namespace airhunt::replay {
+
+/// What is kept and how often. The rates are ours (the paper has no replay): they keep a 300 s
+/// episode at a few MB while the viewer still shows smooth motion.
+struct RecorderOptions {
+  double pose_rate_hz = 10.0;           ///< pose samples per second (the runner reports 100 Hz)
+  /// A complete value snapshot at least this often (the others are deltas): bounds how far a
+  /// reader must go back, and repairs a reader that skipped a record.
+  double full_values_period_s = 60.0;
+  double clusters_period_s = 1.0;       ///< frontier cluster sets at most this often (and with every tour)
+  double detection_period_s = 1.0;      ///< per camera: detections of one frame at most this often
+  double object_period_s = 1.0;         ///< per object: a record at most this often, unless its status changes
+  int max_frames = 30;                  ///< keyframe images kept (the first ones, spaced as below)
+  double min_frame_interval_s = 5.0;    ///< between kept keyframe images
+  bool record_world = true;             ///< the `world` record (the world's geometry)
+  WorldRecordOptions world;
+  FrameOptions frame;
+  [[nodiscard]] std::string Validate() const;
+};
+void VisitFields(FieldVisitor& v, RecorderOptions& o);
+
+class EpisodeRecorder final : public mission::EpisodeObserver {
+ public:
+  /// The file is created at OnStart. `metadata` goes into the header (suite, run id, ...).
+  /// Throws std::invalid_argument when options.Validate() fails.
+  EpisodeRecorder(std::string path, const RecorderOptions& options = {},
+                  nlohmann::json metadata = nlohmann::json::object());
+  ~EpisodeRecorder() override;
+  EpisodeRecorder(const EpisodeRecorder&) = delete;
+  EpisodeRecorder& operator=(const EpisodeRecorder&) = delete;
+
+  void OnStart(const mission::EpisodeStartInfo& info) override;
+  void OnPose(double t_s, const PoseYaw& pose_W, const Vec3d& velocity_W) override;
+  void OnTour(const mission::TourInfo& tour) override;
+  void OnClusters(double t_s, std::span<const planning::FrontierCluster> clusters) override;
+  void OnValueMap(double t_s, const map::ValueMap& values) override;
+  void OnDetections(const perception::CameraFrame& frame, std::span<const perception::Detection> detections) override;
+  void OnObjects(double t_s, const perception::ObjectMap& objects, std::optional<std::int64_t> verified) override;
+  void OnVlmQuery(const reasoning::QueryLogRecord& record) override;
+  void OnTransition(double t_s, std::string_view from, std::string_view to, std::string_view reason) override;
+  void OnKeyframe(double t_s, const sim::CameraImage& image, std::string_view note) override;
+  void OnEnd(const mission::EpisodeResult& result) override;
+
+  /// Ok, or the first error (recording stopped there).
+  [[nodiscard]] const Status& status() const { return status_; }
+  /// True once the end record was written.
+  [[nodiscard]] bool finished() const { return finished_; }
+  [[nodiscard]] std::size_t records_written() const;
+  [[nodiscard]] const std::string& path() const { return path_; }
+
+ private:
+  void Fail(Status s);
+  template <class R>
+  void Put(const R& record);
+  void FlushClusters();
+
+  std::string path_;
+  RecorderOptions options_;
+  nlohmann::json metadata_;
+  std::optional<ReplayWriter> writer_;
+  Status status_;
+  bool finished_ = false;
+  std::size_t records_at_failure_ = 0;
+
+  double next_pose_s_ = 0.0;
+  std::optional<PoseSample> last_pose_;
+  bool last_pose_written_ = false;
+  std::unique_ptr<ValueDeltaTracker> values_;
+  double last_full_values_s_ = -1e300;
+  std::optional<ClusterRecord> pending_clusters_;
+  double last_clusters_s_ = -1e300;
+  std::map<std::string, double> last_detection_s_;  // per camera
+  struct ObjectState {
+    int observations = 0;
+    std::string status;
+    double t_s = -1e300;
+  };
+  std::map<std::int64_t, ObjectState> objects_;
+  std::set<std::int64_t> rejected_;
+  int frames_ = 0;
+  double last_frame_s_ = -1e300;
+};
+
+}  // namespace airhunt::replay
