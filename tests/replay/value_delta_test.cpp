@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
+#include <stdexcept>
+#include <tuple>
 
 #include "airhunt/map/occupancy_map.hpp"
 #include "airhunt/replay/records.hpp"
@@ -93,6 +96,51 @@ TEST(ValueDeltaTracker, AppliedDeltasReproduceTheMap) {
     const map::ValueVoxel truth = vm.At(map::VoxelKey{v.x, v.y, v.z});
     EXPECT_EQ(v.value_q, Quantise01(truth.value));
   }
+}
+
+TEST(ValueDeltaOptions, ValidateQuotesBadValues) {
+  ValueDeltaOptions o;
+  EXPECT_EQ(o.Validate(), "");
+  o.stride = 0;
+  EXPECT_NE(o.Validate().find("stride = 0"), std::string::npos);
+  EXPECT_THROW(ValueDeltaTracker{o}, std::invalid_argument);
+  o = {};
+  o.deadband_q = 300;
+  EXPECT_NE(o.Validate().find("deadband_q = 300"), std::string::npos);
+}
+
+TEST(ValueDeltaTracker, StrideMergesVoxelsIntoCoarserOnes) {
+  const map::OccupancyMap occupancy(Res(0.5));
+  map::ValueMap vm(map::ValueMapOptions{}, 0.5);
+  ASSERT_TRUE(vm.Update(LookAlongX(Vec3d(0.25, 0.25, 0.25), 0.6, 4.0), occupancy).status.ok());
+  ValueDeltaTracker fine;
+  ValueDeltaTracker dut(ValueDeltaOptions{2, 1});
+  const ValueSnapshot f = fine.Take(vm, 1.0);
+  const ValueSnapshot c = dut.Take(vm, 1.0);
+  EXPECT_DOUBLE_EQ(c.resolution_m, 1.0);
+  ASSERT_FALSE(c.voxels.empty());
+  // Every fine voxel lands in exactly one coarse voxel, which exists; and there are fewer.
+  std::set<std::tuple<int, int, int>> coarse;
+  for (const auto& v : c.voxels) coarse.insert({v.x, v.y, v.z});
+  EXPECT_LT(coarse.size(), f.voxels.size());
+  for (const auto& v : f.voxels) {
+    const auto fl = [](int a) { return static_cast<int>(std::floor(a / 2.0)); };
+    EXPECT_EQ(coarse.count({fl(v.x), fl(v.y), fl(v.z)}), 1u) << v.x << " " << v.y << " " << v.z;
+  }
+  // One value observed everywhere: the merged value is that value.
+  for (const auto& v : c.voxels) EXPECT_EQ(v.value_q, Quantise01(0.6));
+}
+
+TEST(ValueDeltaTracker, SmallChangesWithinTheDeadBandAreNotSentAgain) {
+  const map::OccupancyMap occupancy(Res(1.0));
+  map::ValueMap vm(map::ValueMapOptions{}, 1.0);
+  ValueDeltaTracker dut(ValueDeltaOptions{1, 255});
+  ASSERT_TRUE(vm.Update(LookAlongX(Vec3d(0.5, 0.5, 0.5), 0.5, 5.0), occupancy).status.ok());
+  EXPECT_FALSE(dut.Take(vm, 1.0).voxels.empty());
+  // The same view again: value and confidence fuse to slightly different numbers, all far inside
+  // a band of 255 steps.
+  ASSERT_TRUE(vm.Update(LookAlongX(Vec3d(0.5, 0.5, 0.5), 0.52, 5.0), occupancy).status.ok());
+  EXPECT_TRUE(dut.Take(vm, 2.0).voxels.empty());
 }
 
 }  // namespace

@@ -18,6 +18,7 @@ std::string RecorderOptions::Validate() const {
   if (!(object_period_s >= 0.0)) return fmt::format("object_period_s = {} must be >= 0", object_period_s);
   if (max_frames < 0) return fmt::format("max_frames = {} must be >= 0", max_frames);
   if (!(min_frame_interval_s >= 0.0)) return fmt::format("min_frame_interval_s = {} must be >= 0", min_frame_interval_s);
+  if (std::string w = values.Validate(); !w.empty()) return "values." + w;
   if (std::string w = world.Validate(); !w.empty()) return "world." + w;
   if (std::string w = frame.Validate(); !w.empty()) return "frame." + w;
   return "";
@@ -31,6 +32,8 @@ void VisitFields(FieldVisitor& v, RecorderOptions& o) {
   v.Field("object_period_s", &o.object_period_s, "per object, a record at most this often unless its status changes [s]");
   v.Field("max_frames", &o.max_frames, "keyframe images kept");
   v.Field("min_frame_interval_s", &o.min_frame_interval_s, "at least this long between kept keyframe images [s]");
+  v.Field("value_stride", &o.values.stride, "map voxels per replay voxel edge (value snapshots)");
+  v.Field("value_deadband_q", &o.values.deadband_q, "re-send a value voxel when a channel moved this many 1/255 steps");
   v.Field("record_world", &o.record_world, "write the world's geometry (ground raster and primitives)");
   v.Section("world", &o.world, "the world record");
   v.Section("frame", &o.frame, "keyframe image encoding");
@@ -74,7 +77,7 @@ void EpisodeRecorder::OnStart(const mission::EpisodeStartInfo& info) {
   h.target_box = info.target_box;
   h.start_pose = info.start_W;
   h.config_hash = info.config_hash;
-  h.value_resolution_m = info.value_resolution_m;
+  h.value_resolution_m = info.value_resolution_m * options_.values.stride;
   h.metadata = metadata_;
   h.metadata["run_seed"] = info.run_seed;
   Result<ReplayWriter> w = ReplayWriter::Open(path_, h);
@@ -141,7 +144,7 @@ void EpisodeRecorder::FlushClusters() {
 void EpisodeRecorder::OnValueMap(double t_s, const map::ValueMap& values) {
   if (!writer_) return;
   if (!values_ || t_s - last_full_values_s_ >= options_.full_values_period_s) {
-    values_ = std::make_unique<ValueDeltaTracker>();  // a fresh tracker makes a full snapshot
+    values_ = std::make_unique<ValueDeltaTracker>(options_.values);  // a fresh tracker makes a full snapshot
     last_full_values_s_ = t_s;
   }
   ValueSnapshot snap = values_->Take(values, t_s);

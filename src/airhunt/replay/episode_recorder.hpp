@@ -34,6 +34,10 @@ struct RecorderOptions {
   /// A complete value snapshot at least this often (the others are deltas): bounds how far a
   /// reader must go back, and repairs a reader that skipped a record.
   double full_values_period_s = 60.0;
+  /// Value snapshots: 2 x 2 x 2 map voxels per replay voxel (0.8 m at the default 0.4 m map) and
+  /// a dead band of 4/255: a 200 s demo episode measured 9.0 MB at full resolution, mostly
+  /// value deltas of ~190 k voxels per Task-1 answer.
+  ValueDeltaOptions values{2, 4};
   double clusters_period_s = 1.0;       ///< frontier cluster sets at most this often (and with every tour)
   double detection_period_s = 1.0;      ///< per camera: detections of one frame at most this often
   double object_period_s = 1.0;         ///< per object: a record at most this often, unless its status changes

@@ -1,9 +1,11 @@
 #pragma once
 /// @file
-/// Turns a live value map into compact replay snapshots: quantises value and confidence to 8 bits
-/// and emits only the voxels whose quantised channels changed since the last snapshot.
+/// Turns a live value map into compact replay snapshots: optionally merges stride^3 map voxels into
+/// one replay voxel, quantises value and confidence to 8 bits and emits only the voxels whose
+/// quantised channels moved by at least a dead band since they were last sent.
 
 #include <cstdint>
+#include <string>
 #include <unordered_map>
 
 #include "airhunt/map/value_map.hpp"
@@ -15,9 +17,24 @@ namespace airhunt::replay {
 [[nodiscard]] std::uint8_t Quantise01(double x);
 [[nodiscard]] double Dequantise01(std::uint8_t q);
 
+/// How snapshots are made. Defaults reproduce the map exactly (8-bit channels).
+struct ValueDeltaOptions {
+  /// Replay voxel = stride^3 map voxels (value: confidence-weighted mean, confidence: the highest).
+  /// A Task-1 answer touches ~190 k voxels of 0.4 m (the keyframe frustum out to 20 m); stride 2
+  /// sends an eighth of them.
+  int stride = 1;
+  /// A voxel is sent again only when a quantised channel moved by at least this many steps
+  /// (1 = every change). Confidence creeps up with every overlapping keyframe; a small band keeps
+  /// those creeps out of the deltas.
+  int deadband_q = 1;
+  [[nodiscard]] std::string Validate() const;
+};
+
 class ValueDeltaTracker {
  public:
   ValueDeltaTracker() = default;
+  /// Throws std::invalid_argument when options.Validate() fails.
+  explicit ValueDeltaTracker(const ValueDeltaOptions& options);
   ValueDeltaTracker(const ValueDeltaTracker&) = delete;
   ValueDeltaTracker& operator=(const ValueDeltaTracker&) = delete;
 
@@ -27,6 +44,7 @@ class ValueDeltaTracker {
   [[nodiscard]] std::size_t tracked_voxels() const { return last_.size(); }
 
  private:
+  ValueDeltaOptions options_;
   std::unordered_map<std::uint64_t, std::uint16_t> last_;  // packed key -> value_q << 8 | confidence_q
   bool first_ = true;
 };
