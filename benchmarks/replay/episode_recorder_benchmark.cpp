@@ -4,7 +4,10 @@
 
 #include <filesystem>
 
+#include "airhunt/map/occupancy_map.hpp"
 #include "airhunt/mission/episode_runner.hpp"
+#include "airhunt/replay/codec.hpp"
+#include "airhunt/replay/value_delta.hpp"
 #include "airhunt/replay/episode_recorder.hpp"
 #include "airhunt/replay/world_record.hpp"
 #include "airhunt/world/generator.hpp"
@@ -29,6 +32,44 @@ void BM_RecorderPoses300s(benchmark::State& state) {
 }
 BENCHMARK(BM_RecorderPoses300s)->Unit(benchmark::kMillisecond)->Iterations(3);
 
+// One value snapshot as the recorder takes it after a Task-1 answer: a map of ~1 M voxels
+// (0.4 m) of which the last update (20 m frustum) touched ~190 k; stride 2, dead band 4; then
+// the record's text. The map update itself is not timed.
+void BM_ValueSnapshotAfterAnswer(benchmark::State& state) {
+  map::OccupancyOptions oo;
+  oo.resolution_m = 0.4;
+  const map::OccupancyMap occupancy(oo);
+  map::ValueMap vm(map::ValueMapOptions{}, 0.4);
+  auto observe = [&](int i) {
+    map::ValueObservation o;
+    o.X_WC = map::CameraPoseLookingAlong(Vec3d(10.0 * (i % 7), 8.0 * (i % 5), 5.0), 0.9 * i, 0.3);
+    o.value = 0.1 * (i % 10);
+    o.d_max_m = 20.0;
+    (void)vm.Update(o, occupancy);
+  };
+  for (int i = 0; i < 8; ++i) observe(i);
+  ValueDeltaTracker tracker(ValueDeltaOptions{2, 4});
+  (void)tracker.Take(vm, 0.0);
+  std::size_t observed = 0;
+  vm.ForEachObserved([&](const map::VoxelKey&, const map::ValueVoxel&) { ++observed; });
+  int i = 8;
+  std::size_t sent = 0, bytes = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    observe(i++);
+    state.ResumeTiming();
+    const ValueSnapshot snap = tracker.Take(vm, i);
+    const std::string line = internal::EncodeValuesLine(snap);
+    sent = snap.voxels.size();
+    bytes = line.size();
+    benchmark::DoNotOptimize(bytes);
+  }
+  state.counters["map_voxels"] = static_cast<double>(observed);
+  state.counters["sent_voxels"] = static_cast<double>(sent);
+  state.counters["bytes"] = static_cast<double>(bytes);
+}
+BENCHMARK(BM_ValueSnapshotAfterAnswer)->Unit(benchmark::kMillisecond)->Iterations(10);
+
 void BM_MakeWorldRecordDowntown(benchmark::State& state) {
   world::GeneratorOptions g;
   g.family = "downtown";
@@ -50,3 +91,4 @@ BENCHMARK(BM_MakeWorldRecordDowntown)->Unit(benchmark::kMillisecond)->Iterations
 
 }  // namespace
 }  // namespace airhunt::replay
+BENCHMARK_MAIN();

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <iterator>
 
 namespace airhunt::replay::internal {
 namespace {
@@ -206,22 +207,33 @@ json Encode(const ClusterRecord& r) {
   return {{"type", "clusters"}, {"t", Ms(r.t_s)}, {"c", cs}};
 }
 
-json Encode(const ValueSnapshot& r) {
+std::string EncodeValuesLine(const ValueSnapshot& r) {
   // One flat integer array (x, y, z, value_q, confidence_q per voxel): gzip squeezes the
-  // repeated digits of neighbouring keys far better than it would objects with names.
-  std::vector<std::int32_t> flat;
-  flat.reserve(r.voxels.size() * 5);
-  // Keys are delta-coded against the previous voxel: sorted keys become runs of "1,0,0".
+  // repeated digits of neighbouring keys far better than it would objects with names. Keys are
+  // delta-coded against the previous voxel: sorted keys become runs of "1,0,0". The array is
+  // printed directly (a snapshot holds up to ~10^6 integers; as json values they cost more
+  // time than the rest of the recording).
+  const json head = {{"type", "values"}, {"t", Ms(r.t_s)}, {"res", r.resolution_m}, {"full", r.full}, {"vox", json::array()}};
+  std::string line = head.dump();
+  // Keys print sorted, "vox" last: the text ends with `"vox":[]}`.
+  line.resize(line.size() - 2);
+  fmt::memory_buffer buf;
   std::int32_t px = 0, py = 0, pz = 0;
+  bool first = true;
   for (const auto& v : r.voxels) {
-    flat.insert(flat.end(), {v.x - px, v.y - py, v.z - pz, static_cast<std::int32_t>(v.value_q),
-                             static_cast<std::int32_t>(v.confidence_q)});
+    fmt::format_to(std::back_inserter(buf), "{}{},{},{},{},{}", first ? "" : ",", v.x - px, v.y - py, v.z - pz,
+                   static_cast<int>(v.value_q), static_cast<int>(v.confidence_q));
+    first = false;
     px = v.x;
     py = v.y;
     pz = v.z;
   }
-  return {{"type", "values"}, {"t", Ms(r.t_s)}, {"res", r.resolution_m}, {"full", r.full}, {"vox", flat}};
+  line.append(buf.data(), buf.size());
+  line += "]}";
+  return line;
 }
+
+json Encode(const ValueSnapshot& r) { return json::parse(EncodeValuesLine(r)); }
 
 json Encode(const DetectionRecord& r) {
   return {{"type", "detection"}, {"t", Ms(r.t_s)}, {"camera", r.camera}, {"category", r.category},

@@ -18,6 +18,8 @@ nlohmann::json Encode(const PoseSample& r);
 nlohmann::json Encode(const TourRecord& r);
 nlohmann::json Encode(const ClusterRecord& r);
 nlohmann::json Encode(const ValueSnapshot& r);
+/// The same record as one line of JSON text (no newline), printed without building json values.
+std::string EncodeValuesLine(const ValueSnapshot& r);
 nlohmann::json Encode(const DetectionRecord& r);
 nlohmann::json Encode(const ObjectRecord& r);
 nlohmann::json Encode(const VlmQueryRecord& r);

@@ -18,7 +18,11 @@ std::uint8_t Quantise01(double x) {
 double Dequantise01(std::uint8_t q) { return q / 255.0; }
 
 std::string ValueDeltaOptions::Validate() const {
-  if (stride < 1 || stride > 16) return fmt::format("stride = {} must be in [1, 16]", stride);
+  // A power of two up to the block edge: coarse voxels then never straddle map blocks, so they
+  // are merged block by block without a hash map.
+  if (stride < 1 || stride > map::kBlockSize || (stride & (stride - 1)) != 0) {
+    return fmt::format("stride = {} must be 1, 2, 4 or 8", stride);
+  }
   if (deadband_q < 1 || deadband_q > 255) return fmt::format("deadband_q = {} must be in [1, 255]", deadband_q);
   return "";
 }
@@ -28,9 +32,6 @@ ValueDeltaTracker::ValueDeltaTracker(const ValueDeltaOptions& options) : options
 }
 
 namespace {
-
-// Floor division: voxel -1 belongs to coarse voxel -1 with stride 2, not 0.
-std::int32_t FloorDiv(std::int32_t a, std::int32_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
 struct Accumulator {
   double weighted_value = 0.0;
@@ -46,41 +47,63 @@ ValueSnapshot ValueDeltaTracker::Take(const map::ValueMap& map, double t_s) {
   const int stride = options_.stride;
   snap.resolution_m = map.geometry().resolution_m() * stride;
   snap.full = first_;
-  std::unordered_set<std::uint64_t> seen;
-  seen.reserve(last_.size());
+  ++generation_;
   auto consider = [&](const map::VoxelKey& k, double value, double confidence) {
     // A voxel observed with a tiny confidence still counts as observed: keep confidence_q >= 1.
     const std::uint8_t vq = Quantise01(value);
     const std::uint8_t cq = std::max<std::uint8_t>(1, Quantise01(confidence));
     const std::uint16_t packed = static_cast<std::uint16_t>((vq << 8) | cq);
-    const std::uint64_t key = map::PackIndex(k);
-    seen.insert(key);
-    auto [it, inserted] = last_.try_emplace(key, packed);
-    const int dv = std::abs(static_cast<int>(it->second >> 8) - vq);
-    const int dc = std::abs(static_cast<int>(it->second & 0xFF) - cq);
-    if (inserted || (it->second != packed && (first_ || dv >= options_.deadband_q || dc >= options_.deadband_q))) {
-      it->second = packed;
+    auto [it, inserted] = last_.try_emplace(map::PackIndex(k), Sent{packed, generation_});
+    Sent& sent = it->second;
+    sent.generation = generation_;
+    const int dv = std::abs(static_cast<int>(sent.packed >> 8) - vq);
+    const int dc = std::abs(static_cast<int>(sent.packed & 0xFF) - cq);
+    if (inserted || (sent.packed != packed && (dv >= options_.deadband_q || dc >= options_.deadband_q))) {
+      sent.packed = packed;
       snap.voxels.push_back({k.x, k.y, k.z, vq, cq});
     }
   };
   if (stride == 1) {
     map.ForEachObserved([&](const map::VoxelKey& k, const map::ValueVoxel& v) { consider(k, v.value, v.confidence); });
   } else {
-    std::unordered_map<std::uint64_t, Accumulator> coarse;
-    coarse.reserve(last_.size() + 1024);
+    // ForEachObserved visits a block's voxels together: merge them in a small array and flush it
+    // when the block changes.
+    const int per = map::kBlockSize / stride;
+    std::vector<Accumulator> acc(static_cast<std::size_t>(per * per * per));
+    std::vector<int> touched;
+    map::Index3 block{0, 0, 0};
+    bool have_block = false;
+    auto flush = [&] {
+      for (const int idx : touched) {
+        Accumulator& a = acc[static_cast<std::size_t>(idx)];
+        const map::VoxelKey c{block.x * per + idx % per, block.y * per + (idx / per) % per, block.z * per + idx / (per * per)};
+        consider(c, a.weighted_value / a.weight, a.max_confidence);
+        a = Accumulator{};
+      }
+      touched.clear();
+    };
     map.ForEachObserved([&](const map::VoxelKey& k, const map::ValueVoxel& v) {
-      const map::VoxelKey c{FloorDiv(k.x, stride), FloorDiv(k.y, stride), FloorDiv(k.z, stride)};
-      Accumulator& a = coarse[map::PackIndex(c)];
+      const map::Index3 b{k.x >> map::kBlockSizeLog2, k.y >> map::kBlockSizeLog2, k.z >> map::kBlockSizeLog2};
+      if (!have_block || !(b == block)) {
+        flush();
+        block = b;
+        have_block = true;
+      }
+      const int lx = (k.x & map::kBlockMask) / stride, ly = (k.y & map::kBlockMask) / stride,
+                lz = (k.z & map::kBlockMask) / stride;
+      const int idx = (lz * per + ly) * per + lx;
+      Accumulator& a = acc[static_cast<std::size_t>(idx)];
+      if (a.weight == 0.0) touched.push_back(idx);
       const double w = std::max(1e-6, static_cast<double>(v.confidence));
       a.weighted_value += w * v.value;
       a.weight += w;
       a.max_confidence = std::max(a.max_confidence, static_cast<double>(v.confidence));
     });
-    for (const auto& [key, a] : coarse) consider(map::UnpackIndex(key), a.weighted_value / a.weight, a.max_confidence);
+    flush();
   }
   // Voxels that disappeared (a map that was cleared) are sent with confidence 0.
   for (auto it = last_.begin(); it != last_.end();) {
-    if (seen.count(it->first) == 0) {
+    if (it->second.generation != generation_) {
       const map::VoxelKey k = map::UnpackIndex(it->first);
       snap.voxels.push_back({k.x, k.y, k.z, 0, 0});
       it = last_.erase(it);

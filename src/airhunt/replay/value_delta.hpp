@@ -22,7 +22,7 @@ struct ValueDeltaOptions {
   /// Replay voxel = stride^3 map voxels (value: confidence-weighted mean, confidence: the highest).
   /// A Task-1 answer touches ~190 k voxels of 0.4 m (the keyframe frustum out to 20 m); stride 2
   /// sends an eighth of them.
-  int stride = 1;
+  int stride = 1;  ///< 1, 2, 4 or 8
   /// A voxel is sent again only when a quantised channel moved by at least this many steps
   /// (1 = every change). Confidence creeps up with every overlapping keyframe; a small band keeps
   /// those creeps out of the deltas.
@@ -45,7 +45,12 @@ class ValueDeltaTracker {
 
  private:
   ValueDeltaOptions options_;
-  std::unordered_map<std::uint64_t, std::uint16_t> last_;  // packed key -> value_q << 8 | confidence_q
+  struct Sent {
+    std::uint16_t packed = 0;      // value_q << 8 | confidence_q as last sent
+    std::uint32_t generation = 0;  // the Take() that last saw the voxel
+  };
+  std::unordered_map<std::uint64_t, Sent> last_;  // packed key -> what the replay holds
+  std::uint32_t generation_ = 0;
   bool first_ = true;
 };
 

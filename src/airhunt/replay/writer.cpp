@@ -4,6 +4,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cerrno>
 #include <cstring>
 
@@ -30,7 +31,11 @@ struct ReplayWriter::Impl {
       return InvalidArgument(fmt::format("replay record {} ({}) has a non-finite number at {}", records + 1,
                                          j.value("type", "?"), bad));
     }
-    std::string line = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    return WriteText(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), t_s);
+  }
+
+  Status WriteText(std::string line, double t_s) {
+    if (closed || file == nullptr) return InvalidArgument(fmt::format("replay '{}' is already closed", path));
     line.push_back('\n');
     // One sync flush per record: a killed run leaves every record written so far decodable.
     if (gzwrite(file, line.data(), static_cast<unsigned>(line.size())) != static_cast<int>(line.size()) ||
@@ -54,7 +59,9 @@ ReplayWriter::~ReplayWriter() = default;
 Result<ReplayWriter> ReplayWriter::Open(const std::string& path, const ReplayHeader& header) {
   auto impl = std::make_unique<Impl>();
   impl->path = path;
-  impl->file = gzopen(path.c_str(), "wb6");
+  // Level 1: a recorded 300 s episode compresses 5x faster than at level 6 for 3.8 MB instead of
+  // 2.8 MB (measured on a downtown episode), and the recording runs inside the episode loop.
+  impl->file = gzopen(path.c_str(), "wb1");
   if (impl->file == nullptr) {
     return IoError(fmt::format("cannot create replay '{}': {}", path, std::strerror(errno)));
   }
@@ -75,7 +82,10 @@ Status ReplayWriter::Write(const ValueSnapshot& r) {
   if (!(r.resolution_m > 0.0)) {
     return InvalidArgument(fmt::format("value snapshot at t = {} s has resolution_m = {}; must be > 0", r.t_s, r.resolution_m));
   }
-  return impl_->WriteLine(internal::Encode(r), r.t_s);
+  if (!std::isfinite(r.t_s) || !std::isfinite(r.resolution_m)) {
+    return InvalidArgument(fmt::format("value snapshot has a non-finite time {} or resolution {}", r.t_s, r.resolution_m));
+  }
+  return impl_->WriteText(internal::EncodeValuesLine(r), r.t_s);
 }
 Status ReplayWriter::Write(const DetectionRecord& r) { return impl_->WriteLine(internal::Encode(r), r.t_s); }
 Status ReplayWriter::Write(const ObjectRecord& r) { return impl_->WriteLine(internal::Encode(r), r.t_s); }
