@@ -218,8 +218,11 @@ Result<RgbImage> RenderTopDownFigure(const ReplayLog& log, const FigureOptions& 
       // The voxel's footprint in pixels, at least one pixel (voxels smaller than a pixel).
       const Vec2d a = fr.PixelOf(Vec3d(xy.first * res, (xy.second + 1) * res, 0.0));
       const Vec2d b = fr.PixelOf(Vec3d((xy.first + 1) * res, xy.second * res, 0.0));
-      const int x0 = static_cast<int>(std::floor(a.x())), y0 = static_cast<int>(std::floor(a.y()));
-      const int x1 = std::max(x0 + 1, static_cast<int>(std::ceil(b.x()))), y1 = std::max(y0 + 1, static_cast<int>(std::ceil(b.y())));
+      // Pixels whose centres lie in the footprint: neighbouring voxels share no pixel (a shared
+      // pixel would be blended twice and draw a darker grid).
+      const int x0 = static_cast<int>(std::ceil(a.x() - 0.5)), y0 = static_cast<int>(std::ceil(a.y() - 0.5));
+      const int x1 = std::max(x0 + 1, static_cast<int>(std::ceil(b.x() - 0.5)));
+      const int y1 = std::max(y0 + 1, static_cast<int>(std::ceil(b.y() - 0.5)));
       const Rgb c = ValueColour(Dequantise01(col.value_q));
       for (int y = y0; y < y1; ++y) {
         for (int x = x0; x < x1; ++x) Blend(&img, x, y, c, options.value_alpha);
