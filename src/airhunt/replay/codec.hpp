@@ -13,10 +13,13 @@
 namespace airhunt::replay::internal {
 
 nlohmann::json Encode(const ReplayHeader& r);
+nlohmann::json Encode(const WorldRecord& r);
 nlohmann::json Encode(const PoseSample& r);
 nlohmann::json Encode(const TourRecord& r);
 nlohmann::json Encode(const ClusterRecord& r);
 nlohmann::json Encode(const ValueSnapshot& r);
+/// The same record as one line of JSON text (no newline), printed without building json values.
+std::string EncodeValuesLine(const ValueSnapshot& r);
 nlohmann::json Encode(const DetectionRecord& r);
 nlohmann::json Encode(const ObjectRecord& r);
 nlohmann::json Encode(const VlmQueryRecord& r);
