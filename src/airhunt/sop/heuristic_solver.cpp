@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "airhunt/sop/candidate_search.hpp"
 #include "airhunt/sop/exact_solver.hpp"
 #include "airhunt/sop/local_search.hpp"
 
@@ -44,6 +45,16 @@ std::string HeuristicOptions::Validate() const {
     os << "accept_worse_arcs must be >= 0 and finite, got " << accept_worse_arcs;
   } else if (restart_after_iterations < 1) {
     os << "restart_after_iterations must be >= 1, got " << restart_after_iterations;
+  } else if (!(candidate_max_asymmetry >= 0.0) || !std::isfinite(candidate_max_asymmetry)) {
+    os << "candidate_max_asymmetry must be >= 0 and finite, got " << candidate_max_asymmetry;
+  } else if (candidate_neighbours < 1) {
+    os << "candidate_neighbours must be >= 1, got " << candidate_neighbours;
+  } else if (candidate_max_segment < 1) {
+    os << "candidate_max_segment must be >= 1, got " << candidate_max_segment;
+  } else if (candidate_kick_segment < 1) {
+    os << "candidate_kick_segment must be >= 1, got " << candidate_kick_segment;
+  } else if (!(candidate_accept_worse_arcs >= 0.0 && std::isfinite(candidate_accept_worse_arcs))) {
+    os << "candidate_accept_worse_arcs must be >= 0 and finite, got " << candidate_accept_worse_arcs;
   }
   return os.str();
 }
@@ -69,6 +80,15 @@ void VisitFields(FieldVisitor& v, HeuristicOptions& o) {
           "accept a worse local optimum within this many average arc costs of the current one");
   v.Field("restart_after_iterations", &o.restart_after_iterations,
           "iterations without improvement before returning to the best order");
+  v.Field("candidate_search", &o.candidate_search,
+          "neighbour-list 2-opt/Or-opt ILS on nearly symmetric instances");
+  v.Field("candidate_max_asymmetry", &o.candidate_max_asymmetry,
+          "largest cost asymmetry at which candidate_search is used");
+  v.Field("candidate_neighbours", &o.candidate_neighbours, "candidate-list length per node");
+  v.Field("candidate_max_segment", &o.candidate_max_segment, "longest segment an Or-opt move relocates");
+  v.Field("candidate_kick_segment", &o.candidate_kick_segment, "longest segment a double-bridge kick moves");
+  v.Field("candidate_accept_worse_arcs", &o.candidate_accept_worse_arcs,
+          "candidate ILS: accept a worse local optimum within this many average arc costs");
 }
 
 double CostAsymmetry(const SopProblem& problem) {
@@ -140,6 +160,61 @@ std::vector<int> GreedyOrder(const SopProblem& problem, Rng* rng, double noise) 
   return order;
 }
 
+namespace {
+
+// Iterated local search on the neighbour-list moves: double-bridge kick, local search, keep the
+// result when it is not worse than the current order by more than the slack, else go back; new
+// best orders get a SOP-3-exchange polish (its larger neighbourhood, rarely run).
+void RunCandidateIls(const SopProblem& problem, const HeuristicOptions& options, const Deadline& deadline, Rng& rng,
+                     Sop3Exchange& polish, HeuristicResult& result) {
+  const int n = problem.size();
+  CandidateSearch cs(problem, options.candidate_neighbours, options.candidate_max_segment);
+  cs.SetOrder(result.order);
+  result.improving_moves += cs.Optimize(deadline);
+  std::vector<int> current = cs.order();
+  double current_cost = cs.RecomputeCost();
+  if (current_cost < result.cost) {
+    result.cost = current_cost;
+    result.order = current;
+  }
+  int since_improvement = 0;
+  const double eps = 1e-12 * (1.0 + std::abs(result.cost));
+  while (true) {
+    if (options.max_iterations > 0 && result.iterations >= options.max_iterations) break;
+    if (deadline.Expired()) break;
+    ++result.iterations;
+    (void)cs.Kick(rng, options.candidate_kick_segment);
+    result.improving_moves += cs.Optimize(deadline);
+    double c = cs.cost();
+    if (c < result.cost - eps) {
+      polish.SetOrder(cs.order());
+      result.improving_moves += polish.Optimize(deadline);
+      if (polish.RecomputeCost() < c - eps) cs.SetOrder(polish.order());
+      c = cs.RecomputeCost();
+      result.cost = c;
+      result.order = cs.order();
+      since_improvement = 0;
+    } else {
+      ++since_improvement;
+    }
+    const double slack = options.candidate_accept_worse_arcs * current_cost / static_cast<double>(n - 1);
+    if (c <= current_cost + slack + eps) {
+      current = cs.order();
+      current_cost = c;
+    } else {
+      cs.Restore(current, current_cost);
+    }
+    if (since_improvement >= options.restart_after_iterations) {
+      current = result.order;
+      current_cost = result.cost;
+      cs.Restore(current, current_cost);
+      since_improvement = 0;
+    }
+  }
+}
+
+}  // namespace
+
 HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOptions& options, const Clock& clock,
                                   const std::vector<int>* initial) {
   HeuristicResult result;
@@ -156,8 +231,8 @@ HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOpti
     return result;
   }
   Rng rng(options.seed);
-  const bool reversed_exchanges =
-      options.reversed_exchanges && CostAsymmetry(problem) <= options.reversed_exchange_max_asymmetry;
+  const double asymmetry = CostAsymmetry(problem);
+  const bool reversed_exchanges = options.reversed_exchanges && asymmetry <= options.reversed_exchange_max_asymmetry;
   Sop3Exchange ls(problem, options.reversal_moves, options.max_segment_length, options.gain_filter,
                   reversed_exchanges);
   const auto consider = [&](const std::vector<int>& order) {
@@ -194,6 +269,13 @@ HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOpti
     }
   }
   result.construction_cost = result.cost;
+
+  if (options.candidate_search && asymmetry <= options.candidate_max_asymmetry) {
+    result.used_candidate_search = true;
+    RunCandidateIls(problem, options, deadline, rng, ls, result);
+    result.cost = OrderCost(problem, result.order);
+    return result;
+  }
 
   // Iterated local search.
   ls.Restore(result.order, result.cost);

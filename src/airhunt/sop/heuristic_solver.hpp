@@ -63,6 +63,23 @@ struct HeuristicOptions {
   double accept_worse_arcs = 1.0;
   /// Return to the best order after this many iterations without improving it.
   int restart_after_iterations = 1000;
+  /// On instances whose CostAsymmetry() is at most `candidate_max_asymmetry`, the iterated local
+  /// search uses the neighbour-list 2-opt / Or-opt of candidate_search.hpp (O(k) per searched
+  /// node) with double-bridge kicks instead of the SOP-3-exchange, whose O(n^2) scans dominate on
+  /// weakly constrained symmetric instances (prob.100). New best orders are polished with the
+  /// SOP-3-exchange.
+  bool candidate_search = true;
+  /// Threshold for `candidate_search`; 0.05 (chosen here) selects ESC12, prob.42 and prob.100.
+  double candidate_max_asymmetry = 0.05;
+  /// Candidate-list length k (cheapest usable arcs per node and direction).
+  int candidate_neighbours = 10;
+  /// Longest segment an Or-opt move of the candidate search relocates.
+  int candidate_max_segment = 10;
+  /// Longest segment a double-bridge kick of the candidate ILS moves.
+  int candidate_kick_segment = 10;
+  /// Like `accept_worse_arcs`, for the candidate ILS (0 = better-or-equal acceptance; 2, tuned on
+  /// prob.100: 0 and 1 stalled at +9..13 %).
+  double candidate_accept_worse_arcs = 2.0;
 
   [[nodiscard]] std::string Validate() const;
 };
@@ -75,6 +92,7 @@ struct HeuristicResult {
   std::vector<int> order;
   std::int64_t iterations = 0;       ///< ILS iterations run
   std::int64_t improving_moves = 0;  ///< local-search moves applied
+  bool used_candidate_search = false;  ///< the ILS ran on the neighbour-list search
   double construction_cost = std::numeric_limits<double>::infinity();  ///< best start after local search
 };
 

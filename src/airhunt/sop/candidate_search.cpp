@@ -1,0 +1,290 @@
+#include "airhunt/sop/candidate_search.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace airhunt::sop {
+namespace {
+// Moves must gain more than this (relative to the path cost), so rounding noise of double costs
+// cannot make the search cycle.
+constexpr double kRelativeEpsilon = 1e-12;
+}  // namespace
+
+CandidateSearch::CandidateSearch(const SopProblem& problem, int neighbours, int max_segment)
+    : problem_(problem), n_(problem.size()), max_segment_(std::max(1, max_segment)), costs_(problem.costs().data()) {
+  AIRHUNT_CHECK(problem.IsFeasible());
+  AIRHUNT_CHECK(neighbours >= 1);
+  out_.resize(n_);
+  in_.resize(n_);
+  std::vector<int> nodes;
+  for (int v = 0; v < n_; ++v) {
+    // Usable arcs only: nothing enters the start or leaves the end.
+    nodes.clear();
+    if (v != n_ - 1) {
+      for (int w = 1; w < n_; ++w) {
+        if (problem.ArcAllowed(v, w)) nodes.push_back(w);
+      }
+      std::sort(nodes.begin(), nodes.end(), [&](int a, int b) { return c(v, a) < c(v, b) || (c(v, a) == c(v, b) && a < b); });
+      if (static_cast<int>(nodes.size()) > neighbours) nodes.resize(neighbours);
+      out_[v] = nodes;
+    }
+    nodes.clear();
+    if (v != 0) {
+      for (int u = 0; u < n_ - 1; ++u) {
+        if (problem.ArcAllowed(u, v)) nodes.push_back(u);
+      }
+      std::sort(nodes.begin(), nodes.end(), [&](int a, int b) { return c(a, v) < c(b, v) || (c(a, v) == c(b, v) && a < b); });
+      if (static_cast<int>(nodes.size()) > neighbours) nodes.resize(neighbours);
+      in_[v] = nodes;
+    }
+  }
+  pos_.assign(n_, 0);
+  fwd_.assign(n_, 0.0);
+  bwd_.assign(n_, 0.0);
+  queued_.assign(n_, 0);
+}
+
+void CandidateSearch::SetOrder(const std::vector<int>& order) {
+  AIRHUNT_CHECK(CheckOrder(problem_, order).ok());
+  order_ = order;
+  Rebuild(0, n_ - 1);
+  cost_ = OrderCost(problem_, order_);
+  queue_.clear();
+  queue_head_ = 0;
+  std::fill(queued_.begin(), queued_.end(), 0);
+  for (int p = 0; p < n_; ++p) Push(order_[p]);
+}
+
+void CandidateSearch::Restore(const std::vector<int>& order, double cost) {
+  order_ = order;
+  Rebuild(0, n_ - 1);
+  cost_ = cost;
+  for (std::size_t q = queue_head_; q < queue_.size(); ++q) queued_[queue_[q]] = 0;
+  queue_.clear();
+  queue_head_ = 0;
+}
+
+double CandidateSearch::RecomputeCost() {
+  cost_ = OrderCost(problem_, order_);
+  return cost_;
+}
+
+void CandidateSearch::Rebuild(int from, int to) {
+  for (int p = from; p <= to; ++p) pos_[order_[p]] = p;
+  // Prefix sums from the first changed arc on (the one entering order[from]).
+  const int lo = std::max(0, from - 1);
+  for (int p = lo; p + 1 < n_; ++p) {
+    fwd_[p + 1] = fwd_[p] + c(order_[p], order_[p + 1]);
+    bwd_[p + 1] = bwd_[p] + c(order_[p + 1], order_[p]);
+  }
+}
+
+void CandidateSearch::Push(int v) {
+  if (queued_[v]) return;
+  queued_[v] = 1;
+  queue_.push_back(v);
+}
+
+double CandidateSearch::ReversalDelta(int s, int e) const {
+  const int* o = order_.data();
+  return c(o[s - 1], o[e]) + c(o[s], o[e + 1]) - c(o[s - 1], o[s]) - c(o[e], o[e + 1]) + Backward(s, e) -
+         Forward(s, e);
+}
+
+bool CandidateSearch::ReversalFeasible(int s, int e) const {
+  for (int p = s; p < e; ++p) {
+    for (int w : problem_.ImmediateSuccessors(order_[p])) {
+      if (pos_[w] <= e) return false;
+    }
+  }
+  return true;
+}
+
+void CandidateSearch::ApplyReversal(int s, int e) {
+  const double delta = ReversalDelta(s, e);
+  for (int p : {s - 1, s, e, e + 1}) Push(order_[p]);
+  std::reverse(order_.begin() + s, order_.begin() + e + 1);
+  Rebuild(s, e);
+  cost_ += delta;
+}
+
+bool CandidateSearch::CanSwap(int s, int e, int k) const {
+  // A precedence between the two segments has an immediate one crossing them, because the order
+  // is feasible; look from the shorter side.
+  if (e - s + 1 <= k - e) {
+    for (int p = s; p <= e; ++p) {
+      for (int w : problem_.ImmediateSuccessors(order_[p])) {
+        if (pos_[w] > e && pos_[w] <= k) return false;
+      }
+    }
+    return true;
+  }
+  for (int p = e + 1; p <= k; ++p) {
+    for (int u : problem_.ImmediatePredecessors(order_[p])) {
+      if (pos_[u] >= s && pos_[u] <= e) return false;
+    }
+  }
+  return true;
+}
+
+double CandidateSearch::MoveDelta(int s, int e, int q, bool reversed) const {
+  const int* o = order_.data();
+  const int a = o[s - 1];
+  const int b = o[e + 1];
+  const int x = o[s];
+  const int y = o[e];
+  const int head = reversed ? y : x;
+  const int tail = reversed ? x : y;
+  double delta = c(a, b) + c(o[q], head) + c(tail, o[q + 1]) - c(a, x) - c(y, b) - c(o[q], o[q + 1]);
+  if (reversed) delta += Backward(s, e) - Forward(s, e);
+  return delta;
+}
+
+bool CandidateSearch::MoveFeasible(int s, int e, int q, bool reversed) const {
+  if (reversed && e > s && !ReversalFeasible(s, e)) return false;
+  return q > e ? CanSwap(s, e, q) : CanSwap(q + 1, s - 1, e);
+}
+
+void CandidateSearch::ApplyMove(int s, int e, int q, bool reversed) {
+  const double delta = MoveDelta(s, e, q, reversed);
+  for (int p : {s - 1, s, e, e + 1, q, q + 1}) Push(order_[p]);
+  const auto o = order_.begin();
+  const int len = e - s + 1;
+  if (q > e) {
+    std::rotate(o + s, o + e + 1, o + q + 1);
+    if (reversed) std::reverse(o + q + 1 - len, o + q + 1);
+    Rebuild(s, q);
+  } else {
+    std::rotate(o + q + 1, o + s, o + e + 1);
+    if (reversed) std::reverse(o + q + 1, o + q + 1 + len);
+    Rebuild(q + 1, e);
+  }
+  cost_ += delta;
+}
+
+bool CandidateSearch::TryMove(int s, int e, int q, bool reversed, double eps) {
+  if (MoveDelta(s, e, q, reversed) >= -eps || !MoveFeasible(s, e, q, reversed)) return false;
+  ApplyMove(s, e, q, reversed);
+  return true;
+}
+
+bool CandidateSearch::SearchReversal(int p) {
+  const double eps = kRelativeEpsilon * (1.0 + cost_);
+  const int v = order_[p];
+  if (p <= n_ - 4) {  // v = o[s-1] gets the new arc v -> o[e]
+    const double old_arc = c(v, order_[p + 1]);
+    for (int w : out_[v]) {
+      if (c(v, w) >= old_arc) break;
+      const int q = pos_[w];
+      if (q <= p + 1 || q > n_ - 2) continue;
+      if (ReversalDelta(p + 1, q) < -eps && ReversalFeasible(p + 1, q)) {
+        ApplyReversal(p + 1, q);
+        return true;
+      }
+    }
+  }
+  if (p >= 3) {  // v = o[e+1] gets the new arc o[s] -> v
+    const double old_arc = c(order_[p - 1], v);
+    for (int u : in_[v]) {
+      if (c(u, v) >= old_arc) break;
+      const int q = pos_[u];
+      if (q < 1 || q >= p - 1) continue;
+      if (ReversalDelta(q, p - 1) < -eps && ReversalFeasible(q, p - 1)) {
+        ApplyReversal(q, p - 1);
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+bool CandidateSearch::SearchOrOpt(int p) {
+  if (p < 1 || p > n_ - 2) return false;
+  const double eps = kRelativeEpsilon * (1.0 + cost_);
+  const int* o = order_.data();
+  for (int len = 1; len <= max_segment_; ++len) {
+    for (int side = 0; side < (len == 1 ? 1 : 2); ++side) {
+      // side 0: o[p] starts the segment; side 1: o[p] ends it.
+      const int s = side == 0 ? p : p - len + 1;
+      const int e = s + len - 1;
+      if (s < 1 || e > n_ - 2) continue;
+      const int x = o[s];
+      const int y = o[e];
+      const double gain = c(o[s - 1], x) + c(y, o[e + 1]) - c(o[s - 1], o[e + 1]);
+      if (gain <= eps) continue;
+      const auto outside = [&](int q) { return q >= 0 && q <= n_ - 2 && (q < s - 1 || q > e); };
+      // New arc w -> v (v first in the moved segment) or v -> w (v last), cheaper than the gain.
+      const bool v_is_x = side == 0;
+      const bool v_is_y = side == 1 || len == 1;
+      if (v_is_x) {
+        for (int w : in_[x]) {
+          if (c(w, x) >= gain) break;
+          if (outside(pos_[w]) && TryMove(s, e, pos_[w], false, eps)) return true;
+        }
+        if (len > 1) {
+          for (int w : out_[x]) {
+            if (c(x, w) >= gain) break;
+            if (outside(pos_[w] - 1) && TryMove(s, e, pos_[w] - 1, true, eps)) return true;
+          }
+        }
+      }
+      if (v_is_y) {
+        for (int w : out_[y]) {
+          if (c(y, w) >= gain) break;
+          if (outside(pos_[w] - 1) && TryMove(s, e, pos_[w] - 1, false, eps)) return true;
+        }
+        if (len > 1) {
+          for (int w : in_[y]) {
+            if (c(w, y) >= gain) break;
+            if (outside(pos_[w]) && TryMove(s, e, pos_[w], true, eps)) return true;
+          }
+        }
+      }
+    }
+  }
+  return false;
+}
+
+bool CandidateSearch::Search(int v) {
+  const int p = pos_[v];
+  return SearchReversal(p) || SearchOrOpt(p);
+}
+
+std::int64_t CandidateSearch::Optimize(const Deadline& deadline) {
+  std::int64_t moves = 0;
+  std::int64_t searched = 0;
+  while (queue_head_ < queue_.size()) {
+    if ((++searched & 255) == 0 && deadline.Expired()) break;
+    const int v = queue_[queue_head_++];
+    queued_[v] = 0;
+    if (Search(v)) {
+      ++moves;
+      Push(v);
+    }
+    if (queue_head_ > 4096 && queue_head_ * 2 > queue_.size()) {
+      queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(queue_head_));
+      queue_head_ = 0;
+    }
+  }
+  if (queue_head_ >= queue_.size()) {
+    queue_.clear();
+    queue_head_ = 0;
+  }
+  return moves;
+}
+
+bool CandidateSearch::Kick(Rng& rng, int max_length) {
+  if (n_ < 4) return false;
+  const int len = std::max(1, max_length);
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    const int s = static_cast<int>(rng.UniformInt(1, n_ - 3));
+    const int e = std::min(n_ - 3, s + static_cast<int>(rng.UniformInt(1, len)) - 1);
+    const int k = std::min(n_ - 2, e + static_cast<int>(rng.UniformInt(1, len)));
+    if (k <= e || !CanSwap(s, e, k)) continue;
+    ApplyMove(s, e, k, false);
+    return true;
+  }
+  return false;
+}
+
+}  // namespace airhunt::sop
