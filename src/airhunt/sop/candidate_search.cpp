@@ -10,8 +10,12 @@ namespace {
 constexpr double kRelativeEpsilon = 1e-12;
 }  // namespace
 
-CandidateSearch::CandidateSearch(const SopProblem& problem, int neighbours, int max_segment)
-    : problem_(problem), n_(problem.size()), max_segment_(std::max(1, max_segment)), costs_(problem.costs().data()) {
+CandidateSearch::CandidateSearch(const SopProblem& problem, int neighbours, int max_segment, bool segment_swaps)
+    : problem_(problem),
+      n_(problem.size()),
+      max_segment_(std::max(1, max_segment)),
+      segment_swaps_(segment_swaps),
+      costs_(problem.costs().data()) {
   AIRHUNT_CHECK(problem.IsFeasible());
   AIRHUNT_CHECK(neighbours >= 1);
   out_.resize(n_);
@@ -245,9 +249,58 @@ bool CandidateSearch::SearchOrOpt(int p) {
   return false;
 }
 
+bool CandidateSearch::SearchSegmentSwap(int p) {
+  const double eps = kRelativeEpsilon * (1.0 + cost_);
+  const int v = order_[p];
+  const auto try_after = [&](int s, int e, int lo, int hi) {
+    // Segment order[s..e] goes after order[k] for some k in [lo, hi], k chosen by candidates of
+    // its end nodes (the arc into its new head or out of its new tail).
+    const int x = order_[s];
+    const int y = order_[e];
+    for (int u : in_[x]) {
+      const int k = pos_[u];
+      if (k >= lo && k <= hi && TryMove(s, e, k, false, eps)) return true;
+    }
+    for (int w : out_[y]) {
+      const int k = pos_[w] - 1;
+      if (k >= lo && k <= hi && TryMove(s, e, k, false, eps)) return true;
+    }
+    if (e > s) {
+      for (int u : in_[y]) {
+        const int k = pos_[u];
+        if (k >= lo && k <= hi && TryMove(s, e, k, true, eps)) return true;
+      }
+      for (int w : out_[x]) {
+        const int k = pos_[w] - 1;
+        if (k >= lo && k <= hi && TryMove(s, e, k, true, eps)) return true;
+      }
+    }
+    return false;
+  };
+  if (p <= n_ - 4) {  // new arc v -> w = order[q]: order[p+1..q-1] moves behind order[q..k]
+    const double old_arc = c(v, order_[p + 1]);
+    for (int w : out_[v]) {
+      if (c(v, w) >= old_arc) break;
+      const int q = pos_[w];
+      if (q <= p + 1 || q > n_ - 2) continue;
+      if (try_after(p + 1, q - 1, q, n_ - 2)) return true;
+    }
+  }
+  if (p >= 3) {  // new arc u = order[q] -> v: order[q+1..p-1] moves in front of order[i..q]
+    const double old_arc = c(order_[p - 1], v);
+    for (int u : in_[v]) {
+      if (c(u, v) >= old_arc) break;
+      const int q = pos_[u];
+      if (q < 1 || q >= p - 1) continue;
+      if (try_after(q + 1, p - 1, 0, q - 1)) return true;
+    }
+  }
+  return false;
+}
+
 bool CandidateSearch::Search(int v) {
   const int p = pos_[v];
-  return SearchReversal(p) || SearchOrOpt(p);
+  return SearchReversal(p) || SearchOrOpt(p) || (segment_swaps_ && SearchSegmentSwap(p));
 }
 
 std::int64_t CandidateSearch::Optimize(const Deadline& deadline) {

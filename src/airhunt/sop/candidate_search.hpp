@@ -12,7 +12,11 @@
 ///    cheaper than the arc it replaces at v (Lin-Kernighan gain criterion);
 ///  - Or-opt: move the segment order[s..e] (1..max_segment nodes, v at one of its ends) between two
 ///    neighbouring nodes elsewhere, forwards or reversed, with v next to one of its candidates;
-///    the new arc at v must cost less than what removing the segment saves.
+///    the new arc at v must cost less than what removing the segment saves;
+///  - segment swap (optional, `segment_swaps`; Or-3opt): v's new arc to a candidate w cuts out the
+///    segment between them (v -> w with w later: order[p+1..q-1]; w -> v with w earlier:
+///    order[q+1..p-1]), which then moves, forwards or reversed, to a place where one of its end
+///    nodes meets one of its candidates: any segment length, O(k^2) per anchor.
 /// Every cost change is O(1): prefix sums of the arc costs along the order and along the reversed
 /// order give the inner cost of any segment in either direction. Feasibility is checked only for
 /// improving moves (these are rare compared with evaluations), by looking at the immediate
@@ -36,7 +40,7 @@ class CandidateSearch {
  public:
   /// `problem` must be feasible and outlive this object. `neighbours` (>= 1) is k, the length of
   /// each candidate list; `max_segment` (>= 1) the longest segment an Or-opt move relocates.
-  CandidateSearch(const SopProblem& problem, int neighbours, int max_segment);
+  CandidateSearch(const SopProblem& problem, int neighbours, int max_segment, bool segment_swaps = true);
 
   /// Sets the current order (must be feasible: checked with AIRHUNT_CHECK) and queues every node.
   void SetOrder(const std::vector<int>& order);
@@ -72,6 +76,7 @@ class CandidateSearch {
   bool Search(int v);
   bool SearchReversal(int p);
   bool SearchOrOpt(int p);
+  bool SearchSegmentSwap(int p);
   bool TryMove(int s, int e, int q, bool reversed, double eps);
   // True when no node of order[s..e] must precede a node of order[e+1..k] (so the two adjacent
   // segments can trade places).
@@ -86,6 +91,7 @@ class CandidateSearch {
   const SopProblem& problem_;
   int n_;
   int max_segment_;
+  bool segment_swaps_;
   const double* costs_;
   std::vector<std::vector<int>> out_;
   std::vector<std::vector<int>> in_;

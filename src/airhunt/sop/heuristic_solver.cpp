@@ -47,6 +47,8 @@ std::string HeuristicOptions::Validate() const {
     os << "restart_after_iterations must be >= 1, got " << restart_after_iterations;
   } else if (!(candidate_max_asymmetry >= 0.0) || !std::isfinite(candidate_max_asymmetry)) {
     os << "candidate_max_asymmetry must be >= 0 and finite, got " << candidate_max_asymmetry;
+  } else if (candidate_restart_after_iterations < 1) {
+    os << "candidate_restart_after_iterations must be >= 1, got " << candidate_restart_after_iterations;
   } else if (candidate_neighbours < 1) {
     os << "candidate_neighbours must be >= 1, got " << candidate_neighbours;
   } else if (candidate_max_segment < 1) {
@@ -86,6 +88,12 @@ void VisitFields(FieldVisitor& v, HeuristicOptions& o) {
           "largest cost asymmetry at which candidate_search is used");
   v.Field("candidate_neighbours", &o.candidate_neighbours, "candidate-list length per node");
   v.Field("candidate_max_segment", &o.candidate_max_segment, "longest segment an Or-opt move relocates");
+  v.Field("candidate_accept_from_best", &o.candidate_accept_from_best,
+          "candidate ILS: measure the acceptance slack from the best cost, not the current one");
+  v.Field("candidate_restart_after_iterations", &o.candidate_restart_after_iterations,
+          "candidate ILS: iterations without improvement before returning to the best order");
+  v.Field("candidate_segment_swaps", &o.candidate_segment_swaps,
+          "candidate search: also segment swaps (Or-3opt) of any length");
   v.Field("candidate_kick_segment", &o.candidate_kick_segment, "longest segment a double-bridge kick moves");
   v.Field("candidate_accept_worse_arcs", &o.candidate_accept_worse_arcs,
           "candidate ILS: accept a worse local optimum within this many average arc costs");
@@ -168,7 +176,8 @@ namespace {
 void RunCandidateIls(const SopProblem& problem, const HeuristicOptions& options, const Deadline& deadline, Rng& rng,
                      Sop3Exchange& polish, HeuristicResult& result) {
   const int n = problem.size();
-  CandidateSearch cs(problem, options.candidate_neighbours, options.candidate_max_segment);
+  CandidateSearch cs(problem, options.candidate_neighbours, options.candidate_max_segment,
+                     options.candidate_segment_swaps);
   cs.SetOrder(result.order);
   result.improving_moves += cs.Optimize(deadline);
   std::vector<int> current = cs.order();
@@ -197,14 +206,15 @@ void RunCandidateIls(const SopProblem& problem, const HeuristicOptions& options,
     } else {
       ++since_improvement;
     }
-    const double slack = options.candidate_accept_worse_arcs * current_cost / static_cast<double>(n - 1);
-    if (c <= current_cost + slack + eps) {
+    const double reference = options.candidate_accept_from_best ? result.cost : current_cost;
+    const double slack = options.candidate_accept_worse_arcs * reference / static_cast<double>(n - 1);
+    if (c <= reference + slack + eps) {
       current = cs.order();
       current_cost = c;
     } else {
       cs.Restore(current, current_cost);
     }
-    if (since_improvement >= options.restart_after_iterations) {
+    if (since_improvement >= options.candidate_restart_after_iterations) {
       current = result.order;
       current_cost = result.cost;
       cs.Restore(current, current_cost);

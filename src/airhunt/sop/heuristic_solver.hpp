@@ -75,11 +75,19 @@ struct HeuristicOptions {
   int candidate_neighbours = 10;
   /// Longest segment an Or-opt move of the candidate search relocates.
   int candidate_max_segment = 10;
+  /// Measure the candidate ILS's acceptance slack from the best cost instead of the current one
+  /// (bounds how far the walk drifts up).
+  bool candidate_accept_from_best = true;
+  /// Like `restart_after_iterations`, for the candidate ILS (its iterations are ~50x cheaper).
+  int candidate_restart_after_iterations = 5000;
+  /// Also try the candidate-driven segment swaps (Or-3opt, any segment length) of the candidate search.
+  bool candidate_segment_swaps = true;
   /// Longest segment a double-bridge kick of the candidate ILS moves.
   int candidate_kick_segment = 10;
-  /// Like `accept_worse_arcs`, for the candidate ILS (0 = better-or-equal acceptance; 2, tuned on
-  /// prob.100: 0 and 1 stalled at +9..13 %).
-  double candidate_accept_worse_arcs = 2.0;
+  /// Like `accept_worse_arcs`, for the candidate ILS (0 = better-or-equal acceptance). 3, measured
+  /// from the best cost, tuned on prob.100 (medians over seeds 1-10 in 1 CPU-s: 0 -> +15 %,
+  /// 1 -> +9 %, 2 from the current cost -> +2.5 %, 3 from the best -> +2.2 %).
+  double candidate_accept_worse_arcs = 3.0;
 
   [[nodiscard]] std::string Validate() const;
 };
