@@ -147,6 +147,38 @@ TEST(HeuristicSolverTest, FindsBruteForceOptimaOfSmallSymmetricInstances) {
   EXPECT_GE(optimal, total - 1);
 }
 
+TEST(HeuristicSolverTest, CandidateSearchRunsOnSymmetricInstancesOnlyAndIsDeterministic) {
+  SimClock clock;
+  const SopProblem symmetric = ReadSopFile(testing::DataDir() + "/prob.42.sop").value();
+  const HeuristicResult a = SolveSopHeuristic(symmetric, IterationLimited(300, 3), clock);
+  const HeuristicResult b = SolveSopHeuristic(symmetric, IterationLimited(300, 3), clock);
+  EXPECT_TRUE(a.used_candidate_search);
+  EXPECT_EQ(a.order, b.order);
+  EXPECT_EQ(a.cost, b.cost);
+  EXPECT_EQ(a.iterations, 300);
+  testing::ExpectValidOrder(symmetric, a.order, a.cost);
+  EXPECT_GE(a.cost, 243);  // published optimum
+  EXPECT_LE(a.cost, a.construction_cost);
+
+  HeuristicOptions off = IterationLimited(50, 3);
+  off.candidate_search = false;
+  EXPECT_FALSE(SolveSopHeuristic(symmetric, off, clock).used_candidate_search);
+  const SopProblem asymmetric = ReadSopFile(testing::DataDir() + "/ft53.1.sop").value();
+  EXPECT_FALSE(SolveSopHeuristic(asymmetric, IterationLimited(50, 3), clock).used_candidate_search);
+}
+
+TEST(HeuristicOptionsTest, ValidateQuotesTheBadCandidateValue) {
+  HeuristicOptions options;
+  options.candidate_neighbours = 0;
+  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("candidate_neighbours must be >= 1, got 0"));
+  options = HeuristicOptions{};
+  options.candidate_accept_worse_arcs = -2.5;
+  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("-2.5"));
+  options = HeuristicOptions{};
+  options.candidate_kick_segment = 0;
+  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("candidate_kick_segment"));
+}
+
 TEST(HeuristicOptionsTest, ValidateQuotesTheBadValue) {
   HeuristicOptions options;
   EXPECT_EQ(options.Validate(), "");
