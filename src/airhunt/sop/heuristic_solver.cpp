@@ -92,6 +92,7 @@ void VisitFields(FieldVisitor& v, HeuristicOptions& o) {
           "candidate ILS: measure the acceptance slack from the best cost, not the current one");
   v.Field("candidate_restart_after_iterations", &o.candidate_restart_after_iterations,
           "candidate ILS: iterations without improvement before returning to the best order");
+  v.Field("candidate_polish", &o.candidate_polish, "candidate ILS: polish new best orders with the SOP-3-exchange");
   v.Field("candidate_segment_swaps", &o.candidate_segment_swaps,
           "candidate search: also segment swaps (Or-3opt) of any length");
   v.Field("candidate_kick_segment", &o.candidate_kick_segment, "longest segment a double-bridge kick moves");
@@ -196,9 +197,11 @@ void RunCandidateIls(const SopProblem& problem, const HeuristicOptions& options,
     result.improving_moves += cs.Optimize(deadline);
     double c = cs.cost();
     if (c < result.cost - eps) {
-      polish.SetOrder(cs.order());
-      result.improving_moves += polish.Optimize(deadline);
-      if (polish.RecomputeCost() < c - eps) cs.SetOrder(polish.order());
+      if (options.candidate_polish) {
+        polish.SetOrder(cs.order());
+        result.improving_moves += polish.Optimize(deadline);
+        if (polish.RecomputeCost() < c - eps) cs.SetOrder(polish.order());
+      }
       c = cs.RecomputeCost();
       result.cost = c;
       result.order = cs.order();

@@ -80,6 +80,8 @@ struct HeuristicOptions {
   bool candidate_accept_from_best = true;
   /// Like `restart_after_iterations`, for the candidate ILS (its iterations are ~50x cheaper).
   int candidate_restart_after_iterations = 5000;
+  /// Polish each new best order of the candidate ILS with the SOP-3-exchange.
+  bool candidate_polish = true;
   /// Also try the candidate-driven segment swaps (Or-3opt, any segment length) of the candidate search.
   bool candidate_segment_swaps = true;
   /// Longest segment a double-bridge kick of the candidate ILS moves.
