@@ -1,11 +1,13 @@
 // Micro-benchmarks of the SOP hot paths: the exact DP at n = 18, one SOP-3-exchange descent and
-// one ILS iteration batch on a mid-sized instance, and parsing.
+// one ILS iteration batch on a mid-sized instance, the neighbour-list ILS step on prob.100, and
+// parsing.
 #include <benchmark/benchmark.h>
 
 #include <string>
 
 #include "airhunt/core/clock.hpp"
 #include "airhunt/core/rng.hpp"
+#include "airhunt/sop/candidate_search.hpp"
 #include "airhunt/sop/exact_solver.hpp"
 #include "airhunt/sop/heuristic_solver.hpp"
 #include "airhunt/sop/local_search.hpp"
@@ -94,6 +96,25 @@ void BM_IlsStepProb100(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_IlsStepProb100)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// One candidate-ILS step on prob.100 (one double-bridge kick + neighbour-list search, k = 10,
+// Or-opt segments <= 10), without (arg 0) and with (arg 1) the segment swaps; compare with
+// BM_IlsStepProb100.
+void BM_CandidateIlsStepProb100(benchmark::State& state) {
+  const SopProblem problem = Load("prob.100");
+  airhunt::sop::CandidateSearch cs(problem, 10, 10, state.range(0) != 0);
+  cs.SetOrder(airhunt::sop::GreedyOrder(problem));
+  cs.Optimize(airhunt::Deadline());
+  const std::vector<int> local_optimum = cs.order();
+  const double cost = cs.cost();
+  airhunt::Rng rng(1);
+  for (auto _ : state) {
+    cs.Restore(local_optimum, cost);
+    cs.Kick(rng, 10);
+    benchmark::DoNotOptimize(cs.Optimize(airhunt::Deadline()));
+  }
+}
+BENCHMARK(BM_CandidateIlsStepProb100)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_ParseRbg378a(benchmark::State& state) {
   std::string text;
