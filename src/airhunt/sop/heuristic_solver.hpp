@@ -63,6 +63,33 @@ struct HeuristicOptions {
   double accept_worse_arcs = 1.0;
   /// Return to the best order after this many iterations without improving it.
   int restart_after_iterations = 1000;
+  /// On instances whose CostAsymmetry() is at most `candidate_max_asymmetry`, the iterated local
+  /// search uses the neighbour-list 2-opt / Or-opt of candidate_search.hpp (O(k) per searched
+  /// node) with double-bridge kicks instead of the SOP-3-exchange, whose O(n^2) scans dominate on
+  /// weakly constrained symmetric instances (prob.100). New best orders are polished with the
+  /// SOP-3-exchange.
+  bool candidate_search = true;
+  /// Threshold for `candidate_search`; 0.05 (chosen here) selects ESC12, prob.42 and prob.100.
+  double candidate_max_asymmetry = 0.05;
+  /// Candidate-list length k (cheapest usable arcs per node and direction).
+  int candidate_neighbours = 10;
+  /// Longest segment an Or-opt move of the candidate search relocates.
+  int candidate_max_segment = 10;
+  /// Measure the candidate ILS's acceptance slack from the best cost instead of the current one
+  /// (bounds how far the walk drifts up).
+  bool candidate_accept_from_best = true;
+  /// Like `restart_after_iterations`, for the candidate ILS (its iterations are ~50x cheaper).
+  int candidate_restart_after_iterations = 5000;
+  /// Polish each new best order of the candidate ILS with the SOP-3-exchange.
+  bool candidate_polish = true;
+  /// Also try the candidate-driven segment swaps (Or-3opt, any segment length) of the candidate search.
+  bool candidate_segment_swaps = true;
+  /// Longest segment a double-bridge kick of the candidate ILS moves.
+  int candidate_kick_segment = 10;
+  /// Like `accept_worse_arcs`, for the candidate ILS (0 = better-or-equal acceptance). 3, measured
+  /// from the best cost, tuned on prob.100 (medians over seeds 1-10 in 1 CPU-s: 0 -> +15 %,
+  /// 1 -> +9 %, 2 from the current cost -> +2.5 %, 3 from the best -> +2.2 %).
+  double candidate_accept_worse_arcs = 3.0;
 
   [[nodiscard]] std::string Validate() const;
 };
@@ -75,6 +102,7 @@ struct HeuristicResult {
   std::vector<int> order;
   std::int64_t iterations = 0;       ///< ILS iterations run
   std::int64_t improving_moves = 0;  ///< local-search moves applied
+  bool used_candidate_search = false;  ///< the ILS ran on the neighbour-list search
   double construction_cost = std::numeric_limits<double>::infinity();  ///< best start after local search
 };
 
