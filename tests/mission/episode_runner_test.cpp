@@ -18,7 +18,7 @@ class EpisodeRunnerTest : public ::testing::Test {
     config_->world.family = kFamily;
     config_->world.seed = kSeed;
     config_->world.size_m = 150.0;
-    config_->mission.sim_time_limit_s = 90.0;  // bounded: keeps the suite ~20 s (episodes run at 20-45x real time)
+    config_->mission.sim_time_limit_s = 150.0;  // bounded: keeps the suite ~40 s (episodes run at 30-45x real time)
     config_->sim.spawn.min_distance_to_target_m = 20.0;
     config_->sim.spawn.max_distance_to_target_m = 35.0;
     Result<world::Scene> scene = world::GenerateScene(config_->world);

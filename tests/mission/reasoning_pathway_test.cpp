@@ -219,17 +219,19 @@ TEST_F(ReasoningPathwayTest, ConfirmationThatDisagreesRejectsTheObjectForGood) {
   EXPECT_FALSE(dut->verified());
 }
 
-TEST_F(ReasoningPathwayTest, ConfirmationWithoutAViewRejectsAfterTheTimeout) {
+TEST_F(ReasoningPathwayTest, ConfirmationWithoutAViewKeepsTheVerdictAfterTheTimeout) {
   auto dut = Verified(options_, &dispatcher_, &values_, &detector_, occupancy_);
   ASSERT_TRUE(dut->verified());
   const int asked = script_->task2_asked;
-  detector_.enabled = false;  // beside where the map puts it, nothing is seen
+  detector_.enabled = false;  // from where the drone stopped, the object is not in view
   dut->RequestConfirmation(10.0);
   dut->OnFrame(Frame(12.0, 0.0), 12.0);
   EXPECT_EQ(dut->confirmation(), Confirmation::kWaiting);
   dut->OnFrame(Frame(10.0 + options_.confirm_view_timeout_s, 0.0), 10.0 + options_.confirm_view_timeout_s);
-  EXPECT_FALSE(dut->verified());
-  EXPECT_EQ(dut->rejected().size(), 1u);
+  EXPECT_EQ(dut->confirmation(), Confirmation::kConfirmed);
+  EXPECT_TRUE(dut->confirmed_without_view());
+  EXPECT_TRUE(dut->verified());
+  EXPECT_TRUE(dut->rejected().empty());
   EXPECT_EQ(script_->task2_asked, asked) << "nothing to ask about";
 }
 

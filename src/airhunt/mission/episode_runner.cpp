@@ -329,6 +329,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   double next_raw_frame_s = 0.0;
   bool hovering_for_vlm = false;
   const bool confirm = config.mission.confirm_on_arrival && spec.method != Method::kRecTask2;
+  std::optional<double> arrived_since_s;  // stopped within reach of the verified object since
   std::vector<double> frontier_ms, tour_ms, trajectory_ms;
   std::vector<double> frontier_scan_ms;  // the tracker's per-scan frontier detection
   std::vector<Vec3d> flown_W{start.p_W};  // every physics step, for sim::ComputeMetrics
@@ -552,7 +553,8 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
       emit(now, "rejected", {{"object_id", reasoning.rejected().back()}});
     }
     if (had_confirmation != Confirmation::kConfirmed && reasoning.confirmation() == Confirmation::kConfirmed) {
-      emit(now, "confirmed", {{"object_id", reasoning.verified()->object_id}});
+      emit(now, "confirmed", {{"object_id", reasoning.verified()->object_id},
+                              {"without_view", reasoning.confirmed_without_view()}});
     }
     if (reasoning.verified() && (!had || reasoning.verified()->object_id != had_id)) {
       emit(now, "verified", {{"object_id", reasoning.verified()->object_id},
@@ -585,10 +587,21 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
       in.at_goal_and_stopped = stopped && trajectory_done &&
                                ((nav_goal_final && to_goal <= config.exploration.reached_distance_m) ||
                                 to_object <= radius - 0.5);
+      if (!in.at_goal_and_stopped) arrived_since_s.reset();
       // Confirmation on arrival (our addition; mission.confirm_on_arrival = false is the paper):
       // hold beside the object until a close view agrees, or resume the search when it does not.
       if (in.at_goal_and_stopped && confirm && reasoning.confirmation() != Confirmation::kConfirmed) {
-        if (reasoning.confirmation() == Confirmation::kNone) {
+        // The close frame must be able to show the object: the level cameras see ±vfov/2, so a
+        // stop right above it (a waypoint toward it, inside the radius) waits for the final
+        // goal beside it, for at most confirm_view_timeout_s.
+        const Vec3d obj = verified_position();
+        const double horizontal = (obj - drone.p_W).head<2>().norm();
+        const bool in_view = std::atan2(std::abs(obj.z() - drone.p_W.z()), horizontal) <=
+                             0.8 * 0.5 * config.sim.camera.vfov_deg * M_PI / 180.0;
+        if (!arrived_since_s) arrived_since_s = now;
+        const bool ready = in_view || (nav_goal_final && to_goal <= config.exploration.reached_distance_m) ||
+                           now - *arrived_since_s >= config.perception.confirm_view_timeout_s;
+        if (ready && reasoning.confirmation() == Confirmation::kNone) {
           reasoning.RequestConfirmation(now);
           emit(now, "confirm_request", {{"object_id", reasoning.verified()->object_id}});
         }
@@ -607,6 +620,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
         nav_goal.reset();
         nav_banned.clear();
         goal.reset();
+        arrived_since_s.reset();
         planning::ResetReplanMonitor(&monitor);
         last_goal_selection_s = -1e9;
       }

@@ -152,13 +152,12 @@ void ReasoningPathway::DropJudged(std::vector<perception::TaskKeyframe>* batch) 
 
 void ReasoningPathway::RequestConfirmation(double now_s) {
   if (!verified_ || confirmation_ != Confirmation::kNone) return;
-  confirm_fallback_.reset();
+  confirmed_without_view_ = false;
   confirm_since_s_ = now_s;
   confirmation_ = Confirmation::kWaiting;
 }
 
 void ReasoningPathway::SubmitConfirmation(perception::TaskKeyframe keyframe, double now_s) {
-  confirm_fallback_.reset();
   if (dispatcher_->queries_remaining() <= 0) {
     confirmation_ = Confirmation::kConfirmed;  // nothing left to ask with: the paper's behaviour
     return;
@@ -179,7 +178,6 @@ void ReasoningPathway::RejectVerified(double now_s) {
   if (verified_ && !IsRejected(verified_->object_id)) rejected_.push_back(verified_->object_id);
   verified_.reset();
   confirmation_ = Confirmation::kNone;
-  confirm_fallback_.reset();
 }
 
 void ReasoningPathway::OfferConfirmationFrame(std::uint64_t id, const perception::CameraFrame& frame,
@@ -193,16 +191,18 @@ void ReasoningPathway::OfferConfirmationFrame(std::uint64_t id, const perception
     if (object_ids[i] == 0 || IsRejected(object_ids[i])) continue;
     k.detections.push_back(detections[i]);
     k.object_ids.push_back(object_ids[i]);
-    shows_verified = shows_verified || object_ids[i] == verified_->object_id;
+    // The close view may place the object a little off and start a new map object for it: one
+    // of the verified object's category within the association distance counts as it.
+    const perception::MapObject* seen = objects_.Find(object_ids[i]);
+    const perception::MapObject* verified = objects_.Find(verified_->object_id);
+    const bool same_place = seen != nullptr && verified != nullptr && seen->category == verified->category &&
+                            (seen->p_W - verified->p_W).norm() <= options_.objects.association_distance_m;
+    shows_verified = shows_verified || object_ids[i] == verified_->object_id || same_place;
   }
   if (shows_verified) {
     k.frame = frame;
     SubmitConfirmation(std::move(k), now_s);
     return;
-  }
-  if (!k.detections.empty() && (!confirm_fallback_ || k.detections.size() > confirm_fallback_->detections.size())) {
-    k.frame = frame;
-    confirm_fallback_ = std::move(k);
   }
 }
 
@@ -245,10 +245,11 @@ void ReasoningPathway::OnFrame(const sim::CameraImage& image, double now_s) {
     }
   }
   if (confirmation_ == Confirmation::kWaiting && now_s - confirm_since_s_ >= options_.confirm_view_timeout_s) {
-    // No close frame showed the object: ask about the best close frame of other candidates, or,
-    // with none, reject it (beside where the map puts it, nothing of the kind is to be seen).
-    if (confirm_fallback_) SubmitConfirmation(std::move(*confirm_fallback_), now_s);
-    else RejectVerified(now_s);
+    // No close frame showed the object. The level cameras often cannot see a ground object from
+    // where the drone may stop (known free space can be scarce near the ground), so not seeing
+    // it is no evidence against it: it stays verified, as in the paper's pipeline.
+      confirmation_ = Confirmation::kConfirmed;
+    confirmed_without_view_ = true;
   }
 
   // Coverage-aware keyframes (§IV-A): V(I) from the frame's depth.

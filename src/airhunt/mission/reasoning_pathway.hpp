@@ -50,9 +50,8 @@ struct ReasoningOptions {
   double min_task1_interval_s = 10.0;
   double min_task2_interval_s = 4.0;
   /// Confirmation on arrival (see ReasoningPathway::RequestConfirmation): how long to wait for a
-  /// frame in which the detector finds the verified object before asking about the best frame
-  /// seen meanwhile, or rejecting the object when no frame showed a relevant object [s]. 6 s is
-  /// 12 frames of each camera at 2 Hz while the drone holds its pose beside the object.
+  /// frame in which the detector finds the verified object before keeping it unconfirmed [s].
+  /// 6 s is 12 frames of each camera at 2 Hz while the drone holds its pose beside the object.
   double confirm_view_timeout_s = 6.0;
   /// Task 2 asks about an object again only when it is seen clearly better than at any earlier
   /// query: its box at least this many times the largest box it was asked about with. Without
@@ -123,9 +122,13 @@ class ReasoningPathway {
   /// view, counted against the query budget). "Found, this object" confirms it; "none" rejects
   /// it (never verified again: its detections are left out of every later Task-2 request) and
   /// clears the verified target, so the mission resumes the search; "found, another object"
-  /// rejects it and verifies the other one. No query left: accepted as verified.
+  /// rejects it and verifies the other one. No query left, or no frame showing it within
+  /// confirm_view_timeout_s: it stays verified (the paper's behaviour).
   void RequestConfirmation(double now_s);
   [[nodiscard]] Confirmation confirmation() const { return confirmation_; }
+  /// kConfirmed because no close frame showed the object within confirm_view_timeout_s (kept as
+  /// verified: not seeing it from a poor viewpoint is no evidence against it).
+  [[nodiscard]] bool confirmed_without_view() const { return confirmed_without_view_; }
   /// Object-map ids the confirmation rejected, in order.
   [[nodiscard]] const std::vector<std::int64_t>& rejected() const { return rejected_; }
   [[nodiscard]] const perception::ObjectMap& objects() const { return objects_; }
@@ -181,10 +184,10 @@ class ReasoningPathway {
   std::map<std::uint64_t, std::vector<perception::TaskKeyframe>> task2_in_flight_;
   std::optional<VerifiedTarget> verified_;
   Confirmation confirmation_ = Confirmation::kNone;
+  bool confirmed_without_view_ = false;
   double confirm_since_s_ = 0.0;
   std::uint64_t confirm_ticket_ = 0;
   std::map<std::int64_t, std::uint32_t> confirm_sim_ids_;  // object id -> detector's instance (log)
-  std::optional<perception::TaskKeyframe> confirm_fallback_;  // best close frame while waiting
   std::vector<std::int64_t> rejected_;
   std::map<std::int64_t, double> judged_area_px_;  // object id -> largest box area Task 2 was asked with
   std::vector<ValuedKeyframe> new_values_;
