@@ -101,5 +101,28 @@ TEST(TourCostCache, RecomputesOnlyChangedPairs) {
   EXPECT_EQ(dut.size(), 1u);
 }
 
+TEST(TourCostCache, RegeneratedViewpointThatBarelyMovedKeepsItsCost) {
+  auto s = MakeSlab(Vec3d(-10, -10, 0), Vec3d(10, 10, 6));
+  TourCostCache dut;
+  int computed = 0;
+  CostOptions o;
+  o.cache_reuse_distance_m = 1.0;
+  (void)dut.Get(1, 1, At(-5, 0, 3), 2, 1, At(5, 0, 3), *s.occupancy, o, nullptr, &computed);
+  // New version, 0.4 m away: reused.
+  const PathCost near = dut.Get(1, 1, At(-5, 0, 3), 2, 2, At(5.4, 0, 3), *s.occupancy, o, nullptr, &computed);
+  EXPECT_EQ(computed, 1);
+  EXPECT_NEAR(near.time_s, 5.0, 1e-9) << "the cost computed for the first pose";
+  // Drift is measured from the pose the cost was computed for: 1.2 m now, recomputed.
+  const PathCost far = dut.Get(1, 1, At(-5, 0, 3), 2, 3, At(6.2, 0, 3), *s.occupancy, o, nullptr, &computed);
+  EXPECT_EQ(computed, 2);
+  EXPECT_NEAR(far.time_s, 5.6, 1e-9);
+  // Without reuse every new version is recomputed.
+  o.cache_reuse_distance_m = 0.0;
+  (void)dut.Get(1, 1, At(-5, 0, 3), 2, 4, At(6.2, 0, 3), *s.occupancy, o, nullptr, &computed);
+  EXPECT_EQ(computed, 2) << "same pose (distance 0 <= 0)";
+  (void)dut.Get(1, 1, At(-5, 0, 3), 2, 5, At(6.3, 0, 3), *s.occupancy, o, nullptr, &computed);
+  EXPECT_EQ(computed, 3);
+}
+
 }  // namespace
 }  // namespace airhunt::planning

@@ -17,6 +17,12 @@ std::string CostOptions::Validate() const {
   if (!(drone_radius_m >= 0.0) || !std::isfinite(drone_radius_m)) {
     return fmt::format("drone_radius_m = {}: must be finite and >= 0", drone_radius_m);
   }
+  if (!(cache_reuse_distance_m >= 0.0) || !std::isfinite(cache_reuse_distance_m)) {
+    return fmt::format("cache_reuse_distance_m = {}: must be finite and >= 0", cache_reuse_distance_m);
+  }
+  if (!(cache_reuse_yaw_rad >= 0.0) || !std::isfinite(cache_reuse_yaw_rad)) {
+    return fmt::format("cache_reuse_yaw_rad = {}: must be finite and >= 0", cache_reuse_yaw_rad);
+  }
   if (!(astar_max_distance_m >= 0.0) || !std::isfinite(astar_max_distance_m)) {
     return fmt::format("astar_max_distance_m = {}: must be finite and >= 0", astar_max_distance_m);
   }
@@ -32,6 +38,9 @@ void VisitFields(FieldVisitor& v, CostOptions& o) {
   v.Field("omega_max_radps", &o.omega_max_radps, "omega_max of the travel-time cost [rad/s]");
   v.Field("drone_radius_m", &o.drone_radius_m, "inflation radius of segment checks and A* [m]");
   v.Field("astar_max_distance_m", &o.astar_max_distance_m, "pairs farther apart use the straight distance unchecked [m]");
+  v.Field("cache_reuse_distance_m", &o.cache_reuse_distance_m,
+          "a regenerated prime viewpoint that moved less than this keeps its cached costs [m]");
+  v.Field("cache_reuse_yaw_rad", &o.cache_reuse_yaw_rad, "... and turned less than this [rad]");
   v.Field("detour_factor", &o.detour_factor, "length estimate of blocked pairs without an A* path (x straight)");
   v.Section("path_search", &o.path_search, "A* settings");
 }
@@ -74,18 +83,28 @@ PathCost TourCostCache::Get(std::uint64_t id_a, std::uint64_t version_a, const P
                             std::uint64_t version_b, const PoseYaw& pose_b, const map::OccupancyMap& occupancy,
                             const CostOptions& options, const Clock* clock, int* computed) {
   // Symmetric: store under (smaller id, larger id).
+  const PoseYaw* pa = &pose_a;
+  const PoseYaw* pb = &pose_b;
   if (id_a > id_b) {
     std::swap(id_a, id_b);
     std::swap(version_a, version_b);
+    std::swap(pa, pb);
   }
   auto [it, inserted] = entries_.try_emplace({id_a, id_b});
   Entry& e = it->second;
-  if (inserted || e.version_a != version_a || e.version_b != version_b) {
-    e.version_a = version_a;
-    e.version_b = version_b;
-    e.cost = ViewpointCost(occupancy, pose_a, pose_b, options, clock);
+  const auto close = [&](const PoseYaw& cached, const PoseYaw& now) {
+    return (cached.p_W - now.p_W).norm() <= options.cache_reuse_distance_m &&
+           AngleDistance(cached.yaw_rad, now.yaw_rad) <= options.cache_reuse_yaw_rad;
+  };
+  if (inserted || ((e.version_a != version_a || e.version_b != version_b) &&
+                   !(close(e.pose_a, *pa) && close(e.pose_b, *pb)))) {
+    e.pose_a = *pa;
+    e.pose_b = *pb;
+    e.cost = ViewpointCost(occupancy, *pa, *pb, options, clock);
     if (computed != nullptr) ++*computed;
   }
+  e.version_a = version_a;
+  e.version_b = version_b;
   return e.cost;
 }
 

@@ -34,6 +34,13 @@ struct CostOptions {
   double drone_radius_m = 0.3;    ///< inflation of the straight-segment check and of A*
   /// Pairs farther apart than this skip A* (see the file comment) [m].
   double astar_max_distance_m = 20.0;
+  /// TourCostCache: a cluster whose viewpoints were regenerated (new version) but whose prime
+  /// viewpoint moved less than this, and turned less than cache_reuse_yaw_rad, keeps its cached
+  /// costs [m]. Clusters near the drone are regrown at every update and their prime viewpoint
+  /// barely moves; recomputing all their pair costs (A* on blocked near pairs) was measured at
+  /// ~45 % of an episode's wall time. 1 m changes a cost by at most 0.5 s at v_max = 2 m/s.
+  double cache_reuse_distance_m = 1.0;
+  double cache_reuse_yaw_rad = 0.5;
   /// Path length estimate for blocked near pairs without an A* path: straight distance times this.
   double detour_factor = 1.5;
   /// A* settings (unknown-space policy, budget); 5000 expansions bound one call to ~1 ms.
@@ -69,11 +76,14 @@ class TourCostCache {
   struct Entry {
     std::uint64_t version_a = 0;
     std::uint64_t version_b = 0;
+    PoseYaw pose_a;  ///< the poses the cost was computed for
+    PoseYaw pose_b;
     PathCost cost;
   };
 
   /// The cost between the prime viewpoints of clusters a and b (ids, viewpoint versions, poses),
-  /// computed on a miss or when either version changed. `*computed` (may be null) counts misses.
+  /// computed on a miss or when either version changed and its pose moved by more than
+  /// options.cache_reuse_distance_m / cache_reuse_yaw_rad. `*computed` (may be null) counts misses.
   PathCost Get(std::uint64_t id_a, std::uint64_t version_a, const PoseYaw& pose_a, std::uint64_t id_b,
                std::uint64_t version_b, const PoseYaw& pose_b, const map::OccupancyMap& occupancy,
                const CostOptions& options, const Clock* clock, int* computed);
