@@ -316,6 +316,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   std::optional<PoseYaw> goal;
   std::optional<PoseYaw> nav_goal;
   bool nav_goal_final = false;  // nav_goal lies within the success radius (not a waypoint toward it)
+  bool nav_goal_view = false;   // nav_goal is a viewpoint for the confirmation (may be outside the radius)
   std::vector<Vec3d> nav_banned;  // navigation goals the trajectory planner gave up on
   double last_goal_selection_s = -1e9;
   std::vector<double> refinement_ms;
@@ -330,6 +331,8 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   bool hovering_for_vlm = false;
   const bool confirm = config.mission.confirm_on_arrival && spec.method != Method::kRecTask2;
   std::optional<double> arrived_since_s;  // stopped within reach of the verified object since
+  // Navigating to a view of the verified object for its confirmation (not yet to the final goal).
+  const auto viewing = [&] { return confirm && reasoning.confirmation() != Confirmation::kConfirmed; };
   std::vector<double> frontier_ms, tour_ms, trajectory_ms;
   std::vector<double> frontier_scan_ms;  // the tracker's per-scan frontier detection
   std::vector<Vec3d> flown_W{start.p_W};  // every physics step, for sim::ComputeMetrics
@@ -411,6 +414,36 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     const double half_vfov_rad = 0.5 * config.sim.camera.vfov_deg * M_PI / 180.0;
     std::optional<Vec3d> best;
     double best_cost = 0.0;
+    nav_goal_view = false;
+    if (viewing()) {
+      // Before the confirmation: a free viewpoint from which the level cameras see the object,
+      // up to confirm_view_distance_m away (it may lie outside the success radius: the drone
+      // flies in after the close view agreed); the nearest to the drone.
+      const double view_max = config.mission.confirm_view_distance_m;
+      for (const double dz : {1.0, 2.0, 0.0, 3.0}) {
+        const double z = std::clamp(obj.z() + dz, lo, hi);
+        for (const double d : {3.0, 4.0, 5.0, 6.0, 7.0}) {
+          if (std::hypot(d, z - obj.z()) > view_max) continue;
+          if (std::atan2(std::abs(z - obj.z()), d) > 0.8 * half_vfov_rad) continue;
+          for (int k = 0; k < 16; ++k) {
+            const double a = 2.0 * M_PI * k / 16.0;
+            const Vec3d p(obj.x() + d * std::cos(a), obj.y() + d * std::sin(a), z);
+            if (!usable(p)) continue;
+            const double cost = (p - drone.p_W).norm();
+            if (!best || cost < best_cost) {
+              best = p;
+              best_cost = cost;
+            }
+          }
+        }
+      }
+      if (best) {
+        nav_goal_view = true;
+        nav_goal_final = false;
+        const Vec2d look = obj.head<2>() - best->head<2>();
+        return PoseYaw{*best, std::atan2(look.y(), look.x())};
+      }
+    }
     for (const double dz : {2.0, 1.0, 3.0, 0.0, 4.0}) {
       const double z = std::clamp(obj.z() + dz, lo, hi);
       for (const double d : {config.mission.goal_standoff_m, 2.0, 3.0, 1.5, 3.5, 1.0, 4.0}) {
@@ -587,10 +620,11 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
       in.at_goal_and_stopped = stopped && trajectory_done &&
                                ((nav_goal_final && to_goal <= config.exploration.reached_distance_m) ||
                                 to_object <= radius - 0.5);
-      if (!in.at_goal_and_stopped) arrived_since_s.reset();
+      const bool at_view = stopped && trajectory_done && nav_goal_view && to_goal <= config.exploration.reached_distance_m;
+      if (!in.at_goal_and_stopped && !at_view) arrived_since_s.reset();
       // Confirmation on arrival (our addition; mission.confirm_on_arrival = false is the paper):
       // hold beside the object until a close view agrees, or resume the search when it does not.
-      if (in.at_goal_and_stopped && confirm && reasoning.confirmation() != Confirmation::kConfirmed) {
+      if ((in.at_goal_and_stopped || at_view) && viewing()) {
         // The close frame must be able to show the object: the level cameras see ±vfov/2, so a
         // stop right above it (a waypoint toward it, inside the radius) waits for the final
         // goal beside it, for at most confirm_view_timeout_s.
@@ -599,8 +633,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
         const bool in_view = std::atan2(std::abs(obj.z() - drone.p_W.z()), horizontal) <=
                              0.8 * 0.5 * config.sim.camera.vfov_deg * M_PI / 180.0;
         if (!arrived_since_s) arrived_since_s = now;
-        const bool ready = in_view || (nav_goal_final && to_goal <= config.exploration.reached_distance_m) ||
-                           now - *arrived_since_s >= config.perception.confirm_view_timeout_s;
+        const bool ready = in_view || at_view || now - *arrived_since_s >= config.perception.confirm_view_timeout_s;
         if (ready && reasoning.confirmation() == Confirmation::kNone) {
           reasoning.RequestConfirmation(now);
           emit(now, "confirm_request", {{"object_id", reasoning.verified()->object_id}});
@@ -618,6 +651,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
       if (phase == Phase::kNavigate && step.phase == Phase::kSearch) {
         // The verified object was rejected: explore again from here.
         nav_goal.reset();
+        nav_goal_view = false;
         nav_banned.clear();
         goal.reset();
         arrived_since_s.reset();
@@ -647,8 +681,13 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
         nav_goal.reset();
       }
       goal_directed = true;
-      const bool current_ok = nav_goal && nav_goal_final && occupancy_view.IsFree(nav_goal->p_W) &&
-                              (nav_goal->p_W - verified_position()).norm() <= radius - 0.5;
+      // A confirmation viewpoint serves until the confirmation is done; a final goal inside the
+      // radius serves unless a viewpoint is still wanted (one may become known on the way).
+      const double goal_to_object = nav_goal ? (nav_goal->p_W - verified_position()).norm() : 0.0;
+      const bool current_ok =
+          nav_goal && occupancy_view.IsFree(nav_goal->p_W) &&
+          (nav_goal_view ? viewing() && goal_to_object <= config.mission.confirm_view_distance_m + 0.5
+                         : nav_goal_final && !viewing() && goal_to_object <= radius - 0.5);
       if (!current_ok) {
         const PoseYaw candidate = navigation_goal(verified_position());
         if (!nav_goal || (nav_goal->p_W - candidate.p_W).norm() > 1.0) {

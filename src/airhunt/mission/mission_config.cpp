@@ -17,6 +17,8 @@ std::string MissionOptions::Validate() const {
     s << "goal_standoff_m = " << goal_standoff_m << ": must be in [0, success_radius_m)";
   else if (!(approach_min_altitude_m > 0.0))
     s << "approach_min_altitude_m = " << approach_min_altitude_m << ": must be > 0";
+  else if (!(confirm_view_distance_m > 0.0))
+    s << "confirm_view_distance_m = " << confirm_view_distance_m << ": must be > 0";
   else if (!(naive_async_step_m > 0.0)) s << "naive_async_step_m = " << naive_async_step_m << ": must be > 0";
   else if (!(rec_task2_period_s > 0.0)) s << "rec_task2_period_s = " << rec_task2_period_s << ": must be > 0";
   else if (!(trajectory_sample_s > 0.0)) s << "trajectory_sample_s = " << trajectory_sample_s << ": must be > 0";
@@ -39,6 +41,8 @@ void VisitFields(FieldVisitor& v, MissionOptions& o) {
   v.Field("rec_task2_period_s", &o.rec_task2_period_s, "rec-task2: a raw frame to the VLM this often [s]");
   v.Field("confirm_on_arrival", &o.confirm_on_arrival,
           "our addition: a close-view Task 2 confirms the verified object on arrival (false = the paper)");
+  v.Field("confirm_view_distance_m", &o.confirm_view_distance_m,
+          "the confirmation's close frame is taken at most this far from the object [m]");
   v.Field("trajectory_sample_s", &o.trajectory_sample_s, "result trajectory sample period [s]");
 }
 

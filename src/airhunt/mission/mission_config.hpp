@@ -76,6 +76,11 @@ struct MissionOptions {
   /// (never verified again) and the search resumes (ReasoningPathway::RequestConfirmation). The
   /// query counts against max_vlm_queries. false = the paper's behaviour.
   bool confirm_on_arrival = true;
+  /// The confirmation's close frame is taken from a viewpoint at most this far from the object
+  /// [m] from which the level cameras see it (it may lie outside the success radius: a ground
+  /// object is below the ±30° view from most points within 5 m and 3 m up); without one, from
+  /// where the drone stops inside the radius.
+  double confirm_view_distance_m = 7.5;
   /// Trajectory samples kept in the result (every this many seconds).
   double trajectory_sample_s = 0.5;
   [[nodiscard]] std::string Validate() const;
