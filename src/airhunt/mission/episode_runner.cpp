@@ -332,7 +332,13 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   const bool confirm = config.mission.confirm_on_arrival && spec.method != Method::kRecTask2;
   std::optional<double> arrived_since_s;  // stopped within reach of the verified object since
   // Navigating to a view of the verified object for its confirmation (not yet to the final goal).
-  const auto viewing = [&] { return confirm && reasoning.confirmation() != Confirmation::kConfirmed; };
+  const auto needs_confirmation = [&] { return confirm && reasoning.confirmation() != Confirmation::kConfirmed; };
+  // Seeking a viewpoint is bounded: after confirm_view_max_time_s without a confirmation the
+  // drone goes to the final goal and the confirmation is made from where it stops.
+  std::optional<double> view_start_s;
+  std::int64_t view_object_id = 0;
+  bool view_given_up = false;
+  const auto viewing = [&] { return needs_confirmation() && !view_given_up; };
   std::vector<double> frontier_ms, tour_ms, trajectory_ms;
   std::vector<double> frontier_scan_ms;  // the tracker's per-scan frontier detection
   std::vector<Vec3d> flown_W{start.p_W};  // every physics step, for sim::ComputeMetrics
@@ -613,7 +619,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     in.collided = collided;
     in.target_verified = reasoning.verified().has_value() && spec.method != Method::kRecTask2;
     in.stop_requested = stop_requested;
-    if (phase == Phase::kNavigate && nav_goal) {
+    if (phase == Phase::kNavigate && nav_goal && reasoning.verified()) {  // (a rejection clears it until StepPhase)
       const bool trajectory_done = !have_trajectory || trajectory_time(now) >= trajectory.position.Duration();
       const double to_goal = (drone.p_W - nav_goal->p_W).norm();
       const double to_object = (drone.p_W - verified_position()).norm();
@@ -624,7 +630,18 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
       if (!in.at_goal_and_stopped && !at_view) arrived_since_s.reset();
       // Confirmation on arrival (our addition; mission.confirm_on_arrival = false is the paper):
       // hold beside the object until a close view agrees, or resume the search when it does not.
-      if ((in.at_goal_and_stopped || at_view) && viewing()) {
+      if (!view_start_s || reasoning.verified()->object_id != view_object_id) {
+        view_start_s = now;
+        view_object_id = reasoning.verified()->object_id;
+        view_given_up = false;
+      }
+      if (viewing() && now - *view_start_s > config.mission.confirm_view_max_time_s &&
+          reasoning.confirmation() == Confirmation::kNone) {
+        view_given_up = true;
+        nav_goal_view = false;
+        emit(now, "confirm_view_given_up", {{"object_id", view_object_id}});
+      }
+      if ((in.at_goal_and_stopped || at_view) && needs_confirmation()) {
         // The close frame must be able to show the object: the level cameras see ±vfov/2, so a
         // stop right above it (a waypoint toward it, inside the radius) waits for the final
         // goal beside it, for at most confirm_view_timeout_s.

@@ -81,6 +81,9 @@ struct MissionOptions {
   /// object is below the ±30° view from most points within 5 m and 3 m up); without one, from
   /// where the drone stops inside the radius.
   double confirm_view_distance_m = 7.5;
+  /// Seeking that viewpoint ends after this long [s] (it may be unreachable or keep moving
+  /// as the map grows); the close frame is then taken where the drone stops inside the radius.
+  double confirm_view_max_time_s = 30.0;
   /// Trajectory samples kept in the result (every this many seconds).
   double trajectory_sample_s = 0.5;
   [[nodiscard]] std::string Validate() const;
