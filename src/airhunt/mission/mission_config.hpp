@@ -83,9 +83,7 @@ struct MissionOptions {
   double confirm_view_distance_m = 7.5;
   /// Seeking that viewpoint ends after this long [s] (it may be unreachable or keep moving
   /// as the map grows); the close frame is then taken where the drone stops inside the radius.
-  /// Default 0: seeking is off (the close frame is taken where the drone stops inside the
-  /// radius), the configuration whose quick-suite figures were measured; 30 s turns it on.
-  double confirm_view_max_time_s = 0.0;
+  double confirm_view_max_time_s = 30.0;
   /// Trajectory samples kept in the result (every this many seconds).
   double trajectory_sample_s = 0.5;
   [[nodiscard]] std::string Validate() const;

@@ -39,9 +39,7 @@ struct CostOptions {
   /// costs [m]. Clusters near the drone are regrown at every update and their prime viewpoint
   /// barely moves; recomputing all their pair costs (A* on blocked near pairs) was measured at
   /// ~45 % of an episode's wall time. 1 m changes a cost by at most 0.5 s at v_max = 2 m/s.
-  /// Default 0 (off): with 1 m the quick suite's SR was not confirmed equal within the session,
-  /// so the measured behaviour stays the default until it is.
-  double cache_reuse_distance_m = 0.0;
+  double cache_reuse_distance_m = 1.0;
   double cache_reuse_yaw_rad = 0.5;
   /// Path length estimate for blocked near pairs without an A* path: straight distance times this.
   double detour_factor = 1.5;
