@@ -34,27 +34,8 @@ bool HasImprovingSwap(const SopProblem& p, const std::vector<int>& order) {
   return false;
 }
 
-// A random instance with symmetric integer costs in [1, 100] and precedences as in RandomProblem.
-SopProblem SymmetricProblem(int n, double density, std::uint64_t seed) {
-  const SopProblem base = testing::RandomProblem(n, density, seed);
-  Rng rng(seed + 1000);
-  std::vector<double> costs(static_cast<std::size_t>(n) * n);
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      costs[i * n + j] = costs[j * n + i] = static_cast<double>(rng.UniformInt(1, 100));
-    }
-  }
-  return SopProblem::Create(n, std::move(costs), base.precedences()).value();
-}
-
-bool FeasibleByList(const SopProblem& p, const std::vector<int>& order) {
-  std::vector<int> pos(p.size());
-  for (int q = 0; q < p.size(); ++q) pos[order[q]] = q;
-  for (const Precedence& pr : p.precedences()) {
-    if (pos[pr.before] > pos[pr.after]) return false;
-  }
-  return true;
-}
+using testing::FeasibleByList;
+using testing::SymmetricProblem;
 
 // The order after reconnecting L = order[i..j] and R = order[j+1..k] (built independently of the
 // code under test).

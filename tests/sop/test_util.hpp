@@ -36,6 +36,29 @@ inline SopProblem RandomProblem(int n, double density, std::uint64_t seed, bool 
   return SopProblem::Create(n, std::move(costs), std::move(prec)).value();
 }
 
+// A random instance with symmetric integer costs in [1, 100] and the precedences of RandomProblem.
+inline SopProblem SymmetricProblem(int n, double density, std::uint64_t seed) {
+  const SopProblem base = RandomProblem(n, density, seed);
+  Rng rng(seed + 1000);
+  std::vector<double> costs(static_cast<std::size_t>(n) * n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      costs[i * n + j] = costs[j * n + i] = static_cast<double>(rng.UniformInt(1, 100));
+    }
+  }
+  return SopProblem::Create(n, std::move(costs), base.precedences()).value();
+}
+
+// Feasibility checked against the precedence list as given (independent of the solvers' labels).
+inline bool FeasibleByList(const SopProblem& p, const std::vector<int>& order) {
+  std::vector<int> pos(p.size());
+  for (int q = 0; q < p.size(); ++q) pos[order[q]] = q;
+  for (const Precedence& pr : p.precedences()) {
+    if (pos[pr.before] > pos[pr.after]) return false;
+  }
+  return true;
+}
+
 // Minimum cost over all feasible orders by enumerating permutations (n <= 10), independent of the
 // solvers: feasibility is checked against the precedence list as given, plus start/end.
 inline double BruteForceOptimum(const SopProblem& p) {
