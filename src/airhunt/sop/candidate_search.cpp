@@ -45,7 +45,7 @@ CandidateSearch::CandidateSearch(const SopProblem& problem, int neighbours, int 
   pos_.assign(n_, 0);
   fwd_.assign(n_, 0.0);
   bwd_.assign(n_, 0.0);
-  queued_.assign(n_, 0);
+  queue_.Reset(n_);
 }
 
 void CandidateSearch::SetOrder(const std::vector<int>& order) {
@@ -53,19 +53,15 @@ void CandidateSearch::SetOrder(const std::vector<int>& order) {
   order_ = order;
   Rebuild(0, n_ - 1);
   cost_ = OrderCost(problem_, order_);
-  queue_.clear();
-  queue_head_ = 0;
-  std::fill(queued_.begin(), queued_.end(), 0);
-  for (int p = 0; p < n_; ++p) Push(order_[p]);
+  queue_.Reset(n_);
+  for (int p = 0; p < n_; ++p) queue_.Push(order_[p]);
 }
 
 void CandidateSearch::Restore(const std::vector<int>& order, double cost) {
   order_ = order;
   Rebuild(0, n_ - 1);
   cost_ = cost;
-  for (std::size_t q = queue_head_; q < queue_.size(); ++q) queued_[queue_[q]] = 0;
-  queue_.clear();
-  queue_head_ = 0;
+  queue_.Clear();
 }
 
 double CandidateSearch::RecomputeCost() {
@@ -81,12 +77,6 @@ void CandidateSearch::Rebuild(int from, int to) {
     fwd_[p + 1] = fwd_[p] + c(order_[p], order_[p + 1]);
     bwd_[p + 1] = bwd_[p] + c(order_[p + 1], order_[p]);
   }
-}
-
-void CandidateSearch::Push(int v) {
-  if (queued_[v]) return;
-  queued_[v] = 1;
-  queue_.push_back(v);
 }
 
 double CandidateSearch::ReversalDelta(int s, int e) const {
@@ -106,7 +96,7 @@ bool CandidateSearch::ReversalFeasible(int s, int e) const {
 
 void CandidateSearch::ApplyReversal(int s, int e) {
   const double delta = ReversalDelta(s, e);
-  for (int p : {s - 1, s, e, e + 1}) Push(order_[p]);
+  for (int p : {s - 1, s, e, e + 1}) queue_.Push(order_[p]);
   std::reverse(order_.begin() + s, order_.begin() + e + 1);
   Rebuild(s, e);
   cost_ += delta;
@@ -151,7 +141,7 @@ bool CandidateSearch::MoveFeasible(int s, int e, int q, bool reversed) const {
 
 void CandidateSearch::ApplyMove(int s, int e, int q, bool reversed) {
   const double delta = MoveDelta(s, e, q, reversed);
-  for (int p : {s - 1, s, e, e + 1, q, q + 1}) Push(order_[p]);
+  for (int p : {s - 1, s, e, e + 1, q, q + 1}) queue_.Push(order_[p]);
   const auto o = order_.begin();
   const int len = e - s + 1;
   if (q > e) {
@@ -306,22 +296,13 @@ bool CandidateSearch::Search(int v) {
 std::int64_t CandidateSearch::Optimize(const Deadline& deadline) {
   std::int64_t moves = 0;
   std::int64_t searched = 0;
-  while (queue_head_ < queue_.size()) {
+  while (!queue_.Empty()) {
     if ((++searched & 255) == 0 && deadline.Expired()) break;
-    const int v = queue_[queue_head_++];
-    queued_[v] = 0;
+    const int v = queue_.Pop();
     if (Search(v)) {
       ++moves;
-      Push(v);
+      queue_.Push(v);
     }
-    if (queue_head_ > 4096 && queue_head_ * 2 > queue_.size()) {
-      queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(queue_head_));
-      queue_head_ = 0;
-    }
-  }
-  if (queue_head_ >= queue_.size()) {
-    queue_.clear();
-    queue_head_ = 0;
   }
   return moves;
 }

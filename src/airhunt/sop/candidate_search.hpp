@@ -30,6 +30,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "airhunt/sop/node_queue.hpp"
 #include "airhunt/core/clock.hpp"
 #include "airhunt/core/rng.hpp"
 #include "airhunt/sop/problem.hpp"
@@ -82,7 +83,6 @@ class CandidateSearch {
   // segments can trade places).
   [[nodiscard]] bool CanSwap(int s, int e, int k) const;
   void Rebuild(int from, int to);
-  void Push(int v);
   [[nodiscard]] double c(int a, int b) const { return costs_[static_cast<std::size_t>(a) * n_ + b]; }
   // Inner cost of order[s..e] walked forwards / backwards.
   [[nodiscard]] double Forward(int s, int e) const { return fwd_[e] - fwd_[s]; }
@@ -99,9 +99,7 @@ class CandidateSearch {
   std::vector<int> pos_;
   std::vector<double> fwd_;  // fwd_[p] = sum of c(o[t], o[t+1]) for t < p
   std::vector<double> bwd_;  // bwd_[p] = sum of c(o[t+1], o[t]) for t < p
-  std::vector<int> queue_;
-  std::vector<char> queued_;
-  std::size_t queue_head_ = 0;
+  NodeQueue queue_;
   double cost_ = 0.0;
 };
 

@@ -15,7 +15,7 @@ Sop3Exchange::Sop3Exchange(const SopProblem& problem, bool reversals, int max_se
   AIRHUNT_CHECK(problem.IsFeasible());
   mark_.assign(n_, 0);
   mark_r_.assign(n_, 0);
-  queued_.assign(n_, 0);
+  queue_.Reset(n_);
   position_.assign(n_, 0);
 }
 
@@ -24,9 +24,7 @@ void Sop3Exchange::SetOrder(const std::vector<int>& order) {
   order_ = order;
   for (int p = 0; p < n_; ++p) position_[order_[p]] = p;
   cost_ = OrderCost(problem_, order_);
-  queue_.clear();
-  queue_head_ = 0;
-  std::fill(queued_.begin(), queued_.end(), 0);
+  queue_.Reset(n_);
   for (int p = 0; p < n_; ++p) Push(p);
 }
 
@@ -34,9 +32,7 @@ void Sop3Exchange::Restore(const std::vector<int>& order, double cost) {
   order_ = order;
   for (int p = 0; p < n_; ++p) position_[order_[p]] = p;
   cost_ = cost;
-  for (std::size_t q = queue_head_; q < queue_.size(); ++q) queued_[queue_[q]] = 0;
-  queue_.clear();
-  queue_head_ = 0;
+  queue_.Clear();
 }
 
 double Sop3Exchange::RecomputeCost() {
@@ -46,10 +42,7 @@ double Sop3Exchange::RecomputeCost() {
 
 void Sop3Exchange::Push(int position) {
   if (position < 0 || position >= n_) return;
-  const int v = order_[position];
-  if (queued_[v]) return;
-  queued_[v] = 1;
-  queue_.push_back(v);
+  queue_.Push(order_[position]);
 }
 
 void Sop3Exchange::ApplySwap(int i, int j, int k) {
@@ -310,23 +303,14 @@ bool Sop3Exchange::SearchBackward(int e) {
 std::int64_t Sop3Exchange::Optimize(const Deadline& deadline) {
   std::int64_t moves = 0;
   std::int64_t searched = 0;
-  while (queue_head_ < queue_.size()) {
+  while (!queue_.Empty()) {
     if ((++searched & 63) == 0 && deadline.Expired()) break;
-    const int v = queue_[queue_head_++];
-    queued_[v] = 0;
+    const int v = queue_.Pop();
     const int p = position_[v];
     if (SearchForward(p) || SearchBackward(p) || (reversals_ && SearchReversal(p))) {
       ++moves;
       Push(position_[v]);
     }
-    if (queue_head_ > 4096 && queue_head_ * 2 > queue_.size()) {
-      queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(queue_head_));
-      queue_head_ = 0;
-    }
-  }
-  if (queue_head_ >= queue_.size()) {
-    queue_.clear();
-    queue_head_ = 0;
   }
   return moves;
 }

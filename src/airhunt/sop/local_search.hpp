@@ -30,6 +30,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "airhunt/sop/node_queue.hpp"
 #include "airhunt/core/clock.hpp"
 #include "airhunt/core/rng.hpp"
 #include "airhunt/sop/problem.hpp"
@@ -101,9 +102,7 @@ class Sop3Exchange {
   std::uint32_t stamp_ = 0;
   std::vector<std::uint32_t> mark_r_;  // labels of R's internal precedences (reversed_exchanges)
   std::uint32_t stamp_r_ = 0;
-  std::vector<int> queue_;
-  std::vector<char> queued_;
-  std::size_t queue_head_ = 0;
+  NodeQueue queue_;
   double cost_ = 0.0;
 };
 
