@@ -1,4 +1,5 @@
 // `airhunt run`: one episode (DESIGN.md §7). Flags → EpisodeSpec + MissionConfig → RunEpisode.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "airhunt/bench/runner.hpp"
+#include "airhunt/bench/suite.hpp"
 #include "airhunt/core/clock.hpp"
 #include "airhunt/core/logging.hpp"
 #include "airhunt/mission/episode_runner.hpp"
@@ -22,7 +25,7 @@ namespace {
 
 struct RunFlags {
   std::string family;
-  std::uint64_t seed = 1;
+  std::optional<std::uint64_t> seed;
   std::optional<std::uint64_t> run_seed;
   std::string instruction;
   std::optional<std::uint32_t> target_id;
@@ -36,7 +39,38 @@ struct RunFlags {
   std::string vlm_url;
   std::string vlm_model;
   std::string prompts_dir = std::string(AIRHUNT_SOURCE_DIR) + "/data/prompts";
+  // A benchmark episode instead of --world/--seed (the same world, target, start, limits and run
+  // seed as `airhunt bench` uses, so one run of a sweep can be replayed with --out).
+  std::string suite;
+  std::optional<std::uint64_t> suite_seed;
+  std::string episode;
+  int run = 0;
+  std::string events_file;  // every runner event as one JSON line (debugging)
 };
+
+// --suite S --episode ID [--suite-seed N] [--run R]: the spec `airhunt bench` runs for that key.
+Status SpecFromSuite(const RunFlags& flags, mission::EpisodeSpec* spec, mission::MissionConfig* config) {
+  if (flags.episode.empty()) return InvalidArgument("--suite needs --episode ID (see `airhunt bench suite`)");
+  if (flags.run < 0) return InvalidArgument("--run " + std::to_string(flags.run) + ": must be >= 0");
+  Result<bench::Suite> suite = bench::BuildSuite(flags.suite, flags.suite_seed);
+  if (!suite.ok()) return suite.status().WithContext("--suite");
+  const auto it = std::find_if(suite->episodes.begin(), suite->episodes.end(),
+                               [&](const bench::EpisodeSpec& e) { return e.id == flags.episode; });
+  if (it == suite->episodes.end()) {
+    return InvalidArgument("--episode '" + flags.episode + "': not in suite '" + flags.suite +
+                           "' (list them with `airhunt bench suite --suite " + flags.suite + "`)");
+  }
+  if (it->world_size_m > 0.0) config->world.size_m = it->world_size_m;
+  spec->family = it->family;
+  spec->world_seed = it->world_seed;
+  spec->instruction = it->instruction;
+  spec->target_id = it->target_instance;
+  spec->start_W = it->start;
+  spec->run_seed = bench::RunSeed(*suite, bench::RunKey{it->id, flags.method, flags.run});
+  config->mission.sim_time_limit_s = it->time_limit_s;
+  config->mission.max_vlm_queries = it->max_vlm_queries;
+  return Status::Ok();
+}
 
 // --vlm openai: the real back end under the real-time executor. The CLI reads the API key from
 // the environment (the library never does) and asks one Task-0 question before the episode, so a
@@ -103,17 +137,27 @@ int RunRun(const RunFlags& flags) {
   }
   if (flags.print_config) {
     config.world.family = flags.family;
-    config.world.seed = flags.seed;
+    config.world.seed = flags.seed.value_or(config.world.seed);
     std::cout << DumpOptionsToYaml(config);
     return kExitOk;
   }
   mission::EpisodeSpec spec;
-  spec.family = flags.family;
-  spec.world_seed = flags.seed;
-  spec.run_seed = flags.run_seed.value_or(flags.seed);
-  spec.instruction = flags.instruction;
-  spec.target_id = flags.target_id;
   spec.method = *method;
+  if (!flags.suite.empty()) {
+    if (!flags.family.empty() || flags.seed.has_value() || !flags.instruction.empty() || flags.target_id) {
+      return ReportError(InvalidArgument("--suite/--episode replace --world, --seed, --instruction and --target-id"));
+    }
+    if (Status s = SpecFromSuite(flags, &spec, &config); !s.ok()) return ReportError(s);
+  } else {
+    if (flags.family.empty() || !flags.seed.has_value()) {
+      return ReportError(InvalidArgument("give --world FAMILY --seed N, or --suite S --episode ID"));
+    }
+    spec.family = flags.family;
+    spec.world_seed = *flags.seed;
+    spec.run_seed = flags.run_seed.value_or(*flags.seed);
+    spec.instruction = flags.instruction;
+    spec.target_id = flags.target_id;
+  }
 
   std::unique_ptr<replay::EpisodeRecorder> recorder;
   mission::RunHooks hooks;
@@ -135,6 +179,14 @@ int RunRun(const RunFlags& flags) {
         (std::filesystem::path(flags.out_dir) / "episode.replay.gz").string(), replay::RecorderOptions{},
         nlohmann::json{{"command", "run"}});
     hooks.observer = recorder.get();
+  }
+  std::ofstream events;
+  if (!flags.events_file.empty()) {
+    events.open(flags.events_file);
+    if (!events) return ReportError(IoError("--events '" + flags.events_file + "': cannot open for writing"));
+    hooks.on_event = [&events](const mission::EpisodeEvent& e) {
+      events << nlohmann::json{{"t", e.t_s}, {"kind", e.kind}, {"data", e.payload}}.dump() << "\n";
+    };
   }
   hooks.progress = [](double t, double limit) {
     if (static_cast<int>(t) % 30 == 0) Logger().debug("episode: t = {:.0f} / {:.0f} s", t, limit);
@@ -179,18 +231,23 @@ int RunRun(const RunFlags& flags) {
 void AddRunCommand(CLI::App& app, Action* action) {
   auto flags = std::make_shared<RunFlags>();
   CLI::App* cmd = app.add_subcommand("run", "Run one episode: a world, an instruction, a method");
-  cmd->add_option("--world", flags->family, "world family (downtown, cabinlake, neighborhood, venice)")->required();
-  cmd->add_option("--seed", flags->seed, "world seed (also the run seed unless --run-seed)")->required();
+  cmd->add_option("--world", flags->family, "world family (downtown, cabinlake, neighborhood, venice)");
+  cmd->add_option("--seed", flags->seed, "world seed (also the run seed unless --run-seed)");
   cmd->add_option("--run-seed", flags->run_seed, "seed of the VLM, detector, spawn and target pick");
   cmd->add_option("--instruction", flags->instruction, "what to find; default: generated for a target picked by the seed");
   cmd->add_option("--target-id", flags->target_id, "target object instance id");
   cmd->add_option("--method", flags->method,
                   "airhunt, rec-task1, rec-task2, value-greedy, scalarization, two-stage, geometric, sequential, naive-async")
       ->capture_default_str();
+  cmd->add_option("--suite", flags->suite, "run a benchmark episode instead of --world/--seed: paper, quick or ci");
+  cmd->add_option("--suite-seed", flags->suite_seed, "--suite: the suite seed (default: the suite's own)");
+  cmd->add_option("--episode", flags->episode, "--suite: episode id, e.g. cabinlake-06 (`airhunt bench suite`)");
+  cmd->add_option("--run", flags->run, "--suite: run index (the run seed is the one `airhunt bench` uses)");
   cmd->add_option("--config", flags->config_file, "YAML config (configs/default.yaml lists every key)");
   cmd->add_flag("--json", flags->json, "print the result as one JSON object");
   cmd->add_flag("--print-config", flags->print_config, "print the effective config as YAML and exit");
   cmd->add_option("--out", flags->out_dir, "write config.yaml, result.json and the replay episode.replay.gz here");
+  cmd->add_option("--events", flags->events_file, "write every runner event (state changes, plans, VLM answers) as JSON lines");
   cmd->add_option("--vlm", flags->vlm,
                   "VLM back end: simulated (default) or openai (an OpenAI-compatible server, real time; "
                   "API key from the variable named by vlm.openai.api_key_env)");

@@ -77,6 +77,16 @@ airhunt_cli_test(NAME run_unknown_config_key RC 2
 airhunt_cli_test(NAME run_missing_config_file RC 2
   ARGS run --world neighborhood --seed 3 --config ${CLI_DATA}/no_such_config.yaml STDERR "no_such_config")
 airhunt_cli_test(NAME run_requires_world RC 2 ARGS run --seed 3)
+# run --suite/--episode: one benchmark episode (the ci suite's are short) and its bad input.
+airhunt_cli_test(NAME run_suite_episode RC 0 JSON
+  ARGS run --suite ci --episode neighborhood-00 --json
+  STDOUT "\"failure\": *\"(success|collision|max_steps|wrong_object|timeout)\"")
+airhunt_cli_test(NAME run_suite_unknown_episode RC 2
+  ARGS run --suite ci --episode venice-99 STDERR "--episode 'venice-99': not in suite 'ci'")
+airhunt_cli_test(NAME run_suite_needs_episode RC 2 ARGS run --suite ci STDERR "--suite needs --episode")
+airhunt_cli_test(NAME run_suite_excludes_world RC 2
+  ARGS run --suite ci --episode downtown-00 --world venice STDERR "replace --world")
+airhunt_cli_test(NAME run_suite_unknown_suite RC 2 ARGS run --suite huge --episode x STDERR "--suite")
 # --vlm openai: a server that is down fails at once (exit 1) naming the URL; a bad back end is bad input.
 airhunt_cli_test(NAME run_vlm_server_down RC 1
   ARGS run --world downtown --seed 3 --vlm openai --vlm-url http://127.0.0.1:9/v1 --vlm-model test

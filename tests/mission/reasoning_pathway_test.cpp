@@ -77,15 +77,15 @@ class CentreDetector final : public perception::Detector {
   }
 };
 
-// A 32 x 20 frame looking along +x from (0, y, 3) at a wall 10 m away.
-sim::CameraImage Frame(double t_s, double y_m) {
+// A 32 x 20 frame looking along yaw (default +x) from (0, y, 3) at a wall 10 m away.
+sim::CameraImage Frame(double t_s, double y_m, double yaw_rad = 0.0) {
   sim::CameraImage img;
   img.name = "front";
   img.t_s = t_s;
   img.width = 32;
   img.height = 20;
   img.intrinsics = sim::CameraIntrinsics::FromFov(32, 20, kPi / 2, kPi / 3);
-  img.X_WC = map::CameraPoseLookingAlong(Vec3d(0.0, y_m, 3.0), 0.0);
+  img.X_WC = map::CameraPoseLookingAlong(Vec3d(0.0, y_m, 3.0), yaw_rad);
   const std::size_t n = 32 * 20;
   img.depth_m.assign(n, 10.0f);
   img.class_id.assign(n, world::LabelOf(world::SurfaceClass::kBeach));
@@ -223,16 +223,68 @@ TEST_F(ReasoningPathwayTest, ConfirmationWithoutAViewKeepsTheVerdictAfterTheTime
   auto dut = Verified(options_, &dispatcher_, &values_, &detector_, occupancy_);
   ASSERT_TRUE(dut->verified());
   const int asked = script_->task2_asked;
-  detector_.enabled = false;  // from where the drone stopped, the object is not in view
-  dut->RequestConfirmation(10.0);
-  dut->OnFrame(Frame(12.0, 0.0), 12.0);
+  detector_.enabled = false;  // from where the drone stopped, the object is not in view:
+  dut->RequestConfirmation(10.0);   // the camera looks the other way
+  for (int i = 0; i < 2 * options_.clear_views_to_reject; ++i) dut->OnFrame(Frame(11.0 + 0.2 * i, 0.0, kPi), 11.0 + 0.2 * i);
   EXPECT_EQ(dut->confirmation(), Confirmation::kWaiting);
-  dut->OnFrame(Frame(10.0 + options_.confirm_view_timeout_s, 0.0), 10.0 + options_.confirm_view_timeout_s);
+  dut->OnFrame(Frame(10.0 + options_.confirm_view_timeout_s, 0.0, kPi), 10.0 + options_.confirm_view_timeout_s);
   EXPECT_EQ(dut->confirmation(), Confirmation::kConfirmed);
   EXPECT_TRUE(dut->confirmed_without_view());
   EXPECT_TRUE(dut->verified());
   EXPECT_TRUE(dut->rejected().empty());
   EXPECT_EQ(script_->task2_asked, asked) << "nothing to ask about";
+}
+
+// A verified object that clear views keep not showing is not there (a detector false positive):
+// clear_views_to_reject views in a row reject it, before or during the confirmation.
+TEST_F(ReasoningPathwayTest, ClearViewsThatDoNotShowTheVerifiedObjectRejectIt) {
+  auto dut = Verified(options_, &dispatcher_, &values_, &detector_, occupancy_);
+  ASSERT_TRUE(dut->verified());
+  const std::int64_t id = dut->verified()->object_id;
+  detector_.enabled = false;  // the camera looks straight at the estimate: it would be seen
+  const int n = options_.clear_views_to_reject;
+  ASSERT_GT(n, 1);
+  for (int i = 0; i < n - 1; ++i) dut->OnFrame(Frame(10.0 + 0.5 * i, 0.0), 10.0 + 0.5 * i);
+  EXPECT_TRUE(dut->verified()) << "one view short of the count";
+  dut->OnFrame(Frame(20.0, 0.0), 20.0);
+  EXPECT_FALSE(dut->verified());
+  ASSERT_EQ(dut->rejected().size(), 1u);
+  EXPECT_EQ(dut->rejected()[0], id);
+}
+
+TEST_F(ReasoningPathwayTest, ADetectionResetsTheClearViewCount) {
+  auto dut = Verified(options_, &dispatcher_, &values_, &detector_, occupancy_);
+  ASSERT_TRUE(dut->verified());
+  const int n = options_.clear_views_to_reject;
+  double t = 10.0;
+  for (int round = 0; round < 3; ++round) {
+    detector_.enabled = false;
+    for (int i = 0; i < n - 1; ++i, t += 0.5) dut->OnFrame(Frame(t, 0.0), t);
+    detector_.enabled = true;  // seen again
+    dut->OnFrame(Frame(t, 0.0), t);
+    t += 0.5;
+  }
+  EXPECT_TRUE(dut->verified());
+  EXPECT_TRUE(dut->rejected().empty());
+}
+
+TEST_F(ReasoningPathwayTest, ClearViewRejectionCanBeTurnedOff) {
+  options_.clear_views_to_reject = 0;  // the paper's pipeline: a verification stands
+  auto dut = Verified(options_, &dispatcher_, &values_, &detector_, occupancy_);
+  ASSERT_TRUE(dut->verified());
+  detector_.enabled = false;
+  for (int i = 0; i < 20; ++i) dut->OnFrame(Frame(10.0 + 0.5 * i, 0.0), 10.0 + 0.5 * i);
+  EXPECT_TRUE(dut->verified());
+}
+
+// Views from farther than clear_view_max_distance_m do not count: small objects are missed there.
+TEST_F(ReasoningPathwayTest, FarViewsDoNotCountAsClear) {
+  options_.clear_view_max_distance_m = 5.0;  // the estimate is ~10 m in front of the camera
+  auto dut = Verified(options_, &dispatcher_, &values_, &detector_, occupancy_);
+  ASSERT_TRUE(dut->verified());
+  detector_.enabled = false;
+  for (int i = 0; i < 20; ++i) dut->OnFrame(Frame(10.0 + 0.5 * i, 0.0), 10.0 + 0.5 * i);
+  EXPECT_TRUE(dut->verified());
 }
 
 TEST_F(ReasoningPathwayTest, AnObjectAlreadyJudgedIsNotAskedAboutAgainFromASimilarView) {

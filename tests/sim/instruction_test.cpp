@@ -10,6 +10,7 @@ namespace {
 
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using world::SurfaceClass;
 
 TEST(ParseInstructionTest, BoatOnTheCanal) {
@@ -98,6 +99,31 @@ TEST(GenerateInstructionTest, UsesColourTypeAndSurroundings) {
   const std::string text = GenerateInstruction(scene, boat, rng);
   EXPECT_THAT(text, HasSubstr("white gondola boat"));
   EXPECT_THAT(text, testing::AnyOf(HasSubstr("canal"), HasSubstr("water"), HasSubstr("river")));
+}
+
+// "look for a orange tent" reads wrong: the indefinite article follows the noun's first sound.
+TEST(GenerateInstructionTest, IndefiniteArticleAgreesWithTheNoun) {
+  world::Scene scene;
+  world::SceneObject tent;
+  tent.instance_id = 1;
+  tent.category = *world::CategoryFromName("tent");
+  tent.colour = "orange";
+  world::SceneObject boat = tent;
+  boat.instance_id = 2;
+  boat.category = *world::CategoryFromName("boat");
+  boat.colour = "white";
+  boat.p_W = Vec3d(100, 0, 0);
+  scene.objects = {tent, boat};
+  Rng rng(3);
+  int indefinite = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const std::string t = GenerateInstruction(scene, scene.objects[0], rng);
+    const std::string b = GenerateInstruction(scene, scene.objects[1], rng);
+    EXPECT_THAT(t, Not(HasSubstr("a orange"))) << t;
+    EXPECT_THAT(b, Not(HasSubstr("an white"))) << b;
+    if (t.find("an orange") != std::string::npos) ++indefinite;
+  }
+  EXPECT_GT(indefinite, 0);  // the openings with an article were drawn
 }
 
 TEST(GenerateInstructionTest, SameRngStateSameText) {

@@ -299,7 +299,11 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   // The dispatcher stamps blocking answers with this clock: the executor's (steady in real time).
   reasoning::VlmDispatcher dispatcher(std::move(backend), executor->clock(), config.vlm.dispatcher);
   const KeyframePolicy policy = spec.method == Method::kRecTask1 ? KeyframePolicy::kMostRecent : KeyframePolicy::kCoverage;
-  ReasoningPathway reasoning(config.perception, policy, instruction, &dispatcher, &values, &observed_detector);
+  // Rejecting a verified object the close views do not show is part of the confirmation on
+  // arrival (ours); the paper's pipeline (confirm_on_arrival = false) keeps every verification.
+  ReasoningOptions reasoning_options = config.perception;
+  if (!config.mission.confirm_on_arrival || spec.method == Method::kRecTask2) reasoning_options.clear_views_to_reject = 0;
+  ReasoningPathway reasoning(reasoning_options, policy, instruction, &dispatcher, &values, &observed_detector);
   reasoning.SetQueryHorizon(config.mission.sim_time_limit_s);
 
   const auto rig = sim::ThreeCameraRig(config.sim.camera);
@@ -644,8 +648,12 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     in.target_verified = reasoning.verified().has_value() && spec.method != Method::kRecTask2;
     in.stop_requested = stop_requested;
     if (phase == Phase::kNavigate && nav_goal && reasoning.verified()) {  // (a rejection clears it until StepPhase)
-      const bool trajectory_done = !have_trajectory || trajectory_time(now) >= trajectory.position.Duration();
       const double to_goal = (drone.p_W - nav_goal->p_W).norm();
+      // Stopped at the goal counts as done even while a trajectory runs: the replan monitor keeps
+      // re-planning short holds at the goal, and waiting for one to run out (measured: one tick in
+      // 55) reset the arrival every tick and held the drone there for the rest of the episode.
+      const bool trajectory_done = !have_trajectory || trajectory_time(now) >= trajectory.position.Duration() ||
+                                   to_goal <= config.exploration.reached_distance_m;
       const double to_object = (drone.p_W - verified_position()).norm();
       in.at_goal_and_stopped = stopped && trajectory_done &&
                                ((nav_goal_final && to_goal <= config.exploration.reached_distance_m) ||

@@ -31,6 +31,8 @@ std::string ReasoningOptions::Validate() const {
   else if (!(min_task1_interval_s >= 0.0)) s << "min_task1_interval_s = " << min_task1_interval_s << ": must be >= 0";
   else if (!(min_task2_interval_s >= 0.0)) s << "min_task2_interval_s = " << min_task2_interval_s << ": must be >= 0";
   else if (!(confirm_view_timeout_s >= 0.0)) s << "confirm_view_timeout_s = " << confirm_view_timeout_s << ": must be >= 0";
+  else if (clear_views_to_reject < 0) s << "clear_views_to_reject = " << clear_views_to_reject << ": must be >= 0";
+  else if (!(clear_view_max_distance_m > 0.0)) s << "clear_view_max_distance_m = " << clear_view_max_distance_m << ": must be > 0";
   else if (!(rejudge_area_factor >= 1.0)) s << "rejudge_area_factor = " << rejudge_area_factor << ": must be >= 1";
   else if (task2_reserve_queries < 0) s << "task2_reserve_queries = " << task2_reserve_queries << ": must be >= 0";
   return s.str();
@@ -49,6 +51,10 @@ void VisitFields(FieldVisitor& v, ReasoningOptions& o) {
   v.Field("min_task2_interval_s", &o.min_task2_interval_s, "at least this long between Task-2 queries [s]");
   v.Field("confirm_view_timeout_s", &o.confirm_view_timeout_s,
           "confirmation on arrival: wait this long for a close frame showing the object [s]");
+  v.Field("clear_views_to_reject", &o.clear_views_to_reject,
+          "confirmation on arrival: clear close views without a detection that reject the verified object (0 = never)");
+  v.Field("clear_view_max_distance_m", &o.clear_view_max_distance_m,
+          "a view of the verified object's estimate counts as clear only this close [m]");
   v.Field("rejudge_area_factor", &o.rejudge_area_factor,
           "Task 2 asks about an object again only with a box this many times larger than before");
   v.Field("task2_reserve_queries", &o.task2_reserve_queries, "Task 1 leaves the last this-many queries to Task 2");
@@ -154,7 +160,42 @@ void ReasoningPathway::RequestConfirmation(double now_s) {
   if (!verified_ || confirmation_ != Confirmation::kNone) return;
   confirmed_without_view_ = false;
   confirm_since_s_ = now_s;
+  confirm_clear_misses_ = 0;
   confirmation_ = Confirmation::kWaiting;
+}
+
+void ReasoningPathway::CountClearMiss(const perception::CameraFrame& frame,
+                                      const std::vector<perception::Detection>& detections,
+                                      const std::vector<std::int64_t>& object_ids, double now_s) {
+  if (!verified_ || options_.clear_views_to_reject <= 0) return;
+  if (confirmation_ != Confirmation::kNone && confirmation_ != Confirmation::kWaiting) return;
+  const perception::MapObject* verified = objects_.Find(verified_->object_id);
+  const Vec3d p_W = verified != nullptr ? verified->p_W : verified_->p_W;
+  const Vec3d p_C = frame.X_WC.inverse() * p_W;
+  if (!(p_C.z() > 0.5) || p_C.norm() > options_.clear_view_max_distance_m) return;
+  const map::PinholeCamera& k = frame.intrinsics;
+  const double u = k.fx * p_C.x() / p_C.z() + k.cx;
+  const double v = k.fy * p_C.y() / p_C.z() + k.cy;
+  // Well inside the image (an object at the border may be cut off and missed).
+  const double margin_u = 0.05 * k.width, margin_v = 0.05 * k.height;
+  if (u < margin_u || u > k.width - margin_u || v < margin_v || v > k.height - margin_v) return;
+  // Unoccluded: the depth at that pixel reaches the object (its estimate may sit a little inside
+  // or behind the surface it stands on, hence the slack).
+  const float depth = frame.depth_m[frame.Index(static_cast<int>(u), static_cast<int>(v))];
+  if (depth > 0.0f && depth < p_C.z() - 1.5) return;
+  // Any detection of its category near the estimate counts as seeing it.
+  for (std::size_t i = 0; i < detections.size() && i < object_ids.size(); ++i) {
+    const perception::MapObject* seen = objects_.Find(object_ids[i]);
+    if (seen == nullptr) continue;
+    if (object_ids[i] == verified_->object_id ||
+        (verified != nullptr && seen->category == verified->category &&
+         (seen->p_W - p_W).norm() <= options_.objects.association_distance_m)) {
+      confirm_clear_misses_ = 0;
+      return;
+    }
+  }
+  if (++confirm_clear_misses_ < options_.clear_views_to_reject) return;
+  RejectVerified(now_s);
 }
 
 void ReasoningPathway::SubmitConfirmation(perception::TaskKeyframe keyframe, double now_s) {
@@ -231,8 +272,10 @@ void ReasoningPathway::OnFrame(const sim::CameraImage& image, double now_s) {
   // Detections feed the object map and the task-aware keyframes (after Task 0 named the categories).
   if (task0_done_ && !categories_.empty()) {
     Result<std::vector<perception::Detection>> detections = detector_->Detect(frame, categories_);
+    if (detections.ok() && detections->empty()) CountClearMiss(frame, {}, {}, now_s);
     if (detections.ok() && !detections->empty()) {
       const perception::IntegrateResult ir = objects_.Integrate(*detections, frame, id);
+      CountClearMiss(frame, *detections, ir.object_ids, now_s);
       OfferConfirmationFrame(id, frame, *detections, ir.object_ids, now_s);
       if (!verified_) {
         perception::TaskOffer offer = task_.Offer(id, frame, *detections, ir.object_ids);
@@ -351,7 +394,10 @@ std::vector<reasoning::VlmAnswer> ReasoningPathway::Poll(double now_s, const map
         const perception::MapObject* other =
             t2->found && !IsRejected(t2->object_id) ? objects_.Find(t2->object_id) : nullptr;
         RejectVerified(now_s);
-        if (other != nullptr) verified_ = VerifiedTarget{other->id, other->p_W, confirm_sim_ids_[other->id], now_s};
+        if (other != nullptr) {
+          verified_ = VerifiedTarget{other->id, other->p_W, confirm_sim_ids_[other->id], now_s};
+          confirm_clear_misses_ = 0;
+        }
       }
       continue;
     }
@@ -371,6 +417,7 @@ std::vector<reasoning::VlmAnswer> ReasoningPathway::Poll(double now_s, const map
           }
         }
         verified_ = v;
+        confirm_clear_misses_ = 0;
       }
     }
     task2_in_flight_.erase(it);

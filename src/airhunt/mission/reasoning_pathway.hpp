@@ -53,6 +53,17 @@ struct ReasoningOptions {
   /// frame in which the detector finds the verified object before keeping it unconfirmed [s].
   /// 6 s is 12 frames of each camera at 2 Hz while the drone holds its pose beside the object.
   double confirm_view_timeout_s = 6.0;
+  /// From the verification until the confirmation: frames in which the verified object's
+  /// estimated position lies well inside the image, unoccluded (the depth there reaches it) and
+  /// within clear_view_max_distance_m, but the detector finds nothing of its category near it.
+  /// This many such clear views in a row (a detection resets the count) reject it: a detector
+  /// false positive is never seen again, and was otherwise kept as verified when no close frame
+  /// could be had (measured: a one-off detection on the forest floor ended a paper-suite episode
+  /// as wrong_object). 0 = never. 6: the detector finds an object this near with p ≥ 0.7 even
+  /// half occluded, so six misses in a row (p ≤ 0.3^6 ≈ 0.07 %) are no accident.
+  /// 12 m: a 0.5 m object still covers ~100 px of the 640 px reference camera (full_pixels 60).
+  int clear_views_to_reject = 6;
+  double clear_view_max_distance_m = 20.0;
   /// Task 2 asks about an object again only when it is seen clearly better than at any earlier
   /// query: its box at least this many times the largest box it was asked about with. Without
   /// this the task-aware keyframes offer the same parked cars every few seconds and the 50-query
@@ -155,6 +166,10 @@ class ReasoningPathway {
                               const std::vector<perception::Detection>& detections,
                               const std::vector<std::int64_t>& object_ids, double now_s);
   void SubmitConfirmation(perception::TaskKeyframe keyframe, double now_s);
+  // Until the confirmation: counts frames in a row that clearly show where the verified object
+  // should be without its detection, and rejects it after clear_views_to_reject of them.
+  void CountClearMiss(const perception::CameraFrame& frame, const std::vector<perception::Detection>& detections,
+                      const std::vector<std::int64_t>& object_ids, double now_s);
   void RejectVerified(double now_s);
   /// Keeps the keyframes that show an object not yet asked about, or seen clearly better than at
   /// its last query, and records the boxes of what is sent.
@@ -186,6 +201,7 @@ class ReasoningPathway {
   Confirmation confirmation_ = Confirmation::kNone;
   bool confirmed_without_view_ = false;
   double confirm_since_s_ = 0.0;
+  int confirm_clear_misses_ = 0;  // clear views in a row of the verified object without its detection
   std::uint64_t confirm_ticket_ = 0;
   std::map<std::int64_t, std::uint32_t> confirm_sim_ids_;  // object id -> detector's instance (log)
   std::vector<std::int64_t> rejected_;

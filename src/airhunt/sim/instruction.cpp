@@ -126,8 +126,10 @@ std::string GenerateInstruction(const world::Scene& scene, const world::SceneObj
   if (!target.colour.empty()) noun += target.colour + " ";
   if (!target.type.empty()) noun += Spaced(target.type) + " ";
   noun += Spaced(info.name);
-  static constexpr const char* kOpenings[] = {"the {}", "a {}", "find the {}", "look for a {}"};
-  std::string text = fmt::format(fmt::runtime(kOpenings[rng.UniformInt(0, 3)]), noun);
+  // {0}: the indefinite article the noun takes ("an orange tent", "a white boat").
+  static constexpr const char* kOpenings[] = {"the {1}", "{0} {1}", "find the {1}", "look for {0} {1}"};
+  const bool vowel = !noun.empty() && std::string_view("aeiou").find(noun.front()) != std::string_view::npos;
+  std::string text = fmt::format(fmt::runtime(kOpenings[rng.UniformInt(0, 3)]), vowel ? "an" : "a", noun);
   const std::vector<std::string_view> phrases = SurfacePhrases(target.surface);
   if (!phrases.empty()) {
     text += " ";
