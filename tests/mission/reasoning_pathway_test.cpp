@@ -15,6 +15,7 @@ namespace {
 // What the scripted VLM does with Task 2 and how often it was asked (shared with the test).
 struct Task2Script {
   bool found = true;
+  std::vector<std::string> categories{"tent"};  // the Task-0 answer
   int task1_asked = 0;
   int task2_asked = 0;
 };
@@ -30,7 +31,7 @@ class ScriptedVlm final : public reasoning::VlmBackend {
   reasoning::BackendReply Answer(const reasoning::VlmRequest& request, double send_time_s, std::stop_token) override {
     nlohmann::json j;
     if (std::holds_alternative<reasoning::Task0Request>(request)) {
-      j["categories"] = {"tent"};
+      j["categories"] = script_->categories;
     } else if (const auto* t1 = std::get_if<reasoning::Task1Request>(&request)) {
       ++script_->task1_asked;
       j["values"] = std::vector<double>(t1->keyframes.size(), 0.8);
@@ -59,13 +60,14 @@ class ScriptedVlm final : public reasoning::VlmBackend {
 class CentreDetector final : public perception::Detector {
  public:
   bool enabled = true;
+  std::string category = "tent";  // what it reports (when the categories asked for include it)
   Result<std::vector<perception::Detection>> Detect(const perception::CameraFrame& frame,
                                                     std::span<const std::string> categories) override {
     std::vector<perception::Detection> out;
     if (!enabled) return out;
-    if (std::find(categories.begin(), categories.end(), "tent") == categories.end()) return out;
+    if (std::find(categories.begin(), categories.end(), category) == categories.end()) return out;
     perception::Detection d;
-    d.category = "tent";
+    d.category = category;
     d.score = 0.9;
     d.camera = frame.camera;
     d.stamp_s = frame.t_s;
@@ -298,6 +300,42 @@ TEST_F(ReasoningPathwayTest, AnObjectAlreadyJudgedIsNotAskedAboutAgainFromASimil
   for (int i = 0; i < 10; ++i) dut.OnFrame(Frame(11.0 + 5.0 * i, 0.0), 11.0 + 5.0 * i);
   (void)dut.Poll(100.0, occupancy_, nullptr);
   EXPECT_EQ(script_->task2_asked, 1) << "the same box of the same tent: the answer is known";
+}
+
+// Batches that show only a look-alike category (a bicycle when the tent is wanted) are asked
+// about at most every secondary_task2_interval_s; the instruction's own category every
+// min_task2_interval_s. Each frame shows a new object (20 m apart), so nothing is "already judged".
+int Task2QueriesOverAMinute(const std::string& detected, ReasoningOptions options) {
+  auto script = std::make_shared<Task2Script>();
+  script->found = false;
+  script->categories = {"tent", "bicycle"};
+  SimClock clock;
+  map::OccupancyMap occupancy{map::OccupancyOptions{}};
+  map::ValueMap values(map::ValueMapOptions{}, occupancy.resolution_m());
+  reasoning::VlmDispatcher dispatcher(std::make_unique<ScriptedVlm>(script), clock, reasoning::DispatcherOptions{});
+  CentreDetector detector;
+  detector.category = detected;
+  ReasoningPathway dut(options, KeyframePolicy::kCoverage, "the tent on the beach", &dispatcher, &values, &detector);
+  dut.Start(0.0);
+  (void)dut.Poll(2.0, occupancy, nullptr);
+  for (int i = 0; i < 30; ++i) {
+    const double t = 2.0 + 2.0 * i;
+    dut.OnFrame(Frame(t, 20.0 * i), t);
+    (void)dut.Poll(t + 1.9, occupancy, nullptr);
+  }
+  return script->task2_asked;
+}
+
+TEST_F(ReasoningPathwayTest, LookAlikeOnlyBatchesWaitLongerThanTheTargetsCategory) {
+  options_.min_task2_interval_s = 4.0;
+  options_.secondary_task2_interval_s = 15.0;
+  const int tents = Task2QueriesOverAMinute("tent", options_);
+  const int bicycles = Task2QueriesOverAMinute("bicycle", options_);
+  EXPECT_GE(tents, 10) << "60 s at one query per 4 s (+ latency)";
+  EXPECT_GE(bicycles, 2) << "look-alikes are still asked about";
+  EXPECT_LE(bicycles, 5) << "60 s at one query per 15 s";
+  options_.secondary_task2_interval_s = 0.0;
+  EXPECT_EQ(Task2QueriesOverAMinute("bicycle", options_), tents) << "0 treats them like any batch";
 }
 
 TEST_F(ReasoningPathwayTest, Task1LeavesTheReserveToTask2) {

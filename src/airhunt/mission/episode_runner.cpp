@@ -15,6 +15,7 @@
 #include "airhunt/mission/reasoning_pathway.hpp"
 #include "airhunt/mission/state_machine.hpp"
 #include "airhunt/planning/map_adapters.hpp"
+#include "airhunt/planning/path_search.hpp"
 #include "airhunt/planning/replan_monitor.hpp"
 #include "airhunt/planning/trajectory_planner.hpp"
 #include "airhunt/reasoning/dispatcher.hpp"
@@ -482,14 +483,46 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     }
     nav_goal_final = best.has_value();
     if (!best) {
+      // No free goal beside the object is known yet: a waypoint toward it along an optimistic
+      // path (unknown space counted free, as the trajectory planner does), the farthest
+      // known-free point of it within nav_lookahead_m, else the path's point at that distance.
+      // A straight line toward the object stopped at the first wall: a target verified 51 m
+      // away behind a building was never reached (paper suite, downtown-12).
       const Vec3d aim(obj.x(), obj.y(), std::clamp(obj.z() + 2.0, lo, hi));
       const Vec3d from = drone.p_W;
-      const double length = (aim - from).norm();
       best = from;
-      for (double s = 1.0; s <= length; s += 0.5) {
-        const Vec3d p = from + (aim - from) * (s / length);
-        if (!occupancy_view.IsKnown(p) || !occupancy_view.IsFree(p)) break;
-        if (usable(p)) best = p;
+      planning::PathSearchOptions search = config.trajectory.search;
+      search.unknown_policy = planning::UnknownSpacePolicy::kFree;
+      search.time_budget_s = 0.0;  // bounded by max_expansions: deterministic
+      const planning::PathSearchResult path = planning::SearchPath(occupancy_view, from, aim, search, wall);
+      std::vector<Vec3d> line = path.ok() ? path.path_W : std::vector<Vec3d>{from, aim};
+      const double lookahead = config.mission.nav_lookahead_m;
+      std::optional<Vec3d> known_best, ahead;
+      double travelled = 0.0;
+      bool blocked = false;
+      for (std::size_t i = 1; i < line.size() && !ahead && !blocked; ++i) {
+        const double segment = (line[i] - line[i - 1]).norm();
+        for (double u = 0.5; u <= segment + 1e-9; u += 0.5) {
+          const Vec3d p = line[i - 1] + (line[i] - line[i - 1]) * (std::min(u, segment) / std::max(segment, 1e-9));
+          const double at = travelled + std::min(u, segment);
+          if (occupancy_view.IsKnown(p) && !occupancy_view.IsFree(p)) {  // known blocked
+            blocked = true;
+            break;
+          }
+          if (at >= 1.0 && usable(p)) known_best = p;
+          if (at >= lookahead) {
+            ahead = p;
+            break;
+          }
+        }
+        travelled += segment;
+      }
+      if (known_best && (known_best->head<2>() - from.head<2>()).norm() >= 2.0) {
+        best = known_best;
+      } else if (ahead) {
+        best = ahead;
+      } else if (known_best) {
+        best = known_best;
       }
     }
     const Vec2d look = obj.head<2>() - best->head<2>();

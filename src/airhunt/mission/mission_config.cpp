@@ -21,6 +21,8 @@ std::string MissionOptions::Validate() const {
     s << "confirm_view_distance_m = " << confirm_view_distance_m << ": must be > 0";
   else if (!(confirm_view_max_time_s >= 0.0))
     s << "confirm_view_max_time_s = " << confirm_view_max_time_s << ": must be >= 0";
+  else if (!(nav_lookahead_m > 0.0))
+    s << "nav_lookahead_m = " << nav_lookahead_m << ": must be > 0";
   else if (!(naive_async_step_m > 0.0)) s << "naive_async_step_m = " << naive_async_step_m << ": must be > 0";
   else if (!(rec_task2_period_s > 0.0)) s << "rec_task2_period_s = " << rec_task2_period_s << ": must be > 0";
   else if (!(trajectory_sample_s > 0.0)) s << "trajectory_sample_s = " << trajectory_sample_s << ": must be > 0";
@@ -47,6 +49,8 @@ void VisitFields(FieldVisitor& v, MissionOptions& o) {
           "the confirmation's close frame is taken at most this far from the object [m]");
   v.Field("confirm_view_max_time_s", &o.confirm_view_max_time_s,
           "seek the confirmation viewpoint at most this long, then confirm from the final goal [s]");
+  v.Field("nav_lookahead_m", &o.nav_lookahead_m,
+          "toward a verified object in unknown surroundings: waypoints this far along an optimistic path [m]");
   v.Field("trajectory_sample_s", &o.trajectory_sample_s, "result trajectory sample period [s]");
 }
 

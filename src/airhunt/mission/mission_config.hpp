@@ -84,6 +84,10 @@ struct MissionOptions {
   /// Seeking that viewpoint ends after this long [s] (it may be unreachable or keep moving
   /// as the map grows); the close frame is then taken where the drone stops inside the radius.
   double confirm_view_max_time_s = 30.0;
+  /// Navigating toward a verified object whose surroundings are still unknown: waypoints along an
+  /// optimistic path at most this far ahead [m] (about the LiDAR's 10 m range: what lies beyond
+  /// is unknown anyway, and the next waypoint is chosen as the map fills in).
+  double nav_lookahead_m = 10.0;
   /// Trajectory samples kept in the result (every this many seconds).
   double trajectory_sample_s = 0.5;
   [[nodiscard]] std::string Validate() const;

@@ -30,6 +30,8 @@ std::string ReasoningOptions::Validate() const {
   else if (max_task1_in_flight < 1) s << "max_task1_in_flight = " << max_task1_in_flight << ": must be >= 1";
   else if (!(min_task1_interval_s >= 0.0)) s << "min_task1_interval_s = " << min_task1_interval_s << ": must be >= 0";
   else if (!(min_task2_interval_s >= 0.0)) s << "min_task2_interval_s = " << min_task2_interval_s << ": must be >= 0";
+  else if (!(secondary_task2_interval_s >= 0.0))
+    s << "secondary_task2_interval_s = " << secondary_task2_interval_s << ": must be >= 0";
   else if (!(confirm_view_timeout_s >= 0.0)) s << "confirm_view_timeout_s = " << confirm_view_timeout_s << ": must be >= 0";
   else if (clear_views_to_reject < 0) s << "clear_views_to_reject = " << clear_views_to_reject << ": must be >= 0";
   else if (!(clear_view_max_distance_m > 0.0)) s << "clear_view_max_distance_m = " << clear_view_max_distance_m << ": must be > 0";
@@ -49,6 +51,8 @@ void VisitFields(FieldVisitor& v, ReasoningOptions& o) {
   v.Field("max_task1_in_flight", &o.max_task1_in_flight, "Task-1 queries in flight at most");
   v.Field("min_task1_interval_s", &o.min_task1_interval_s, "at least this long between Task-1 queries [s]");
   v.Field("min_task2_interval_s", &o.min_task2_interval_s, "at least this long between Task-2 queries [s]");
+  v.Field("secondary_task2_interval_s", &o.secondary_task2_interval_s,
+          "Task 2: batches with only look-alike categories wait this long after the previous query [s]");
   v.Field("confirm_view_timeout_s", &o.confirm_view_timeout_s,
           "confirmation on arrival: wait this long for a close frame showing the object [s]");
   v.Field("clear_views_to_reject", &o.clear_views_to_reject,
@@ -250,8 +254,18 @@ void ReasoningPathway::OfferConfirmationFrame(std::uint64_t id, const perception
 void ReasoningPathway::SubmitTask2(std::vector<perception::TaskKeyframe> batch, double now_s, bool skip_judged) {
   DropRejected(&batch);
   if (batch.empty() || dispatcher_->queries_remaining() <= 0 || verified_) return;
-  if (now_s - last_task2_s_ < options_.min_task2_interval_s || !task2_in_flight_.empty()) {
-    waiting_task2_ = std::move(batch);
+  const auto shows_primary = [&](const std::vector<perception::TaskKeyframe>& b) {
+    return !categories_.empty() && std::any_of(b.begin(), b.end(), [&](const perception::TaskKeyframe& k) {
+             return std::any_of(k.detections.begin(), k.detections.end(),
+                                [&](const perception::Detection& d) { return d.category == categories_.front(); });
+           });
+  };
+  const bool primary = shows_primary(batch);
+  const double interval = primary ? options_.min_task2_interval_s
+                                  : std::max(options_.min_task2_interval_s, options_.secondary_task2_interval_s);
+  if (now_s - last_task2_s_ < interval || !task2_in_flight_.empty()) {
+    // A waiting batch that shows the instruction's category is not displaced by one that does not.
+    if (primary || !shows_primary(waiting_task2_)) waiting_task2_ = std::move(batch);
     return;
   }
   if (skip_judged) DropJudged(&batch);

@@ -35,7 +35,11 @@ struct ReasoningOptions {
   perception::TaskKeyframeOptions task;
   perception::ObjectMapOptions objects;
   sim::SimulatedDetectorOptions detector;
-  int top_k = 5;  ///< Task 0: K categories
+  /// Task 0: K categories (the paper leaves K out). 3: the target and its look-alikes, the
+  /// detector's synonyms. With 5 the list reached context objects (a bench for "the scooter on
+  /// the pavement") whose every sighting made a task-aware keyframe: 9 of 40 Task-2 queries of a
+  /// paper-suite episode (downtown-00) asked about benches, and the budget ran out at 432 s.
+  int top_k = 3;
   /// Pixel stride when a frame's depth image becomes its visible-voxel set V(I).
   int visibility_stride_px = 3;
   /// d_max of the value map's confidence (paper §IV-C) [m]. Camera keyframes see farther than the
@@ -49,6 +53,12 @@ struct ReasoningOptions {
   /// that fires sooner waits, replaced by any newer batch, until the interval has passed.
   double min_task1_interval_s = 10.0;
   double min_task2_interval_s = 4.0;
+  /// A Task-2 batch with no detection of the instruction's own category (only look-alikes: a
+  /// bicycle when the scooter is wanted) waits at least this long after the previous Task-2 query,
+  /// replaced by any newer batch meanwhile; the detector names the target correctly in most
+  /// frames, so look-alike-only batches are seldom the target and were half of the queries
+  /// (downtown-00: 20 of 40). Ours; 0 = treat them like any batch.
+  double secondary_task2_interval_s = 15.0;
   /// Confirmation on arrival (see ReasoningPathway::RequestConfirmation): how long to wait for a
   /// frame in which the detector finds the verified object before keeping it unconfirmed [s].
   /// 6 s is 12 frames of each camera at 2 Hz while the drone holds its pose beside the object.
