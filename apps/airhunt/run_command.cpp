@@ -136,7 +136,7 @@ int RunRun(const RunFlags& flags) {
     return ReportError(InvalidArgument("--vlm-url / --vlm-model need --vlm openai"));
   }
   if (flags.print_config) {
-    config.world.family = flags.family;
+    if (!flags.family.empty()) config.world.family = flags.family;
     config.world.seed = flags.seed.value_or(config.world.seed);
     std::cout << DumpOptionsToYaml(config);
     return kExitOk;
@@ -243,7 +243,7 @@ void AddRunCommand(CLI::App& app, Action* action) {
   cmd->add_option("--suite-seed", flags->suite_seed, "--suite: the suite seed (default: the suite's own)");
   cmd->add_option("--episode", flags->episode, "--suite: episode id, e.g. cabinlake-06 (`airhunt bench suite`)");
   cmd->add_option("--run", flags->run, "--suite: run index (the run seed is the one `airhunt bench` uses)");
-  cmd->add_option("--config", flags->config_file, "YAML config (configs/default.yaml lists every key)");
+  cmd->add_option("--config", flags->config_file, "YAML config: any subset of configs/default.yaml (every key, its default and its meaning)");
   cmd->add_flag("--json", flags->json, "print the result as one JSON object");
   cmd->add_flag("--print-config", flags->print_config, "print the effective config as YAML and exit");
   cmd->add_option("--out", flags->out_dir, "write config.yaml, result.json and the replay episode.replay.gz here");

@@ -150,6 +150,16 @@ TEST(DumpOptionsToYaml, RoundTripsEveryField) {
   EXPECT_TRUE(dut.inner.radii_m.empty());
 }
 
+// What a person reads in `airhunt run --print-config`: "0.7", not "0.69999999999999996", and a
+// section's doc on its key's line (not appended to the previous field's line).
+TEST(DumpOptionsToYaml, WritesShortDecimalsAndSectionDocsOnTheirKeysLine) {
+  DemoOptions defaults;
+  const std::string yaml = DumpOptionsToYaml(defaults);
+  EXPECT_THAT(yaml, HasSubstr("voxel_size_m: 0.25  # edge of a voxel [m]\n"));
+  EXPECT_THAT(yaml, HasSubstr("\ninner:  # nested options\n"));
+  EXPECT_THAT(yaml, HasSubstr("hit_probability: 0.7  # probability of a hit\n"));
+}
+
 TEST(HashOptions, ChangesWithAnyField) {
   const DemoOptions a;
   DemoOptions b;

@@ -58,5 +58,15 @@ TEST(MissionConfig, DumpedYamlLoadsBackToTheSameConfig) {
   EXPECT_EQ(b.mission.sim_time_limit_s, 123.0);
 }
 
+// configs/default.yaml is what `airhunt run --help` points users to for every key; it must be
+// the defaults exactly, or a changed default leaves it lying.
+TEST(MissionConfig, TheShippedDefaultConfigIsTheDefaults) {
+  const std::string path = std::string(AIRHUNT_SOURCE_DIR) + "/configs/default.yaml";
+  Result<MissionConfig> shipped = LoadMissionConfig(path);
+  ASSERT_TRUE(shipped.ok()) << shipped.status().ToString();
+  EXPECT_EQ(HashOptions(*shipped), HashOptions(MissionConfig{}))
+      << path << " is out of date: regenerate it with `airhunt run --print-config` (keep its header)";
+}
+
 }  // namespace
 }  // namespace airhunt::mission

@@ -1,7 +1,10 @@
 #include "airhunt/core/options.hpp"
 
+#include <fmt/format.h>
+
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <set>
@@ -185,18 +188,21 @@ class YamlWriter final : public FieldVisitor {
   void Field(std::string_view name, bool* value, std::string_view doc) override { Write(name, *value, doc); }
   void Field(std::string_view name, std::string* value, std::string_view doc) override { Write(name, *value, doc); }
   void Field(std::string_view name, std::vector<double>* value, std::string_view doc) override {
-    Comment(doc);
     out_ << YAML::Key << std::string(name) << YAML::Value << YAML::Flow << *value;
+    Comment(doc);
   }
   void Field(std::string_view name, std::vector<std::string>* value, std::string_view doc) override {
-    Comment(doc);
     out_ << YAML::Key << std::string(name) << YAML::Value << YAML::Flow << *value;
+    Comment(doc);
   }
 
  protected:
   bool BeginSection(std::string_view name, std::string_view doc) override {
+    // The section's doc after its key ("sim:  # simulated drone and sensors"); before the key it
+    // was emitted at the end of the previous field's line.
+    out_ << YAML::Key << std::string(name) << YAML::Value;
     Comment(doc);
-    out_ << YAML::Key << std::string(name) << YAML::Value << YAML::BeginMap;
+    out_ << YAML::BeginMap;
     return true;
   }
   void EndSection() override { out_ << YAML::EndMap; }
@@ -210,7 +216,12 @@ class YamlWriter final : public FieldVisitor {
   void Write(std::string_view name, const T& value, std::string_view doc) {
     out_ << YAML::Key << std::string(name) << YAML::Value;
     if constexpr (std::is_same_v<T, double>) {
-      out_ << YAML::Precision(17) << value;
+      // The shortest text that reads back as the same double ("0.9", not "0.90000000000000002").
+      if (std::isfinite(value)) {
+        out_ << fmt::format("{}", value);
+      } else {
+        out_ << YAML::Precision(17) << value;
+      }
     } else {
       out_ << value;
     }
