@@ -47,7 +47,7 @@ endif()
 
 # Modules, in dependency order. A module joins the build once its folder has a CMakeLists.txt;
 # its tests and benchmarks join with it.
-set(AIRHUNT_MODULES core sop world sim map perception reasoning planning mission bench replay)
+set(AIRHUNT_MODULES core sop world sim map perception reasoning planning mission replay bench)
 set(AIRHUNT_PRESENT_MODULES "")
 foreach(module IN LISTS AIRHUNT_MODULES)
   if(EXISTS ${CMAKE_SOURCE_DIR}/src/airhunt/${module}/CMakeLists.txt)

@@ -12,6 +12,7 @@
 
 #include "airhunt/bench/episode_world.hpp"
 #include "airhunt/bench/mission_episode.hpp"
+#include "airhunt/bench/replays.hpp"
 #include "airhunt/bench/report.hpp"
 #include "airhunt/bench/runner.hpp"
 #include "airhunt/bench/store.hpp"
@@ -43,6 +44,7 @@ struct BenchArgs {
   std::string out;
   std::string config;
   int max_runs = 0;
+  bool replays = false;
   bool json = false;
 };
 
@@ -79,7 +81,9 @@ int RunBench(const BenchArgs& a) {
   const std::string config_hash = world::HashToHex(HashOptions(config));
   SteadyClock clock;
   bench::WorldCache cache(world::GenerateScene, std::max(3, a.jobs + 1), bench::GroundTruthOptionsOf(config), &clock);
-  const bench::EpisodeFunction episode_fn = bench::MakeMissionEpisodeFunction(&cache, config, &clock);
+  bench::SweepReplayOptions replays;
+  replays.enabled = a.replays;
+  const bench::EpisodeFunction episode_fn = bench::MakeMissionEpisodeFunction(&cache, config, &clock, replays, a.out);
 
   const double t0 = clock.NowSeconds();
   Logger().info("building suite '{}'…", a.suite);
@@ -90,6 +94,9 @@ int RunBench(const BenchArgs& a) {
   const bench::StoreIdentity identity{suite->name, suite->seed, world::HashToHex(suite->Hash()), config_hash};
   auto store = bench::Store::Open(a.out, identity);
   if (!store.ok()) return ReportError(store.status());
+  if (const int stale = bench::RemoveReplayTemporaries(a.out); stale > 0) {
+    Logger().info("removed {} unfinished replay(s) of an interrupted sweep (their runs are redone)", stale);
+  }
   {
     std::ofstream episodes(a.out + "/episodes.json");  // what was run, next to the results
     json list = json::array();
@@ -125,18 +132,20 @@ int RunBench(const BenchArgs& a) {
   std::signal(SIGTERM, SIG_DFL);
   if (!summary.ok()) return ReportError(summary.status());
   for (const std::string& e : summary->errors) Logger().error("run failed: {}", e);
+  for (const std::string& e : summary->replay_errors) Logger().warn("run stored without its replay: {}", e);
   const double wall = clock.NowSeconds() - t0;
   if (a.json) {
     std::cout << json{{"suite", suite->name},         {"suite_seed", suite->seed},   {"episodes", suite->episodes.size()},
                       {"planned", summary->planned},  {"skipped", summary->skipped}, {"completed", summary->completed},
                       {"failed", summary->failed},    {"interrupted", g_stop.load()}, {"wall_s", wall},
-                      {"out", a.out}}
+                      {"replays", summary->replays},  {"out", a.out}}
                      .dump()
               << "\n";
   } else {
     std::cout << fmt::format("{} runs planned in this shard: {} done now, {} already stored, {} failed; {:.1f} s; "
                              "results in {}\n",
                              summary->planned, summary->completed, summary->skipped, summary->failed, wall, a.out);
+    if (a.replays) std::cout << fmt::format("{} replays written to {}/replays\n", summary->replays, a.out);
   }
   if (g_stop) return kExitFailure;
   return summary->failed > 0 ? kExitFailure : kExitOk;
@@ -157,6 +166,9 @@ void AddBenchCommand(CLI::App& app, Action* action) {
   cmd->add_option("--out", a->out, "results directory (results.sqlite; rerun the same command to resume)");
   cmd->add_option("--config", a->config, "mission config YAML (its hash keys the results directory)");
   cmd->add_option("--max-runs", a->max_runs, "stop after this many runs (0 = all)")->capture_default_str();
+  cmd->add_flag("--replays", a->replays,
+                "record run 0 of every episode and method into OUT/replays/<episode>-<method>.replay.gz "
+                "(a few MB each; `bench report` draws figures from them)");
   cmd->add_flag("--json", a->json, "print one JSON object with the counts on stdout");
 
   auto merge_out = std::make_shared<std::string>();
@@ -180,7 +192,10 @@ void AddBenchCommand(CLI::App& app, Action* action) {
     *action = [merge_out, merge_in] {
       const auto added = bench::MergeStores(*merge_out, *merge_in);
       if (!added.ok()) return ReportError(added.status());
-      std::cout << fmt::format("merged {} directories into {}: {} rows added\n", merge_in->size(), *merge_out, *added);
+      const auto replays = bench::MergeReplays(*merge_out, *merge_in);
+      if (!replays.ok()) return ReportError(replays.status());
+      std::cout << fmt::format("merged {} directories into {}: {} rows added, {} replays copied\n", merge_in->size(),
+                               *merge_out, *added, *replays);
       return kExitOk;
     };
   });

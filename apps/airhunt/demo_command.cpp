@@ -89,8 +89,11 @@ int RunDemo(const DemoFlags& flags) {
   replay::FigureOptions figure;
   figure.metres_per_pixel = 0.5;
   if (Status s = replay::WriteTopDownFigure(*log, figure, figure_path); !s.ok()) return ReportError(s);
-  std::printf("  replay        %s (%zu records, %.1f kB)\n", replay_path.c_str(), log->record_count,
-              static_cast<double>(fs::file_size(replay_path, ec)) / 1024.0);
+  const auto replay_bytes = static_cast<double>(fs::file_size(replay_path, ec));
+  std::printf("  replay        %s (%.2f MB: %zu records, %zu value snapshots, %zu keyframe images; %.1f kB per "
+              "simulated second)\n",
+              replay_path.c_str(), replay_bytes / 1e6, log->record_count, log->values.size(), log->frames.size(),
+              r.sim_time_s > 0.0 ? replay_bytes / 1e3 / r.sim_time_s : 0.0);
   std::printf("  figure        %s (trajectory magenta over the value map, start cyan, target red ring, last tour white)\n",
               figure_path.c_str());
   std::printf("  view it       airhunt view %s   (then open the printed URL)\n", replay_path.c_str());

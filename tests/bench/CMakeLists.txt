@@ -4,3 +4,4 @@ airhunt_test(NAME bench_runner SOURCES runner_test.cpp DEPS airhunt::bench LABEL
 airhunt_test(NAME bench_report SOURCES report_test.cpp DEPS airhunt::bench)
 airhunt_test(NAME bench_episode_world SOURCES episode_world_test.cpp DEPS airhunt::bench LABELS unit concurrency)
 airhunt_test(NAME bench_mission_episode SOURCES mission_episode_test.cpp DEPS airhunt::bench LABELS integration)
+airhunt_test(NAME bench_replays SOURCES replays_test.cpp DEPS airhunt::bench)

@@ -13,7 +13,7 @@ TEST(EpisodeWorldTest, OracleFliesTheGroundTruthPathAndSucceedsWithSplOne) {
   WorldCache cache;
   const EpisodeFunction dut = MakeOracleEpisodeFunction(&cache, 2.0);
   for (const EpisodeSpec& e : suite->episodes) {
-    const auto out = dut(e, "oracle", 1);
+    const auto out = dut(e, RunKey{e.id, "oracle", 0}, 1);
     ASSERT_TRUE(out.ok()) << e.id << ": " << out.status().ToString();
     EXPECT_TRUE(out->metrics.success) << e.id;
     EXPECT_DOUBLE_EQ(out->metrics.spl, 1.0);
@@ -25,7 +25,7 @@ TEST(EpisodeWorldTest, OracleFliesTheGroundTruthPathAndSucceedsWithSplOne) {
     EXPECT_GE(out->metrics.path_length_m, straight - 5.0 - 0.5 * (*world)->scene.FindObject(e.target_instance)->size_m.norm() - 1e-6);
     EXPECT_NEAR(out->metrics.ft_s, out->metrics.path_length_m / 2.0, 1e-9);
   }
-  EXPECT_FALSE(dut(suite->episodes[0], "airhunt", 1).ok());
+  EXPECT_FALSE(dut(suite->episodes[0], RunKey{suite->episodes[0].id, "airhunt", 0}, 1).ok());
 }
 
 TEST(EpisodeWorldTest, CacheBuildsEachWorldOnceAcrossThreadsAndRejectsAMissingTarget) {

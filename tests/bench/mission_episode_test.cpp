@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
+#include "airhunt/replay/reader.hpp"
+#include "bench_test_util.hpp"
+
 namespace airhunt::bench {
 namespace {
 
@@ -10,11 +15,11 @@ TEST(MissionEpisodeTest, UnknownMethodIsRejectedAndOracleIsRouted) {
   ASSERT_TRUE(suite.ok());
   WorldCache cache;
   const EpisodeFunction dut = MakeMissionEpisodeFunction(&cache, mission::MissionConfig{});
-  const auto bad = dut(suite->episodes[0], "teleport", 1);
+  const auto bad = dut(suite->episodes[0], RunKey{suite->episodes[0].id, "teleport", 0}, 1);
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.status().code(), StatusCode::kInvalidArgument);
   EXPECT_NE(bad.status().message().find("teleport"), std::string::npos);
-  const auto oracle = dut(suite->episodes[0], "oracle", 1);
+  const auto oracle = dut(suite->episodes[0], RunKey{suite->episodes[0].id, "oracle", 0}, 1);
   ASSERT_TRUE(oracle.ok()) << oracle.status().ToString();
   EXPECT_TRUE(oracle->metrics.success);
 }
@@ -27,7 +32,7 @@ TEST(MissionEpisodeTest, ShortAirHuntEpisodeRunsOnTheSuitesWorldWithItsLimits) {
   const mission::MissionConfig config;
   WorldCache cache(world::GenerateScene, 2, GroundTruthOptionsOf(config));
   const EpisodeFunction dut = MakeMissionEpisodeFunction(&cache, config);
-  const auto out = dut(e, "airhunt", 7);
+  const auto out = dut(e, RunKey{e.id, "airhunt", 0}, 7);
   ASSERT_TRUE(out.ok()) << out.status().ToString();
   EXPECT_LE(out->metrics.ft_s, e.time_limit_s + 1.0 + 1e-9);
   EXPECT_LE(out->vlm_queries, e.max_vlm_queries);
@@ -39,6 +44,37 @@ TEST(MissionEpisodeTest, ShortAirHuntEpisodeRunsOnTheSuitesWorldWithItsLimits) {
   if (!out->metrics.success) {
     EXPECT_DOUBLE_EQ(out->metrics.spl, 0.0);
   }
+}
+
+TEST(MissionEpisodeTest, RunZeroIsRecordedIntoTheReplaysDirectoryAndOtherRunsAreNot) {
+  namespace fs = std::filesystem;
+  auto suite = BuildSuite("ci", std::nullopt);
+  ASSERT_TRUE(suite.ok());
+  EpisodeSpec e = suite->episodes[0];
+  e.time_limit_s = 15.0;
+  const mission::MissionConfig config;
+  WorldCache cache(world::GenerateScene, 2, GroundTruthOptionsOf(config));
+  const std::string dir = testing::FreshDir("out");
+  SweepReplayOptions replays;
+  replays.enabled = true;
+  const EpisodeFunction dut = MakeMissionEpisodeFunction(&cache, config, nullptr, replays, dir);
+  const auto out = dut(e, RunKey{e.id, "airhunt", 0}, 7);
+  ASSERT_TRUE(out.ok()) << out.status().ToString();
+  EXPECT_TRUE(out->replay_status.ok()) << out->replay_status.ToString();
+  const std::string path = ReplayPath(dir, e.id, "airhunt");
+  EXPECT_EQ(out->replay_path, path);
+  EXPECT_FALSE(fs::exists(path + kReplayTempSuffix));
+  const auto log = replay::ReadReplay(path);
+  ASSERT_TRUE(log.ok()) << log.status().ToString();
+  EXPECT_TRUE(log->complete);
+  EXPECT_EQ(log->header.method, "airhunt");
+  EXPECT_EQ(log->header.metadata.value("episode", ""), e.id);
+  EXPECT_EQ(log->end->outcome, sim::FailureReasonName(out->metrics.failure));
+
+  const auto second = dut(e, RunKey{e.id, "geometric", 1}, 8);  // run 1: not recorded
+  ASSERT_TRUE(second.ok()) << second.status().ToString();
+  EXPECT_TRUE(second->replay_path.empty());
+  EXPECT_FALSE(fs::exists(ReplayPath(dir, e.id, "geometric")));
 }
 
 }  // namespace

@@ -31,7 +31,7 @@ EpisodeRunOutput FakeOutput(std::uint64_t seed) {
 struct Counting {
   std::atomic<int> calls{0};
   EpisodeFunction Fn() {
-    return [this](const EpisodeSpec&, const std::string&, std::uint64_t seed) -> Result<EpisodeRunOutput> {
+    return [this](const EpisodeSpec&, const RunKey&, std::uint64_t seed) -> Result<EpisodeRunOutput> {
       ++calls;
       return FakeOutput(seed);
     };
@@ -149,7 +149,7 @@ TEST(RunnerTest, FailedEpisodesAreCountedNotStoredAndRetriedOnRerun) {
   RunnerOptions o;
   o.runs = 2;
   bool broken = true;
-  EpisodeFunction fn = [&](const EpisodeSpec& e, const std::string&, std::uint64_t seed) -> Result<EpisodeRunOutput> {
+  EpisodeFunction fn = [&](const EpisodeSpec& e, const RunKey&, std::uint64_t seed) -> Result<EpisodeRunOutput> {
     if (broken && e.id == "venice-1") return Internal("simulated crash");
     return FakeOutput(seed);
   };
@@ -174,7 +174,7 @@ TEST(RunnerTest, ProgressReportsEveryRunAndAStopFlagEndsEarly) {
   o.runs = 2;
   std::vector<Progress> seen;
   std::atomic<bool> stop{false};
-  EpisodeFunction fn = [&](const EpisodeSpec&, const std::string&, std::uint64_t seed) -> Result<EpisodeRunOutput> {
+  EpisodeFunction fn = [&](const EpisodeSpec&, const RunKey&, std::uint64_t seed) -> Result<EpisodeRunOutput> {
     clock.Advance(10.0);
     return FakeOutput(seed);
   };

@@ -132,5 +132,40 @@ TEST(ObjectMapTest, BadOptionsThrowQuotingTheValue) {
   EXPECT_EQ(nested.position.min_points, 5);
 }
 
+// Extent (MapObject::bounds_W): a 41 x 21 px mask on a wall 10 m ahead (f = 100 px) spans
+// 40 x 20 pixel pitches of 0.1 m between its outer pixel centres; the 10-90 % quantile box keeps
+// 0.8 of that: 3.2 m across (world y), 1.6 m high (z), and no depth (a flat wall, x).
+TEST(ObjectMapTest, ObjectsGetTheExtentOfTheirMaskPointsWithoutTheBorderQuantiles) {
+  ObjectMap dut;
+  const CameraFrame frame = testing::FlatFrame(101, 61, 10.0f, Vec3d(0, 0, 10), 1.0);
+  const Detection d = testing::MakeDetection(frame, "tent", testing::Block(frame, 30, 20, 71, 41), 0.8);
+  (void)dut.Integrate(std::span(&d, 1), frame, 1);
+  const MapObject* o = dut.Find(1);
+  ASSERT_NE(o, nullptr);
+  const Vec3d size = o->bounds_W.Size();
+  EXPECT_NEAR(size.x(), 0.0, 1e-6);
+  EXPECT_NEAR(size.y(), 3.2, 0.11);
+  EXPECT_NEAR(size.z(), 1.6, 0.11);
+  EXPECT_TRUE(o->bounds_W.Contains(o->p_W));
+  EXPECT_NEAR(o->extent_weight, 0.8, 1e-12);
+}
+
+TEST(ObjectMapTest, TheExtentIsTheScoreWeightedMeanOfTheObservations) {
+  ObjectMap dut;
+  const CameraFrame a = testing::FlatFrame(101, 61, 10.0f, Vec3d(0, 0, 10), 1.0);
+  const CameraFrame b = testing::FlatFrame(101, 61, 10.0f, Vec3d(0, 1, 10), 2.0);  // 1 m to the side
+  const Detection da = testing::MakeDetection(a, "tent", testing::Block(a, 30, 20, 71, 41), 0.8);
+  const Detection db = testing::MakeDetection(b, "tent", testing::Block(b, 30, 20, 71, 41), 0.4);
+  (void)dut.Integrate(std::span(&da, 1), a, 1);
+  const Aabb first = dut.Find(1)->bounds_W;
+  (void)dut.Integrate(std::span(&db, 1), b, 2);
+  const MapObject* o = dut.Find(1);
+  ASSERT_EQ(o->observations, 2);
+  // Both boxes are alike, the second 1 m along y: weights 0.8 and 0.4 move it by 1/3 m.
+  EXPECT_NEAR(o->bounds_W.min.y(), first.min.y() + 1.0 / 3.0, 1e-9);
+  EXPECT_NEAR(o->bounds_W.max.y(), first.max.y() + 1.0 / 3.0, 1e-9);
+  EXPECT_NEAR(o->bounds_W.Size().z(), first.Size().z(), 1e-9);
+}
+
 }  // namespace
 }  // namespace airhunt::perception

@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <thread>
 
 #include "airhunt/mission/episode_runner.hpp"
+#include "airhunt/reasoning/image_codec.hpp"
 #include "airhunt/replay/reader.hpp"
+#include "airhunt/map/camera.hpp"
 
 namespace airhunt::replay {
 namespace {
@@ -192,6 +195,106 @@ TEST_F(EpisodeRecorderTest, ADiskFullStopsTheRecordingAndKeepsTheFirstError) {
   EXPECT_EQ(dut.status().code(), StatusCode::kIoError);
   EXPECT_THAT(dut.status().message(), HasSubstr("/dev/full"));
   EXPECT_FALSE(dut.finished());
+}
+
+// A camera image whose pixels all hold `grey` (so images of one instant differ), seen by camera
+// `name` from (x, 0, 3) looking along +x.
+sim::CameraImage Image(const std::string& name, double t_s, std::uint8_t grey, double x) {
+  sim::CameraImage img;
+  img.name = name;
+  img.t_s = t_s;
+  img.width = 8;
+  img.height = 6;
+  img.rgb.assign(8 * 6 * 3, grey);
+  img.X_WC = map::CameraPoseLookingAlong(Vec3d(x, 0, 3), 0.0);
+  return img;
+}
+
+reasoning::Keyframe AsKeyframe(const sim::CameraImage& img, std::uint64_t id) {
+  reasoning::Keyframe k;
+  k.id = id;
+  k.stamp_s = img.t_s;
+  k.image.width = img.width;
+  k.image.height = img.height;
+  k.image.rgb = img.rgb;
+  return k;
+}
+
+TEST_F(EpisodeRecorderTest, TheImagesOfARequestAreRecordedOnceWithTheCameraThatTookThem) {
+  const std::string path = Path("frames.replay.gz");
+  const sim::CameraImage front = Image("front", 1.0, 40, 1.0);
+  const sim::CameraImage left = Image("left", 1.0, 120, 1.0);
+  const sim::CameraImage later = Image("right", 4.0, 200, 5.0);
+  {
+    RecorderOptions o;
+    o.frame.png = true;  // lossless, so the pixels can be compared
+    EpisodeRecorder dut(path, o);
+    dut.OnStart(Start());
+    for (const auto* img : {&front, &left, &later}) dut.OnCameraImage(img->t_s, *img);
+    // Task 1 at t = 6 s sends two older images: the frame at send time is not among them.
+    reasoning::Task1Request t1{"find the red car", {AsKeyframe(left, 11), AsKeyframe(later, 12)}};
+    dut.OnVlmRequest(6.0, t1);
+    dut.OnPose(6.01, PoseYaw{}, Vec3d::Zero());
+    // Task 2 at t = 8 s shows `left` again (kept once) and `front` with a candidate.
+    reasoning::Task2Request t2;
+    t2.instruction = "find the red car";
+    reasoning::TaskKeyframe k1{AsKeyframe(left, 11), {}};
+    reasoning::TaskKeyframe k2{AsKeyframe(front, 10), {{4, "car", {1, 1, 3, 3}, 0.7}}};
+    t2.keyframes = {k1, k2};
+    dut.OnVlmRequest(8.0, t2);
+    dut.OnEnd(mission::EpisodeResult{});
+    EXPECT_TRUE(dut.status().ok()) << dut.status().ToString();
+  }
+  Result<ReplayLog> log = ReadReplay(path);
+  ASSERT_TRUE(log.ok()) << log.status().ToString();
+  ASSERT_EQ(log->frames.size(), 3u);
+  const FrameRecord& a = log->frames[0];
+  EXPECT_EQ(a.camera, "left");
+  EXPECT_DOUBLE_EQ(a.t_s, 6.0);  // the send time keeps frame records in time order
+  ASSERT_TRUE(a.taken_t_s.has_value());
+  EXPECT_DOUBLE_EQ(*a.taken_t_s, 1.0);
+  EXPECT_THAT(a.note, HasSubstr("task1"));
+  EXPECT_NEAR(a.camera_pose.p_W.x(), 1.0, 1e-9);
+  const FrameRecord& b = log->frames[1];
+  EXPECT_EQ(b.camera, "right");
+  EXPECT_NEAR(b.camera_pose.p_W.x(), 5.0, 1e-9);
+  EXPECT_DOUBLE_EQ(*b.taken_t_s, 4.0);
+  const FrameRecord& c = log->frames[2];
+  EXPECT_EQ(c.camera, "front");
+  EXPECT_DOUBLE_EQ(c.t_s, 8.0);
+  EXPECT_THAT(c.note, HasSubstr("task2"));
+  EXPECT_THAT(c.note, HasSubstr("car #4"));
+  // The pixels are the request's (front is grey 40 everywhere).
+  auto png = reasoning::DecodeImage(c.bytes, "frame");
+  ASSERT_TRUE(png.ok()) << png.status().ToString();
+  EXPECT_EQ(png->rgb, front.rgb);
+}
+
+TEST_F(EpisodeRecorderTest, RequestImagesStopAtMaxFramesAndMayComeFromAnotherThread) {
+  const std::string path = Path("cap.replay.gz");
+  {
+    RecorderOptions o;
+    o.max_frames = 2;
+    EpisodeRecorder dut(path, o);
+    dut.OnStart(Start());
+    std::vector<reasoning::Keyframe> keyframes;
+    for (int i = 0; i < 4; ++i) {
+      const sim::CameraImage img = Image("front", 1.0 + i, static_cast<std::uint8_t>(10 * i), 0.0);
+      dut.OnCameraImage(img.t_s, img);
+      keyframes.push_back(AsKeyframe(img, static_cast<std::uint64_t>(i)));
+    }
+    // A blocking back end calls OnVlmRequest on a dispatcher worker thread.
+    std::thread worker([&] { dut.OnVlmRequest(5.0, reasoning::Task1Request{"x", keyframes}); });
+    for (int i = 0; i < 50; ++i) dut.OnPose(5.0 + 0.01 * i, PoseYaw{}, Vec3d::Zero());
+    worker.join();
+    dut.OnEnd(mission::EpisodeResult{});
+    EXPECT_TRUE(dut.status().ok()) << dut.status().ToString();
+  }
+  Result<ReplayLog> log = ReadReplay(path);
+  ASSERT_TRUE(log.ok()) << log.status().ToString();
+  ASSERT_EQ(log->frames.size(), 2u);
+  EXPECT_EQ(*log->frames[0].taken_t_s, 1.0);
+  EXPECT_EQ(*log->frames[1].taken_t_s, 2.0);
 }
 
 }  // namespace

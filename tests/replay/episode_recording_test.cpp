@@ -160,5 +160,68 @@ TEST_F(EpisodeRecordingTest, TheFigureOfTheRecordingShowsTheValueMap) {
   EXPECT_LT(background, with_world->pixels.size() / 3 / 100);
 }
 
+// Issue 10 completeness: the frames are the images of the batches sent to the VLM (each taken at
+// or before its query was sent, by one of the three cameras), and object records have a size.
+TEST_F(EpisodeRecordingTest, FramesAreTheImagesOfTheSentBatchesAndObjectsHaveASize) {
+  ASSERT_FALSE(log_->frames.empty());
+  std::set<double> send_times;
+  for (const VlmQueryRecord& q : log_->vlm_queries) send_times.insert(q.send_time_s);
+  int older_than_send = 0;
+  for (const FrameRecord& f : log_->frames) {
+    ASSERT_TRUE(f.taken_t_s.has_value()) << f.note;
+    EXPECT_LE(*f.taken_t_s, f.t_s + 1e-9) << f.note;
+    EXPECT_TRUE(f.camera == "front" || f.camera == "left" || f.camera == "right") << f.camera;
+    EXPECT_EQ(send_times.count(f.t_s), 1u) << "frame at " << f.t_s << " is at no query's send time";
+    older_than_send += *f.taken_t_s < f.t_s - 0.25;
+  }
+  // A coverage batch holds frames from before the one that filled it.
+  EXPECT_GT(older_than_send, 0);
+  const bool any_sized = std::any_of(log_->objects.begin(), log_->objects.end(),
+                                     [](const ObjectRecord& o) { return o.size_m.maxCoeff() > 0.1; });
+  EXPECT_TRUE(any_sized);
+}
+
+// rec-task2 (raw frames to Task 2): its frames, its objects and its yes/no answers are recorded.
+TEST(RecTask2RecordingTest, RawFramesObjectsAndAnswersAreRecorded) {
+  mission::MissionConfig config;
+  config.world.family = "neighborhood";
+  config.world.seed = 3;
+  config.world.size_m = 150.0;
+  config.mission.sim_time_limit_s = 45.0;
+  config.sim.spawn.min_distance_to_target_m = 20.0;
+  config.sim.spawn.max_distance_to_target_m = 35.0;
+  mission::EpisodeSpec spec;
+  spec.family = "neighborhood";
+  spec.world_seed = 3;
+  spec.run_seed = 3;
+  spec.method = mission::Method::kRecTask2;
+  const std::string path = (fs::temp_directory_path() / "airhunt_rec_task2_recording_test.replay.gz").string();
+  {
+    EpisodeRecorder recorder(path);
+    mission::RunHooks hooks;
+    hooks.observer = &recorder;
+    Result<mission::EpisodeResult> r = mission::RunEpisode(spec, config, hooks);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    ASSERT_TRUE(recorder.status().ok()) << recorder.status().ToString();
+  }
+  Result<ReplayLog> log = ReadReplay(path);
+  fs::remove(path);
+  ASSERT_TRUE(log.ok()) << log.status().ToString();
+  EXPECT_EQ(log->header.method, "rec-task2");
+  int task2 = 0;
+  for (const VlmQueryRecord& q : log->vlm_queries) {
+    if (q.task != "task2" || q.status != "ok") continue;
+    ++task2;
+    EXPECT_TRUE(q.detail.contains("answer") && q.detail["answer"].contains("found")) << q.detail.dump();
+  }
+  ASSERT_GT(task2, 0) << "no Task-2 query in 45 s";
+  ASSERT_FALSE(log->frames.empty());
+  for (const FrameRecord& f : log->frames) {
+    EXPECT_THAT(f.note, ::testing::HasSubstr("task2"));
+    EXPECT_EQ(f.camera, "front");  // rec-task2 sends the front camera's raw frames
+  }
+  EXPECT_FALSE(log->objects.empty());
+}
+
 }  // namespace
 }  // namespace airhunt::replay

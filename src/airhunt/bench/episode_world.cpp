@@ -72,8 +72,9 @@ Result<sim::GroundTruthPath> WorldCache::ShortestPath(const EpisodeSpec& episode
 }
 
 EpisodeFunction MakeOracleEpisodeFunction(WorldCache* cache, double speed_mps) {
-  return [cache, speed_mps](const EpisodeSpec& episode, const std::string& method,
+  return [cache, speed_mps](const EpisodeSpec& episode, const RunKey& key,
                             std::uint64_t /*run_seed*/) -> Result<EpisodeRunOutput> {
+    const std::string& method = key.method;
     if (method != "oracle") return InvalidArgument(fmt::format("the oracle episode function cannot run method '{}'", method));
     auto world = cache->World(episode);
     if (!world.ok()) return world.status();

@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
 
 #include "airhunt/mission/episode_runner.hpp"
 #include "airhunt/sim/episode.hpp"
@@ -17,11 +20,14 @@ sim::GroundTruthPathOptions GroundTruthOptionsOf(const mission::MissionConfig& c
 }
 
 EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const mission::MissionConfig& config,
-                                           const Clock* wall_clock) {
+                                           const Clock* wall_clock, const SweepReplayOptions& replays,
+                                           const std::string& results_dir) {
+  if (const std::string why = replays.Validate(); !why.empty()) throw std::invalid_argument("replays: " + why);
   EpisodeFunction oracle = MakeOracleEpisodeFunction(cache);
-  return [cache, config, wall_clock, oracle](const EpisodeSpec& e, const std::string& method,
-                                             std::uint64_t run_seed) -> Result<EpisodeRunOutput> {
-    if (method == "oracle") return oracle(e, method, run_seed);
+  return [cache, config, wall_clock, oracle, replays, results_dir](const EpisodeSpec& e, const RunKey& key,
+                                                                   std::uint64_t run_seed) -> Result<EpisodeRunOutput> {
+    const std::string& method = key.method;
+    if (method == "oracle") return oracle(e, key, run_seed);
     auto parsed = mission::ParseMethod(method);
     if (!parsed.ok()) return parsed.status();
     auto world = cache->World(e);
@@ -41,9 +47,38 @@ EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const mission::Mis
     hooks.cached_scene = &(*world)->scene;
     hooks.cached_caster = (*world)->caster.get();
     hooks.wall_clock = wall_clock;
+    std::optional<replay::EpisodeRecorder> recorder;
+    std::string replay_path;
+    if (replays.enabled && key.run < replays.runs) {
+      replay_path = ReplayPath(results_dir, e.id, method);
+      std::error_code ec;
+      std::filesystem::create_directories(std::filesystem::path(replay_path).parent_path(), ec);
+      recorder.emplace(replay_path + kReplayTempSuffix, replays.recorder,
+                       nlohmann::json{{"episode", e.id}, {"run", key.run}, {"target_category", e.target_category}});
+      hooks.observer = &*recorder;
+    }
     auto r = mission::RunEpisode(spec, c, hooks);
-    if (!r.ok()) return r.status().WithContext(fmt::format("episode {} method {}", e.id, method));
+    if (!r.ok()) {
+      std::error_code ec;
+      if (recorder) std::filesystem::remove(recorder->path(), ec);
+      return r.status().WithContext(fmt::format("episode {} method {}", e.id, method));
+    }
     EpisodeRunOutput out;
+    if (recorder) {
+      std::error_code ec;
+      if (recorder->finished() && recorder->status().ok()) {
+        std::filesystem::rename(recorder->path(), replay_path, ec);
+        if (ec) {
+          out.replay_status =
+              IoError(fmt::format("cannot rename '{}' to '{}': {}", recorder->path(), replay_path, ec.message()));
+        } else {
+          out.replay_path = replay_path;
+        }
+      } else {
+        out.replay_status = recorder->status().ok() ? Internal("replay recording did not finish") : recorder->status();
+        std::filesystem::remove(recorder->path(), ec);
+      }
+    }
     out.metrics.success = r->success;
     out.metrics.oracle_success = r->oracle_success;
     out.metrics.spl = r->spl;

@@ -6,6 +6,7 @@
 /// sim-time limit and VLM query budget. `oracle` is served by MakeOracleEpisodeFunction.
 
 #include "airhunt/bench/episode_world.hpp"
+#include "airhunt/bench/replays.hpp"
 #include "airhunt/bench/runner.hpp"
 #include "airhunt/core/clock.hpp"
 #include "airhunt/mission/mission_config.hpp"
@@ -18,7 +19,13 @@ namespace airhunt::bench {
 
 /// `cache` and `wall_clock` (may be null) must outlive the function. Methods are parsed with
 /// mission::ParseMethod (kInvalidArgument for unknown names); "oracle" is routed to the oracle.
+/// With `replays.enabled`, runs with index < replays.runs are recorded into
+/// ReplayPath(results_dir, episode, method) (replays.hpp: temporary name, renamed when complete;
+/// the oracle flies no mission and gets none). A failed recording leaves the run valid and says
+/// why in EpisodeRunOutput::replay_status. Throws std::invalid_argument for invalid replay options.
 [[nodiscard]] EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const mission::MissionConfig& config,
-                                                         const Clock* wall_clock = nullptr);
+                                                         const Clock* wall_clock = nullptr,
+                                                         const SweepReplayOptions& replays = {},
+                                                         const std::string& results_dir = "");
 
 }  // namespace airhunt::bench

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <set>
 
+#include "airhunt/bench/replays.hpp"
 #include "airhunt/bench/runner.hpp"
 
 namespace airhunt::bench {
@@ -326,7 +327,17 @@ Result<BenchSummary> WriteReport(const std::string& dir, const std::string& out_
     if (!f) return IoError(fmt::format("cannot write '{}'", p.string()));
     return Status::Ok();
   };
-  AIRHUNT_RETURN_IF_ERROR(write(out / "report.md", ReportMarkdown(summary)));
+  // Trajectory figures from the sweep's replays (--replays), when it recorded any.
+  std::error_code replay_ec;
+  const bool have_replays = std::filesystem::is_directory(std::filesystem::path(dir) / kReplayDirName, replay_ec);
+  std::vector<FigureRun> figures;
+  if (have_replays) {
+    std::vector<std::string> order;
+    for (const GroupSummary& g : summary.methods) order.push_back(g.method);
+    figures = SelectFigureRuns(*rows, order, dir);
+    AIRHUNT_RETURN_IF_ERROR(WriteReplayFigures(&figures, (out / kFigureDirName).string()));
+  }
+  AIRHUNT_RETURN_IF_ERROR(write(out / "report.md", ReportMarkdown(summary) + FiguresMarkdown(figures, have_replays)));
   AIRHUNT_RETURN_IF_ERROR(write(out / "summary.json", SummaryToJson(summary).dump(2) + "\n"));
   const Image chart = FailureChart(summary);
   const std::string png = (out / "failure_breakdown.png").string();

@@ -80,7 +80,9 @@ inline constexpr int kChartMargin = 12;
 [[nodiscard]] std::array<std::uint8_t, 3> FailureColour(sim::FailureReason reason);
 
 /// Reads the store in `dir` and writes report.md, summary.json and failure_breakdown.png there
-/// (or in `out_dir` when not empty). Returns the summary.
+/// (or in `out_dir` when not empty). When `dir` has replays (sweep run with --replays), also the
+/// top-down figures of replays.hpp's SelectFigureRuns into figures/*.png, embedded in report.md
+/// with captions; without, report.md says how to get them. Returns the summary.
 [[nodiscard]] Result<BenchSummary> WriteReport(const std::string& dir, const std::string& out_dir = "");
 
 }  // namespace airhunt::bench

@@ -152,7 +152,7 @@ Result<RunnerSummary> RunSweep(const Suite& suite, const RunnerOptions& o, const
       const EpisodeSpec& episode = *by_id.at(key.episode_id);
       const std::uint64_t seed = RunSeed(suite, key);
       const double started = clock.NowSeconds();
-      Result<EpisodeRunOutput> out = episode_fn(episode, key.method, seed);
+      Result<EpisodeRunOutput> out = episode_fn(episode, key, seed);
       const double wall = clock.NowSeconds() - started;
       Status insert_status;
       if (out.ok()) {
@@ -176,6 +176,11 @@ Result<RunnerSummary> RunSweep(const Suite& suite, const RunnerOptions& o, const
       }
       if (out.ok()) {
         ++summary.completed;
+        if (!out->replay_path.empty()) ++summary.replays;
+        if (!out->replay_status.ok() && summary.replay_errors.size() < 20) {
+          summary.replay_errors.push_back(
+              fmt::format("{}/{}/{}: {}", key.episode_id, key.method, key.run, out->replay_status.ToString()));
+        }
       } else {
         ++summary.failed;
         if (summary.errors.size() < 20) {

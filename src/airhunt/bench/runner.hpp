@@ -54,11 +54,14 @@ struct EpisodeRunOutput {
   sim::EpisodeMetrics metrics;
   int vlm_queries = 0;
   std::map<std::string, double> timings_ms;
+  std::string replay_path;  ///< the replay written for this run, "" when none
+  Status replay_status;     ///< why a replay that was asked for is missing (the run itself counts)
 };
 
-/// Runs one episode with one method and one seed. Must be callable from several threads at once.
+/// Runs one episode (key.method, run key.run) with one seed. Must be callable from several
+/// threads at once.
 using EpisodeFunction =
-    std::function<Result<EpisodeRunOutput>(const EpisodeSpec& episode, const std::string& method, std::uint64_t run_seed)>;
+    std::function<Result<EpisodeRunOutput>(const EpisodeSpec& episode, const RunKey& key, std::uint64_t run_seed)>;
 
 struct Progress {
   int done = 0;        ///< runs finished in this invocation (including failed ones)
@@ -78,6 +81,8 @@ struct RunnerSummary {
   int completed = 0; ///< run and stored now
   int failed = 0;    ///< episode function returned an error (not stored; rerun retries them)
   std::vector<std::string> errors;  ///< "<episode>/<method>/<run>: <message>", first 20
+  int replays = 0;   ///< replays written
+  std::vector<std::string> replay_errors;  ///< runs stored without the replay asked for, first 20
   double wall_s = 0.0;
 };
 

@@ -16,4 +16,10 @@ Result<std::vector<perception::Detection>> ObservedDetector::Detect(const percep
   return out;
 }
 
+reasoning::BackendReply ObservedVlmBackend::Answer(const reasoning::VlmRequest& request, double send_time_s,
+                                                   std::stop_token stop) {
+  if (observer_ != nullptr) observer_->OnVlmRequest(send_time_s, request);
+  return inner_->Answer(request, send_time_s, std::move(stop));
+}
+
 }  // namespace airhunt::mission

@@ -11,6 +11,8 @@
 /// heavy work (JPEG encoding, value-map snapshots) is the observer's to decimate.
 
 #include <cstdint>
+#include <memory>
+#include <stop_token>
 #include <optional>
 #include <span>
 #include <string>
@@ -27,6 +29,7 @@
 #include "airhunt/perception/object_map.hpp"
 #include "airhunt/planning/frontier_clusters.hpp"
 #include "airhunt/reasoning/dispatcher.hpp"
+#include "airhunt/reasoning/vlm_backend.hpp"
 #include "airhunt/sim/camera.hpp"
 #include "airhunt/world/scene.hpp"
 
@@ -88,6 +91,15 @@ class EpisodeObserver {
                             std::string_view /*reason*/) {}
   /// A camera image at which a VLM query (Task 1 or Task 2 keyframe batch) was sent.
   virtual void OnKeyframe(double /*t_s*/, const sim::CameraImage& /*image*/, std::string_view /*note*/) {}
+  /// Every camera image handed to the reasoning pathway (all cameras at the camera rate; for
+  /// rec-task2 the raw frames it may send), before the pathway sees it. With OnVlmRequest an
+  /// observer can tell which camera and pose an image sent to the VLM came from.
+  virtual void OnCameraImage(double /*t_s*/, const sim::CameraImage& /*image*/) {}
+  /// A VLM request as the back end receives it (the images of the batch actually sent), via
+  /// ObservedVlmBackend. Simulated back ends call it on the submitting (executor) thread in
+  /// simulated-time order; blocking back ends on a dispatcher worker thread, so an observer that
+  /// overrides it must be thread-safe here and should only queue the request.
+  virtual void OnVlmRequest(double /*send_time_s*/, const reasoning::VlmRequest& /*request*/) {}
   /// Once, with the finished result (metrics, failure reason).
   virtual void OnEnd(const EpisodeResult& /*result*/) {}
 };
@@ -105,6 +117,22 @@ class ObservedDetector final : public perception::Detector {
 
  private:
   perception::Detector* inner_;
+  EpisodeObserver* observer_;
+};
+
+/// A VLM back end that forwards to `inner` and shows every request to `observer` first
+/// (nullptr: forwards only). Name and blocking behaviour are the inner back end's.
+class ObservedVlmBackend final : public reasoning::VlmBackend {
+ public:
+  ObservedVlmBackend(std::unique_ptr<reasoning::VlmBackend> inner, EpisodeObserver* observer)
+      : inner_(std::move(inner)), observer_(observer) {}
+  [[nodiscard]] std::string Name() const override { return inner_->Name(); }
+  [[nodiscard]] bool IsBlocking() const override { return inner_->IsBlocking(); }
+  reasoning::BackendReply Answer(const reasoning::VlmRequest& request, double send_time_s,
+                                 std::stop_token stop) override;
+
+ private:
+  std::unique_ptr<reasoning::VlmBackend> inner_;
   EpisodeObserver* observer_;
 };
 

@@ -294,6 +294,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     backend = std::make_unique<sim::SimulatedVlm>(config.vlm.simulated, streams.Stream("vlm").Next(),
                                                   sim::BuildAppearanceTable(*scene), std::move(*affinity));
   }
+  if (hooks.observer) backend = std::make_unique<ObservedVlmBackend>(std::move(backend), hooks.observer);
   sim::SimulatedDetector detector(*scene, config.perception.detector, streams.Stream("detector").Next());
   ObservedDetector observed_detector(&detector, hooks.observer);
   // The dispatcher stamps blocking answers with this clock: the executor's (steady in real time).
@@ -573,13 +574,20 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     }
     WallTimer timer(wall, &wall_s["reasoning"]);
     if (spec.method == Method::kRecTask2) {
+      if (hooks.observer && now >= next_raw_frame_s) hooks.observer->OnCameraImage(now, images[0]);
       if (now >= next_raw_frame_s && reasoning.SubmitRawFrame(images[0], now)) {
         next_raw_frame_s = now + config.mission.rec_task2_period_s;
+      }
+      if (hooks.observer) {
+        hooks.observer->OnObjects(now, reasoning.objects(), reasoning.verified()
+                                                                ? std::optional<std::int64_t>(reasoning.verified()->object_id)
+                                                                : std::nullopt);
       }
       return;
     }
     for (const sim::CameraImage& img : images) {
       const int queries_before = dispatcher.queries_used();
+      if (hooks.observer) hooks.observer->OnCameraImage(now, img);
       reasoning.OnFrame(img, now);
       if (hooks.observer && dispatcher.queries_used() > queries_before) {
         hooks.observer->OnKeyframe(now, img, "a VLM query was sent at this frame");

@@ -4,11 +4,43 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
+#include <array>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 namespace airhunt::perception {
+namespace {
+
+/// Box of a detection's unprojected mask points between the kExtentQuantile quantiles per axis;
+/// nullopt with fewer than `min_points` usable pixels.
+std::optional<Aabb> MaskExtent(const Detection& d, const CameraFrame& frame, const ObjectPositionOptions& options) {
+  std::array<std::vector<double>, 3> axes;
+  const auto width = static_cast<std::uint32_t>(frame.width());
+  if (width == 0 || frame.depth_m.size() != frame.PixelCount()) return std::nullopt;
+  for (const std::uint32_t m : d.mask) {
+    if (m >= frame.PixelCount() || frame.depth_m[m] > options.max_depth_m) continue;
+    const std::optional<Vec3d> p = frame.Unproject(static_cast<int>(m % width), static_cast<int>(m / width));
+    if (!p) continue;
+    for (int k = 0; k < 3; ++k) axes[static_cast<std::size_t>(k)].push_back((*p)[k]);
+  }
+  const std::size_t n = axes[0].size();
+  if (n < static_cast<std::size_t>(std::max(1, options.min_points))) return std::nullopt;
+  const auto lo = static_cast<std::size_t>(std::floor(kExtentQuantile * static_cast<double>(n - 1)));
+  const auto hi = static_cast<std::size_t>(std::ceil((1.0 - kExtentQuantile) * static_cast<double>(n - 1)));
+  Aabb box;
+  for (int k = 0; k < 3; ++k) {
+    std::vector<double>& a = axes[static_cast<std::size_t>(k)];
+    std::nth_element(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(lo), a.end());
+    box.min[k] = a[lo];
+    std::nth_element(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(hi), a.end());
+    box.max[k] = a[hi];
+  }
+  return box;
+}
+
+}  // namespace
 
 std::string ObjectMapOptions::Validate() const {
   if (!(association_distance_m > 0.0) || !std::isfinite(association_distance_m)) {
@@ -70,6 +102,7 @@ IntegrateResult ObjectMap::Integrate(std::span<const Detection> detections, cons
       continue;
     }
     const Vec3d& p = position->p_W;
+    const std::optional<Aabb> extent = MaskExtent(d, frame, options_.position);
     MapObject* best = nullptr;
     double best_distance = std::numeric_limits<double>::infinity();
     for (MapObject& o : objects_) {
@@ -95,12 +128,26 @@ IntegrateResult ObjectMap::Integrate(std::span<const Detection> detections, cons
       o.last_seen_s = frame.t_s;
       o.keyframe_ids.push_back(keyframe_id);
       o.weight = w;
+      o.bounds_W = Aabb(p, p);
+      if (extent) {
+        o.bounds_W = *extent;
+        o.bounds_W.Extend(p);
+        o.extent_weight = w;
+      }
       objects_.push_back(std::move(o));
       best = &objects_.back();
       ++result.created;
     } else {
       best->p_W = (best->weight * best->p_W + w * p) / (best->weight + w);
       best->weight += w;
+      if (extent) {
+        // Weighted mean of the corners: a running estimate that one leaky mask cannot blow up.
+        const double total = best->extent_weight + w;
+        best->bounds_W.min = (best->extent_weight * best->bounds_W.min + w * extent->min) / total;
+        best->bounds_W.max = (best->extent_weight * best->bounds_W.max + w * extent->max) / total;
+        best->extent_weight = total;
+      }
+      best->bounds_W.Extend(best->p_W);
       best->score = (best->score * best->observations + d.score) / (best->observations + 1);
       best->max_score = std::max(best->max_score, d.score);
       ++best->observations;

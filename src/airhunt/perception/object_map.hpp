@@ -49,7 +49,19 @@ struct MapObject {
   double last_seen_s = 0.0;
   std::vector<std::uint64_t> keyframe_ids;  ///< frames that saw it, oldest first, no repeats
   double weight = 0.0;      ///< sum of the fused scores (the position's weight)
+  /// Extent in the world: the score-weighted mean (weights as for p_W) of each detection's box
+  /// of its unprojected mask points, kExtentQuantile to 1 - kExtentQuantile per axis, so the
+  /// background pixels that leak into a mask's border do not inflate it. Only the surfaces the
+  /// cameras saw count, so an object seen from one side is thin along the view. Grown to
+  /// contain p_W.
+  Aabb bounds_W{Vec3d::Zero(), Vec3d::Zero()};
+  double extent_weight = 0.0;  ///< sum of the scores of the detections that gave an extent
 };
+
+/// Lower per-axis quantile of a detection's points that bounds its extent (MapObject::bounds_W).
+/// 0.1: a mask's border leakage is measured at a few percent of its pixels; not an option so
+/// that the mission config (and its hash) stay as they are.
+inline constexpr double kExtentQuantile = 0.1;
 
 /// What one Integrate() call did. object_ids[i] belongs to detections[i]: the object it joined or
 /// started, or 0 when it was not integrated (score below min_score, no usable depth).

@@ -256,8 +256,10 @@ json Encode(const StateTransition& r) {
 }
 
 json Encode(const FrameRecord& r) {
-  return {{"type", "frame"}, {"t", Ms(r.t_s)}, {"camera", r.camera}, {"pose", Pose(r.camera_pose)},
-          {"w", r.width}, {"h", r.height}, {"format", r.format}, {"data", Base64Encode(r.bytes)}, {"note", r.note}};
+  json j = {{"type", "frame"}, {"t", Ms(r.t_s)}, {"camera", r.camera}, {"pose", Pose(r.camera_pose)},
+            {"w", r.width}, {"h", r.height}, {"format", r.format}, {"data", Base64Encode(r.bytes)}, {"note", r.note}};
+  if (r.taken_t_s) j["taken_t"] = Ms(*r.taken_t_s);
+  return j;
 }
 
 json Encode(const EpisodeEnd& r) {
@@ -522,6 +524,7 @@ Status DecodeInto(const json& j, bool skip_frame_bytes, ReplayLog* log) {
     r.format = f.String("format");
     const std::string data = f.String("data");
     r.note = f.String("note", false);
+    if (f.Get("taken_t", false) != nullptr) r.taken_t_s = f.Number("taken_t");
     AIRHUNT_RETURN_IF_ERROR(f.status());
     if (r.format != "jpeg" && r.format != "png") {
       return ParseError(fmt::format("field 'format' must be \"jpeg\" or \"png\", got \"{}\"", r.format));

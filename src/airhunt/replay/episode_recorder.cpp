@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <variant>
 
 #include "airhunt/mission/episode_runner.hpp"
 
@@ -18,6 +19,7 @@ std::string RecorderOptions::Validate() const {
   if (!(object_period_s >= 0.0)) return fmt::format("object_period_s = {} must be >= 0", object_period_s);
   if (max_frames < 0) return fmt::format("max_frames = {} must be >= 0", max_frames);
   if (!(min_frame_interval_s >= 0.0)) return fmt::format("min_frame_interval_s = {} must be >= 0", min_frame_interval_s);
+  if (image_history < 1) return fmt::format("image_history = {} must be >= 1", image_history);
   if (std::string w = values.Validate(); !w.empty()) return "values." + w;
   if (std::string w = world.Validate(); !w.empty()) return "world." + w;
   if (std::string w = frame.Validate(); !w.empty()) return "frame." + w;
@@ -31,7 +33,8 @@ void VisitFields(FieldVisitor& v, RecorderOptions& o) {
   v.Field("detection_period_s", &o.detection_period_s, "per camera, detections at most this often [s]");
   v.Field("object_period_s", &o.object_period_s, "per object, a record at most this often unless its status changes [s]");
   v.Field("max_frames", &o.max_frames, "keyframe images kept");
-  v.Field("min_frame_interval_s", &o.min_frame_interval_s, "at least this long between kept keyframe images [s]");
+  v.Field("min_frame_interval_s", &o.min_frame_interval_s, "at least this long between VLM requests whose images are kept [s]");
+  v.Field("image_history", &o.image_history, "camera images remembered (name and pose) to place a request's images");
   v.Field("value_stride", &o.values.stride, "map voxels per replay voxel edge (value snapshots)");
   v.Field("value_deadband_q", &o.values.deadband_q, "re-send a value voxel when a channel moved this many 1/255 steps");
   v.Field("record_world", &o.record_world, "write the world's geometry (ground raster and primitives)");
@@ -97,6 +100,7 @@ void EpisodeRecorder::OnStart(const mission::EpisodeStartInfo& info) {
 }
 
 void EpisodeRecorder::OnPose(double t_s, const PoseYaw& pose_W, const Vec3d& velocity_W) {
+  DrainFrames();
   last_pose_ = PoseSample{t_s, pose_W, velocity_W};
   last_pose_written_ = false;
   // Half a physics step of slack: 100 Hz times do not land exactly on 0.1 s.
@@ -107,6 +111,7 @@ void EpisodeRecorder::OnPose(double t_s, const PoseYaw& pose_W, const Vec3d& vel
 }
 
 void EpisodeRecorder::OnTour(const mission::TourInfo& tour) {
+  DrainFrames();
   FlushClusters();
   TourRecord r;
   r.t_s = tour.t_s;
@@ -142,6 +147,7 @@ void EpisodeRecorder::FlushClusters() {
 }
 
 void EpisodeRecorder::OnValueMap(double t_s, const map::ValueMap& values) {
+  DrainFrames();
   if (!writer_) return;
   if (!values_ || t_s - last_full_values_s_ >= options_.full_values_period_s) {
     values_ = std::make_unique<ValueDeltaTracker>(options_.values);  // a fresh tracker makes a full snapshot
@@ -153,6 +159,7 @@ void EpisodeRecorder::OnValueMap(double t_s, const map::ValueMap& values) {
 
 void EpisodeRecorder::OnDetections(const perception::CameraFrame& frame,
                                    std::span<const perception::Detection> detections) {
+  DrainFrames();
   if (!writer_ || detections.empty()) return;
   auto [it, inserted] = last_detection_s_.try_emplace(frame.camera, -1e300);
   if (frame.t_s - it->second < options_.detection_period_s) return;
@@ -185,6 +192,7 @@ void EpisodeRecorder::OnDetections(const perception::CameraFrame& frame,
 }
 
 void EpisodeRecorder::OnObjects(double t_s, const perception::ObjectMap& objects, std::optional<std::int64_t> verified) {
+  DrainFrames();
   if (!writer_) return;
   for (const perception::MapObject& o : objects.objects()) {
     const std::string status = verified && *verified == o.id ? "verified"
@@ -201,6 +209,7 @@ void EpisodeRecorder::OnObjects(double t_s, const perception::ObjectMap& objects
     r.object_id = static_cast<int>(o.id);
     r.category = o.category;
     r.p_W = o.p_W;
+    r.size_m = o.bounds_W.IsEmpty() ? Vec3d::Zero() : o.bounds_W.Size();
     r.confidence = o.score;
     r.observations = o.observations;
     r.status = status;
@@ -209,6 +218,7 @@ void EpisodeRecorder::OnObjects(double t_s, const perception::ObjectMap& objects
 }
 
 void EpisodeRecorder::OnVlmQuery(const reasoning::QueryLogRecord& record) {
+  DrainFrames();
   // A Task-2 answer rejects the candidates it did not pick (object-map ids in the summary).
   if (record.answer.task == reasoning::VlmTask::kTask2 && record.answer.ok()) {
     const reasoning::Task2Answer* a = record.answer.task2();
@@ -225,23 +235,120 @@ void EpisodeRecorder::OnVlmQuery(const reasoning::QueryLogRecord& record) {
 }
 
 void EpisodeRecorder::OnTransition(double t_s, std::string_view from, std::string_view to, std::string_view reason) {
+  DrainFrames();
   Put(StateTransition{t_s, std::string(from), std::string(to), std::string(reason)});
 }
 
-void EpisodeRecorder::OnKeyframe(double t_s, const sim::CameraImage& image, std::string_view note) {
-  if (!writer_ || frames_ >= options_.max_frames || t_s - last_frame_s_ < options_.min_frame_interval_s) return;
-  Result<FrameRecord> r = MakeFrameRecord(image, options_.frame, std::string(note));
-  if (!r.ok()) {
-    Fail(r.status().WithContext("keyframe image"));
-    return;
+namespace {
+
+/// FNV-1a over the pixels and the size: tells apart the images of one instant (three cameras).
+std::uint64_t PixelHash(int width, int height, const std::vector<std::uint8_t>& rgb) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](std::uint64_t byte) {
+    h ^= byte;
+    h *= 1099511628211ull;
+  };
+  mix(static_cast<std::uint64_t>(width));
+  mix(static_cast<std::uint64_t>(height));
+  for (const std::uint8_t b : rgb) mix(b);
+  return h;
+}
+
+std::int64_t TimeKey(double t_s) { return std::llround(t_s * 1000.0); }
+
+}  // namespace
+
+void EpisodeRecorder::OnCameraImage(double /*t_s*/, const sim::CameraImage& image) {
+  DrainFrames();
+  if (!writer_) return;
+  const ImageKey key{TimeKey(image.t_s), PixelHash(image.width, image.height, image.rgb)};
+  if (!images_.try_emplace(key, ImageInfo{image.name, CameraPoseOf(image.X_WC)}).second) return;
+  image_order_.push_back(key);
+  while (static_cast<int>(image_order_.size()) > options_.image_history) {
+    images_.erase(image_order_.front());
+    image_order_.pop_front();
   }
-  r->t_s = t_s;
-  ++frames_;
-  last_frame_s_ = t_s;
-  Put(*r);
+}
+
+void EpisodeRecorder::OnVlmRequest(double send_time_s, const reasoning::VlmRequest& request) {
+  // The images of the batch as sent, with what the request says about each.
+  struct Shown {
+    const reasoning::Keyframe* keyframe;
+    std::string detail;
+  };
+  std::vector<Shown> shown;
+  std::string task;
+  if (const auto* t1 = std::get_if<reasoning::Task1Request>(&request)) {
+    task = "task1";
+    for (const reasoning::Keyframe& k : t1->keyframes) shown.push_back({&k, ""});
+  } else if (const auto* t2 = std::get_if<reasoning::Task2Request>(&request)) {
+    task = "task2";
+    for (const reasoning::TaskKeyframe& k : t2->keyframes) {
+      std::string candidates;
+      for (const reasoning::CandidateObject& c : k.candidates) {
+        candidates += fmt::format("{}{} #{}", candidates.empty() ? "" : ", ", c.category, c.id);
+      }
+      shown.push_back({&k.keyframe, fmt::format("; candidates: {}", candidates.empty() ? "none" : candidates)});
+    }
+  }
+  if (shown.empty()) return;
+  std::lock_guard<std::mutex> lock(pending_mutex_);
+  if (frames_ >= options_.max_frames || send_time_s - last_frame_s_ < options_.min_frame_interval_s) return;
+  bool kept = false;
+  for (std::size_t i = 0; i < shown.size() && frames_ < options_.max_frames; ++i) {
+    const reasoning::Image& img = shown[i].keyframe->image;
+    const ImageKey key{TimeKey(shown[i].keyframe->stamp_s), PixelHash(img.width, img.height, img.rgb)};
+    if (!framed_.insert(key).second) continue;  // shown in an earlier request: kept once
+    PendingFrame f;
+    f.key = key;
+    f.send_time_s = send_time_s;
+    f.taken_s = shown[i].keyframe->stamp_s;
+    f.image.width = img.width;
+    f.image.height = img.height;
+    f.image.rgb = img.rgb;  // pixels only: the labels are the simulator's
+    f.note = fmt::format("{} request sent at {:.1f} s: image {} of {} (keyframe {}, taken at {:.1f} s){}", task,
+                         send_time_s, i + 1, shown.size(), shown[i].keyframe->id, f.taken_s, shown[i].detail);
+    pending_.push_back(std::move(f));
+    ++frames_;
+    kept = true;
+  }
+  if (kept) {
+    last_frame_s_ = send_time_s;
+    has_pending_.store(true, std::memory_order_release);
+  }
+}
+
+void EpisodeRecorder::DrainFrames() {
+  if (!has_pending_.load(std::memory_order_acquire)) return;
+  std::vector<PendingFrame> pending;
+  {
+    std::lock_guard<std::mutex> lock(pending_mutex_);
+    pending.swap(pending_);
+    has_pending_.store(false, std::memory_order_release);
+  }
+  for (PendingFrame& f : pending) {
+    if (!writer_) return;
+    Result<FrameRecord> r = EncodeFrameImage(f.image, options_.frame, f.note);
+    if (!r.ok()) {
+      Fail(r.status().WithContext("keyframe image"));
+      return;
+    }
+    r->t_s = f.send_time_s;
+    r->taken_t_s = f.taken_s;
+    if (const auto it = images_.find(f.key); it != images_.end()) {
+      r->camera = it->second.camera;
+      r->camera_pose = it->second.camera_pose;
+    } else {
+      // Not shown through OnCameraImage (an observer driven by hand): the drone's pose stands in.
+      r->camera = "unknown";
+      if (last_pose_) r->camera_pose = last_pose_->pose;
+    }
+    Put(*r);
+  }
 }
 
 void EpisodeRecorder::OnEnd(const mission::EpisodeResult& result) {
+  DrainFrames();
   if (!writer_) return;
   FlushClusters();
   if (last_pose_ && !last_pose_written_) Put(*last_pose_);

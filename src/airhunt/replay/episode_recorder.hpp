@@ -8,7 +8,12 @@
 /// first error, the records written before it stay readable (the file reads as truncated), and
 /// the episode itself goes on undisturbed.
 
+#include <atomic>
 #include <cstdint>
+#include <deque>
+#include <mutex>
+#include <utility>
+#include <vector>
 #include <map>
 #include <memory>
 #include <optional>
@@ -20,6 +25,7 @@
 #include "airhunt/core/options.hpp"
 #include "airhunt/core/status.hpp"
 #include "airhunt/mission/episode_observer.hpp"
+#include "airhunt/reasoning/vlm_types.hpp"
 #include "airhunt/replay/frame.hpp"
 #include "airhunt/replay/value_delta.hpp"
 #include "airhunt/replay/world_record.hpp"
@@ -41,8 +47,16 @@ struct RecorderOptions {
   double clusters_period_s = 1.0;       ///< frontier cluster sets at most this often (and with every tour)
   double detection_period_s = 1.0;      ///< per camera: detections of one frame at most this often
   double object_period_s = 1.0;         ///< per object: a record at most this often, unless its status changes
-  int max_frames = 30;                  ///< keyframe images kept (the first ones, spaced as below)
-  double min_frame_interval_s = 5.0;    ///< between kept keyframe images
+  /// Images of VLM requests kept (each distinct image once, the first ones). 200: a 50-query
+  /// episode sends about 4 images per query (Task-1 batches of up to 5, Task 2 up to 3), ~4 kB
+  /// each as JPEG.
+  int max_frames = 200;
+  /// At least this long between VLM requests whose images are kept (0: every request).
+  double min_frame_interval_s = 0.0;
+  /// Camera images remembered (camera name and pose, not pixels) to tell where a request's image
+  /// came from: 3 cameras at 2 Hz for 10 minutes; a batch is never older than its keyframe set's
+  /// timeout (15 s by default).
+  int image_history = 3600;
   bool record_world = true;             ///< the `world` record (the world's geometry)
   WorldRecordOptions world;
   FrameOptions frame;
@@ -69,7 +83,10 @@ class EpisodeRecorder final : public mission::EpisodeObserver {
   void OnObjects(double t_s, const perception::ObjectMap& objects, std::optional<std::int64_t> verified) override;
   void OnVlmQuery(const reasoning::QueryLogRecord& record) override;
   void OnTransition(double t_s, std::string_view from, std::string_view to, std::string_view reason) override;
-  void OnKeyframe(double t_s, const sim::CameraImage& image, std::string_view note) override;
+  void OnCameraImage(double t_s, const sim::CameraImage& image) override;
+  /// Thread-safe (a blocking back end calls it on a worker thread): only copies the images to
+  /// keep; they are encoded and written by the next callback on the executor's thread.
+  void OnVlmRequest(double send_time_s, const reasoning::VlmRequest& request) override;
   void OnEnd(const mission::EpisodeResult& result) override;
 
   /// Ok, or the first error (recording stopped there).
@@ -84,6 +101,8 @@ class EpisodeRecorder final : public mission::EpisodeObserver {
   template <class R>
   void Put(const R& record);
   void FlushClusters();
+  /// Writes the queued request images (executor thread).
+  void DrainFrames();
 
   std::string path_;
   RecorderOptions options_;
@@ -108,6 +127,25 @@ class EpisodeRecorder final : public mission::EpisodeObserver {
   };
   std::map<std::int64_t, ObjectState> objects_;
   std::set<std::int64_t> rejected_;
+  // Request images: key (image time in ms, hash of its pixels) -> where it was taken.
+  using ImageKey = std::pair<std::int64_t, std::uint64_t>;
+  struct ImageInfo {
+    std::string camera;
+    PoseYaw camera_pose;
+  };
+  std::map<ImageKey, ImageInfo> images_;
+  std::deque<ImageKey> image_order_;  // oldest first, for the history bound
+  struct PendingFrame {
+    ImageKey key;
+    double send_time_s = 0.0;
+    double taken_s = 0.0;
+    reasoning::Image image;
+    std::string note;
+  };
+  std::mutex pending_mutex_;  // guards pending_, framed_, frames_, last_frame_s_
+  std::vector<PendingFrame> pending_;
+  std::atomic<bool> has_pending_{false};
+  std::set<ImageKey> framed_;  // images kept or queued
   int frames_ = 0;
   double last_frame_s_ = -1e300;
 };

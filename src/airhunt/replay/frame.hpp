@@ -4,6 +4,7 @@
 
 #include "airhunt/core/status.hpp"
 #include "airhunt/replay/records.hpp"
+#include "airhunt/reasoning/vlm_types.hpp"
 #include "airhunt/sim/camera.hpp"
 
 namespace airhunt::replay {
@@ -20,5 +21,13 @@ void VisitFields(FieldVisitor& v, FrameOptions& o);
 /// whose rgb size does not match width x height.
 [[nodiscard]] Result<FrameRecord> MakeFrameRecord(const sim::CameraImage& image, const FrameOptions& options,
                                                   const std::string& note = "");
+
+/// Camera centre and heading of its optical axis (the camera's z axis, OpenCV convention).
+[[nodiscard]] PoseYaw CameraPoseOf(const Iso3d& X_WC);
+
+/// Encodes a VLM request's image (reasoning::Image: pixels only) into a record's format, width,
+/// height and bytes; the caller fills in time, camera and pose. Errors as above.
+[[nodiscard]] Result<FrameRecord> EncodeFrameImage(const reasoning::Image& image, const FrameOptions& options,
+                                                   const std::string& note = "");
 
 }  // namespace airhunt::replay

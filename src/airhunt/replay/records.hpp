@@ -172,9 +172,12 @@ struct StateTransition {
   std::string reason;
 };
 
-/// A camera frame kept at a keyframe, as encoded image bytes.
+/// A camera frame kept at a keyframe, as encoded image bytes. Frames of a VLM batch carry the
+/// query's send time in t_s (so frame records stay in time order) and the image's own time in
+/// taken_t_s.
 struct FrameRecord {
   double t_s = 0.0;
+  std::optional<double> taken_t_s;  ///< when the image was taken, if not t_s (`taken_t`, optional)
   std::string camera;
   PoseYaw camera_pose;          ///< camera centre and heading of its optical axis
   int width = 0;
