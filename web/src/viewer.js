@@ -248,13 +248,33 @@ function setTime(t) {
     layers.detections.add(s);
   }
   updateVoxels(t);
-  const frame = latestAt(log.frames, t);
+  // The latest VLM batch: every frame record sharing the latest frame's time (its send time).
+  const last = countAt(log.frames, t);
+  const batch = [];
+  for (let i = last - 1; i >= 0 && log.frames[i].t === log.frames[last - 1].t; --i) batch.unshift(log.frames[i]);
   const img = $('frame');
-  if (frame) {
-    const src = `data:image/${frame.format === 'png' ? 'png' : 'jpeg'};base64,${frame.data}`;
+  const srcOf = (f) => `data:image/${f.format === 'png' ? 'png' : 'jpeg'};base64,${f.data}`;
+  if (batch.length) {
+    const frame = batch[0];
+    const src = srcOf(frame);
     if (img.src !== src) img.src = src;
     img.hidden = false;
-    $('frame-note').textContent = `${frame.camera} camera at ${frame.t.toFixed(1)} s ${frame.note || ''}`;
+    const taken = typeof frame.taken_t === 'number' ? `, taken at ${frame.taken_t.toFixed(1)} s` : '';
+    $('frame-note').textContent = `${frame.camera} camera at ${frame.t.toFixed(1)} s${taken} ${frame.note || ''}` +
+      (batch.length > 1 ? ` (+${batch.length - 1} more image(s) of this batch below)` : '');
+  }
+  const strip = $('frame-strip');
+  if (strip) {
+    const key = batch.slice(1).map((f) => `${f.t}/${f.taken_t}/${f.camera}`).join(';');
+    if (strip.dataset.key !== key) {
+      strip.dataset.key = key;
+      strip.replaceChildren(...batch.slice(1).map((f) => {
+        const el = document.createElement('img');
+        el.src = srcOf(f);
+        el.title = f.note || f.camera;
+        return el;
+      }));
+    }
   }
   const tr = latestAt(log.transitions, t);
   const inFlight = log.vlm.filter((q) => q.send_t <= t && q.recv_t > t).length;
