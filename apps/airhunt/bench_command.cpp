@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -179,7 +180,8 @@ void AddBenchCommand(CLI::App& app, Action* action) {
 
   auto report_dir = std::make_shared<std::string>();
   auto report_json = std::make_shared<bool>(false);
-  CLI::App* report = cmd->add_subcommand("report", "Write report.md, summary.json and failure_breakdown.png in DIR");
+  CLI::App* report = cmd->add_subcommand(
+      "report", "Write report.md, summary.json, failure_breakdown.png (and figures/ from replays/) in DIR");
   report->add_option("dir", *report_dir, "results directory")->required();
   report->add_flag("--json", *report_json, "print summary.json on stdout");
 
@@ -206,7 +208,10 @@ void AddBenchCommand(CLI::App& app, Action* action) {
       if (*report_json) {
         std::cout << bench::SummaryToJson(*summary).dump() << "\n";
       } else {
-        std::cout << fmt::format("wrote {0}/report.md, {0}/summary.json, {0}/failure_breakdown.png\n", *report_dir);
+        std::cout << fmt::format("wrote {0}/report.md, {0}/summary.json, {0}/failure_breakdown.png{1}\n", *report_dir,
+                                 std::filesystem::is_directory(std::filesystem::path(*report_dir) / bench::kFigureDirName)
+                                     ? fmt::format(" and {}/{}/*.png", *report_dir, bench::kFigureDirName)
+                                     : std::string());
       }
       return kExitOk;
     };
