@@ -70,7 +70,7 @@ TEST_F(ReplayLogTest, EveryRecordKindRoundTrips) {
   EXPECT_EQ(vq.status, "ok");
   ASSERT_TRUE(w->Write(vq).ok());
   ASSERT_TRUE(w->Write(StateTransition{7.0, "search", "navigate", "target verified"}).ok());
-  ASSERT_TRUE(w->Write(FrameRecord{8.0, "front", PoseYaw{Vec3d(1, 1, 5), 0.25}, 4, 2, "png",
+  ASSERT_TRUE(w->Write(FrameRecord{8.0, 6.5, "front", PoseYaw{Vec3d(1, 1, 5), 0.25}, 4, 2, "png",
                                    {0, 1, 2, 253, 254, 255, 10}, "coverage keyframe 1"}).ok());
   ASSERT_TRUE(w->Close(EpisodeEnd{9.5, "success", {{"spl", 0.75}}}).ok());
 
@@ -127,6 +127,8 @@ TEST_F(ReplayLogTest, EveryRecordKindRoundTrips) {
   EXPECT_EQ(log.frames[0].bytes, (std::vector<std::uint8_t>{0, 1, 2, 253, 254, 255, 10}));
   EXPECT_EQ(log.frames[0].format, "png");
   EXPECT_EQ(log.frames[0].note, "coverage keyframe 1");
+  ASSERT_TRUE(log.frames[0].taken_t_s.has_value());  // optional `taken_t`: a batch image's own time
+  EXPECT_DOUBLE_EQ(*log.frames[0].taken_t_s, 6.5);
   ASSERT_TRUE(log.end.has_value());
   EXPECT_EQ(log.end->outcome, "success");
   EXPECT_EQ(log.end->metrics["spl"], 0.75);
