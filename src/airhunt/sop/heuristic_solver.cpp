@@ -98,6 +98,10 @@ void VisitFields(FieldVisitor& v, HeuristicOptions& o) {
   v.Field("candidate_kick_segment", &o.candidate_kick_segment, "longest segment a double-bridge kick moves");
   v.Field("candidate_accept_worse_arcs", &o.candidate_accept_worse_arcs,
           "candidate ILS: accept a worse local optimum within this many average arc costs");
+  v.Field("candidate_cooling", &o.candidate_cooling,
+          "candidate ILS: threshold accepting from the current cost, shrinking to 0 over the budget");
+  v.Field("candidate_skip_beam", &o.candidate_skip_beam,
+          "no beam constructions on instances that use the candidate search");
 }
 
 double CostAsymmetry(const SopProblem& problem) {
@@ -189,9 +193,24 @@ void RunCandidateIls(const SopProblem& problem, const HeuristicOptions& options,
   }
   int since_improvement = 0;
   const double eps = 1e-12 * (1.0 + std::abs(result.cost));
+  const double budget_s = deadline.IsSet() ? std::max(1e-9, deadline.RemainingSeconds()) : 0.0;
+  const std::int64_t first_iteration = result.iterations;
+  double elapsed_share = 0.0;  // of the ILS budget, refreshed with the deadline check
   while (true) {
     if (options.max_iterations > 0 && result.iterations >= options.max_iterations) break;
-    if (deadline.Expired()) break;
+    // The budget clock can be a system call; an iteration is ~20 us, so look every 8th.
+    if (((result.iterations - first_iteration) & 7) == 0) {
+      if (deadline.Expired()) break;
+      if (options.candidate_cooling) {
+        elapsed_share = 0.0;
+        if (deadline.IsSet()) elapsed_share = 1.0 - deadline.RemainingSeconds() / budget_s;
+        if (options.max_iterations > 0) {
+          elapsed_share = std::max(elapsed_share, static_cast<double>(result.iterations - first_iteration) /
+                                                      static_cast<double>(options.max_iterations - first_iteration));
+        }
+        elapsed_share = std::clamp(elapsed_share, 0.0, 1.0);
+      }
+    }
     ++result.iterations;
     (void)cs.Kick(rng, options.candidate_kick_segment);
     result.improving_moves += cs.Optimize(deadline);
@@ -209,15 +228,16 @@ void RunCandidateIls(const SopProblem& problem, const HeuristicOptions& options,
     } else {
       ++since_improvement;
     }
-    const double reference = options.candidate_accept_from_best ? result.cost : current_cost;
-    const double slack = options.candidate_accept_worse_arcs * reference / static_cast<double>(n - 1);
+    const double reference = options.candidate_accept_from_best && !options.candidate_cooling ? result.cost : current_cost;
+    double slack = options.candidate_accept_worse_arcs * reference / static_cast<double>(n - 1);
+    if (options.candidate_cooling) slack *= 1.0 - elapsed_share;
     if (c <= reference + slack + eps) {
       current = cs.order();
       current_cost = c;
     } else {
       cs.Restore(current, current_cost);
     }
-    if (since_improvement >= options.candidate_restart_after_iterations) {
+    if (!options.candidate_cooling && since_improvement >= options.candidate_restart_after_iterations) {
       current = result.order;
       current_cost = result.cost;
       cs.Restore(current, current_cost);
@@ -266,7 +286,8 @@ HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOpti
   }
   // Restricted DP with widening widths: strong on densely constrained instances, where few
   // sets are precedence-closed; each width gets what is left of the beam's share of the budget.
-  if (options.beam_max_width > 0) {
+  const bool candidate_ils = options.candidate_search && asymmetry <= options.candidate_max_asymmetry;
+  if (options.beam_max_width > 0 && !(candidate_ils && options.candidate_skip_beam)) {
     const double beam_end_s = options.time_limit_s * options.beam_time_fraction;
     for (int width = 64; width <= options.beam_max_width; width *= 8) {
       if (deadline.Expired()) break;
@@ -283,7 +304,7 @@ HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOpti
   }
   result.construction_cost = result.cost;
 
-  if (options.candidate_search && asymmetry <= options.candidate_max_asymmetry) {
+  if (candidate_ils) {
     result.used_candidate_search = true;
     RunCandidateIls(problem, options, deadline, rng, ls, result);
     result.cost = OrderCost(problem, result.order);

@@ -90,6 +90,14 @@ struct HeuristicOptions {
   /// from the best cost, tuned on prob.100 (medians over seeds 1-10 in 1 CPU-s: 0 -> +15 %,
   /// 1 -> +9 %, 2 from the current cost -> +2.5 %, 3 from the best -> +2.2 %).
   double candidate_accept_worse_arcs = 3.0;
+  /// Threshold accepting for the candidate ILS: when on, a kicked local optimum is kept when it
+  /// exceeds the CURRENT cost by less than `candidate_accept_worse_arcs` average arcs times
+  /// (1 - f), f being the elapsed share of the ILS budget (time or iterations, whichever is
+  /// further along): a wide walk first, a strict descent at the end, no restarts needed.
+  bool candidate_cooling = false;
+  /// Skip the beam constructions on instances that use the candidate search (weakly constrained:
+  /// the restricted DP is far off there, +48 % on prob.100, and the ILS fixes any start quickly).
+  bool candidate_skip_beam = false;
 
   [[nodiscard]] std::string Validate() const;
 };
