@@ -97,7 +97,20 @@ struct HeuristicOptions {
   bool candidate_cooling = false;
   /// Skip the beam constructions on instances that use the candidate search (weakly constrained:
   /// the restricted DP is far off there, +48 % on prob.100, and the ILS fixes any start quickly).
-  bool candidate_skip_beam = false;
+  bool candidate_skip_beam = true;
+  /// Adaptive kick size of the candidate ILS: one more double-bridge kick per iteration for every
+  /// this many iterations without a new best (0 = always one kick), at most `candidate_max_kicks`.
+  int candidate_kick_growth_iterations = 0;
+  int candidate_max_kicks = 4;
+  /// Memetic variant of the candidate ILS (0 = off, else >= 2): a population of this many local
+  /// optima, each refined by `memetic_initial_iterations` candidate-ILS iterations from a noisy
+  /// greedy start (the first from the best construction); then, until the budget ends, two random
+  /// members are recombined (SharedArcCrossover, crossover.hpp), the child gets
+  /// `memetic_child_iterations` ILS iterations, and replaces the worst member when it is better
+  /// and its cost is not already in the population.
+  int memetic_population = 0;
+  int memetic_initial_iterations = 3000;
+  int memetic_child_iterations = 1500;
 
   [[nodiscard]] std::string Validate() const;
 };
