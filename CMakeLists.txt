@@ -13,6 +13,7 @@ option(AIRHUNT_WERROR "Treat warnings as errors" OFF)
 option(AIRHUNT_BUILD_TESTS "Build the unit tests" ON)
 option(AIRHUNT_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 set(AIRHUNT_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined or thread")
+option(AIRHUNT_PCH "Precompiled headers for the third-party and standard headers (compile time)" ON)
 
 include(cmake/AirhuntTargets.cmake)
 
@@ -43,6 +44,9 @@ if(AIRHUNT_BUILD_TESTS)
 endif()
 if(AIRHUNT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
+endif()
+if(AIRHUNT_PCH)
+  airhunt_add_pch_targets()
 endif()
 
 # Modules, in dependency order. A module joins the build once its folder has a CMakeLists.txt;
@@ -75,4 +79,8 @@ if(AIRHUNT_BUILD_TESTS)
 endif()
 if(AIRHUNT_BUILD_BENCHMARKS)
   airhunt_add_benchmark_group_target()
+endif()
+# After every target exists: each C++ target reuses one of the two precompiled headers.
+if(AIRHUNT_PCH)
+  airhunt_apply_pch(${CMAKE_SOURCE_DIR})
 endif()

@@ -11,6 +11,11 @@ BUILD_DIR ?= build
 ASAN_DIR ?= build-asan
 TSAN_DIR ?= build-tsan
 CMAKE_FLAGS ?=
+# Ninja (scripts/install-deps) when present: unlike the Makefile generator it starts a library's
+# compiles before the libraries it depends on are linked, so both CI cores stay busy at module
+# boundaries. Only for a fresh build dir: an existing one keeps the generator it was made with.
+GENERATOR ?= $(if $(shell command -v ninja 2>/dev/null),Ninja)
+gen = $(if $(GENERATOR),$(if $(wildcard $(1)/CMakeCache.txt),,-G "$(GENERATOR)"))
 
 .PHONY: all deps build demo test test-fast test-release test-asan test-tsan bench clean
 
@@ -20,7 +25,7 @@ deps:
 	@scripts/install-deps
 
 build: deps
-	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DAIRHUNT_WERROR=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B $(BUILD_DIR) $(call gen,$(BUILD_DIR)) -DCMAKE_BUILD_TYPE=Release -DAIRHUNT_WERROR=ON $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
 demo: build
@@ -34,7 +39,7 @@ test-fast: build
 # keeps file:line in every sanitizer report; compiling is most of what a clean CI run spends.
 SAN_FLAGS ?= -Og -g1
 test-asan: deps
-	@cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="$(SAN_FLAGS)" -DAIRHUNT_WERROR=ON \
+	@cmake -S . -B $(ASAN_DIR) $(call gen,$(ASAN_DIR)) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="$(SAN_FLAGS)" -DAIRHUNT_WERROR=ON \
 	  -DAIRHUNT_SANITIZE=address,undefined -DAIRHUNT_BUILD_BENCHMARKS=OFF $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(ASAN_DIR) -j $(JOBS) --target tests_unit
 	cd $(ASAN_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
@@ -42,7 +47,7 @@ test-asan: deps
 
 # Concurrency tests under ThreadSanitizer (runs once tests labelled `concurrency` exist).
 test-tsan: deps
-	@cmake -S . -B $(TSAN_DIR) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="$(SAN_FLAGS)" -DAIRHUNT_WERROR=ON \
+	@cmake -S . -B $(TSAN_DIR) $(call gen,$(TSAN_DIR)) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="$(SAN_FLAGS)" -DAIRHUNT_WERROR=ON \
 	  -DAIRHUNT_SANITIZE=thread -DAIRHUNT_BUILD_BENCHMARKS=OFF $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(TSAN_DIR) -j $(JOBS) --target tests_concurrency
 	cd $(TSAN_DIR) && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -j $(JOBS) -L concurrency \
@@ -54,7 +59,7 @@ test-tsan: deps
 # Compiling the ~100 unit-test files a second time at -O3 would only add a run of the same tests
 # without sanitizers. `make test-fast` still builds and runs everything in Release (the edit loop).
 test-release: deps
-	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DAIRHUNT_WERROR=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B $(BUILD_DIR) $(call gen,$(BUILD_DIR)) -DCMAKE_BUILD_TYPE=Release -DAIRHUNT_WERROR=ON $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(BUILD_DIR) -j $(JOBS) --target airhunt benchmarks tests_integration tests_concurrency
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) -L 'integration|concurrency' --timeout 600
 
