@@ -18,21 +18,34 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The mission tests' small world (tests/mission/episode_runner_test.cpp): a 150 m neighborhood
+// with the drone spawned 20-35 m from the target.
+mission::MissionConfig SmallWorldConfig(double time_limit_s) {
+  mission::MissionConfig config;
+  config.world.family = "neighborhood";
+  config.world.seed = 3;
+  config.world.size_m = 150.0;
+  config.mission.sim_time_limit_s = time_limit_s;
+  config.sim.spawn.min_distance_to_target_m = 20.0;
+  config.sim.spawn.max_distance_to_target_m = 35.0;
+  return config;
+}
+
+mission::EpisodeSpec SmallWorldSpec(mission::Method method) {
+  mission::EpisodeSpec spec;
+  spec.family = "neighborhood";
+  spec.world_seed = 3;
+  spec.run_seed = 3;
+  spec.method = method;
+  return spec;
+}
+
 // The mission tests' small world (tests/mission/episode_runner_test.cpp), recorded once.
 class EpisodeRecordingTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    mission::MissionConfig config;
-    config.world.family = "neighborhood";
-    config.world.seed = 3;
-    config.world.size_m = 150.0;
-    config.mission.sim_time_limit_s = 90.0;
-    config.sim.spawn.min_distance_to_target_m = 20.0;
-    config.sim.spawn.max_distance_to_target_m = 35.0;
-    mission::EpisodeSpec spec;
-    spec.family = "neighborhood";
-    spec.world_seed = 3;
-    spec.run_seed = 3;
+    const mission::MissionConfig config = SmallWorldConfig(90.0);
+    const mission::EpisodeSpec spec = SmallWorldSpec(mission::Method::kAirHunt);
     path_ = (fs::temp_directory_path() / "airhunt_episode_recording_test.replay.gz").string();
     EpisodeRecorder recorder(path_);
     mission::RunHooks hooks;
@@ -183,18 +196,8 @@ TEST_F(EpisodeRecordingTest, FramesAreTheImagesOfTheSentBatchesAndObjectsHaveASi
 
 // rec-task2 (raw frames to Task 2): its frames, its objects and its yes/no answers are recorded.
 TEST(RecTask2RecordingTest, RawFramesObjectsAndAnswersAreRecorded) {
-  mission::MissionConfig config;
-  config.world.family = "neighborhood";
-  config.world.seed = 3;
-  config.world.size_m = 150.0;
-  config.mission.sim_time_limit_s = 45.0;
-  config.sim.spawn.min_distance_to_target_m = 20.0;
-  config.sim.spawn.max_distance_to_target_m = 35.0;
-  mission::EpisodeSpec spec;
-  spec.family = "neighborhood";
-  spec.world_seed = 3;
-  spec.run_seed = 3;
-  spec.method = mission::Method::kRecTask2;
+  const mission::MissionConfig config = SmallWorldConfig(45.0);
+  const mission::EpisodeSpec spec = SmallWorldSpec(mission::Method::kRecTask2);
   const std::string path = (fs::temp_directory_path() / "airhunt_rec_task2_recording_test.replay.gz").string();
   {
     EpisodeRecorder recorder(path);

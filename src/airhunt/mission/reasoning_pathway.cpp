@@ -168,6 +168,17 @@ void ReasoningPathway::RequestConfirmation(double now_s) {
   confirmation_ = Confirmation::kWaiting;
 }
 
+bool ReasoningPathway::ShowsVerified(std::int64_t object_id) const {
+  if (!verified_) return false;
+  if (object_id == verified_->object_id) return true;
+  // A closer view may place the object a little off and start a new map object for it: one of
+  // the verified object's category within the association distance counts as it.
+  const perception::MapObject* seen = objects_.Find(object_id);
+  const perception::MapObject* verified = objects_.Find(verified_->object_id);
+  return seen != nullptr && verified != nullptr && seen->category == verified->category &&
+         (seen->p_W - verified->p_W).norm() <= options_.objects.association_distance_m;
+}
+
 void ReasoningPathway::CountClearMiss(const perception::CameraFrame& frame,
                                       const std::vector<perception::Detection>& detections,
                                       const std::vector<std::int64_t>& object_ids, double now_s) {
@@ -187,13 +198,8 @@ void ReasoningPathway::CountClearMiss(const perception::CameraFrame& frame,
   // or behind the surface it stands on, hence the slack).
   const float depth = frame.depth_m[frame.Index(static_cast<int>(u), static_cast<int>(v))];
   if (depth > 0.0f && depth < p_C.z() - 1.5) return;
-  // Any detection of its category near the estimate counts as seeing it.
   for (std::size_t i = 0; i < detections.size() && i < object_ids.size(); ++i) {
-    const perception::MapObject* seen = objects_.Find(object_ids[i]);
-    if (seen == nullptr) continue;
-    if (object_ids[i] == verified_->object_id ||
-        (verified != nullptr && seen->category == verified->category &&
-         (seen->p_W - p_W).norm() <= options_.objects.association_distance_m)) {
+    if (ShowsVerified(object_ids[i])) {
       confirm_clear_misses_ = 0;
       return;
     }
@@ -236,13 +242,7 @@ void ReasoningPathway::OfferConfirmationFrame(std::uint64_t id, const perception
     if (object_ids[i] == 0 || IsRejected(object_ids[i])) continue;
     k.detections.push_back(detections[i]);
     k.object_ids.push_back(object_ids[i]);
-    // The close view may place the object a little off and start a new map object for it: one
-    // of the verified object's category within the association distance counts as it.
-    const perception::MapObject* seen = objects_.Find(object_ids[i]);
-    const perception::MapObject* verified = objects_.Find(verified_->object_id);
-    const bool same_place = seen != nullptr && verified != nullptr && seen->category == verified->category &&
-                            (seen->p_W - verified->p_W).norm() <= options_.objects.association_distance_m;
-    shows_verified = shows_verified || object_ids[i] == verified_->object_id || same_place;
+    shows_verified = shows_verified || ShowsVerified(object_ids[i]);
   }
   if (shows_verified) {
     k.frame = frame;

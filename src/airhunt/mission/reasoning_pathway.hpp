@@ -176,6 +176,8 @@ class ReasoningPathway {
                               const std::vector<perception::Detection>& detections,
                               const std::vector<std::int64_t>& object_ids, double now_s);
   void SubmitConfirmation(perception::TaskKeyframe keyframe, double now_s);
+  // The detection's map object is the verified one, or one of its category at its place.
+  [[nodiscard]] bool ShowsVerified(std::int64_t object_id) const;
   // Until the confirmation: counts frames in a row that clearly show where the verified object
   // should be without its detection, and rejects it after clear_views_to_reject of them.
   void CountClearMiss(const perception::CameraFrame& frame, const std::vector<perception::Detection>& detections,
