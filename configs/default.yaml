@@ -109,6 +109,7 @@ exploration:  # where to search next
       cache_reuse_distance_m: 1  # a regenerated prime viewpoint that moved less than this keeps its cached costs [m]
       cache_reuse_yaw_rad: 0.5  # ... and turned less than this [rad]
       detour_factor: 1.5  # length estimate of blocked pairs without an A* path (x straight)
+      direction_change_s_per_rad: 1.5  # from the current pose: added cost per radian between the velocity and the direction to a viewpoint, x speed / v_max [s/rad]
       path_search:  # A* settings
         resolution_m: 0.5  # A* grid resolution [m]
         unknown_policy: free  # how unobserved voxels are treated; one of: free, occupied

@@ -14,6 +14,22 @@ TEST(MissionConfig, DefaultsAreValidAndUseTheMissionSensorSettings) {
   EXPECT_LT(dut.sim.lidar.rays_per_scan, sim::LidarOptions{}.rays_per_scan);
 }
 
+TEST(ExplorationVolume, IsTheSceneVolumeCutByTheConfiguredViewpointBox) {
+  const Aabb scene(Vec3d(-100, -80, 1), Vec3d(100, 80, 60));
+  planning::ViewpointOptions vp;  // defaults reach beyond the scene: the scene's volume
+  Aabb v = ExplorationVolume(scene, vp);
+  EXPECT_EQ(v.min, scene.min);
+  EXPECT_EQ(v.max, scene.max);
+  vp.flight_volume_min_m = {-375, -375, 2.5};  // a height band
+  vp.flight_volume_max_m = {375, 375, 12};
+  v = ExplorationVolume(scene, vp);
+  EXPECT_EQ(v.min, Vec3d(-100, -80, 2.5));
+  EXPECT_EQ(v.max, Vec3d(100, 80, 12));
+  vp.flight_volume_min_m = {-375, -375, 70};  // above the scene's ceiling
+  vp.flight_volume_max_m = {375, 375, 80};
+  EXPECT_TRUE(ExplorationVolume(scene, vp).IsEmpty());
+}
+
 TEST(MissionConfig, LoadsNestedKeys) {
   MissionConfig dut;
   ASSERT_TRUE(LoadOptionsFromYaml("mission:\n  success_radius_m: 4.0\n  executor: realtime\n"

@@ -241,6 +241,27 @@ TEST(ExplorationPlanner, ValueUpdateReordersTheTour) {
   EXPECT_EQ(plan.cluster_order.front(), IdNear(dut, Vec3d(-24, 0, 3.5)));
 }
 
+TEST(ExplorationPlanner, AMovingDroneKeepsItsDirectionBetweenEqualClusters) {
+  // Two equal-value pockets on either side of the drone: hovering, either may come first; flying
+  // at v_max, the tour starts with the one ahead (a U-turn costs direction_change_s_per_rad x pi).
+  Scene s = MakeSlab(Vec3d(-20, -8, 0), Vec3d(20, 8, 7));
+  s.AddPocket(Vec3d(9, 0, 3.5), 2.0);
+  s.AddPocket(Vec3d(-9, 0, 3.5), 2.0);
+  s.UpdateFrontiers();
+  ExplorationPlanner dut(OptionsFor(s, TourStrategy::kSgcp));
+  (void)dut.Update(*s.occupancy, *s.frontiers, *s.values);
+  const std::uint64_t east = IdNear(dut, Vec3d(9, 0, 3.5));
+  const std::uint64_t west = IdNear(dut, Vec3d(-9, 0, 3.5));
+  ASSERT_NE(east, 0u);
+  ASSERT_NE(west, 0u);
+  for (const double vx : {2.0, -2.0}) {
+    const ExplorationPlan plan = dut.Plan(Pose(0, 0, 3.5, vx > 0 ? 0.0 : kPi), *s.occupancy, nullptr, Vec3d(vx, 0, 0));
+    ASSERT_EQ(plan.status, ExplorationStatus::kOk);
+    ASSERT_EQ(plan.cluster_order.size(), 2u);
+    EXPECT_EQ(plan.cluster_order.front(), vx > 0 ? east : west) << "velocity x = " << vx;
+  }
+}
+
 TEST(ExplorationPlanner, RouteHeadIsRefinedAndEveryStrategyCoversItsClusters) {
   Scene s = FarHighValueScene();
   for (TourStrategy strategy : {TourStrategy::kSgcp, TourStrategy::kValueGreedy, TourStrategy::kScalarization,

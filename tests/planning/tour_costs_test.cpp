@@ -1,5 +1,7 @@
 #include "airhunt/planning/tour_costs.hpp"
 
+#include <cmath>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -28,6 +30,37 @@ TEST(CostOptions, ValidateQuotesBadValues) {
   o = CostOptions{};
   o.path_search.max_expansions = 0;
   EXPECT_THAT(o.Validate(), ::testing::HasSubstr("path_search: max_expansions"));
+}
+
+TEST(CostOptions, ValidateRejectsANegativeDirectionChangeWeight) {
+  CostOptions o;
+  o.direction_change_s_per_rad = -1.0;
+  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("direction_change_s_per_rad = -1"));
+}
+
+TEST(DirectionChangeCost, GrowsWithTheTurnAndTheSpeed) {
+  CostOptions o;
+  o.direction_change_s_per_rad = 1.5;  // v_max 2 m/s
+  const Vec3d a(0, 0, 3);
+  const Vec3d ahead(5, 0, 3), left(0, 5, 3), behind(-5, 0, 3);
+  const Vec3d fast(2, 0, 0), slow(0.5, 0, 0);
+  EXPECT_NEAR(DirectionChangeCost(a, fast, ahead, o), 0.0, 1e-9);
+  EXPECT_NEAR(DirectionChangeCost(a, fast, left, o), 1.5 * M_PI / 2.0, 1e-9);
+  EXPECT_NEAR(DirectionChangeCost(a, fast, behind, o), 1.5 * M_PI, 1e-9);
+  // At a quarter of v_max a U-turn costs a quarter as much; hovering, direction is free.
+  EXPECT_NEAR(DirectionChangeCost(a, slow, behind, o), 0.25 * 1.5 * M_PI, 1e-9);
+  EXPECT_EQ(DirectionChangeCost(a, Vec3d::Zero(), behind, o), 0.0);
+  o.direction_change_s_per_rad = 0.0;
+  EXPECT_EQ(DirectionChangeCost(a, fast, behind, o), 0.0);
+}
+
+TEST(CostFromCurrent, AddsTheTurnToTheTravelTime) {
+  auto s = MakeSlab(Vec3d(-10, -10, 0), Vec3d(10, 10, 6));
+  const CostOptions o;
+  const PathCost ahead = CostFromCurrent(*s.occupancy, At(0, 0, 3), Vec3d(2, 0, 0), At(5, 0, 3), o);
+  const PathCost behind = CostFromCurrent(*s.occupancy, At(0, 0, 3, M_PI), Vec3d(2, 0, 0), At(-5, 0, 3, M_PI), o);
+  EXPECT_NEAR(ahead.time_s, 5.0 / 2.0, 1e-9);
+  EXPECT_NEAR(behind.time_s, 5.0 / 2.0 + o.direction_change_s_per_rad * M_PI, 1e-9);
 }
 
 TEST(ViewpointCost, FreeSegmentIsStraightDistanceOverVmax) {

@@ -260,7 +260,16 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   // --- the maps and the pathways ------------------------------------------------------------
   map::OccupancyMap occupancy(config.maps.occupancy);
   map::FrontierOptions frontier_options;
-  const Aabb volume = scene->flight_volume.AsAabb();
+  // Exploration (frontiers and viewpoints) stays inside the scene's flight volume and the
+  // configured viewpoint box (exploration.planner.viewpoints.flight_volume_*: e.g. a height band).
+  const Aabb volume = ExplorationVolume(scene->flight_volume.AsAabb(), config.exploration.planner.viewpoints);
+  if (volume.IsEmpty()) {
+    return InvalidArgument(fmt::format(
+        "exploration.planner.viewpoints.flight_volume_min_m/max_m: no overlap with the scene's flight volume "
+        "[{} {} {}] .. [{} {} {}]", scene->flight_volume.AsAabb().min.x(), scene->flight_volume.AsAabb().min.y(),
+        scene->flight_volume.AsAabb().min.z(), scene->flight_volume.AsAabb().max.x(),
+        scene->flight_volume.AsAabb().max.y(), scene->flight_volume.AsAabb().max.z()));
+  }
   frontier_options.flight_volume_min_m = {volume.min.x(), volume.min.y(), volume.min.z()};
   frontier_options.flight_volume_max_m = {volume.max.x(), volume.max.y(), volume.max.z()};
   map::FrontierTracker frontiers(frontier_options);
@@ -321,6 +330,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   std::optional<Ending> ending;
   double rotated_rad = 0.0;
   bool collided = false;
+  std::string collision_detail;  // what was hit and what the map knew there (for the message)
   bool stop_requested = false;
   planning::PlannedTrajectory trajectory;
   bool have_trajectory = false;
@@ -560,7 +570,18 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     drone.t_s = now;
     if ((drone.p_W - p_before).squaredNorm() > 0.0) flown_W.push_back(drone.p_W);
     rotated_rad += AngleDistance(drone.yaw_rad, yaw_before);
-    if (sim::CheckSphere(*caster, drone.p_W, drone_options.radius_m, 0.0).collided) collided = true;
+    if (const sim::CollisionResult hit = sim::CheckSphere(*caster, drone.p_W, drone_options.radius_m, 0.0);
+        hit.collided && !collided) {
+      collided = true;
+      static constexpr const char* kStateNames[] = {"unknown", "free", "occupied"};
+      const map::VoxelState known = occupancy.State(hit.contact_W);
+      collision_detail = fmt::format("hit {} (instance {}) at ({:.2f} {:.2f} {:.2f}) flying {:.2f} m/s; the map had it {}",
+                                     world::LabelName(hit.label), hit.instance, hit.contact_W.x(), hit.contact_W.y(),
+                                     hit.contact_W.z(), drone.v_W.norm(), kStateNames[static_cast<int>(known)]);
+      emit(now, "collision", {{"label", world::LabelName(hit.label)}, {"instance", hit.instance},
+                              {"contact", {hit.contact_W.x(), hit.contact_W.y(), hit.contact_W.z()}},
+                              {"speed_mps", drone.v_W.norm()}, {"map_state", kStateNames[static_cast<int>(known)]}});
+    }
     if (hooks.observer) hooks.observer->OnPose(now, drone.Pose(), drone.v_W);
     if (now >= next_sample_s) {
       next_sample_s += config.mission.trajectory_sample_s;
@@ -830,7 +851,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
         // iteration cap alone ends it and the tour does not depend on the machine's load; the
         // tour's wall time is measured around the call instead.
         const double t_plan = wall.NowSeconds();
-        const planning::ExplorationPlan plan = planner.Plan(drone.Pose(), occupancy, realtime ? &wall : nullptr);
+        const planning::ExplorationPlan plan = planner.Plan(drone.Pose(), occupancy, realtime ? &wall : nullptr, drone.v_W);
         tour_ms.push_back(realtime ? plan.timings.global_tour_ms : 1000.0 * (wall.NowSeconds() - t_plan));
         refinement_ms.push_back(plan.timings.local_refinement_ms);
         last_goal_selection_s = now;
@@ -949,6 +970,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
       << "; " << FailureReasonName(result.failure) << "; target at (" << target->Center().transpose() << ")";
   if (reasoning.verified()) msg << ", verified object at (" << reasoning.verified()->p_W.transpose() << ")";
   msg << ", stopped at (" << drone.p_W.transpose() << ")";
+  if (!collision_detail.empty()) msg << "; " << collision_detail;
   result.message = msg.str();
   emit(result.sim_time_s, "end", {{"ending", EndingName(*ending)}, {"failure", FailureReasonName(result.failure)}});
   if (hooks.observer) hooks.observer->OnEnd(result);

@@ -1,5 +1,6 @@
 #include "airhunt/mission/exploration.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 namespace airhunt::mission {
@@ -21,6 +22,15 @@ void VisitFields(FieldVisitor& v, ExplorationSettings& o) {
   v.Field("reached_distance_m", &o.reached_distance_m, "a goal this close is reached [m]");
   v.Field("min_goal_altitude_m", &o.min_goal_altitude_m, "mission-made goals: lowest altitude [m]");
   v.Field("max_goal_altitude_m", &o.max_goal_altitude_m, "mission-made goals: highest altitude [m]");
+}
+
+Aabb ExplorationVolume(const Aabb& scene_volume, const planning::ViewpointOptions& viewpoints) {
+  Aabb out;
+  for (int i = 0; i < 3; ++i) {
+    out.min[i] = std::max(scene_volume.min[i], viewpoints.flight_volume_min_m[static_cast<std::size_t>(i)]);
+    out.max[i] = std::min(scene_volume.max[i], viewpoints.flight_volume_max_m[static_cast<std::size_t>(i)]);
+  }
+  return out;
 }
 
 }  // namespace airhunt::mission

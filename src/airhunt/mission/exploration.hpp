@@ -13,7 +13,7 @@ namespace airhunt::mission {
 
 struct ExplorationSettings {
   /// The planner. Its strategy is overridden by the episode's method (airhunt → sgcp, ...), and
-  /// its flight volumes by the scene's.
+  /// its viewpoint flight volume is intersected with the scene's (ExplorationVolume).
   planning::ExplorationOptions planner;
   /// Plan() again at least this often while searching [s] (new frontiers and value-map updates
   /// change the tour); also whenever the goal is reached or a VLM answer changed the values.
@@ -27,5 +27,10 @@ struct ExplorationSettings {
   [[nodiscard]] std::string Validate() const;
 };
 void VisitFields(FieldVisitor& v, ExplorationSettings& o);
+
+/// Where frontiers are tracked and viewpoints may lie: the scene's flight volume intersected
+/// with the configured viewpoint box (`viewpoints.flight_volume_min_m/max_m`, e.g. a height band).
+/// Empty when they do not overlap.
+[[nodiscard]] Aabb ExplorationVolume(const Aabb& scene_volume, const planning::ViewpointOptions& viewpoints);
 
 }  // namespace airhunt::mission

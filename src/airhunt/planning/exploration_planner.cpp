@@ -108,7 +108,7 @@ ExplorationUpdateResult ExplorationPlanner::Update(const map::OccupancyMap& occu
 }
 
 ExplorationPlan ExplorationPlanner::Plan(const PoseYaw& current_W, const map::OccupancyMap& occupancy,
-                                         const Clock* clock) {
+                                         const Clock* clock, const Vec3d& velocity_W) {
   ExplorationPlan plan;
   plan.strategy = options_.strategy;
   plan.timings.frontier_viewpoint_ms = last_update_ms_;
@@ -156,7 +156,8 @@ ExplorationPlan ExplorationPlanner::Plan(const PoseYaw& current_W, const map::Oc
   for (int k = 0; k < n; ++k) {
     const FrontierCluster& ck = clusters[active[k]];
     problem.values[k] = ck.mean_value;
-    const PathCost from_current = ViewpointCost(occupancy, current_W, ck.viewpoints.front().pose_W, options_.costs, clock);
+    const PathCost from_current =
+        CostFromCurrent(occupancy, current_W, velocity_W, ck.viewpoints.front().pose_W, options_.costs, clock);
     ++plan.costs_computed;
     at(0, k + 1) = from_current.time_s;
     at(k + 1, 0) = from_current.time_s;

@@ -97,7 +97,9 @@ class ExplorationPlanner {
 
   /// Orders the clusters from the current pose with the configured strategy. `clock` (may be
   /// null) times and bounds the SOP; without it the SOP's iteration cap alone bounds it.
-  ExplorationPlan Plan(const PoseYaw& current_W, const map::OccupancyMap& occupancy, const Clock* clock = nullptr);
+  /// `velocity_W` (the drone's) feeds the direction-change term of the costs from the pose.
+  ExplorationPlan Plan(const PoseYaw& current_W, const map::OccupancyMap& occupancy, const Clock* clock = nullptr,
+                       const Vec3d& velocity_W = Vec3d::Zero());
 
   [[nodiscard]] const std::vector<FrontierCluster>& clusters() const { return clusterer_.clusters(); }
   [[nodiscard]] const ExplorationOptions& options() const { return options_; }

@@ -23,6 +23,9 @@ std::string CostOptions::Validate() const {
   if (!(cache_reuse_yaw_rad >= 0.0) || !std::isfinite(cache_reuse_yaw_rad)) {
     return fmt::format("cache_reuse_yaw_rad = {}: must be finite and >= 0", cache_reuse_yaw_rad);
   }
+  if (!(direction_change_s_per_rad >= 0.0) || !std::isfinite(direction_change_s_per_rad)) {
+    return fmt::format("direction_change_s_per_rad = {}: must be finite and >= 0", direction_change_s_per_rad);
+  }
   if (!(astar_max_distance_m >= 0.0) || !std::isfinite(astar_max_distance_m)) {
     return fmt::format("astar_max_distance_m = {}: must be finite and >= 0", astar_max_distance_m);
   }
@@ -42,7 +45,24 @@ void VisitFields(FieldVisitor& v, CostOptions& o) {
           "a regenerated prime viewpoint that moved less than this keeps its cached costs [m]");
   v.Field("cache_reuse_yaw_rad", &o.cache_reuse_yaw_rad, "... and turned less than this [rad]");
   v.Field("detour_factor", &o.detour_factor, "length estimate of blocked pairs without an A* path (x straight)");
+  v.Field("direction_change_s_per_rad", &o.direction_change_s_per_rad,
+          "from the current pose: added cost per radian between the velocity and the direction to a viewpoint, x speed / v_max [s/rad]");
   v.Section("path_search", &o.path_search, "A* settings");
+}
+
+double DirectionChangeCost(const Vec3d& a_W, const Vec3d& velocity_W, const Vec3d& b_W, const CostOptions& options) {
+  const double speed = velocity_W.norm();
+  const Vec3d dir = b_W - a_W;
+  if (options.direction_change_s_per_rad <= 0.0 || speed < 1e-3 || dir.norm() < 1e-6) return 0.0;
+  const double cos_angle = std::clamp(velocity_W.dot(dir) / (speed * dir.norm()), -1.0, 1.0);
+  return options.direction_change_s_per_rad * std::acos(cos_angle) * std::min(1.0, speed / options.v_max_mps);
+}
+
+PathCost CostFromCurrent(const map::OccupancyMap& occupancy, const PoseYaw& current_W, const Vec3d& velocity_W,
+                         const PoseYaw& b, const CostOptions& options, const Clock* clock) {
+  PathCost out = ViewpointCost(occupancy, current_W, b, options, clock);
+  out.time_s += DirectionChangeCost(current_W.p_W, velocity_W, b.p_W, options);
+  return out;
 }
 
 double StraightLineCost(const PoseYaw& a, const PoseYaw& b, double v_max_mps, double omega_max_radps) {

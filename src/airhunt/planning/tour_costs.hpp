@@ -43,6 +43,13 @@ struct CostOptions {
   double cache_reuse_yaw_rad = 0.5;
   /// Path length estimate for blocked near pairs without an A* path: straight distance times this.
   double detour_factor = 1.5;
+  /// Our addition (FUEL's motion-consistency term; the paper's C has none): the cost from the
+  /// current pose to a viewpoint grows by this many seconds per radian between the drone's
+  /// velocity and the straight direction to the viewpoint, scaled by speed / v_max (0 when
+  /// hovering). Without it the tour's first viewpoint flipped between near-equal candidates on
+  /// either side of the drone at most re-plans (measured on paper venice-00: 304 of 386 goal
+  /// changes moved the goal > 3 m, net progress 0.4 m/s at 1 m/s flown).
+  double direction_change_s_per_rad = 1.5;
   /// A* settings (unknown-space policy, budget); 5000 expansions bound one call to ~1 ms.
   PathSearchOptions path_search = [] {
     PathSearchOptions o;
@@ -66,6 +73,16 @@ struct PathCost {
 /// C(a, b) on `occupancy`. `clock` (may be null) only feeds A*'s time budget.
 [[nodiscard]] PathCost ViewpointCost(const map::OccupancyMap& occupancy, const PoseYaw& a, const PoseYaw& b,
                                      const CostOptions& options, const Clock* clock = nullptr);
+
+/// The cost from the current pose: ViewpointCost plus the direction-change term of
+/// `options.direction_change_s_per_rad` for the current velocity `velocity_W`.
+[[nodiscard]] PathCost CostFromCurrent(const map::OccupancyMap& occupancy, const PoseYaw& current_W,
+                                       const Vec3d& velocity_W, const PoseYaw& b, const CostOptions& options,
+                                       const Clock* clock = nullptr);
+
+/// direction_change_s_per_rad x angle(velocity, b - a) x min(1, |velocity| / v_max); 0 at rest.
+[[nodiscard]] double DirectionChangeCost(const Vec3d& a_W, const Vec3d& velocity_W, const Vec3d& b_W,
+                                         const CostOptions& options);
 
 /// The straight-line cost max(|p_a - p_b| / v_max, |dyaw| / omega_max), no map.
 [[nodiscard]] double StraightLineCost(const PoseYaw& a, const PoseYaw& b, double v_max_mps, double omega_max_radps);

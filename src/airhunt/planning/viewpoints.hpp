@@ -31,7 +31,8 @@ struct ViewpointOptions {
   /// Drone radius for the safely-free test [m]: the candidate's voxel is observed free and no
   /// occupied voxel lies within this radius.
   double drone_radius_m = 0.3;
-  /// Candidates must lie inside this box (the flight volume) [m].
+  /// Candidates must lie inside this box (the flight volume) [m]. In a mission it is cut by the
+  /// scene's flight volume (mission::ExplorationVolume), so it can narrow the search, e.g. to a height band.
   std::vector<double> flight_volume_min_m = {-375.0, -375.0, 0.5};
   std::vector<double> flight_volume_max_m = {375.0, 375.0, 60.0};
   /// Camera field of view and range used for the gain (the project's 90 x 60 deg camera). The
