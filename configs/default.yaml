@@ -28,8 +28,8 @@ sim:  # simulated drone and sensors
     min_range_m: 0.1  # minimum range [m]
     rays_per_scan: 1500  # rays per scan
     rate_hz: 5  # scan rate [Hz]
-    min_elevation_deg: -7  # lowest beam elevation [deg]
-    max_elevation_deg: 52  # highest beam elevation [deg]
+    min_elevation_deg: -40  # lowest beam elevation [deg]
+    max_elevation_deg: 19  # highest beam elevation [deg]
     beams: 16  # number of beams (spinning pattern)
     range_noise_m: 0  # Gaussian range noise sigma [m]
   camera:  # the three simulated RGB-D cameras
@@ -150,7 +150,7 @@ trajectory:  # trajectory planning
   optimizer:  # B-spline back end
     max_velocity_m_s: 2  # v_max [m/s]
     max_acceleration_m_s2: 1.5  # a_max [m/s^2]
-    safety_margin_m: 0.5  # hard minimum obstacle distance of the drone centre [m]
+    safety_margin_m: 0.8  # hard minimum obstacle distance of the drone centre [m]
     clearance_buffer_m: 0.3  # penalty starts this far beyond the margin [m]
     initial_speed_fraction: 0.75  # initial cruise speed / v_max
     initial_acceleration_fraction: 0.6  # initial acceleration / a_max
@@ -182,7 +182,7 @@ replan:  # replanning policy
   min_replan_interval_s: 0.5  # minimum time between non-urgent replans [s]
   collision_horizon_s: 3  # look-ahead of the collision check [s]
   collision_check_step_s: 0.05  # collision check sample step [s]
-  collision_distance_m: 0.3  # obstacle distance counted as a collision [m]
+  collision_distance_m: 0.6  # obstacle distance counted as a collision [m]
   initial_backoff_s: 0.2  # first retry delay after a failure [s]
   backoff_factor: 2  # retry delay growth per failure
   max_backoff_s: 3  # longest retry delay [s]

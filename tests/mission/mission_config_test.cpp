@@ -12,6 +12,9 @@ TEST(MissionConfig, DefaultsAreValidAndUseTheMissionSensorSettings) {
   EXPECT_EQ(dut.mission.max_vlm_queries, 50);
   EXPECT_FALSE(dut.sim.camera.shadows);
   EXPECT_LT(dut.sim.lidar.rays_per_scan, sim::LidarOptions{}.rays_per_scan);
+  // Tilted down: the lowest beam reaches the ground within the 10 m range from 3 m up.
+  EXPECT_LT(dut.sim.lidar.min_elevation_deg, -20.0);
+  EXPECT_GE(dut.sim.lidar.max_elevation_deg - dut.sim.lidar.min_elevation_deg, 50.0);
 }
 
 TEST(ExplorationVolume, IsTheSceneVolumeCutByTheConfiguredViewpointBox) {

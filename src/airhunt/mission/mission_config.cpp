@@ -128,6 +128,19 @@ MissionConfig::MissionConfig() {
   // same trajectory median time. (Stretching the spline without re-optimising was tried: the
   // start points re-fitted to the start state kink the curve and make it worse.)
   trajectory.optimizer.max_time_reallocations = 8;
+  // The LiDAR tilted down 33 deg (a Mid-360's 59 deg band, [-40, 19] instead of [-7, 52]), as
+  // ground-search drones mount it. Level, its lowest beam never reached the ground within 10 m
+  // below 1.2 m of altitude and never saw a roof under the drone: such surfaces were only
+  // carved free by grazing rays. Measured on 24 paper episodes: collisions 4 → 3 with the margins
+  // below (the remaining three hit roofs or a bicycle whose voxels the map had as free) → 1 with
+  // the tilt too, and OSR 12.5 → 21.7 % (more ground seen per metre flown).
+  sim.lidar.min_elevation_deg = -40.0;
+  sim.lidar.max_elevation_deg = 19.0;
+  // Margins that cover the map's quantisation: an occupied 0.4 m voxel's centre can lie
+  // 0.35 m (half its diagonal) beyond the surface, so the optimiser's 0.5 m to voxel centres
+  // left as little as 0.15 m to the real surface for a 0.3 m drone. 0.8 m / 0.6 m keep >= 0.45 m.
+  trajectory.optimizer.safety_margin_m = 0.8;
+  replan.collision_distance_m = 0.6;
 }
 
 std::string MissionConfig::Validate() const {
