@@ -6,4 +6,3 @@ airhunt_test(NAME sop_heuristic_solver SOURCES heuristic_solver_test.cpp DEPS ai
 airhunt_test(NAME sop_solver SOURCES solver_test.cpp DEPS airhunt::sop)
 airhunt_test(NAME sop_best_known SOURCES best_known_test.cpp DEPS airhunt::sop)
 airhunt_test(NAME sop_candidate_search SOURCES candidate_search_test.cpp DEPS airhunt::sop)
-airhunt_test(NAME sop_crossover SOURCES crossover_test.cpp DEPS airhunt::sop)

@@ -167,41 +167,19 @@ TEST(HeuristicSolverTest, CandidateSearchRunsOnSymmetricInstancesOnlyAndIsDeterm
   EXPECT_FALSE(SolveSopHeuristic(asymmetric, IterationLimited(50, 3), clock).used_candidate_search);
 }
 
-TEST(HeuristicSolverTest, CandidateVariantsKeepOrdersFeasibleAndAreDeterministic) {
+TEST(HeuristicSolverTest, CandidateSearchWithBeamStartsKeepsOrdersFeasibleAndIsDeterministic) {
   SimClock clock;
   const SopProblem symmetric = ReadSopFile(testing::DataDir() + "/prob.42.sop").value();
-  for (int variant = 0; variant < 4; ++variant) {
-    HeuristicOptions options = IterationLimited(400, 5);
-    if (variant == 0) options.candidate_cooling = true;
-    if (variant == 1) options.candidate_kick_growth_iterations = 20;
-    if (variant == 2) options.memetic_population = 3;
-    if (variant == 3) options.candidate_skip_beam = false;
-    options.memetic_initial_iterations = 60;
-    options.memetic_child_iterations = 40;
-    const HeuristicResult a = SolveSopHeuristic(symmetric, options, clock);
-    const HeuristicResult b = SolveSopHeuristic(symmetric, options, clock);
-    EXPECT_TRUE(a.used_candidate_search) << "variant " << variant;
-    EXPECT_EQ(a.order, b.order) << "variant " << variant;
-    EXPECT_EQ(a.iterations, 400) << "variant " << variant;
-    testing::ExpectValidOrder(symmetric, a.order, a.cost);
-    EXPECT_GE(a.cost, 243);  // published optimum
-    EXPECT_LE(a.cost, a.construction_cost);
-  }
-}
-
-TEST(HeuristicOptionsTest, ValidateQuotesTheBadMemeticAndKickValue) {
-  HeuristicOptions options;
-  options.memetic_population = 1;
-  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("memetic_population must be 0 (off) or >= 2, got 1"));
-  options = HeuristicOptions{};
-  options.memetic_child_iterations = 0;
-  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("memetic_child_iterations"));
-  options = HeuristicOptions{};
-  options.candidate_kick_growth_iterations = -3;
-  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("-3"));
-  options = HeuristicOptions{};
-  options.candidate_max_kicks = 0;
-  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("candidate_max_kicks"));
+  HeuristicOptions options = IterationLimited(400, 5);
+  options.candidate_skip_beam = false;
+  const HeuristicResult a = SolveSopHeuristic(symmetric, options, clock);
+  const HeuristicResult b = SolveSopHeuristic(symmetric, options, clock);
+  EXPECT_TRUE(a.used_candidate_search);
+  EXPECT_EQ(a.order, b.order);
+  EXPECT_EQ(a.iterations, 400);
+  testing::ExpectValidOrder(symmetric, a.order, a.cost);
+  EXPECT_GE(a.cost, 243);  // published optimum
+  EXPECT_LE(a.cost, a.construction_cost);
 }
 
 TEST(HeuristicOptionsTest, ValidateQuotesTheBadCandidateValue) {

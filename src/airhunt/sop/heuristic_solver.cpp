@@ -5,7 +5,6 @@
 #include <sstream>
 
 #include "airhunt/sop/candidate_search.hpp"
-#include "airhunt/sop/crossover.hpp"
 #include "airhunt/sop/exact_solver.hpp"
 #include "airhunt/sop/local_search.hpp"
 
@@ -58,16 +57,6 @@ std::string HeuristicOptions::Validate() const {
     os << "candidate_kick_segment must be >= 1, got " << candidate_kick_segment;
   } else if (!(candidate_accept_worse_arcs >= 0.0 && std::isfinite(candidate_accept_worse_arcs))) {
     os << "candidate_accept_worse_arcs must be >= 0 and finite, got " << candidate_accept_worse_arcs;
-  } else if (candidate_kick_growth_iterations < 0) {
-    os << "candidate_kick_growth_iterations must be >= 0, got " << candidate_kick_growth_iterations;
-  } else if (candidate_max_kicks < 1) {
-    os << "candidate_max_kicks must be >= 1, got " << candidate_max_kicks;
-  } else if (memetic_population < 0 || memetic_population == 1) {
-    os << "memetic_population must be 0 (off) or >= 2, got " << memetic_population;
-  } else if (memetic_initial_iterations < 1) {
-    os << "memetic_initial_iterations must be >= 1, got " << memetic_initial_iterations;
-  } else if (memetic_child_iterations < 1) {
-    os << "memetic_child_iterations must be >= 1, got " << memetic_child_iterations;
   }
   return os.str();
 }
@@ -109,18 +98,8 @@ void VisitFields(FieldVisitor& v, HeuristicOptions& o) {
   v.Field("candidate_kick_segment", &o.candidate_kick_segment, "longest segment a double-bridge kick moves");
   v.Field("candidate_accept_worse_arcs", &o.candidate_accept_worse_arcs,
           "candidate ILS: accept a worse local optimum within this many average arc costs");
-  v.Field("candidate_cooling", &o.candidate_cooling,
-          "candidate ILS: threshold accepting from the current cost, shrinking to 0 over the budget");
   v.Field("candidate_skip_beam", &o.candidate_skip_beam,
           "no beam constructions on instances that use the candidate search");
-  v.Field("candidate_kick_growth_iterations", &o.candidate_kick_growth_iterations,
-          "candidate ILS: one more kick per this many iterations without a new best; 0 = one kick");
-  v.Field("candidate_max_kicks", &o.candidate_max_kicks, "candidate ILS: most kicks per iteration");
-  v.Field("memetic_population", &o.memetic_population,
-          "memetic candidate search: population size; 0 = off (plain ILS)");
-  v.Field("memetic_initial_iterations", &o.memetic_initial_iterations,
-          "memetic: ILS iterations refining each initial member");
-  v.Field("memetic_child_iterations", &o.memetic_child_iterations, "memetic: ILS iterations refining each child");
 }
 
 double CostAsymmetry(const SopProblem& problem) {
@@ -212,30 +191,13 @@ void RunCandidateIls(const SopProblem& problem, const HeuristicOptions& options,
   }
   int since_improvement = 0;
   const double eps = 1e-12 * (1.0 + std::abs(result.cost));
-  const double budget_s = deadline.IsSet() ? std::max(1e-9, deadline.RemainingSeconds()) : 0.0;
   const std::int64_t first_iteration = result.iterations;
-  double elapsed_share = 0.0;  // of the ILS budget, refreshed with the deadline check
   while (true) {
     if (options.max_iterations > 0 && result.iterations >= options.max_iterations) break;
     // The budget clock can be a system call; an iteration is ~20 us, so look every 8th.
-    if (((result.iterations - first_iteration) & 7) == 0) {
-      if (deadline.Expired()) break;
-      if (options.candidate_cooling) {
-        elapsed_share = 0.0;
-        if (deadline.IsSet()) elapsed_share = 1.0 - deadline.RemainingSeconds() / budget_s;
-        if (options.max_iterations > 0) {
-          elapsed_share = std::max(elapsed_share, static_cast<double>(result.iterations - first_iteration) /
-                                                      static_cast<double>(options.max_iterations - first_iteration));
-        }
-        elapsed_share = std::clamp(elapsed_share, 0.0, 1.0);
-      }
-    }
+    if (((result.iterations - first_iteration) & 7) == 0 && deadline.Expired()) break;
     ++result.iterations;
-    int kicks = 1;
-    if (options.candidate_kick_growth_iterations > 0) {
-      kicks = std::min(options.candidate_max_kicks, 1 + since_improvement / options.candidate_kick_growth_iterations);
-    }
-    for (int k = 0; k < kicks; ++k) (void)cs.Kick(rng, options.candidate_kick_segment);
+    (void)cs.Kick(rng, options.candidate_kick_segment);
     result.improving_moves += cs.Optimize(deadline);
     double c = cs.cost();
     if (c < result.cost - eps) {
@@ -251,105 +213,19 @@ void RunCandidateIls(const SopProblem& problem, const HeuristicOptions& options,
     } else {
       ++since_improvement;
     }
-    const double reference = options.candidate_accept_from_best && !options.candidate_cooling ? result.cost : current_cost;
-    double slack = options.candidate_accept_worse_arcs * reference / static_cast<double>(n - 1);
-    if (options.candidate_cooling) slack *= 1.0 - elapsed_share;
+    const double reference = options.candidate_accept_from_best ? result.cost : current_cost;
+    const double slack = options.candidate_accept_worse_arcs * reference / static_cast<double>(n - 1);
     if (c <= reference + slack + eps) {
       current = cs.order();
       current_cost = c;
     } else {
       cs.Restore(current, current_cost);
     }
-    if (!options.candidate_cooling && since_improvement >= options.candidate_restart_after_iterations) {
+    if (since_improvement >= options.candidate_restart_after_iterations) {
       current = result.order;
       current_cost = result.cost;
       cs.Restore(current, current_cost);
       since_improvement = 0;
-    }
-  }
-}
-
-// Memetic search on the candidate moves (see HeuristicOptions::memetic_population).
-void RunCandidateMemetic(const SopProblem& problem, const HeuristicOptions& options, const Deadline& deadline,
-                         Rng& rng, Sop3Exchange& polish, HeuristicResult& result) {
-  const int n = problem.size();
-  CandidateSearch cs(problem, options.candidate_neighbours, options.candidate_max_segment,
-                     options.candidate_segment_swaps);
-  const double eps = 1e-12 * (1.0 + std::abs(result.cost));
-  bool out_of_budget = false;
-  const auto stop = [&]() {
-    if (out_of_budget) return true;
-    if (options.max_iterations > 0 && result.iterations >= options.max_iterations) out_of_budget = true;
-    // The budget clock can be a system call; an iteration is ~20 us, so look every 8th.
-    if ((result.iterations & 7) == 0 && deadline.Expired()) out_of_budget = true;
-    return out_of_budget;
-  };
-  // A candidate-ILS walk from `start`; returns the best cost it saw, its order in `best`.
-  std::vector<int> current;
-  const auto walk = [&](const std::vector<int>& start, int iterations, std::vector<int>& best) {
-    cs.SetOrder(start);
-    result.improving_moves += cs.Optimize(deadline);
-    double current_cost = cs.RecomputeCost();
-    current = cs.order();
-    best = current;
-    double best_cost = current_cost;
-    if (best_cost < result.cost - eps) {
-      result.cost = best_cost;
-      result.order = best;
-    }
-    for (int it = 0; it < iterations && !stop(); ++it) {
-      ++result.iterations;
-      (void)cs.Kick(rng, options.candidate_kick_segment);
-      result.improving_moves += cs.Optimize(deadline);
-      double c = cs.cost();
-      if (c < best_cost - eps) {
-        if (c < result.cost - eps && options.candidate_polish) {
-          polish.SetOrder(cs.order());
-          result.improving_moves += polish.Optimize(deadline);
-          if (polish.RecomputeCost() < c - eps) cs.SetOrder(polish.order());
-        }
-        c = cs.RecomputeCost();
-        best_cost = c;
-        best = cs.order();
-        if (c < result.cost - eps) {
-          result.cost = c;
-          result.order = best;
-        }
-      }
-      const double slack = options.candidate_accept_worse_arcs * best_cost / static_cast<double>(n - 1);
-      if (c <= best_cost + slack + eps) {
-        current = cs.order();
-        current_cost = c;
-      } else {
-        cs.Restore(current, current_cost);
-      }
-    }
-    return best_cost;
-  };
-  const int size = options.memetic_population;
-  std::vector<std::vector<int>> population(size);
-  std::vector<double> costs(size, std::numeric_limits<double>::infinity());
-  for (int m = 0; m < size && !stop(); ++m) {
-    const std::vector<int> start = m == 0 ? result.order : GreedyOrder(problem, &rng, 0.3);
-    costs[m] = walk(start, options.memetic_initial_iterations, population[m]);
-  }
-  std::vector<int> child;
-  while (!stop()) {
-    const int a = static_cast<int>(rng.UniformInt(0, size - 1));
-    int b = static_cast<int>(rng.UniformInt(0, size - 2));
-    if (b >= a) ++b;
-    if (population[a].empty() || population[b].empty()) break;
-    const double c = walk(SharedArcCrossover(problem, population[a], population[b]), options.memetic_child_iterations,
-                          child);
-    int worst = 0;
-    bool duplicate = false;
-    for (int m = 0; m < size; ++m) {
-      if (costs[m] > costs[worst]) worst = m;
-      if (std::abs(costs[m] - c) <= eps) duplicate = true;
-    }
-    if (!duplicate && c < costs[worst]) {
-      population[worst] = child;
-      costs[worst] = c;
     }
   }
 }
@@ -414,11 +290,7 @@ HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOpti
 
   if (candidate_ils) {
     result.used_candidate_search = true;
-    if (options.memetic_population >= 2) {
-      RunCandidateMemetic(problem, options, deadline, rng, ls, result);
-    } else {
-      RunCandidateIls(problem, options, deadline, rng, ls, result);
-    }
+    RunCandidateIls(problem, options, deadline, rng, ls, result);
     result.cost = OrderCost(problem, result.order);
     return result;
   }

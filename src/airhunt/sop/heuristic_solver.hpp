@@ -90,32 +90,9 @@ struct HeuristicOptions {
   /// from the best cost, tuned on prob.100 (medians over seeds 1-10 in 1 CPU-s: 0 -> +15 %,
   /// 1 -> +9 %, 2 from the current cost -> +2.5 %, 3 from the best -> +2.2 %).
   double candidate_accept_worse_arcs = 3.0;
-  /// Threshold accepting for the candidate ILS: when on, a kicked local optimum is kept when it
-  /// exceeds the CURRENT cost by less than `candidate_accept_worse_arcs` average arcs times
-  /// (1 - f), f being the elapsed share of the ILS budget (time or iterations, whichever is
-  /// further along): a wide walk first, a strict descent at the end, no restarts needed.
-  /// Off: on prob.100 (1 CPU-s, seeds 1-10) initial slack 1/2/3/6/10 arcs gave medians
-  /// 1218/1197/1194/1211/1225 against 1185 for the default acceptance.
-  bool candidate_cooling = false;
   /// Skip the beam constructions on instances that use the candidate search (weakly constrained:
   /// the restricted DP is far off there, +48 % on prob.100, and the ILS fixes any start quickly).
   bool candidate_skip_beam = true;
-  /// Adaptive kick size of the candidate ILS: one more double-bridge kick per iteration for every
-  /// this many iterations without a new best (0 = always one kick), at most `candidate_max_kicks`.
-  /// Off: 1000 -> median 1194.5, 300 (max 3 kicks) -> 1196.5 on prob.100, seeds 1-20, vs 1183.
-  int candidate_kick_growth_iterations = 0;
-  int candidate_max_kicks = 4;
-  /// Memetic variant of the candidate ILS (0 = off, else >= 2): a population of this many local
-  /// optima, each refined by `memetic_initial_iterations` candidate-ILS iterations from a noisy
-  /// greedy start (the first from the best construction); then, until the budget ends, two random
-  /// members are recombined (SharedArcCrossover, crossover.hpp), the child gets
-  /// `memetic_child_iterations` ILS iterations, and replaces the worst member when it is better
-  /// and its cost is not already in the population.
-  /// Off: on prob.100 population 6 gave median 1216 in 1 CPU-s and 1201 in 3 CPU-s, against 1185
-  /// and 1171 for the plain ILS (each child's short walk does not recover its parents' quality).
-  int memetic_population = 0;
-  int memetic_initial_iterations = 3000;
-  int memetic_child_iterations = 1500;
 
   [[nodiscard]] std::string Validate() const;
 };
