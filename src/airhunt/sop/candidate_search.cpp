@@ -244,23 +244,31 @@ bool CandidateSearch::SearchSegmentSwap(int p) {
   const int v = order_[p];
   const auto try_after = [&](int s, int e, int lo, int hi) {
     // Segment order[s..e] goes after order[k] for some k in [lo, hi], k chosen by candidates of
-    // its end nodes (the arc into its new head or out of its new tail).
+    // its end nodes (the arc into its new head or out of its new tail). As in the Or-opt search,
+    // the new arc at the candidate must cost less than cutting the segment out saves (the
+    // lists are sorted, so the scan stops at the first one that does not).
     const int x = order_[s];
     const int y = order_[e];
+    const double gain = c(order_[s - 1], x) + c(y, order_[e + 1]) - c(order_[s - 1], order_[e + 1]);
+    if (gain <= eps) return false;
     for (int u : in_[x]) {
+      if (c(u, x) >= gain) break;
       const int k = pos_[u];
       if (k >= lo && k <= hi && TryMove(s, e, k, false, eps)) return true;
     }
     for (int w : out_[y]) {
+      if (c(y, w) >= gain) break;
       const int k = pos_[w] - 1;
       if (k >= lo && k <= hi && TryMove(s, e, k, false, eps)) return true;
     }
     if (e > s) {
       for (int u : in_[y]) {
+        if (c(u, y) >= gain) break;
         const int k = pos_[u];
         if (k >= lo && k <= hi && TryMove(s, e, k, true, eps)) return true;
       }
       for (int w : out_[x]) {
+        if (c(x, w) >= gain) break;
         const int k = pos_[w] - 1;
         if (k >= lo && k <= hi && TryMove(s, e, k, true, eps)) return true;
       }
