@@ -176,6 +176,56 @@ TEST(CandidateSearchTest, KicksAndSearchKeepRandomOrdersFeasibleAndCostsExact) {
   }
 }
 
+TEST(CandidateSearchTest, ChainsKeepRandomOrdersFeasibleCostsExactAndRunsDeterministic) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const int n = 40;
+    const SopProblem p = seed % 2 == 0 ? SymmetricProblem(n, 0.05, seed) : testing::RandomProblem(n, 0.1, seed);
+    const auto run = [&]() {
+      CandidateSearch cs(p, 6, 3);
+      // Any first move is allowed, so every unsuccessful search tries a chain.
+      cs.SetChainMaxDelta(1e9);
+      cs.SetOrder(GreedyOrder(p));
+      Rng rng(seed);
+      std::vector<double> costs;
+      for (int it = 0; it < 100; ++it) {
+        (void)cs.Kick(rng, 8);
+        const double before = cs.cost();
+        cs.Optimize(Deadline());
+        EXPECT_LE(cs.cost(), before + 1e-9) << "seed " << seed << " iteration " << it;
+        EXPECT_TRUE(FeasibleByList(p, cs.order())) << "seed " << seed << " iteration " << it;
+        EXPECT_NEAR(cs.cost(), OrderCost(p, cs.order()), 1e-6);
+        costs.push_back(cs.cost());
+      }
+      return std::make_pair(cs.order(), costs);
+    };
+    EXPECT_EQ(run(), run()) << "seed " << seed;
+  }
+}
+
+// A chain finds improvements that single moves cannot, so from the same starts the chained search
+// ends lower in total and strictly lower on several of them.
+TEST(CandidateSearchTest, ChainsReachLocalOptimaNoWorseOverall) {
+  double plain_total = 0.0;
+  double chained_total = 0.0;
+  int chained_better = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const SopProblem p = SymmetricProblem(50, 0.02, seed);
+    CandidateSearch plain(p, 8, 3);
+    CandidateSearch chained(p, 8, 3);
+    chained.SetChainMaxDelta(1e9);
+    plain.SetOrder(GreedyOrder(p));
+    chained.SetOrder(GreedyOrder(p));
+    plain.Optimize(Deadline());
+    chained.Optimize(Deadline());
+    testing::ExpectValidOrder(p, chained.order(), chained.cost());
+    plain_total += plain.cost();
+    chained_total += chained.cost();
+    if (chained.cost() < plain.cost() - 1e-9) ++chained_better;
+  }
+  EXPECT_LT(chained_total, plain_total);
+  EXPECT_GE(chained_better, 3);
+}
+
 TEST(CandidateSearchTest, ImprovesAGreedyOrderOnASymmetricInstance) {
   const SopProblem p = SymmetricProblem(60, 0.02, 11);
   CandidateSearch cs(p, 8, 3);

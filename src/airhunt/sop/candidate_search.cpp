@@ -96,7 +96,7 @@ bool CandidateSearch::ReversalFeasible(int s, int e) const {
 
 void CandidateSearch::ApplyReversal(int s, int e) {
   const double delta = ReversalDelta(s, e);
-  for (int p : {s - 1, s, e, e + 1}) queue_.Push(order_[p]);
+  for (int p : {s - 1, s, e, e + 1}) Touch(order_[p]);
   std::reverse(order_.begin() + s, order_.begin() + e + 1);
   Rebuild(s, e);
   cost_ += delta;
@@ -141,7 +141,7 @@ bool CandidateSearch::MoveFeasible(int s, int e, int q, bool reversed) const {
 
 void CandidateSearch::ApplyMove(int s, int e, int q, bool reversed) {
   const double delta = MoveDelta(s, e, q, reversed);
-  for (int p : {s - 1, s, e, e + 1, q, q + 1}) queue_.Push(order_[p]);
+  for (int p : {s - 1, s, e, e + 1, q, q + 1}) Touch(order_[p]);
   const auto o = order_.begin();
   const int len = e - s + 1;
   if (q > e) {
@@ -156,14 +156,29 @@ void CandidateSearch::ApplyMove(int s, int e, int q, bool reversed) {
   cost_ += delta;
 }
 
-bool CandidateSearch::TryMove(int s, int e, int q, bool reversed, double eps) {
-  if (MoveDelta(s, e, q, reversed) >= -eps || !MoveFeasible(s, e, q, reversed)) return false;
+bool CandidateSearch::TryMove(int s, int e, int q, bool reversed, double /*eps*/) {
+  const double delta = MoveDelta(s, e, q, reversed);
+  if (delta >= need_) {
+    if (collect_ && delta < first_.delta && MoveFeasible(s, e, q, reversed)) first_ = {false, s, e, q, reversed, delta};
+    return false;
+  }
+  if (!MoveFeasible(s, e, q, reversed)) return false;
   ApplyMove(s, e, q, reversed);
   return true;
 }
 
+bool CandidateSearch::TryReversal(int s, int e) {
+  const double delta = ReversalDelta(s, e);
+  if (delta >= need_) {
+    if (collect_ && delta < first_.delta && ReversalFeasible(s, e)) first_ = {true, s, e, 0, false, delta};
+    return false;
+  }
+  if (!ReversalFeasible(s, e)) return false;
+  ApplyReversal(s, e);
+  return true;
+}
+
 bool CandidateSearch::SearchReversal(int p) {
-  const double eps = kRelativeEpsilon * (1.0 + cost_);
   const int v = order_[p];
   if (p <= n_ - 4) {  // v = o[s-1] gets the new arc v -> o[e]
     const double old_arc = c(v, order_[p + 1]);
@@ -171,10 +186,7 @@ bool CandidateSearch::SearchReversal(int p) {
       if (c(v, w) >= old_arc) break;
       const int q = pos_[w];
       if (q <= p + 1 || q > n_ - 2) continue;
-      if (ReversalDelta(p + 1, q) < -eps && ReversalFeasible(p + 1, q)) {
-        ApplyReversal(p + 1, q);
-        return true;
-      }
+      if (TryReversal(p + 1, q)) return true;
     }
   }
   if (p >= 3) {  // v = o[e+1] gets the new arc o[s] -> v
@@ -183,10 +195,7 @@ bool CandidateSearch::SearchReversal(int p) {
       if (c(u, v) >= old_arc) break;
       const int q = pos_[u];
       if (q < 1 || q >= p - 1) continue;
-      if (ReversalDelta(q, p - 1) < -eps && ReversalFeasible(q, p - 1)) {
-        ApplyReversal(q, p - 1);
-        return true;
-      }
+      if (TryReversal(q, p - 1)) return true;
     }
   }
   return false;
@@ -296,9 +305,50 @@ bool CandidateSearch::SearchSegmentSwap(int p) {
   return false;
 }
 
-bool CandidateSearch::Search(int v) {
-  const int p = pos_[v];
+bool CandidateSearch::SearchAt(int p) {
   return SearchReversal(p) || SearchOrOpt(p) || (segment_swaps_ && SearchSegmentSwap(p));
+}
+
+bool CandidateSearch::Search(int v) {
+  const double eps = kRelativeEpsilon * (1.0 + cost_);
+  need_ = -eps;
+  collect_ = chain_max_delta_ > 0.0;
+  first_.delta = chain_max_delta_;
+  const bool found = SearchAt(pos_[v]);
+  collect_ = false;
+  if (found || first_.delta >= chain_max_delta_) return found;
+  // Depth-2 chain: the best non-improving move found above, followed by a move at one of the
+  // nodes next to its new arcs that more than pays for it; undone when there is none.
+  const Move first = first_;
+  saved_order_ = order_;
+  saved_pos_ = pos_;
+  saved_fwd_ = fwd_;
+  saved_bwd_ = bwd_;
+  const double saved_cost = cost_;
+  record_ = true;
+  touched_count_ = 0;
+  if (first.reversal) {
+    ApplyReversal(first.s, first.e);
+  } else {
+    ApplyMove(first.s, first.e, first.q, first.reversed);
+  }
+  const int first_touched = touched_count_;
+  int nodes[6];
+  for (int t = 0; t < first_touched; ++t) nodes[t] = touched_[t];
+  need_ = -first.delta - eps;
+  bool chained = false;
+  for (int t = 0; t < first_touched && !chained; ++t) chained = SearchAt(pos_[nodes[t]]);
+  record_ = false;
+  if (!chained) {
+    order_.swap(saved_order_);
+    pos_.swap(saved_pos_);
+    fwd_.swap(saved_fwd_);
+    bwd_.swap(saved_bwd_);
+    cost_ = saved_cost;
+    return false;
+  }
+  for (int t = 0; t < touched_count_; ++t) queue_.Push(touched_[t]);
+  return true;
 }
 
 std::int64_t CandidateSearch::Optimize(const Deadline& deadline) {

@@ -43,6 +43,11 @@ class CandidateSearch {
   /// each candidate list; `max_segment` (>= 1) the longest segment an Or-opt move relocates.
   CandidateSearch(const SopProblem& problem, int neighbours, int max_segment, bool segment_swaps = true);
 
+  /// Depth-2 chains (0 = off): when a searched node has no improving move, its best non-improving
+  /// move costing less than `max_delta` is tried, followed by a move at one of the nodes next to
+  /// its new arcs that gains more than the first one cost; both are kept only when such a move exists.
+  void SetChainMaxDelta(double max_delta) { chain_max_delta_ = max_delta; }
+
   /// Sets the current order (must be feasible: checked with AIRHUNT_CHECK) and queues every node.
   void SetOrder(const std::vector<int>& order);
   /// Sets a remembered feasible order and its cost without checks, with an empty queue.
@@ -75,6 +80,24 @@ class CandidateSearch {
 
  private:
   bool Search(int v);
+  bool SearchAt(int p);
+  bool TryReversal(int s, int e);
+  // Queues `v` for another search, or, inside a tentative chain, records it.
+  void Touch(int v) {
+    if (!record_) {
+      queue_.Push(v);
+    } else if (touched_count_ < kMaxTouched) {
+      touched_[touched_count_++] = v;
+    }
+  }
+  struct Move {
+    bool reversal = false;
+    int s = 0;
+    int e = 0;
+    int q = 0;
+    bool reversed = false;
+    double delta = 0.0;
+  };
   bool SearchReversal(int p);
   bool SearchOrOpt(int p);
   bool SearchSegmentSwap(int p);
@@ -101,6 +124,19 @@ class CandidateSearch {
   std::vector<double> bwd_;  // bwd_[p] = sum of c(o[t+1], o[t]) for t < p
   NodeQueue queue_;
   double cost_ = 0.0;
+  // A move is applied when its delta is below this (-epsilon, or what a chain's first move costs).
+  double need_ = 0.0;
+  double chain_max_delta_ = 0.0;
+  bool collect_ = false;  // remember the best feasible non-improving move in first_
+  Move first_;
+  bool record_ = false;
+  static constexpr int kMaxTouched = 12;
+  int touched_[kMaxTouched] = {};
+  int touched_count_ = 0;
+  std::vector<int> saved_order_;
+  std::vector<int> saved_pos_;
+  std::vector<double> saved_fwd_;
+  std::vector<double> saved_bwd_;
 };
 
 }  // namespace airhunt::sop

@@ -57,6 +57,8 @@ std::string HeuristicOptions::Validate() const {
     os << "candidate_kick_segment must be >= 1, got " << candidate_kick_segment;
   } else if (!(candidate_accept_worse_arcs >= 0.0 && std::isfinite(candidate_accept_worse_arcs))) {
     os << "candidate_accept_worse_arcs must be >= 0 and finite, got " << candidate_accept_worse_arcs;
+  } else if (!(candidate_chain_max_arcs >= 0.0 && std::isfinite(candidate_chain_max_arcs))) {
+    os << "candidate_chain_max_arcs must be >= 0 and finite, got " << candidate_chain_max_arcs;
   }
   return os.str();
 }
@@ -98,6 +100,8 @@ void VisitFields(FieldVisitor& v, HeuristicOptions& o) {
   v.Field("candidate_kick_segment", &o.candidate_kick_segment, "longest segment a double-bridge kick moves");
   v.Field("candidate_accept_worse_arcs", &o.candidate_accept_worse_arcs,
           "candidate ILS: accept a worse local optimum within this many average arc costs");
+  v.Field("candidate_chain_max_arcs", &o.candidate_chain_max_arcs,
+          "candidate search: depth-2 chains whose first move costs less than this many average arcs; 0 = off");
   v.Field("candidate_skip_beam", &o.candidate_skip_beam,
           "no beam constructions on instances that use the candidate search");
 }
@@ -181,6 +185,7 @@ void RunCandidateIls(const SopProblem& problem, const HeuristicOptions& options,
   const int n = problem.size();
   CandidateSearch cs(problem, options.candidate_neighbours, options.candidate_max_segment,
                      options.candidate_segment_swaps);
+  cs.SetChainMaxDelta(options.candidate_chain_max_arcs * result.cost / static_cast<double>(n - 1));
   cs.SetOrder(result.order);
   result.improving_moves += cs.Optimize(deadline);
   std::vector<int> current = cs.order();

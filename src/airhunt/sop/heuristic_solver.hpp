@@ -90,6 +90,10 @@ struct HeuristicOptions {
   /// from the best cost, tuned on prob.100 (medians over seeds 1-10 in 1 CPU-s: 0 -> +15 %,
   /// 1 -> +9 %, 2 from the current cost -> +2.5 %, 3 from the best -> +2.2 %).
   double candidate_accept_worse_arcs = 3.0;
+  /// Depth-2 chains of the candidate search (CandidateSearch::SetChainMaxDelta), in average arcs
+  /// of the first local optimum's cost (0 = off): a node without an improving move tries its best
+  /// move that costs less than this, followed by a move next to it that more than pays for it.
+  double candidate_chain_max_arcs = 8.0;
   /// Skip the beam constructions on instances that use the candidate search (weakly constrained:
   /// the restricted DP is far off there, +48 % on prob.100, and the ILS fixes any start quickly).
   bool candidate_skip_beam = true;
