@@ -167,19 +167,23 @@ TEST(HeuristicSolverTest, CandidateSearchRunsOnSymmetricInstancesOnlyAndIsDeterm
   EXPECT_FALSE(SolveSopHeuristic(asymmetric, IterationLimited(50, 3), clock).used_candidate_search);
 }
 
-TEST(HeuristicSolverTest, CandidateSearchWithBeamStartsKeepsOrdersFeasibleAndIsDeterministic) {
+TEST(HeuristicSolverTest, CandidateVariantsKeepOrdersFeasibleAndAreDeterministic) {
   SimClock clock;
   const SopProblem symmetric = ReadSopFile(testing::DataDir() + "/prob.42.sop").value();
-  HeuristicOptions options = IterationLimited(400, 5);
-  options.candidate_skip_beam = false;
-  const HeuristicResult a = SolveSopHeuristic(symmetric, options, clock);
-  const HeuristicResult b = SolveSopHeuristic(symmetric, options, clock);
-  EXPECT_TRUE(a.used_candidate_search);
-  EXPECT_EQ(a.order, b.order);
-  EXPECT_EQ(a.iterations, 400);
-  testing::ExpectValidOrder(symmetric, a.order, a.cost);
-  EXPECT_GE(a.cost, 243);  // published optimum
-  EXPECT_LE(a.cost, a.construction_cost);
+  for (int variant = 0; variant < 3; ++variant) {
+    HeuristicOptions options = IterationLimited(400, 5);
+    if (variant == 0) options.candidate_skip_beam = false;
+    if (variant == 1) options.candidate_chain_max_arcs = 0.0;
+    if (variant == 2) options.candidate_chain_max_arcs = 1e6;
+    const HeuristicResult a = SolveSopHeuristic(symmetric, options, clock);
+    const HeuristicResult b = SolveSopHeuristic(symmetric, options, clock);
+    EXPECT_TRUE(a.used_candidate_search) << "variant " << variant;
+    EXPECT_EQ(a.order, b.order) << "variant " << variant;
+    EXPECT_EQ(a.iterations, 400) << "variant " << variant;
+    testing::ExpectValidOrder(symmetric, a.order, a.cost);
+    EXPECT_GE(a.cost, 243);  // published optimum
+    EXPECT_LE(a.cost, a.construction_cost);
+  }
 }
 
 TEST(HeuristicOptionsTest, ValidateQuotesTheBadCandidateValue) {
@@ -192,6 +196,10 @@ TEST(HeuristicOptionsTest, ValidateQuotesTheBadCandidateValue) {
   options = HeuristicOptions{};
   options.candidate_kick_segment = 0;
   EXPECT_THAT(options.Validate(), ::testing::HasSubstr("candidate_kick_segment"));
+  options = HeuristicOptions{};
+  options.candidate_chain_max_arcs = -1.5;
+  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("candidate_chain_max_arcs must be >= 0 and finite, got -1.5"));
+
 }
 
 TEST(HeuristicOptionsTest, ValidateQuotesTheBadValue) {

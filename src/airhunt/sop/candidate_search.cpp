@@ -42,6 +42,15 @@ CandidateSearch::CandidateSearch(const SopProblem& problem, int neighbours, int 
       in_[v] = nodes;
     }
   }
+  k_ = std::max(1, neighbours);
+  out_arcs_.assign(static_cast<std::size_t>(n_) * k_, Arc{});
+  in_arcs_.assign(static_cast<std::size_t>(n_) * k_, Arc{});
+  out_count_.assign(n_, 0);
+  in_count_.assign(n_, 0);
+  for (int v = 0; v < n_; ++v) {
+    for (int w : out_[v]) out_arcs_[static_cast<std::size_t>(v) * k_ + out_count_[v]++] = Arc{w, c(v, w)};
+    for (int u : in_[v]) in_arcs_[static_cast<std::size_t>(v) * k_ + in_count_[v]++] = Arc{u, c(u, v)};
+  }
   pos_.assign(n_, 0);
   fwd_.assign(n_, 0.0);
   bwd_.assign(n_, 0.0);
@@ -182,8 +191,9 @@ bool CandidateSearch::SearchReversal(int p) {
   const int v = order_[p];
   if (p <= n_ - 4) {  // v = o[s-1] gets the new arc v -> o[e]
     const double old_arc = c(v, order_[p + 1]);
-    for (int w : out_[v]) {
-      if (c(v, w) >= old_arc) break;
+    for (const Arc& arc : OutArcs(v)) {
+      if (arc.cost >= old_arc) break;
+      const int w = arc.node;
       const int q = pos_[w];
       if (q <= p + 1 || q > n_ - 2) continue;
       if (TryReversal(p + 1, q)) return true;
@@ -191,8 +201,9 @@ bool CandidateSearch::SearchReversal(int p) {
   }
   if (p >= 3) {  // v = o[e+1] gets the new arc o[s] -> v
     const double old_arc = c(order_[p - 1], v);
-    for (int u : in_[v]) {
-      if (c(u, v) >= old_arc) break;
+    for (const Arc& arc : InArcs(v)) {
+      if (arc.cost >= old_arc) break;
+      const int u = arc.node;
       const int q = pos_[u];
       if (q < 1 || q >= p - 1) continue;
       if (TryReversal(q, p - 1)) return true;
@@ -220,25 +231,29 @@ bool CandidateSearch::SearchOrOpt(int p) {
       const bool v_is_x = side == 0;
       const bool v_is_y = side == 1 || len == 1;
       if (v_is_x) {
-        for (int w : in_[x]) {
-          if (c(w, x) >= gain) break;
+        for (const Arc& arc : InArcs(x)) {
+          if (arc.cost >= gain) break;
+          const int w = arc.node;
           if (outside(pos_[w]) && TryMove(s, e, pos_[w], false, eps)) return true;
         }
         if (len > 1) {
-          for (int w : out_[x]) {
-            if (c(x, w) >= gain) break;
+          for (const Arc& arc : OutArcs(x)) {
+            if (arc.cost >= gain) break;
+            const int w = arc.node;
             if (outside(pos_[w] - 1) && TryMove(s, e, pos_[w] - 1, true, eps)) return true;
           }
         }
       }
       if (v_is_y) {
-        for (int w : out_[y]) {
-          if (c(y, w) >= gain) break;
+        for (const Arc& arc : OutArcs(y)) {
+          if (arc.cost >= gain) break;
+          const int w = arc.node;
           if (outside(pos_[w] - 1) && TryMove(s, e, pos_[w] - 1, false, eps)) return true;
         }
         if (len > 1) {
-          for (int w : in_[y]) {
-            if (c(w, y) >= gain) break;
+          for (const Arc& arc : InArcs(y)) {
+            if (arc.cost >= gain) break;
+            const int w = arc.node;
             if (outside(pos_[w]) && TryMove(s, e, pos_[w], true, eps)) return true;
           }
         }
@@ -260,24 +275,28 @@ bool CandidateSearch::SearchSegmentSwap(int p) {
     const int y = order_[e];
     const double gain = c(order_[s - 1], x) + c(y, order_[e + 1]) - c(order_[s - 1], order_[e + 1]);
     if (gain <= eps) return false;
-    for (int u : in_[x]) {
-      if (c(u, x) >= gain) break;
+    for (const Arc& arc : InArcs(x)) {
+      if (arc.cost >= gain) break;
+      const int u = arc.node;
       const int k = pos_[u];
       if (k >= lo && k <= hi && TryMove(s, e, k, false, eps)) return true;
     }
-    for (int w : out_[y]) {
-      if (c(y, w) >= gain) break;
+    for (const Arc& arc : OutArcs(y)) {
+      if (arc.cost >= gain) break;
+      const int w = arc.node;
       const int k = pos_[w] - 1;
       if (k >= lo && k <= hi && TryMove(s, e, k, false, eps)) return true;
     }
     if (e > s) {
-      for (int u : in_[y]) {
-        if (c(u, y) >= gain) break;
+      for (const Arc& arc : InArcs(y)) {
+        if (arc.cost >= gain) break;
+        const int u = arc.node;
         const int k = pos_[u];
         if (k >= lo && k <= hi && TryMove(s, e, k, true, eps)) return true;
       }
-      for (int w : out_[x]) {
-        if (c(x, w) >= gain) break;
+      for (const Arc& arc : OutArcs(x)) {
+        if (arc.cost >= gain) break;
+        const int w = arc.node;
         const int k = pos_[w] - 1;
         if (k >= lo && k <= hi && TryMove(s, e, k, true, eps)) return true;
       }
@@ -286,8 +305,9 @@ bool CandidateSearch::SearchSegmentSwap(int p) {
   };
   if (p <= n_ - 4) {  // new arc v -> w = order[q]: order[p+1..q-1] moves behind order[q..k]
     const double old_arc = c(v, order_[p + 1]);
-    for (int w : out_[v]) {
-      if (c(v, w) >= old_arc) break;
+    for (const Arc& arc : OutArcs(v)) {
+      if (arc.cost >= old_arc) break;
+      const int w = arc.node;
       const int q = pos_[w];
       if (q <= p + 1 || q > n_ - 2) continue;
       if (try_after(p + 1, q - 1, q, n_ - 2)) return true;
@@ -295,8 +315,9 @@ bool CandidateSearch::SearchSegmentSwap(int p) {
   }
   if (p >= 3) {  // new arc u = order[q] -> v: order[q+1..p-1] moves in front of order[i..q]
     const double old_arc = c(order_[p - 1], v);
-    for (int u : in_[v]) {
-      if (c(u, v) >= old_arc) break;
+    for (const Arc& arc : InArcs(v)) {
+      if (arc.cost >= old_arc) break;
+      const int u = arc.node;
       const int q = pos_[u];
       if (q < 1 || q >= p - 1) continue;
       if (try_after(q + 1, p - 1, 0, q - 1)) return true;
@@ -317,8 +338,8 @@ bool CandidateSearch::Search(int v) {
   const bool found = SearchAt(pos_[v]);
   collect_ = false;
   if (found || first_.delta >= chain_max_delta_) return found;
-  // Depth-2 chain: the best non-improving move found above, followed by a move at one of the
-  // nodes next to its new arcs that more than pays for it; undone when there is none.
+  // Chain: the best non-improving move found above, followed by a move at one of the nodes next
+  // to its new arcs that more than pays for it; undone when there is none.
   const Move first = first_;
   saved_order_ = order_;
   saved_pos_ = pos_;
@@ -333,11 +354,9 @@ bool CandidateSearch::Search(int v) {
     ApplyMove(first.s, first.e, first.q, first.reversed);
   }
   const int first_touched = touched_count_;
-  int nodes[6];
-  for (int t = 0; t < first_touched; ++t) nodes[t] = touched_[t];
   need_ = -first.delta - eps;
   bool chained = false;
-  for (int t = 0; t < first_touched && !chained; ++t) chained = SearchAt(pos_[nodes[t]]);
+  for (int t = 0; t < first_touched && !chained; ++t) chained = SearchAt(pos_[touched_[t]]);
   record_ = false;
   if (!chained) {
     order_.swap(saved_order_);

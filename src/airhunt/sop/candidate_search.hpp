@@ -24,10 +24,18 @@
 /// feasible before the move. Don't-look bits: only nodes next to a changed arc are searched
 /// again.
 ///
+/// Chains (optional, SetChainMaxDelta; an LK-style deepening): a node with no improving move
+/// applies its best feasible non-improving move of the same neighbourhood (if it costs less than
+/// the limit), then searches the nodes next to that move's new arcs for a move that more than pays
+/// for it. A chain that does not end in a net gain is undone (the state is restored from a copy, O(n)). The first
+/// moves are the ones the gain rules above already evaluate, so a chain costs a few extra node
+/// searches. On prob.100 this lowers the 1 CPU-s ILS median by about 1.5 %.
+///
 /// `Kick` is the perturbation of an iterated local search: a random feasible swap of two short
 /// adjacent segments (for a path, the double-bridge move) near a random position.
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "airhunt/sop/node_queue.hpp"
@@ -90,6 +98,17 @@ class CandidateSearch {
       touched_[touched_count_++] = v;
     }
   }
+  struct Arc {
+    int node = 0;
+    double cost = 0.0;
+  };
+  // The candidate lists with their arc costs, contiguous (the hot loops read nothing else).
+  [[nodiscard]] std::span<const Arc> OutArcs(int v) const {
+    return {out_arcs_.data() + static_cast<std::size_t>(v) * k_, static_cast<std::size_t>(out_count_[v])};
+  }
+  [[nodiscard]] std::span<const Arc> InArcs(int v) const {
+    return {in_arcs_.data() + static_cast<std::size_t>(v) * k_, static_cast<std::size_t>(in_count_[v])};
+  }
   struct Move {
     bool reversal = false;
     int s = 0;
@@ -118,6 +137,11 @@ class CandidateSearch {
   const double* costs_;
   std::vector<std::vector<int>> out_;
   std::vector<std::vector<int>> in_;
+  int k_ = 1;
+  std::vector<Arc> out_arcs_;
+  std::vector<Arc> in_arcs_;
+  std::vector<int> out_count_;
+  std::vector<int> in_count_;
   std::vector<int> order_;
   std::vector<int> pos_;
   std::vector<double> fwd_;  // fwd_[p] = sum of c(o[t], o[t+1]) for t < p
@@ -130,7 +154,7 @@ class CandidateSearch {
   bool collect_ = false;  // remember the best feasible non-improving move in first_
   Move first_;
   bool record_ = false;
-  static constexpr int kMaxTouched = 12;
+  static constexpr int kMaxTouched = 12;  // the end nodes of a chain's two moves
   int touched_[kMaxTouched] = {};
   int touched_count_ = 0;
   std::vector<int> saved_order_;

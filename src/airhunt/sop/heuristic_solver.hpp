@@ -93,7 +93,10 @@ struct HeuristicOptions {
   /// Depth-2 chains of the candidate search (CandidateSearch::SetChainMaxDelta), in average arcs
   /// of the first local optimum's cost (0 = off): a node without an improving move tries its best
   /// move that costs less than this, followed by a move next to it that more than pays for it.
-  double candidate_chain_max_arcs = 8.0;
+  /// 12 (chosen here) on prob.100, 1 CPU-s, medians: off 1188 (seeds 1-20); 5 arcs 1167, 8 arcs
+  /// 1172, 12 arcs 1163.5 (seeds 1-30) and 1166 (seeds 1-40); 20 arcs with k = 8 1164 (1-40).
+  /// Chains of three moves (tried) were no better: 1176 against 1172 at 8 arcs (seeds 1-30).
+  double candidate_chain_max_arcs = 12.0;
   /// Skip the beam constructions on instances that use the candidate search (weakly constrained:
   /// the restricted DP is far off there, +48 % on prob.100, and the ILS fixes any start quickly).
   bool candidate_skip_beam = true;
