@@ -98,11 +98,13 @@ void BM_IlsStepProb100(benchmark::State& state) {
 BENCHMARK(BM_IlsStepProb100)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // One candidate-ILS step on prob.100 (one double-bridge kick + neighbour-list search, k = 10,
-// Or-opt segments <= 10), without (arg 0) and with (arg 1) the segment swaps; compare with
-// BM_IlsStepProb100.
+// Or-opt segments <= 10), without (first arg 0) and with (1) the segment swaps, without (second
+// arg 0) and with (1) depth-2 chains of up to 140 cost units (the default 12 average arcs there);
+// compare with BM_IlsStepProb100.
 void BM_CandidateIlsStepProb100(benchmark::State& state) {
   const SopProblem problem = Load("prob.100");
   airhunt::sop::CandidateSearch cs(problem, 10, 10, state.range(0) != 0);
+  if (state.range(1) != 0) cs.SetChainMaxDelta(140.0);
   cs.SetOrder(airhunt::sop::GreedyOrder(problem));
   cs.Optimize(airhunt::Deadline());
   const std::vector<int> local_optimum = cs.order();
@@ -114,7 +116,7 @@ void BM_CandidateIlsStepProb100(benchmark::State& state) {
     benchmark::DoNotOptimize(cs.Optimize(airhunt::Deadline()));
   }
 }
-BENCHMARK(BM_CandidateIlsStepProb100)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CandidateIlsStepProb100)->Args({0, 0})->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMicrosecond);
 
 void BM_ParseRbg378a(benchmark::State& state) {
   std::string text;

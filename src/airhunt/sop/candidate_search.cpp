@@ -165,7 +165,7 @@ void CandidateSearch::ApplyMove(int s, int e, int q, bool reversed) {
   cost_ += delta;
 }
 
-bool CandidateSearch::TryMove(int s, int e, int q, bool reversed, double /*eps*/) {
+bool CandidateSearch::TryMove(int s, int e, int q, bool reversed) {
   const double delta = MoveDelta(s, e, q, reversed);
   if (delta >= need_) {
     if (collect_ && delta < first_.delta && MoveFeasible(s, e, q, reversed)) first_ = {false, s, e, q, reversed, delta};
@@ -234,13 +234,13 @@ bool CandidateSearch::SearchOrOpt(int p) {
         for (const Arc& arc : InArcs(x)) {
           if (arc.cost >= gain) break;
           const int w = arc.node;
-          if (outside(pos_[w]) && TryMove(s, e, pos_[w], false, eps)) return true;
+          if (outside(pos_[w]) && TryMove(s, e, pos_[w], false)) return true;
         }
         if (len > 1) {
           for (const Arc& arc : OutArcs(x)) {
             if (arc.cost >= gain) break;
             const int w = arc.node;
-            if (outside(pos_[w] - 1) && TryMove(s, e, pos_[w] - 1, true, eps)) return true;
+            if (outside(pos_[w] - 1) && TryMove(s, e, pos_[w] - 1, true)) return true;
           }
         }
       }
@@ -248,13 +248,13 @@ bool CandidateSearch::SearchOrOpt(int p) {
         for (const Arc& arc : OutArcs(y)) {
           if (arc.cost >= gain) break;
           const int w = arc.node;
-          if (outside(pos_[w] - 1) && TryMove(s, e, pos_[w] - 1, false, eps)) return true;
+          if (outside(pos_[w] - 1) && TryMove(s, e, pos_[w] - 1, false)) return true;
         }
         if (len > 1) {
           for (const Arc& arc : InArcs(y)) {
             if (arc.cost >= gain) break;
             const int w = arc.node;
-            if (outside(pos_[w]) && TryMove(s, e, pos_[w], true, eps)) return true;
+            if (outside(pos_[w]) && TryMove(s, e, pos_[w], true)) return true;
           }
         }
       }
@@ -279,26 +279,26 @@ bool CandidateSearch::SearchSegmentSwap(int p) {
       if (arc.cost >= gain) break;
       const int u = arc.node;
       const int k = pos_[u];
-      if (k >= lo && k <= hi && TryMove(s, e, k, false, eps)) return true;
+      if (k >= lo && k <= hi && TryMove(s, e, k, false)) return true;
     }
     for (const Arc& arc : OutArcs(y)) {
       if (arc.cost >= gain) break;
       const int w = arc.node;
       const int k = pos_[w] - 1;
-      if (k >= lo && k <= hi && TryMove(s, e, k, false, eps)) return true;
+      if (k >= lo && k <= hi && TryMove(s, e, k, false)) return true;
     }
     if (e > s) {
       for (const Arc& arc : InArcs(y)) {
         if (arc.cost >= gain) break;
         const int u = arc.node;
         const int k = pos_[u];
-        if (k >= lo && k <= hi && TryMove(s, e, k, true, eps)) return true;
+        if (k >= lo && k <= hi && TryMove(s, e, k, true)) return true;
       }
       for (const Arc& arc : OutArcs(x)) {
         if (arc.cost >= gain) break;
         const int w = arc.node;
         const int k = pos_[w] - 1;
-        if (k >= lo && k <= hi && TryMove(s, e, k, true, eps)) return true;
+        if (k >= lo && k <= hi && TryMove(s, e, k, true)) return true;
       }
     }
     return false;

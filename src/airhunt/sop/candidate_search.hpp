@@ -29,7 +29,7 @@
 /// the limit), then searches the nodes next to that move's new arcs for a move that more than pays
 /// for it. A chain that does not end in a net gain is undone (the state is restored from a copy, O(n)). The first
 /// moves are the ones the gain rules above already evaluate, so a chain costs a few extra node
-/// searches. On prob.100 this lowers the 1 CPU-s ILS median by about 1.5 %.
+/// searches. On prob.100 this lowers the 1 CPU-s ILS median by about 2 % (1188 -> 1166).
 ///
 /// `Kick` is the perturbation of an iterated local search: a random feasible swap of two short
 /// adjacent segments (for a path, the double-bridge move) near a random position.
@@ -120,7 +120,9 @@ class CandidateSearch {
   bool SearchReversal(int p);
   bool SearchOrOpt(int p);
   bool SearchSegmentSwap(int p);
-  bool TryMove(int s, int e, int q, bool reversed, double eps);
+  // Applies the move when its delta is below need_ and it is feasible; while collecting, remembers
+  // the best feasible move that is not.
+  bool TryMove(int s, int e, int q, bool reversed);
   // True when no node of order[s..e] must precede a node of order[e+1..k] (so the two adjacent
   // segments can trade places).
   [[nodiscard]] bool CanSwap(int s, int e, int k) const;
