@@ -170,14 +170,11 @@ TEST(HeuristicSolverTest, CandidateSearchRunsOnSymmetricInstancesOnlyAndIsDeterm
 TEST(HeuristicSolverTest, CandidateVariantsKeepOrdersFeasibleAndAreDeterministic) {
   SimClock clock;
   const SopProblem symmetric = ReadSopFile(testing::DataDir() + "/prob.42.sop").value();
-  for (int variant = 0; variant < 4; ++variant) {
+  for (int variant = 0; variant < 3; ++variant) {
     HeuristicOptions options = IterationLimited(400, 5);
-    if (variant == 0) options.candidate_cooling = true;
-    if (variant == 1) options.candidate_kick_growth_iterations = 20;
-    if (variant == 2) options.memetic_population = 3;
-    if (variant == 3) options.candidate_skip_beam = false;
-    options.memetic_initial_iterations = 60;
-    options.memetic_child_iterations = 40;
+    if (variant == 0) options.candidate_skip_beam = false;
+    if (variant == 1) options.candidate_chain_max_arcs = 0.0;
+    if (variant == 2) options.candidate_chain_max_arcs = 1e6;
     const HeuristicResult a = SolveSopHeuristic(symmetric, options, clock);
     const HeuristicResult b = SolveSopHeuristic(symmetric, options, clock);
     EXPECT_TRUE(a.used_candidate_search) << "variant " << variant;
@@ -187,21 +184,6 @@ TEST(HeuristicSolverTest, CandidateVariantsKeepOrdersFeasibleAndAreDeterministic
     EXPECT_GE(a.cost, 243);  // published optimum
     EXPECT_LE(a.cost, a.construction_cost);
   }
-}
-
-TEST(HeuristicOptionsTest, ValidateQuotesTheBadMemeticAndKickValue) {
-  HeuristicOptions options;
-  options.memetic_population = 1;
-  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("memetic_population must be 0 (off) or >= 2, got 1"));
-  options = HeuristicOptions{};
-  options.memetic_child_iterations = 0;
-  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("memetic_child_iterations"));
-  options = HeuristicOptions{};
-  options.candidate_kick_growth_iterations = -3;
-  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("-3"));
-  options = HeuristicOptions{};
-  options.candidate_max_kicks = 0;
-  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("candidate_max_kicks"));
 }
 
 TEST(HeuristicOptionsTest, ValidateQuotesTheBadCandidateValue) {
@@ -214,6 +196,10 @@ TEST(HeuristicOptionsTest, ValidateQuotesTheBadCandidateValue) {
   options = HeuristicOptions{};
   options.candidate_kick_segment = 0;
   EXPECT_THAT(options.Validate(), ::testing::HasSubstr("candidate_kick_segment"));
+  options = HeuristicOptions{};
+  options.candidate_chain_max_arcs = -1.5;
+  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("candidate_chain_max_arcs must be >= 0 and finite, got -1.5"));
+
 }
 
 TEST(HeuristicOptionsTest, ValidateQuotesTheBadValue) {

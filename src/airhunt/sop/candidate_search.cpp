@@ -42,6 +42,15 @@ CandidateSearch::CandidateSearch(const SopProblem& problem, int neighbours, int 
       in_[v] = nodes;
     }
   }
+  k_ = std::max(1, neighbours);
+  out_arcs_.assign(static_cast<std::size_t>(n_) * k_, Arc{});
+  in_arcs_.assign(static_cast<std::size_t>(n_) * k_, Arc{});
+  out_count_.assign(n_, 0);
+  in_count_.assign(n_, 0);
+  for (int v = 0; v < n_; ++v) {
+    for (int w : out_[v]) out_arcs_[static_cast<std::size_t>(v) * k_ + out_count_[v]++] = Arc{w, c(v, w)};
+    for (int u : in_[v]) in_arcs_[static_cast<std::size_t>(v) * k_ + in_count_[v]++] = Arc{u, c(u, v)};
+  }
   pos_.assign(n_, 0);
   fwd_.assign(n_, 0.0);
   bwd_.assign(n_, 0.0);
@@ -96,7 +105,7 @@ bool CandidateSearch::ReversalFeasible(int s, int e) const {
 
 void CandidateSearch::ApplyReversal(int s, int e) {
   const double delta = ReversalDelta(s, e);
-  for (int p : {s - 1, s, e, e + 1}) queue_.Push(order_[p]);
+  for (int p : {s - 1, s, e, e + 1}) Touch(order_[p]);
   std::reverse(order_.begin() + s, order_.begin() + e + 1);
   Rebuild(s, e);
   cost_ += delta;
@@ -141,7 +150,7 @@ bool CandidateSearch::MoveFeasible(int s, int e, int q, bool reversed) const {
 
 void CandidateSearch::ApplyMove(int s, int e, int q, bool reversed) {
   const double delta = MoveDelta(s, e, q, reversed);
-  for (int p : {s - 1, s, e, e + 1, q, q + 1}) queue_.Push(order_[p]);
+  for (int p : {s - 1, s, e, e + 1, q, q + 1}) Touch(order_[p]);
   const auto o = order_.begin();
   const int len = e - s + 1;
   if (q > e) {
@@ -156,37 +165,48 @@ void CandidateSearch::ApplyMove(int s, int e, int q, bool reversed) {
   cost_ += delta;
 }
 
-bool CandidateSearch::TryMove(int s, int e, int q, bool reversed, double eps) {
-  if (MoveDelta(s, e, q, reversed) >= -eps || !MoveFeasible(s, e, q, reversed)) return false;
+bool CandidateSearch::TryMove(int s, int e, int q, bool reversed) {
+  const double delta = MoveDelta(s, e, q, reversed);
+  if (delta >= need_) {
+    if (collect_ && delta < first_.delta && MoveFeasible(s, e, q, reversed)) first_ = {false, s, e, q, reversed, delta};
+    return false;
+  }
+  if (!MoveFeasible(s, e, q, reversed)) return false;
   ApplyMove(s, e, q, reversed);
   return true;
 }
 
+bool CandidateSearch::TryReversal(int s, int e) {
+  const double delta = ReversalDelta(s, e);
+  if (delta >= need_) {
+    if (collect_ && delta < first_.delta && ReversalFeasible(s, e)) first_ = {true, s, e, 0, false, delta};
+    return false;
+  }
+  if (!ReversalFeasible(s, e)) return false;
+  ApplyReversal(s, e);
+  return true;
+}
+
 bool CandidateSearch::SearchReversal(int p) {
-  const double eps = kRelativeEpsilon * (1.0 + cost_);
   const int v = order_[p];
   if (p <= n_ - 4) {  // v = o[s-1] gets the new arc v -> o[e]
     const double old_arc = c(v, order_[p + 1]);
-    for (int w : out_[v]) {
-      if (c(v, w) >= old_arc) break;
+    for (const Arc& arc : OutArcs(v)) {
+      if (arc.cost >= old_arc) break;
+      const int w = arc.node;
       const int q = pos_[w];
       if (q <= p + 1 || q > n_ - 2) continue;
-      if (ReversalDelta(p + 1, q) < -eps && ReversalFeasible(p + 1, q)) {
-        ApplyReversal(p + 1, q);
-        return true;
-      }
+      if (TryReversal(p + 1, q)) return true;
     }
   }
   if (p >= 3) {  // v = o[e+1] gets the new arc o[s] -> v
     const double old_arc = c(order_[p - 1], v);
-    for (int u : in_[v]) {
-      if (c(u, v) >= old_arc) break;
+    for (const Arc& arc : InArcs(v)) {
+      if (arc.cost >= old_arc) break;
+      const int u = arc.node;
       const int q = pos_[u];
       if (q < 1 || q >= p - 1) continue;
-      if (ReversalDelta(q, p - 1) < -eps && ReversalFeasible(q, p - 1)) {
-        ApplyReversal(q, p - 1);
-        return true;
-      }
+      if (TryReversal(q, p - 1)) return true;
     }
   }
   return false;
@@ -211,26 +231,30 @@ bool CandidateSearch::SearchOrOpt(int p) {
       const bool v_is_x = side == 0;
       const bool v_is_y = side == 1 || len == 1;
       if (v_is_x) {
-        for (int w : in_[x]) {
-          if (c(w, x) >= gain) break;
-          if (outside(pos_[w]) && TryMove(s, e, pos_[w], false, eps)) return true;
+        for (const Arc& arc : InArcs(x)) {
+          if (arc.cost >= gain) break;
+          const int w = arc.node;
+          if (outside(pos_[w]) && TryMove(s, e, pos_[w], false)) return true;
         }
         if (len > 1) {
-          for (int w : out_[x]) {
-            if (c(x, w) >= gain) break;
-            if (outside(pos_[w] - 1) && TryMove(s, e, pos_[w] - 1, true, eps)) return true;
+          for (const Arc& arc : OutArcs(x)) {
+            if (arc.cost >= gain) break;
+            const int w = arc.node;
+            if (outside(pos_[w] - 1) && TryMove(s, e, pos_[w] - 1, true)) return true;
           }
         }
       }
       if (v_is_y) {
-        for (int w : out_[y]) {
-          if (c(y, w) >= gain) break;
-          if (outside(pos_[w] - 1) && TryMove(s, e, pos_[w] - 1, false, eps)) return true;
+        for (const Arc& arc : OutArcs(y)) {
+          if (arc.cost >= gain) break;
+          const int w = arc.node;
+          if (outside(pos_[w] - 1) && TryMove(s, e, pos_[w] - 1, false)) return true;
         }
         if (len > 1) {
-          for (int w : in_[y]) {
-            if (c(w, y) >= gain) break;
-            if (outside(pos_[w]) && TryMove(s, e, pos_[w], true, eps)) return true;
+          for (const Arc& arc : InArcs(y)) {
+            if (arc.cost >= gain) break;
+            const int w = arc.node;
+            if (outside(pos_[w]) && TryMove(s, e, pos_[w], true)) return true;
           }
         }
       }
@@ -244,33 +268,46 @@ bool CandidateSearch::SearchSegmentSwap(int p) {
   const int v = order_[p];
   const auto try_after = [&](int s, int e, int lo, int hi) {
     // Segment order[s..e] goes after order[k] for some k in [lo, hi], k chosen by candidates of
-    // its end nodes (the arc into its new head or out of its new tail).
+    // its end nodes (the arc into its new head or out of its new tail). As in the Or-opt search,
+    // the new arc at the candidate must cost less than cutting the segment out saves (the
+    // lists are sorted, so the scan stops at the first one that does not).
     const int x = order_[s];
     const int y = order_[e];
-    for (int u : in_[x]) {
+    const double gain = c(order_[s - 1], x) + c(y, order_[e + 1]) - c(order_[s - 1], order_[e + 1]);
+    if (gain <= eps) return false;
+    for (const Arc& arc : InArcs(x)) {
+      if (arc.cost >= gain) break;
+      const int u = arc.node;
       const int k = pos_[u];
-      if (k >= lo && k <= hi && TryMove(s, e, k, false, eps)) return true;
+      if (k >= lo && k <= hi && TryMove(s, e, k, false)) return true;
     }
-    for (int w : out_[y]) {
+    for (const Arc& arc : OutArcs(y)) {
+      if (arc.cost >= gain) break;
+      const int w = arc.node;
       const int k = pos_[w] - 1;
-      if (k >= lo && k <= hi && TryMove(s, e, k, false, eps)) return true;
+      if (k >= lo && k <= hi && TryMove(s, e, k, false)) return true;
     }
     if (e > s) {
-      for (int u : in_[y]) {
+      for (const Arc& arc : InArcs(y)) {
+        if (arc.cost >= gain) break;
+        const int u = arc.node;
         const int k = pos_[u];
-        if (k >= lo && k <= hi && TryMove(s, e, k, true, eps)) return true;
+        if (k >= lo && k <= hi && TryMove(s, e, k, true)) return true;
       }
-      for (int w : out_[x]) {
+      for (const Arc& arc : OutArcs(x)) {
+        if (arc.cost >= gain) break;
+        const int w = arc.node;
         const int k = pos_[w] - 1;
-        if (k >= lo && k <= hi && TryMove(s, e, k, true, eps)) return true;
+        if (k >= lo && k <= hi && TryMove(s, e, k, true)) return true;
       }
     }
     return false;
   };
   if (p <= n_ - 4) {  // new arc v -> w = order[q]: order[p+1..q-1] moves behind order[q..k]
     const double old_arc = c(v, order_[p + 1]);
-    for (int w : out_[v]) {
-      if (c(v, w) >= old_arc) break;
+    for (const Arc& arc : OutArcs(v)) {
+      if (arc.cost >= old_arc) break;
+      const int w = arc.node;
       const int q = pos_[w];
       if (q <= p + 1 || q > n_ - 2) continue;
       if (try_after(p + 1, q - 1, q, n_ - 2)) return true;
@@ -278,8 +315,9 @@ bool CandidateSearch::SearchSegmentSwap(int p) {
   }
   if (p >= 3) {  // new arc u = order[q] -> v: order[q+1..p-1] moves in front of order[i..q]
     const double old_arc = c(order_[p - 1], v);
-    for (int u : in_[v]) {
-      if (c(u, v) >= old_arc) break;
+    for (const Arc& arc : InArcs(v)) {
+      if (arc.cost >= old_arc) break;
+      const int u = arc.node;
       const int q = pos_[u];
       if (q < 1 || q >= p - 1) continue;
       if (try_after(q + 1, p - 1, 0, q - 1)) return true;
@@ -288,9 +326,48 @@ bool CandidateSearch::SearchSegmentSwap(int p) {
   return false;
 }
 
-bool CandidateSearch::Search(int v) {
-  const int p = pos_[v];
+bool CandidateSearch::SearchAt(int p) {
   return SearchReversal(p) || SearchOrOpt(p) || (segment_swaps_ && SearchSegmentSwap(p));
+}
+
+bool CandidateSearch::Search(int v) {
+  const double eps = kRelativeEpsilon * (1.0 + cost_);
+  need_ = -eps;
+  collect_ = chain_max_delta_ > 0.0;
+  first_.delta = chain_max_delta_;
+  const bool found = SearchAt(pos_[v]);
+  collect_ = false;
+  if (found || first_.delta >= chain_max_delta_) return found;
+  // Chain: the best non-improving move found above, followed by a move at one of the nodes next
+  // to its new arcs that more than pays for it; undone when there is none.
+  const Move first = first_;
+  saved_order_ = order_;
+  saved_pos_ = pos_;
+  saved_fwd_ = fwd_;
+  saved_bwd_ = bwd_;
+  const double saved_cost = cost_;
+  record_ = true;
+  touched_count_ = 0;
+  if (first.reversal) {
+    ApplyReversal(first.s, first.e);
+  } else {
+    ApplyMove(first.s, first.e, first.q, first.reversed);
+  }
+  const int first_touched = touched_count_;
+  need_ = -first.delta - eps;
+  bool chained = false;
+  for (int t = 0; t < first_touched && !chained; ++t) chained = SearchAt(pos_[touched_[t]]);
+  record_ = false;
+  if (!chained) {
+    order_.swap(saved_order_);
+    pos_.swap(saved_pos_);
+    fwd_.swap(saved_fwd_);
+    bwd_.swap(saved_bwd_);
+    cost_ = saved_cost;
+    return false;
+  }
+  for (int t = 0; t < touched_count_; ++t) queue_.Push(touched_[t]);
+  return true;
 }
 
 std::int64_t CandidateSearch::Optimize(const Deadline& deadline) {

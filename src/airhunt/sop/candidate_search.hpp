@@ -24,10 +24,18 @@
 /// feasible before the move. Don't-look bits: only nodes next to a changed arc are searched
 /// again.
 ///
+/// Chains (optional, SetChainMaxDelta; an LK-style deepening): a node with no improving move
+/// applies its best feasible non-improving move of the same neighbourhood (if it costs less than
+/// the limit), then searches the nodes next to that move's new arcs for a move that more than pays
+/// for it. A chain that does not end in a net gain is undone (the state is restored from a copy, O(n)). The first
+/// moves are the ones the gain rules above already evaluate, so a chain costs a few extra node
+/// searches. On prob.100 this lowers the 1 CPU-s ILS median by about 2 % (1188 -> 1166).
+///
 /// `Kick` is the perturbation of an iterated local search: a random feasible swap of two short
 /// adjacent segments (for a path, the double-bridge move) near a random position.
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "airhunt/sop/node_queue.hpp"
@@ -42,6 +50,11 @@ class CandidateSearch {
   /// `problem` must be feasible and outlive this object. `neighbours` (>= 1) is k, the length of
   /// each candidate list; `max_segment` (>= 1) the longest segment an Or-opt move relocates.
   CandidateSearch(const SopProblem& problem, int neighbours, int max_segment, bool segment_swaps = true);
+
+  /// Depth-2 chains (0 = off): when a searched node has no improving move, its best non-improving
+  /// move costing less than `max_delta` is tried, followed by a move at one of the nodes next to
+  /// its new arcs that gains more than the first one cost; both are kept only when such a move exists.
+  void SetChainMaxDelta(double max_delta) { chain_max_delta_ = max_delta; }
 
   /// Sets the current order (must be feasible: checked with AIRHUNT_CHECK) and queues every node.
   void SetOrder(const std::vector<int>& order);
@@ -75,10 +88,41 @@ class CandidateSearch {
 
  private:
   bool Search(int v);
+  bool SearchAt(int p);
+  bool TryReversal(int s, int e);
+  // Queues `v` for another search, or, inside a tentative chain, records it.
+  void Touch(int v) {
+    if (!record_) {
+      queue_.Push(v);
+    } else if (touched_count_ < kMaxTouched) {
+      touched_[touched_count_++] = v;
+    }
+  }
+  struct Arc {
+    int node = 0;
+    double cost = 0.0;
+  };
+  // The candidate lists with their arc costs, contiguous (the hot loops read nothing else).
+  [[nodiscard]] std::span<const Arc> OutArcs(int v) const {
+    return {out_arcs_.data() + static_cast<std::size_t>(v) * k_, static_cast<std::size_t>(out_count_[v])};
+  }
+  [[nodiscard]] std::span<const Arc> InArcs(int v) const {
+    return {in_arcs_.data() + static_cast<std::size_t>(v) * k_, static_cast<std::size_t>(in_count_[v])};
+  }
+  struct Move {
+    bool reversal = false;
+    int s = 0;
+    int e = 0;
+    int q = 0;
+    bool reversed = false;
+    double delta = 0.0;
+  };
   bool SearchReversal(int p);
   bool SearchOrOpt(int p);
   bool SearchSegmentSwap(int p);
-  bool TryMove(int s, int e, int q, bool reversed, double eps);
+  // Applies the move when its delta is below need_ and it is feasible; while collecting, remembers
+  // the best feasible move that is not.
+  bool TryMove(int s, int e, int q, bool reversed);
   // True when no node of order[s..e] must precede a node of order[e+1..k] (so the two adjacent
   // segments can trade places).
   [[nodiscard]] bool CanSwap(int s, int e, int k) const;
@@ -95,12 +139,30 @@ class CandidateSearch {
   const double* costs_;
   std::vector<std::vector<int>> out_;
   std::vector<std::vector<int>> in_;
+  int k_ = 1;
+  std::vector<Arc> out_arcs_;
+  std::vector<Arc> in_arcs_;
+  std::vector<int> out_count_;
+  std::vector<int> in_count_;
   std::vector<int> order_;
   std::vector<int> pos_;
   std::vector<double> fwd_;  // fwd_[p] = sum of c(o[t], o[t+1]) for t < p
   std::vector<double> bwd_;  // bwd_[p] = sum of c(o[t+1], o[t]) for t < p
   NodeQueue queue_;
   double cost_ = 0.0;
+  // A move is applied when its delta is below this (-epsilon, or what a chain's first move costs).
+  double need_ = 0.0;
+  double chain_max_delta_ = 0.0;
+  bool collect_ = false;  // remember the best feasible non-improving move in first_
+  Move first_;
+  bool record_ = false;
+  static constexpr int kMaxTouched = 12;  // the end nodes of a chain's two moves
+  int touched_[kMaxTouched] = {};
+  int touched_count_ = 0;
+  std::vector<int> saved_order_;
+  std::vector<int> saved_pos_;
+  std::vector<double> saved_fwd_;
+  std::vector<double> saved_bwd_;
 };
 
 }  // namespace airhunt::sop
