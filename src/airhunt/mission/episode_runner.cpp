@@ -643,6 +643,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
       }
       return;
     }
+    const std::size_t had_rejected = reasoning.rejected().size();
     for (const sim::CameraImage& img : images) {
       const int queries_before = dispatcher.queries_used();
       if (hooks.observer) hooks.observer->OnCameraImage(now, img);
@@ -650,6 +651,9 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
       if (hooks.observer && dispatcher.queries_used() > queries_before) {
         hooks.observer->OnKeyframe(now, img, "a VLM query was sent at this frame");
       }
+    }
+    if (reasoning.rejected().size() > had_rejected) {  // clear views without a detection of it
+      emit(now, "rejected", {{"object_id", reasoning.rejected().back()}, {"by", "clear_views"}});
     }
     if (hooks.observer) {
       hooks.observer->OnObjects(now, reasoning.objects(), reasoning.verified()
@@ -679,7 +683,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
       hooks.observer->OnVlmQuery(dispatcher.log()[observed_queries]);
     }
     if (reasoning.rejected().size() > had_rejected) {
-      emit(now, "rejected", {{"object_id", reasoning.rejected().back()}});
+      emit(now, "rejected", {{"object_id", reasoning.rejected().back()}, {"by", "confirmation"}});
     }
     if (had_confirmation != Confirmation::kConfirmed && reasoning.confirmation() == Confirmation::kConfirmed) {
       emit(now, "confirmed", {{"object_id", reasoning.verified()->object_id},
