@@ -61,6 +61,7 @@ class CentreDetector final : public perception::Detector {
  public:
   bool enabled = true;
   std::string category = "tent";  // what it reports (when the categories asked for include it)
+  int u_offset_px = 0;            // shifts the detection sideways (0 = the image centre)
   Result<std::vector<perception::Detection>> Detect(const perception::CameraFrame& frame,
                                                     std::span<const std::string> categories) override {
     std::vector<perception::Detection> out;
@@ -72,7 +73,7 @@ class CentreDetector final : public perception::Detector {
     d.camera = frame.camera;
     d.stamp_s = frame.t_s;
     for (int v = 8; v < 12; ++v)
-      for (int u = 14; u < 18; ++u) d.mask.push_back(static_cast<std::uint32_t>(frame.Index(u, v)));
+      for (int u = 14 + u_offset_px; u < 18 + u_offset_px; ++u) d.mask.push_back(static_cast<std::uint32_t>(frame.Index(u, v)));
     d.box = perception::BoxOfMask(d.mask, frame.width());
     out.push_back(d);
     return out;
@@ -266,6 +267,17 @@ TEST_F(ReasoningPathwayTest, ADetectionResetsTheClearViewCount) {
     dut->OnFrame(Frame(t, 0.0), t);
     t += 0.5;
   }
+  EXPECT_TRUE(dut->verified());
+  EXPECT_TRUE(dut->rejected().empty());
+}
+
+// The same category seen elsewhere in the frame is most likely the object itself, its estimate
+// off: such views do not count against it.
+TEST_F(ReasoningPathwayTest, ItsCategoryElsewhereInTheFrameIsNoClearMiss) {
+  auto dut = Verified(options_, &dispatcher_, &values_, &detector_, occupancy_);
+  ASSERT_TRUE(dut->verified());
+  detector_.u_offset_px = -12;  // ~7.5 m to the side of the estimate at 10 m: another map object
+  for (int i = 0; i < 3 * options_.clear_views_to_reject; ++i) dut->OnFrame(Frame(10.0 + 0.5 * i, 0.0), 10.0 + 0.5 * i);
   EXPECT_TRUE(dut->verified());
   EXPECT_TRUE(dut->rejected().empty());
 }

@@ -198,12 +198,19 @@ void ReasoningPathway::CountClearMiss(const perception::CameraFrame& frame,
   // or behind the surface it stands on, hence the slack).
   const float depth = frame.depth_m[frame.Index(static_cast<int>(u), static_cast<int>(v))];
   if (depth > 0.0f && depth < p_C.z() - 1.5) return;
+  bool category_in_view = false;
   for (std::size_t i = 0; i < detections.size() && i < object_ids.size(); ++i) {
     if (ShowsVerified(object_ids[i])) {
       confirm_clear_misses_ = 0;
       return;
     }
+    category_in_view = category_in_view || (verified != nullptr && detections[i].category == verified->category);
   }
+  // A detection of its category elsewhere in the frame is most likely the object itself, seen
+  // where its (noisy, far-view) estimate is not: such a frame is no evidence against it.
+  // (Measured: paper neighborhood-12 rejected the true target twice this way, its map objects
+  // 3-6 m apart.)
+  if (category_in_view) return;
   if (++confirm_clear_misses_ < options_.clear_views_to_reject) return;
   RejectVerified(now_s);
 }
