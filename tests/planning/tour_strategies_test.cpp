@@ -174,6 +174,31 @@ TEST(PlanTour, LargeInstancesStillHonourPrecedence) {
   for (int i = 0; i < 40; ++i) EXPECT_EQ(sorted[i], i);
 }
 
+TEST(PlanTour, WithoutThePolishTheToursAreStillCompleteAndHonourPrecedence) {
+  Rng rng = RngStreams(12).Stream("tour");
+  std::vector<Vec2d> p;
+  std::vector<double> v;
+  for (int i = 0; i < 60; ++i) {
+    p.emplace_back(rng.Uniform01() * 300 - 150, rng.Uniform01() * 300 - 150);
+    v.push_back(rng.Uniform01());
+  }
+  const TourProblem t = FromPositions({0, 0}, p, v);
+  TourOptions o;
+  o.sop_polish = false;
+  for (TourStrategy s : {TourStrategy::kSgcp, TourStrategy::kGeometric}) {
+    SimClock clock;
+    const TourResult r = PlanTour(s, t, o, 0.5, clock);
+    ASSERT_TRUE(r.status.ok()) << r.status.ToString();
+    std::vector<int> sorted = r.order;
+    std::sort(sorted.begin(), sorted.end());
+    ASSERT_EQ(sorted.size(), 60u);
+    for (int i = 0; i < 60; ++i) EXPECT_EQ(sorted[i], i);
+    if (s == TourStrategy::kSgcp) {
+      EXPECT_TRUE(Honours(r.order, ValueGapPrecedences(v, 0.15)));
+    }
+  }
+}
+
 TEST(PlanTour, FigureCaseValueGreedyRevisitsAndScalarizationDefers) {
   // Paper Fig. (c)-(f): two comparable high-value regions A (west) and B (east) at 25 m, each
   // with a slightly lower-valued neighbour (A2, B2), and a nearby low-value cluster L.

@@ -82,6 +82,7 @@ void SolveOpenPath(const TourProblem& problem, const std::vector<int>& subset,
   // not advance while planning) nothing would bound it but its memory cap.
   so.exact_time_fraction = 0.0;
   so.heuristic.beam_max_width = options.sop_beam_max_width;
+  so.heuristic.candidate_polish = options.sop_polish;
   Result<sop::SopResult> r = sop::SolveSop(*sp, so, clock);
   out->sop_used = true;
   if (!r.ok()) {
@@ -139,6 +140,7 @@ void VisitFields(FieldVisitor& v, TourOptions& o) {
   v.Field("sop_max_iterations", &o.sop_max_iterations, "SOP heuristic iteration cap (>= 1)");
   v.Field("sop_exact_max_nodes", &o.sop_exact_max_nodes, "SOP instances up to this size try the exact DP first");
   v.Field("sop_beam_max_width", &o.sop_beam_max_width, "widest beam construction of the SOP heuristic (0 = off)");
+  v.Field("sop_polish", &o.sop_polish, "polish new best orders of the SOP's candidate search with the SOP-3-exchange");
   v.Field("sop_seed", &o.sop_seed, "SOP heuristic seed");
 }
 

@@ -49,6 +49,10 @@ struct TourOptions {
   /// instance width 64 found a 2.5 % cheaper order but cost ~17 ms by itself, three times the
   /// global-tour budget, and it is bounded by nothing but its width on a simulated clock.
   int sop_beam_max_width = 0;
+  /// Polish new best orders of the SOP's candidate search with the SOP-3-exchange (the solver's
+  /// default). Symmetric, unconstrained tours (the geometric baseline) take that path, and the
+  /// polish was 55 % of a geometric episode's CPU (tour median 300-420 ms).
+  bool sop_polish = true;
   /// Instances with at most this many nodes (clusters + 2) go to the exact DP first. 12: the DP's
   /// worst case (no precedence, geometric strategy) stays ~1 ms.
   int sop_exact_max_nodes = 12;
