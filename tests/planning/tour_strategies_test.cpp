@@ -52,6 +52,18 @@ bool Honours(const std::vector<int>& order, const std::vector<std::pair<int, int
   return true;
 }
 
+// `n` clusters at seeded random positions in a 300 m square with random values, start at 0.
+TourProblem RandomProblem(std::uint64_t seed, int n, std::vector<double>* values) {
+  Rng rng = RngStreams(seed).Stream("tour");
+  std::vector<Vec2d> p;
+  values->clear();
+  for (int i = 0; i < n; ++i) {
+    p.emplace_back(rng.Uniform01() * 300 - 150, rng.Uniform01() * 300 - 150);
+    values->push_back(rng.Uniform01());
+  }
+  return FromPositions({0, 0}, p, *values);
+}
+
 TourResult Solve(TourStrategy s, const TourProblem& t, double two_stage_threshold = 0.5) {
   SimClock clock;
   TourResult r = PlanTour(s, t, TourOptions{}, two_stage_threshold, clock);
@@ -158,14 +170,8 @@ TEST(PlanTour, SgcpAlwaysHonoursThePrecedenceSetAndIsOptimalUnderIt) {
 }
 
 TEST(PlanTour, LargeInstancesStillHonourPrecedence) {
-  Rng rng = RngStreams(11).Stream("tour");
-  std::vector<Vec2d> p;
   std::vector<double> v;
-  for (int i = 0; i < 40; ++i) {
-    p.emplace_back(rng.Uniform01() * 300 - 150, rng.Uniform01() * 300 - 150);
-    v.push_back(rng.Uniform01());
-  }
-  const TourProblem t = FromPositions({0, 0}, p, v);
+  const TourProblem t = RandomProblem(11, 40, &v);
   const TourResult r = Solve(TourStrategy::kSgcp, t);
   ASSERT_EQ(r.order.size(), 40u);
   EXPECT_TRUE(Honours(r.order, ValueGapPrecedences(v, 0.15)));
@@ -175,14 +181,8 @@ TEST(PlanTour, LargeInstancesStillHonourPrecedence) {
 }
 
 TEST(PlanTour, WithoutThePolishTheToursAreStillCompleteAndHonourPrecedence) {
-  Rng rng = RngStreams(12).Stream("tour");
-  std::vector<Vec2d> p;
   std::vector<double> v;
-  for (int i = 0; i < 60; ++i) {
-    p.emplace_back(rng.Uniform01() * 300 - 150, rng.Uniform01() * 300 - 150);
-    v.push_back(rng.Uniform01());
-  }
-  const TourProblem t = FromPositions({0, 0}, p, v);
+  const TourProblem t = RandomProblem(12, 60, &v);
   TourOptions o;
   o.sop_polish = false;
   for (TourStrategy s : {TourStrategy::kSgcp, TourStrategy::kGeometric}) {

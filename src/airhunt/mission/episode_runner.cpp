@@ -262,13 +262,13 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   map::FrontierOptions frontier_options;
   // Exploration (frontiers and viewpoints) stays inside the scene's flight volume and the
   // configured viewpoint box (exploration.planner.viewpoints.flight_volume_*: e.g. a height band).
-  const Aabb volume = ExplorationVolume(scene->flight_volume.AsAabb(), config.exploration.planner.viewpoints);
+  const Aabb scene_volume = scene->flight_volume.AsAabb();
+  const Aabb volume = ExplorationVolume(scene_volume, config.exploration.planner.viewpoints);
   if (volume.IsEmpty()) {
     return InvalidArgument(fmt::format(
         "exploration.planner.viewpoints.flight_volume_min_m/max_m: no overlap with the scene's flight volume "
-        "[{} {} {}] .. [{} {} {}]", scene->flight_volume.AsAabb().min.x(), scene->flight_volume.AsAabb().min.y(),
-        scene->flight_volume.AsAabb().min.z(), scene->flight_volume.AsAabb().max.x(),
-        scene->flight_volume.AsAabb().max.y(), scene->flight_volume.AsAabb().max.z()));
+        "[{} {} {}] .. [{} {} {}]", scene_volume.min.x(), scene_volume.min.y(), scene_volume.min.z(),
+        scene_volume.max.x(), scene_volume.max.y(), scene_volume.max.z()));
   }
   frontier_options.flight_volume_min_m = {volume.min.x(), volume.min.y(), volume.min.z()};
   frontier_options.flight_volume_max_m = {volume.max.x(), volume.max.y(), volume.max.z()};
@@ -331,6 +331,14 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   double rotated_rad = 0.0;
   bool collided = false;
   std::string collision_detail;  // what was hit and what the map knew there (for the message)
+  std::size_t reported_rejections = 0;  // reasoning.rejected() entries already emitted as events
+  // Every rejection since the last call becomes a "rejected" event; `by` names the path that
+  // made them (a confirmation answer, or clear views without a detection).
+  auto report_rejections = [&](double now, const char* by) {
+    for (; reported_rejections < reasoning.rejected().size(); ++reported_rejections) {
+      emit(now, "rejected", {{"object_id", reasoning.rejected()[reported_rejections]}, {"by", by}});
+    }
+  };
   bool stop_requested = false;
   planning::PlannedTrajectory trajectory;
   bool have_trajectory = false;
@@ -643,7 +651,6 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
       }
       return;
     }
-    const std::size_t had_rejected = reasoning.rejected().size();
     for (const sim::CameraImage& img : images) {
       const int queries_before = dispatcher.queries_used();
       if (hooks.observer) hooks.observer->OnCameraImage(now, img);
@@ -652,9 +659,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
         hooks.observer->OnKeyframe(now, img, "a VLM query was sent at this frame");
       }
     }
-    if (reasoning.rejected().size() > had_rejected) {  // clear views without a detection of it
-      emit(now, "rejected", {{"object_id", reasoning.rejected().back()}, {"by", "clear_views"}});
-    }
+    report_rejections(now, "clear_views");
     if (hooks.observer) {
       hooks.observer->OnObjects(now, reasoning.objects(), reasoning.verified()
                                                               ? std::optional<std::int64_t>(reasoning.verified()->object_id)
@@ -668,7 +673,6 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     const bool had = reasoning.verified().has_value();
     const std::int64_t had_id = had ? reasoning.verified()->object_id : 0;
     const Confirmation had_confirmation = reasoning.confirmation();
-    const std::size_t had_rejected = reasoning.rejected().size();
     for (const reasoning::VlmAnswer& a : reasoning.Poll(now, occupancy, &wall)) {
       if (a.task == reasoning::VlmTask::kTask1 && a.ok()) value_changed = true;
       if (hooks.observer && a.task == reasoning::VlmTask::kTask1 && a.ok()) hooks.observer->OnValueMap(now, values);
@@ -682,9 +686,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     for (; hooks.observer && observed_queries < dispatcher.log().size(); ++observed_queries) {
       hooks.observer->OnVlmQuery(dispatcher.log()[observed_queries]);
     }
-    if (reasoning.rejected().size() > had_rejected) {
-      emit(now, "rejected", {{"object_id", reasoning.rejected().back()}, {"by", "confirmation"}});
-    }
+    report_rejections(now, "confirmation");
     if (had_confirmation != Confirmation::kConfirmed && reasoning.confirmation() == Confirmation::kConfirmed) {
       emit(now, "confirmed", {{"object_id", reasoning.verified()->object_id},
                               {"without_view", reasoning.confirmed_without_view()}});

@@ -53,8 +53,9 @@ void VisitFields(FieldVisitor& v, CostOptions& o) {
 double DirectionChangeCost(const Vec3d& a_W, const Vec3d& velocity_W, const Vec3d& b_W, const CostOptions& options) {
   const double speed = velocity_W.norm();
   const Vec3d dir = b_W - a_W;
-  if (options.direction_change_s_per_rad <= 0.0 || speed < 1e-3 || dir.norm() < 1e-6) return 0.0;
-  const double cos_angle = std::clamp(velocity_W.dot(dir) / (speed * dir.norm()), -1.0, 1.0);
+  const double distance = dir.norm();
+  if (options.direction_change_s_per_rad <= 0.0 || speed < 1e-3 || distance < 1e-6) return 0.0;
+  const double cos_angle = std::clamp(velocity_W.dot(dir) / (speed * distance), -1.0, 1.0);
   return options.direction_change_s_per_rad * std::acos(cos_angle) * std::min(1.0, speed / options.v_max_mps);
 }
 
