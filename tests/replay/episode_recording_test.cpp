@@ -6,6 +6,9 @@
 
 #include <filesystem>
 #include <set>
+#include <string>
+
+#include <unistd.h>
 
 #include "airhunt/mission/episode_runner.hpp"
 #include "airhunt/replay/episode_recorder.hpp"
@@ -46,7 +49,11 @@ class EpisodeRecordingTest : public ::testing::Test {
   static void SetUpTestSuite() {
     const mission::MissionConfig config = SmallWorldConfig(90.0);
     const mission::EpisodeSpec spec = SmallWorldSpec(mission::Method::kAirHunt);
-    path_ = (fs::temp_directory_path() / "airhunt_episode_recording_test.replay.gz").string();
+    // One file per process: ctest runs each test of this suite as its own process, in parallel,
+    // and with one shared name one process's TearDownTestSuite removed the file another was
+    // reading, which failed the set-up and reported the tests as skipped.
+    path_ = (fs::temp_directory_path() /
+             ("airhunt_episode_recording_test." + std::to_string(::getpid()) + ".replay.gz")).string();
     EpisodeRecorder recorder(path_);
     mission::RunHooks hooks;
     hooks.observer = &recorder;
