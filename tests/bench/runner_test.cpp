@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <map>
+#include <set>
 
 #include "bench_test_util.hpp"
 
@@ -127,6 +129,13 @@ TEST(RunnerTest, ShardsMergedEqualOneRunAndParallelJobsEqualSerial) {
     const auto r = RunSweep(suite, o, fake.Fn(), store.get(), clock, "v");
     ASSERT_TRUE(r.ok());
     planned += r->planned;
+    // Whole episodes: every episode of the shard has both methods and all three runs.
+    const Result<std::set<RunKey>> keys = store->Keys();
+    ASSERT_TRUE(keys.ok());
+    std::map<std::string, int> per_episode;
+    for (const RunKey& key : *keys) ++per_episode[key.episode_id];
+    EXPECT_EQ(per_episode.size(), k <= 2 ? 2u : 1u) << "shard " << k;  // 5 episodes over 3 shards
+    for (const auto& [episode, n] : per_episode) EXPECT_EQ(n, 6) << "shard " << k << " " << episode;
   }
   EXPECT_EQ(planned, 5 * 2 * 3);
   const std::string merged_dir = FreshDir("merged");

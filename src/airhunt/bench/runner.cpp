@@ -112,8 +112,12 @@ Result<RunnerSummary> RunSweep(const Suite& suite, const RunnerOptions& o, const
   RunnerSummary summary;
   std::vector<RunKey> todo;
   const std::vector<RunKey> all = PlanRuns(suite, o);
+  // A shard holds whole episodes (every method and run of each), so one shard alone is already a
+  // paired comparison of the methods; suite order interleaves the families across shards.
+  const std::size_t runs_per_episode = o.methods.size() * static_cast<std::size_t>(o.runs);
   for (std::size_t i = 0; i < all.size(); ++i) {
-    if (static_cast<int>(i % static_cast<std::size_t>(o.shard_count)) != o.shard_index - 1) continue;
+    const std::size_t episode = i / runs_per_episode;
+    if (static_cast<int>(episode % static_cast<std::size_t>(o.shard_count)) != o.shard_index - 1) continue;
     ++summary.planned;
     if (done_keys->count(all[i]) > 0) {
       ++summary.skipped;

@@ -3,8 +3,9 @@
 /// The benchmark runner: runs × episodes × methods, each run seeded from (suite seed, episode,
 /// method, run), executed by `jobs` worker threads, every finished run committed to the Store at
 /// once. Resumable by construction: the runs already in the store are skipped, so a killed sweep
-/// continues where it stopped and nothing is counted twice. `--shard k/n` takes every n-th run of
-/// the deterministic run list, so n machines cover a sweep exactly once (merge with MergeStores).
+/// continues where it stopped and nothing is counted twice. `--shard k/n` takes every n-th episode
+/// of the suite with all its methods and runs, so n machines cover a sweep exactly once (merge with
+/// MergeStores) and each shard on its own compares the methods on the same episodes.
 ///
 /// Threads, not worker processes: the ray caster and the episode code are reentrant (no globals,
 /// STYLE.md), threads share one scene cache, and a crash is recovered by rerunning the same command
