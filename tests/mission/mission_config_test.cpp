@@ -67,6 +67,23 @@ TEST(MissionConfig, ValidateNamesSectionAndField) {
   EXPECT_NE(real.Validate().find("realtime"), std::string::npos);
 }
 
+TEST(MissionConfig, AKeyAnEpisodeOverwritesIsAnErrorNamingTheKeyToSet) {
+  MissionConfig dut;
+  dut.exploration.planner.viewpoints.drone_radius_m = 0.5;
+  EXPECT_NE(dut.Validate().find("exploration.planner.viewpoints.drone_radius_m = 0.5 has no effect"), std::string::npos)
+      << dut.Validate();
+  EXPECT_NE(dut.Validate().find("sim.drone.radius_m"), std::string::npos);
+  dut.sim.drone.radius_m = 0.5;  // the same value in both places is consistent
+  EXPECT_EQ(dut.Validate(), "");
+  MissionConfig gt;
+  gt.sim.ground_truth.success_radius_m = 3.0;
+  EXPECT_NE(gt.Validate().find("mission.success_radius_m"), std::string::npos) << gt.Validate();
+  MissionConfig source_only;  // changing only the source key is what users should do
+  source_only.sim.drone.radius_m = 0.45;
+  source_only.mission.success_radius_m = 4.0;
+  EXPECT_EQ(source_only.Validate(), "");
+}
+
 TEST(MissionConfig, DumpedYamlLoadsBackToTheSameConfig) {
   MissionConfig a;
   a.mission.sim_time_limit_s = 123.0;

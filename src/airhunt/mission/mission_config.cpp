@@ -1,5 +1,7 @@
 #include "airhunt/mission/mission_config.hpp"
 
+#include <fmt/format.h>
+
 #include <sstream>
 
 namespace airhunt::mission {
@@ -153,6 +155,30 @@ std::string MissionConfig::Validate() const {
   if (std::string w = perception.Validate(); !w.empty()) return "perception." + w;
   if (std::string w = vlm.Validate(); !w.empty()) return "vlm." + w;
   if (std::string w = mission.Validate(); !w.empty()) return "mission." + w;
+  // Keys whose value an episode takes from another key: setting one alone would have no effect.
+  struct Derived {
+    const char* key;
+    double value;
+    double default_value;
+    const char* source;
+    double source_value;
+  };
+  const Derived derived[] = {
+      {"exploration.planner.viewpoints.drone_radius_m", exploration.planner.viewpoints.drone_radius_m,
+       planning::ViewpointOptions{}.drone_radius_m, "sim.drone.radius_m", sim.drone.radius_m},
+      {"exploration.planner.costs.drone_radius_m", exploration.planner.costs.drone_radius_m,
+       planning::CostOptions{}.drone_radius_m, "sim.drone.radius_m", sim.drone.radius_m},
+      {"sim.ground_truth.drone_radius_m", sim.ground_truth.drone_radius_m,
+       sim::GroundTruthPathOptions{}.drone_radius_m, "sim.drone.radius_m", sim.drone.radius_m},
+      {"sim.ground_truth.success_radius_m", sim.ground_truth.success_radius_m,
+       sim::GroundTruthPathOptions{}.success_radius_m, "mission.success_radius_m", mission.success_radius_m},
+  };
+  for (const Derived& d : derived) {
+    if (d.value != d.default_value && d.value != d.source_value) {
+      return fmt::format("{} = {} has no effect: an episode sets it to {} ({}); set that key instead", d.key, d.value,
+                         d.source, d.source_value);
+    }
+  }
   if (mission.executor == ExecutorKind::kSim && vlm.backend == "openai")
     return "vlm.backend = 'openai' needs mission.executor = 'realtime' (its answers take real seconds)";
   return "";
