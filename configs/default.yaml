@@ -126,7 +126,9 @@ exploration:  # where to search next
       sop_max_iterations: 50  # SOP heuristic iteration cap (>= 1)
       sop_exact_max_nodes: 12  # SOP instances up to this size try the exact DP first
       sop_beam_max_width: 0  # widest beam construction of the SOP heuristic (0 = off)
-      sop_polish: true  # polish new best orders of the SOP's candidate search with the SOP-3-exchange
+      sop_polish: false  # polish new best orders of the SOP's candidate search with the SOP-3-exchange
+      sop_warm_start: true  # start the SOP from the previous tour (TourProblem::initial_order)
+      sop_greedy_starts: 1  # greedy constructions of the SOP heuristic (0 = only the warm start when there is one)
       sop_seed: 1  # SOP heuristic seed
     refinement:  # local viewpoint refinement (paper V-D)
       num_clusters: 3  # leading clusters of the tour whose viewpoints are refined

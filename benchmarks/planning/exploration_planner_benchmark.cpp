@@ -10,6 +10,11 @@
 //    cluster-pair costs cached) with a real clock so the SOP's time budget applies; counters give
 //    the global tour and local refinement parts.
 //  * PlanTour/Sgcp40: the SOP of the global tour alone on the same clusters' cost matrix.
+//  * PlanTour_SgcpLarge/N/warm: the tour over N random clusters in a 300 m square (the paper
+//    episodes reach 150-300 clusters), cold (warm = 0: 4 greedy starts, the old default) or warm
+//    (1: 1 greedy start plus the tour of the same clusters with values perturbed by +-0.05, as the
+//    planner passes its previous tour; 2: the warm start alone, no greedy; 3: as 1 with one ILS
+//    iteration, i.e. the constructions' share); iteration-capped, so cost_s compares quality.
 //  * LocalRefinement: the layered graph search alone (3 clusters x 5 viewpoints).
 #include <benchmark/benchmark.h>
 
@@ -211,6 +216,43 @@ void BM_PlanTour_Sgcp(benchmark::State& state) {
   state.counters["precedences"] = static_cast<double>(ValueGapPrecedences(t.values, 0.15).size());
 }
 BENCHMARK(BM_PlanTour_Sgcp)->Arg(20)->Arg(40)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+void BM_PlanTour_SgcpLarge(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const bool warm = state.range(1) != 0;
+  Rng rng = RngStreams(21).Stream("large-tour");
+  std::vector<Vec3d> p(static_cast<std::size_t>(n + 1), Vec3d(0.0, 0.0, 4.0));
+  TourProblem t;
+  for (int i = 0; i < n; ++i) {
+    p[i + 1] = Vec3d(rng.Uniform(-150.0, 150.0), rng.Uniform(-150.0, 150.0), rng.Uniform(2.0, 8.0));
+    // Most clusters near the prior value, a third spread (VLM-scored regions).
+    t.values.push_back(rng.Bernoulli(0.7) ? 0.3 + rng.Uniform(-0.05, 0.05) : rng.Uniform01());
+  }
+  t.costs_s.assign(static_cast<std::size_t>(n + 1) * (n + 1), 0.0);
+  for (int a = 0; a <= n; ++a)
+    for (int b = 0; b <= n; ++b) t.costs_s[static_cast<std::size_t>(a) * (n + 1) + b] = (p[a] - p[b]).norm() / 2.0;
+  SimClock clock;  // does not advance: the iteration cap bounds the SOP
+  TourOptions options;
+  if (warm) {
+    TourProblem before = t;
+    for (double& v : before.values) v += rng.Uniform(-0.05, 0.05);
+    t.initial_order = PlanTour(TourStrategy::kSgcp, before, options, 0.5, clock).order;
+    if (state.range(1) == 2) options.sop_greedy_starts = 0;
+    if (state.range(1) == 3) options.sop_max_iterations = 1;
+  } else {
+    options.sop_warm_start = false;
+    options.sop_greedy_starts = 4;
+  }
+  double cost = 0.0;
+  for (auto _ : state) {
+    const TourResult r = PlanTour(TourStrategy::kSgcp, t, options, 0.5, clock);
+    cost = r.cost_s;
+    benchmark::DoNotOptimize(r.cost_s);
+  }
+  state.counters["cost_s"] = cost;
+  state.counters["precedences"] = static_cast<double>(ValueGapPrecedences(t.values, 0.15).size());
+}
+BENCHMARK(BM_PlanTour_SgcpLarge)->ArgsProduct({{100, 200, 300}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond);
 
 void BM_LocalRefinement(benchmark::State& state) {
   Rng rng = RngStreams(9).Stream("refine");

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "exploration_scene.hpp"
@@ -285,6 +286,48 @@ TEST(ExplorationPlanner, RouteHeadIsRefinedAndEveryStrategyCoversItsClusters) {
       EXPECT_TRUE(found);
     }
     EXPECT_LE(plan.refined_cost_s, plan.tour_cost_s + 1e-9) << TourStrategyName(strategy);
+  }
+}
+
+// A clock that moves 1 ms every time it is read: any budget on it would run out at once.
+class TickingClock final : public Clock {
+ public:
+  [[nodiscard]] double NowSeconds() const override { return t_s_ += 1e-3; }
+
+ private:
+  mutable double t_s_ = 0.0;
+};
+
+TEST(ExplorationPlanner, ATimingClockTimesWithoutBoundingTheTour) {
+  Scene s = FarHighValueScene();
+  ExplorationPlanner untimed(OptionsFor(s, TourStrategy::kSgcp));
+  ExplorationPlanner timed(OptionsFor(s, TourStrategy::kSgcp));
+  (void)untimed.Update(*s.occupancy, *s.frontiers, *s.values);
+  (void)timed.Update(*s.occupancy, *s.frontiers, *s.values);
+  const ExplorationPlan a = untimed.Plan(Pose(0, 0, 3.5), *s.occupancy);
+  TickingClock ticking;
+  const ExplorationPlan b = timed.Plan(Pose(0, 0, 3.5), *s.occupancy, nullptr, Vec3d::Zero(), &ticking);
+  ASSERT_EQ(a.status, ExplorationStatus::kOk);
+  ASSERT_EQ(b.status, ExplorationStatus::kOk);
+  EXPECT_EQ(a.timings.global_tour_ms, 0.0);  // no clock at all: nothing timed
+  EXPECT_GT(b.timings.global_tour_ms, 0.0);
+  EXPECT_GT(b.timings.local_refinement_ms, 0.0);
+  EXPECT_EQ(a.cluster_order, b.cluster_order);  // the timing clock bounds nothing
+}
+
+TEST(ExplorationPlanner, EachTourStartsFromThePreviousOne) {
+  Scene s = FarHighValueScene();
+  for (bool warm : {true, false}) {
+    ExplorationOptions o = OptionsFor(s, TourStrategy::kSgcp);
+    o.tour.sop_warm_start = warm;
+    ExplorationPlanner dut(o);
+    (void)dut.Update(*s.occupancy, *s.frontiers, *s.values);
+    const ExplorationPlan first = dut.Plan(Pose(0, 0, 3.5), *s.occupancy);
+    const ExplorationPlan second = dut.Plan(Pose(1, 0, 3.5), *s.occupancy);
+    ASSERT_EQ(second.status, ExplorationStatus::kOk);
+    EXPECT_EQ(first.warm_start_clusters, 0);
+    EXPECT_EQ(second.warm_start_clusters, warm ? static_cast<int>(first.cluster_order.size()) : 0);
+    EXPECT_EQ(second.cluster_order.size(), first.cluster_order.size());
   }
 }
 

@@ -98,6 +98,9 @@ TEST(TourOptions, ValidateQuotesBadValues) {
   o = TourOptions{};
   o.sop_max_iterations = 0;
   EXPECT_THAT(o.Validate(), HasSubstr("sop_max_iterations = 0"));
+  o = TourOptions{};
+  o.sop_greedy_starts = -1;
+  EXPECT_THAT(o.Validate(), HasSubstr("sop_greedy_starts = -1"));
 }
 
 TEST(PlanTour, MalformedProblemIsInvalidArgument) {
@@ -180,23 +183,66 @@ TEST(PlanTour, LargeInstancesStillHonourPrecedence) {
   for (int i = 0; i < 40; ++i) EXPECT_EQ(sorted[i], i);
 }
 
-TEST(PlanTour, WithoutThePolishTheToursAreStillCompleteAndHonourPrecedence) {
+TEST(PlanTour, WithOrWithoutThePolishTheToursAreCompleteAndHonourPrecedence) {
   std::vector<double> v;
   const TourProblem t = RandomProblem(12, 60, &v);
+  for (bool polish : {false, true}) {
+    TourOptions o;
+    o.sop_polish = polish;
+    for (TourStrategy s : {TourStrategy::kSgcp, TourStrategy::kGeometric}) {
+      SimClock clock;
+      const TourResult r = PlanTour(s, t, o, 0.5, clock);
+      ASSERT_TRUE(r.status.ok()) << r.status.ToString();
+      std::vector<int> sorted = r.order;
+      std::sort(sorted.begin(), sorted.end());
+      ASSERT_EQ(sorted.size(), 60u);
+      for (int i = 0; i < 60; ++i) EXPECT_EQ(sorted[i], i);
+      if (s == TourStrategy::kSgcp) {
+        EXPECT_TRUE(Honours(r.order, ValueGapPrecedences(v, 0.15))) << "polish " << polish;
+      }
+    }
+  }
+}
+
+TEST(PlanTour, AWarmStartIsRepairedCompletedAndNeverCostsMoreThanItself) {
+  std::vector<double> v;
+  const TourProblem base = RandomProblem(13, 80, &v);
   TourOptions o;
-  o.sop_polish = false;
-  for (TourStrategy s : {TourStrategy::kSgcp, TourStrategy::kGeometric}) {
-    SimClock clock;
+  o.sop_greedy_starts = 0;  // the warm start alone seeds the search
+  SimClock clock;
+  const TourResult cold = PlanTour(TourStrategy::kSgcp, base, TourOptions{}, 0.5, clock);
+  ASSERT_TRUE(cold.status.ok());
+  const auto complete = [](std::vector<int> order, int n) {
+    std::sort(order.begin(), order.end());
+    std::vector<int> all(static_cast<std::size_t>(n));
+    std::iota(all.begin(), all.end(), 0);
+    return order == all;
+  };
+  // The previous order as it is: the result is no worse than it.
+  TourProblem t = base;
+  t.initial_order = cold.order;
+  const TourResult same = PlanTour(TourStrategy::kSgcp, t, o, 0.5, clock);
+  ASSERT_TRUE(same.status.ok());
+  EXPECT_LE(same.cost_s, cold.cost_s + 1e-9);
+  // A previous order that breaks precedences, leaves clusters out and names unknown ones.
+  t.initial_order.assign(cold.order.rbegin(), cold.order.rend());
+  t.initial_order.resize(50);
+  t.initial_order.push_back(500);
+  t.initial_order.push_back(-3);
+  for (TourStrategy s : {TourStrategy::kSgcp, TourStrategy::kGeometric, TourStrategy::kTwoStage}) {
     const TourResult r = PlanTour(s, t, o, 0.5, clock);
-    ASSERT_TRUE(r.status.ok()) << r.status.ToString();
-    std::vector<int> sorted = r.order;
-    std::sort(sorted.begin(), sorted.end());
-    ASSERT_EQ(sorted.size(), 60u);
-    for (int i = 0; i < 60; ++i) EXPECT_EQ(sorted[i], i);
+    ASSERT_TRUE(r.status.ok()) << TourStrategyName(s) << ": " << r.status.ToString();
+    if (s != TourStrategy::kTwoStage) {
+      EXPECT_TRUE(complete(r.order, 80)) << TourStrategyName(s);
+    }
     if (s == TourStrategy::kSgcp) {
       EXPECT_TRUE(Honours(r.order, ValueGapPrecedences(v, 0.15)));
     }
   }
+  // Off, the initial order is ignored: the same tour as with none.
+  o.sop_warm_start = false;
+  TourProblem plain = base;
+  EXPECT_EQ(PlanTour(TourStrategy::kSgcp, t, o, 0.5, clock).order, PlanTour(TourStrategy::kSgcp, plain, o, 0.5, clock).order);
 }
 
 TEST(PlanTour, FigureCaseValueGreedyRevisitsAndScalarizationDefers) {

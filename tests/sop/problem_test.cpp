@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "airhunt/core/rng.hpp"
+
 namespace airhunt::sop {
 namespace {
 
@@ -52,6 +54,58 @@ TEST(SopProblemTest, ClosesPrecedenceTransitivelyWithImplicitStartAndEnd) {
   EXPECT_EQ(dut.ImmediatePredecessors(1), std::vector<int>({0}));
   // Closed pairs: 0 before 1..5 (5), 1..4 before 5 (4), 1<2, 2<3, 1<3 (3).
   EXPECT_EQ(dut.ClosedPrecedenceCount(), 12);
+}
+
+TEST(RepairOrderTest, AFeasibleHintComesBackUnchanged) {
+  const SopProblem dut = SopProblem::Create(6, Zeros(6), {{1, 2}, {2, 3}}).value();
+  EXPECT_EQ(RepairOrder(dut, {0, 4, 1, 2, 3, 5}), std::vector<int>({0, 4, 1, 2, 3, 5}));
+  EXPECT_EQ(RepairOrder(dut, {0, 1, 4, 2, 3, 5}), std::vector<int>({0, 1, 4, 2, 3, 5}));
+}
+
+TEST(RepairOrderTest, BrokenPrecedencesMoveOnlyTheNodesThatMustMove) {
+  // 3 must precede 1: in the hint 1 comes first, so 3 is pulled forward; 4 and 2 keep their places.
+  const SopProblem dut = SopProblem::Create(6, Zeros(6), {{3, 1}}).value();
+  const std::vector<int> out = RepairOrder(dut, {0, 4, 1, 2, 3, 5});
+  EXPECT_TRUE(CheckOrder(dut, out).ok()) << CheckOrder(dut, out).ToString();
+  EXPECT_EQ(out, std::vector<int>({0, 4, 2, 3, 1, 5}));
+}
+
+TEST(RepairOrderTest, MissingRepeatedAndOutOfRangeNodesAndAMisplacedStartAndEnd) {
+  const SopProblem dut = SopProblem::Create(7, Zeros(7), {{2, 5}}).value();
+  // 6 (the end) first, 0 (the start) late, 4 twice, -1 and 9 unknown, 1 and 3 missing.
+  const std::vector<int> out = RepairOrder(dut, {6, 5, 4, -1, 0, 4, 9, 2});
+  EXPECT_TRUE(CheckOrder(dut, out).ok()) << CheckOrder(dut, out).ToString();
+  EXPECT_EQ(out, std::vector<int>({0, 4, 2, 5, 1, 3, 6}));
+}
+
+TEST(RepairOrderTest, RandomHintsOnRandomPrecedencesBecomeFeasible) {
+  Rng rng(5);
+  for (int trial = 0; trial < 50; ++trial) {
+    const int n = 4 + static_cast<int>(rng.UniformInt(0, 30));
+    std::vector<int> hidden(static_cast<std::size_t>(n - 2));
+    for (int v = 1; v < n - 1; ++v) hidden[v - 1] = v;
+    for (int k = static_cast<int>(hidden.size()) - 1; k > 0; --k) {
+      std::swap(hidden[k], hidden[static_cast<std::size_t>(rng.UniformInt(0, k))]);
+    }
+    std::vector<Precedence> prec;
+    for (std::size_t a = 0; a < hidden.size(); ++a) {
+      for (std::size_t b = a + 1; b < hidden.size(); ++b) {
+        if (rng.Bernoulli(0.2)) prec.push_back({hidden[a], hidden[b]});
+      }
+    }
+    const SopProblem dut = SopProblem::Create(n, Zeros(n), prec).value();
+    std::vector<int> hint(static_cast<std::size_t>(n));
+    for (int v = 0; v < n; ++v) hint[v] = v;
+    for (int k = n - 1; k > 0; --k) std::swap(hint[k], hint[static_cast<std::size_t>(rng.UniformInt(0, k))]);
+    hint.resize(static_cast<std::size_t>(rng.UniformInt(0, n)));
+    const std::vector<int> out = RepairOrder(dut, hint);
+    EXPECT_TRUE(CheckOrder(dut, out).ok()) << "trial " << trial << ": " << CheckOrder(dut, out).ToString();
+  }
+}
+
+TEST(RepairOrderTest, AnInfeasibleProblemHasNoOrder) {
+  const SopProblem dut = SopProblem::Create(5, Zeros(5), {{1, 2}, {2, 1}}).value();
+  EXPECT_TRUE(RepairOrder(dut, {0, 1, 2, 3, 4}).empty());
 }
 
 TEST(SopProblemTest, ReportsCycleWithItsNodes) {

@@ -63,6 +63,35 @@ TEST(SolveSopTest, LargerInstanceUsesTheHeuristicDeterministically) {
   EXPECT_GE(a.cost, 1288);  // published optimum
 }
 
+TEST(SolveSopTest, AnInfeasibleInitialOrderIsAnErrorNamingIt) {
+  const SopProblem problem = SopProblem::Create(5, std::vector<double>(25, 1.0), {{2, 1}}).value();
+  SimClock clock;
+  const std::vector<int> initial{0, 1, 2, 3, 4};
+  const Status s = SolveSop(problem, SopOptions{}, clock, &initial).status();
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(s.message(), HasSubstr("initial order"));
+  EXPECT_THAT(s.message(), HasSubstr("node 2 must come before node 1"));
+}
+
+TEST(SolveSopTest, AWarmStartAloneIsNeverWorsenedAndWithoutOneTheGreedyStillRuns) {
+  const SopProblem problem = ReadSopFile(testing::DataDir() + "/ESC47.sop").value();
+  SimClock clock;
+  SopOptions options;
+  options.time_limit_s = 0.0;
+  options.max_iterations = 20;
+  options.exact_max_nodes = 0;
+  const SopResult cold = SolveSop(problem, options, clock).value();
+  options.heuristic.greedy_starts = 0;
+  const SopResult greedy_only = SolveSop(problem, options, clock).value();  // no initial: greedy anyway
+  ASSERT_EQ(greedy_only.status, SopStatus::kFeasible);
+  testing::ExpectValidOrder(problem, greedy_only.order, greedy_only.cost);
+  // Warm-started from the cold run's order with no other construction: the result costs no more.
+  const SopResult warm = SolveSop(problem, options, clock, &cold.order).value();
+  ASSERT_EQ(warm.status, SopStatus::kFeasible);
+  testing::ExpectValidOrder(problem, warm.order, warm.cost);
+  EXPECT_LE(warm.cost, cold.cost);
+}
+
 TEST(SolveSopTest, RandomInstancesMatchBruteForceThroughTheFacade) {
   SimClock clock;
   SopOptions options;

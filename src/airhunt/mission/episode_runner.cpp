@@ -855,10 +855,10 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
         frontier_ms.push_back(er.duration_ms);
         // The planner's clock bounds the SOP. In simulated time it gets none, so the SOP's
         // iteration cap alone ends it and the tour does not depend on the machine's load; the
-        // tour's wall time is measured around the call instead.
-        const double t_plan = wall.NowSeconds();
-        const planning::ExplorationPlan plan = planner.Plan(drone.Pose(), occupancy, realtime ? &wall : nullptr, drone.v_W);
-        tour_ms.push_back(realtime ? plan.timings.global_tour_ms : 1000.0 * (wall.NowSeconds() - t_plan));
+        // wall clock then only times (the timing clock).
+        const planning::ExplorationPlan plan =
+            planner.Plan(drone.Pose(), occupancy, realtime ? &wall : nullptr, drone.v_W, &wall);
+        tour_ms.push_back(plan.timings.global_tour_ms);
         refinement_ms.push_back(plan.timings.local_refinement_ms);
         last_goal_selection_s = now;
         value_changed = false;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <numeric>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace airhunt::planning {
 namespace {
@@ -108,11 +109,12 @@ ExplorationUpdateResult ExplorationPlanner::Update(const map::OccupancyMap& occu
 }
 
 ExplorationPlan ExplorationPlanner::Plan(const PoseYaw& current_W, const map::OccupancyMap& occupancy,
-                                         const Clock* clock, const Vec3d& velocity_W) {
+                                         const Clock* clock, const Vec3d& velocity_W, const Clock* timing_clock) {
   ExplorationPlan plan;
   plan.strategy = options_.strategy;
   plan.timings.frontier_viewpoint_ms = last_update_ms_;
-  const double t_tour = Now(clock);
+  const Clock* timer = clock != nullptr ? clock : timing_clock;
+  const double t_tour = Now(timer);
   std::vector<FrontierCluster>& clusters = clusterer_.mutable_clusters();
   plan.clusters_total = static_cast<int>(clusters.size());
   if (clusters.empty()) {
@@ -141,7 +143,7 @@ ExplorationPlan ExplorationPlanner::Plan(const PoseYaw& current_W, const map::Oc
   if (active.empty()) {
     plan.status = ExplorationStatus::kNoReachableViewpoint;
     plan.message = fmt::format("all {} clusters are dormant (no safe viewpoint sees them)", clusters.size());
-    plan.timings.global_tour_ms = Ms(clock, t_tour);
+    plan.timings.global_tour_ms = Ms(timer, t_tour);
     return plan;
   }
   std::sort(live_ids.begin(), live_ids.end());
@@ -170,7 +172,16 @@ ExplorationPlan ExplorationPlanner::Plan(const PoseYaw& current_W, const map::Oc
       at(l + 1, k + 1) = c.time_s;
     }
   }
-  plan.timings.cost_ms = Ms(clock, t_tour);
+  plan.timings.cost_ms = Ms(timer, t_tour);
+  if (options_.tour.sop_warm_start && !previous_order_.empty()) {
+    std::unordered_map<std::uint64_t, int> index_of;
+    index_of.reserve(active.size());
+    for (int k = 0; k < n; ++k) index_of.emplace(clusters[active[k]].id, k);
+    for (std::uint64_t id : previous_order_) {
+      if (auto it = index_of.find(id); it != index_of.end()) problem.initial_order.push_back(it->second);
+    }
+    plan.warm_start_clusters = static_cast<int>(problem.initial_order.size());
+  }
 
   SimClock still;
   TourResult tour = PlanTour(options_.strategy, problem, options_.tour, options_.two_stage_value_threshold,
@@ -193,10 +204,11 @@ ExplorationPlan ExplorationPlanner::Plan(const PoseYaw& current_W, const map::Oc
     plan.precedences.emplace_back(clusters[active[before]].id, clusters[active[after]].id);
   }
   for (int k : tour.order) plan.cluster_order.push_back(clusters[active[k]].id);
-  plan.timings.global_tour_ms = Ms(clock, t_tour);
+  previous_order_ = plan.cluster_order;
+  plan.timings.global_tour_ms = Ms(timer, t_tour);
 
   // Local refinement over the leading clusters of the tour (paper §V-D).
-  const double t_ref = Now(clock);
+  const double t_ref = Now(timer);
   const std::size_t head =
       options_.refinement.enabled ? std::min<std::size_t>(tour.order.size(), options_.refinement.num_clusters) : 0;
   std::vector<int> choice(head, 0);
@@ -216,7 +228,7 @@ ExplorationPlan ExplorationPlanner::Plan(const PoseYaw& current_W, const map::Oc
     const FrontierCluster& c = clusters[active[tour.order[k]]];
     plan.route.push_back(c.viewpoints[k < head ? static_cast<std::size_t>(choice[k]) : 0]);
   }
-  plan.timings.local_refinement_ms = Ms(clock, t_ref);
+  plan.timings.local_refinement_ms = Ms(timer, t_ref);
   plan.status = ExplorationStatus::kOk;
   return plan;
 }

@@ -74,6 +74,7 @@ struct ExplorationPlan {
   int clusters_total = 0;
   int clusters_dormant = 0;
   int costs_computed = 0;       ///< cache misses in this Plan()
+  int warm_start_clusters = 0;  ///< clusters of the previous tour the SOP started from
   std::string message;
 };
 
@@ -96,10 +97,13 @@ class ExplorationPlanner {
                                  const map::ValueMap& values, const Clock* clock = nullptr);
 
   /// Orders the clusters from the current pose with the configured strategy. `clock` (may be
-  /// null) times and bounds the SOP; without it the SOP's iteration cap alone bounds it.
+  /// null) times and bounds the SOP and the path searches; without it the SOP's iteration cap
+  /// alone bounds it. `timing_clock` (may be null) times when `clock` is null: in simulated time
+  /// nothing may depend on the wall clock, yet the computation-time table wants wall times.
   /// `velocity_W` (the drone's) feeds the direction-change term of the costs from the pose.
+  /// The SOP starts from the previous Plan's order (TourOptions::sop_warm_start).
   ExplorationPlan Plan(const PoseYaw& current_W, const map::OccupancyMap& occupancy, const Clock* clock = nullptr,
-                       const Vec3d& velocity_W = Vec3d::Zero());
+                       const Vec3d& velocity_W = Vec3d::Zero(), const Clock* timing_clock = nullptr);
 
   [[nodiscard]] const std::vector<FrontierCluster>& clusters() const { return clusterer_.clusters(); }
   [[nodiscard]] const ExplorationOptions& options() const { return options_; }
@@ -113,6 +117,7 @@ class ExplorationPlanner {
   std::uint64_t seen_occupancy_update_ = 0;
   std::size_t dormant_cursor_ = 0;
   double last_update_ms_ = 0.0;
+  std::vector<std::uint64_t> previous_order_;  ///< cluster ids of the last tour (the warm start)
 };
 
 }  // namespace airhunt::planning

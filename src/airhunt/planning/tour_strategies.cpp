@@ -73,6 +73,38 @@ void SolveOpenPath(const TourProblem& problem, const std::vector<int>& subset,
     out->status = sp.status();
     return;
   }
+  // Warm start: the previous order of the clusters still in the subset, the new ones each at its
+  // cheapest insertion, then repaired for precedences that appeared since.
+  std::vector<int> initial;
+  if (options.sop_warm_start && !problem.initial_order.empty() && sp->IsFeasible()) {
+    std::vector<int> node_of(problem.values.size(), -1);
+    for (int k = 0; k < m; ++k) node_of[subset[k]] = k + 1;
+    std::vector<bool> placed(static_cast<std::size_t>(n), false);
+    std::vector<int> hint{0};
+    for (int cluster : problem.initial_order) {
+      if (cluster < 0 || cluster >= static_cast<int>(node_of.size())) continue;
+      const int v = node_of[cluster];
+      if (v > 0 && !placed[v]) {
+        placed[v] = true;
+        hint.push_back(v);
+      }
+    }
+    for (int v = 1; v <= m; ++v) {
+      if (placed[v]) continue;
+      std::size_t best_at = hint.size();  // after the last one (the end arc costs nothing)
+      double best = sp->cost(hint.back(), v);
+      for (std::size_t at = 1; at < hint.size(); ++at) {
+        const double d = sp->cost(hint[at - 1], v) + sp->cost(v, hint[at]) - sp->cost(hint[at - 1], hint[at]);
+        if (d < best) {
+          best = d;
+          best_at = at;
+        }
+      }
+      hint.insert(hint.begin() + static_cast<std::ptrdiff_t>(best_at), v);
+    }
+    hint.push_back(n - 1);
+    initial = sop::RepairOrder(*sp, hint);
+  }
   sop::SopOptions so;
   so.time_limit_s = options.sop_time_budget_s;
   so.max_iterations = options.sop_max_iterations;
@@ -83,7 +115,9 @@ void SolveOpenPath(const TourProblem& problem, const std::vector<int>& subset,
   so.exact_time_fraction = 0.0;
   so.heuristic.beam_max_width = options.sop_beam_max_width;
   so.heuristic.candidate_polish = options.sop_polish;
-  Result<sop::SopResult> r = sop::SolveSop(*sp, so, clock);
+  so.heuristic.greedy_starts = options.sop_greedy_starts;
+  so.heuristic.max_segment_length = options.sop_max_segment_length;
+  Result<sop::SopResult> r = sop::SolveSop(*sp, so, clock, initial.empty() ? nullptr : &initial);
   out->sop_used = true;
   if (!r.ok()) {
     out->status = r.status();
@@ -127,6 +161,10 @@ std::string TourOptions::Validate() const {
     return fmt::format("sop_time_budget_s = {}: must be finite and >= 0", sop_time_budget_s);
   }
   if (sop_max_iterations < 1) return fmt::format("sop_max_iterations = {}: must be >= 1", sop_max_iterations);
+  if (sop_max_segment_length < 0) {
+    return fmt::format("sop_max_segment_length = {}: must be >= 0", sop_max_segment_length);
+  }
+  if (sop_greedy_starts < 0) return fmt::format("sop_greedy_starts = {}: must be >= 0", sop_greedy_starts);
   if (sop_beam_max_width < 0) return fmt::format("sop_beam_max_width = {}: must be >= 0", sop_beam_max_width);
   if (sop_exact_max_nodes < 0 || sop_exact_max_nodes > 20) {
     return fmt::format("sop_exact_max_nodes = {}: must be in [0, 20]", sop_exact_max_nodes);
@@ -141,6 +179,11 @@ void VisitFields(FieldVisitor& v, TourOptions& o) {
   v.Field("sop_exact_max_nodes", &o.sop_exact_max_nodes, "SOP instances up to this size try the exact DP first");
   v.Field("sop_beam_max_width", &o.sop_beam_max_width, "widest beam construction of the SOP heuristic (0 = off)");
   v.Field("sop_polish", &o.sop_polish, "polish new best orders of the SOP's candidate search with the SOP-3-exchange");
+  v.Field("sop_max_segment_length", &o.sop_max_segment_length,
+          "longest segment the SOP-3-exchange local search moves (0 = no limit)");
+  v.Field("sop_warm_start", &o.sop_warm_start, "start the SOP from the previous tour (TourProblem::initial_order)");
+  v.Field("sop_greedy_starts", &o.sop_greedy_starts,
+          "greedy constructions of the SOP heuristic (0 = only the warm start when there is one)");
   v.Field("sop_seed", &o.sop_seed, "SOP heuristic seed");
 }
 

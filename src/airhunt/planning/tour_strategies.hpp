@@ -50,12 +50,26 @@ struct TourOptions {
   /// global-tour budget, and it is bounded by nothing but its width on a simulated clock.
   int sop_beam_max_width = 0;
   /// Polish new best orders of the SOP's candidate search with the SOP-3-exchange (the solver's
-  /// default). Symmetric, unconstrained tours (the geometric baseline) take that path, and the
-  /// polish was 55 % of a geometric episode's CPU (tour median 300-420 ms).
-  bool sop_polish = true;
+  /// default; off here). Symmetric, weakly constrained tours (the geometric and two-stage
+  /// baselines, SGCP when few values differ) take that path, and the polish was 55 % of a
+  /// geometric episode's CPU (tour median 300-420 ms). Off: paper downtown-02 geometric 588 ->
+  /// 54 s wall (with the warm start and segment limit); on 24 paper episodes SGCP SR 20.8 % on,
+  /// 25.0 % off (5 vs 6 successes: noise), so nothing measurable is lost.
+  bool sop_polish = false;
   /// Instances with at most this many nodes (clusters + 2) go to the exact DP first. 12: the DP's
   /// worst case (no precedence, geometric strategy) stays ~1 ms.
   int sop_exact_max_nodes = 12;
+  /// Longest segment the SOP-3-exchange local search moves (sop::HeuristicOptions::
+  /// max_segment_length; 0 = no limit). Paper episodes reach 150-300 clusters, where the unlimited
+  /// search made the tour 54 % of an episode's CPU. bench_planning_exploration
+  /// PlanTour_SgcpLarge/300 (warm): no limit 183 ms, cost 3954 s; 10: 27 ms, 3977 s; 20: 47 ms,
+  /// 3921 s; 40: 50 ms, 3881 s (one instance, so the costs differ by noise; the time does not).
+  int sop_max_segment_length = 20;
+  /// Start the SOP from TourProblem::initial_order (the planner passes its previous tour).
+  bool sop_warm_start = true;
+  /// Greedy constructions of the SOP heuristic, each followed by a full SOP-3-exchange local
+  /// search (sop::HeuristicOptions::greedy_starts). 0 = the warm start alone when there is one.
+  int sop_greedy_starts = 1;
   std::uint64_t sop_seed = 1;
 
   [[nodiscard]] std::string Validate() const;
@@ -67,6 +81,10 @@ struct TourProblem {
   std::vector<double> values;
   /// (n+1) x (n+1) row-major travel times [s]: index 0 is the current pose, i+1 is cluster i.
   std::vector<double> costs_s;
+  /// Optional warm start: cluster indices in a previous visiting order. Clusters it leaves out are
+  /// inserted where they cost least, unknown indices are ignored, and precedences it breaks are
+  /// repaired (sop::RepairOrder); empty = none.
+  std::vector<int> initial_order;
   [[nodiscard]] int num_clusters() const { return static_cast<int>(values.size()); }
   [[nodiscard]] double cost(int from, int to) const {
     return costs_s[static_cast<std::size_t>(from) * (values.size() + 1) + to];

@@ -25,8 +25,8 @@ std::string ValidateSolveBudget(double time_limit_s, std::int64_t max_iterations
 std::string HeuristicOptions::Validate() const {
   if (std::string why = ValidateSolveBudget(time_limit_s, max_iterations); !why.empty()) return why;
   std::ostringstream os;
-  if (greedy_starts < 1) {
-    os << "greedy_starts must be >= 1, got " << greedy_starts;
+  if (greedy_starts < 0) {
+    os << "greedy_starts must be >= 0, got " << greedy_starts;
   } else if (!(greedy_noise >= 0.0 && greedy_noise <= 1.0)) {
     os << "greedy_noise must be in [0, 1], got " << greedy_noise;
   } else if (beam_max_width < 0) {
@@ -67,7 +67,7 @@ void VisitFields(FieldVisitor& v, HeuristicOptions& o) {
   v.Field("time_limit_s", &o.time_limit_s, "wall-time budget [s]; 0 = none");
   v.Field("max_iterations", &o.max_iterations, "iterated-local-search iterations; 0 = no limit");
   v.Field("seed", &o.seed, "random seed");
-  v.Field("greedy_starts", &o.greedy_starts, "randomised greedy constructions");
+  v.Field("greedy_starts", &o.greedy_starts, "greedy constructions (the first deterministic); 0 = only the initial order when one is given");
   v.Field("greedy_noise", &o.greedy_noise, "probability of a non-cheapest greedy step");
   v.Field("beam_max_width", &o.beam_max_width, "largest restricted-DP width; 0 = no beam construction");
   v.Field("beam_time_fraction", &o.beam_time_fraction, "share of the time budget for beam constructions");
@@ -268,7 +268,7 @@ HeuristicResult SolveSopHeuristic(const SopProblem& problem, const HeuristicOpti
       result.order = ls.order();
     }
   };
-  consider(GreedyOrder(problem));
+  if (options.greedy_starts > 0 || initial == nullptr) consider(GreedyOrder(problem));
   if (initial != nullptr) consider(*initial);
   for (int s = 1; s < options.greedy_starts && !deadline.Expired(); ++s) {
     consider(GreedyOrder(problem, &rng, options.greedy_noise));

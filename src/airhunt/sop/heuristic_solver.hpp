@@ -29,7 +29,9 @@ struct HeuristicOptions {
   /// ILS iterations (perturbation + local search); 0 = no limit. One of the two limits must be set.
   std::int64_t max_iterations = 0;
   std::uint64_t seed = 1;
-  /// Randomised greedy constructions (each followed by local search); the best one seeds the ILS.
+  /// Greedy constructions, the first deterministic, the rest randomised (each followed by local
+  /// search); the best of them and the initial order seeds the ILS. 0 = none when an initial order
+  /// is given (a warm start alone); without one the deterministic greedy still runs.
   int greedy_starts = 4;
   /// Probability of taking the 2nd or 3rd cheapest feasible node instead of the cheapest in a
   /// randomised greedy start.

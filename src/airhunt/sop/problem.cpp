@@ -149,6 +149,42 @@ std::string SopProblem::InfeasibilityReason() const {
   return text;
 }
 
+std::vector<int> RepairOrder(const SopProblem& problem, const std::vector<int>& hint) {
+  if (!problem.IsFeasible()) return {};
+  const int n = problem.size();
+  // rank[v]: where v should go; unmentioned nodes after every mentioned one, in id order.
+  std::vector<int> rank(n, -1);
+  int next = 0;
+  for (int v : hint) {
+    if (v >= 0 && v < n && rank[v] < 0) rank[v] = next++;
+  }
+  for (int v = 0; v < n; ++v) {
+    if (rank[v] < 0) rank[v] = next++;
+  }
+  rank[problem.start()] = -1;        // the start first ...
+  rank[problem.end()] = next;        // ... and the end last, whatever the hint says
+  // Kahn's algorithm on the reduced relation, always taking the ready node of lowest rank.
+  std::vector<int> waiting(n, 0);
+  for (int v = 0; v < n; ++v) waiting[v] = static_cast<int>(problem.ImmediatePredecessors(v).size());
+  using Item = std::pair<int, int>;  // (rank, node)
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> ready;
+  for (int v = 0; v < n; ++v) {
+    if (waiting[v] == 0 && v != problem.end()) ready.emplace(rank[v], v);
+  }
+  std::vector<int> order;
+  order.reserve(n);
+  while (!ready.empty()) {
+    const int v = ready.top().second;
+    ready.pop();
+    order.push_back(v);
+    for (int s : problem.ImmediateSuccessors(v)) {
+      if (--waiting[s] == 0 && s != problem.end()) ready.emplace(rank[s], s);
+    }
+  }
+  order.push_back(problem.end());
+  return order;
+}
+
 Status CheckOrder(const SopProblem& problem, const std::vector<int>& order) {
   const int n = problem.size();
   if (static_cast<int>(order.size()) != n) {

@@ -92,6 +92,13 @@ class SopProblem {
 /// honouring every precedence. Otherwise InvalidArgument saying what is wrong (the first problem).
 Status CheckOrder(const SopProblem& problem, const std::vector<int>& order);
 
+/// The feasible order closest to `hint` in this sense: nodes come in the order of their first
+/// appearance in `hint` except where a precedence (or the start / end) forces one forward;
+/// nodes `hint` leaves out follow in id order; out-of-range ids and repeats are ignored. A
+/// feasible `hint` comes back unchanged. Empty when the problem is infeasible. O(n + reduced
+/// precedences) plus a heap: a warm start from a previous solve whose precedences changed.
+[[nodiscard]] std::vector<int> RepairOrder(const SopProblem& problem, const std::vector<int>& hint);
+
 /// Sum of arc costs along `order` (no closing arc). Requires ids in range.
 [[nodiscard]] double OrderCost(const SopProblem& problem, const std::vector<int>& order);
 

@@ -60,8 +60,12 @@ const char* SopAlgorithmName(SopAlgorithm algorithm) {
   return "unknown";
 }
 
-Result<SopResult> SolveSop(const SopProblem& problem, const SopOptions& options, const Clock& clock) {
+Result<SopResult> SolveSop(const SopProblem& problem, const SopOptions& options, const Clock& clock,
+                           const std::vector<int>* initial) {
   if (const std::string why = options.Validate(); !why.empty()) return InvalidArgument("SopOptions: " + why);
+  if (initial != nullptr && problem.IsFeasible()) {
+    if (Status s = CheckOrder(problem, *initial); !s.ok()) return InvalidArgument("initial order: " + s.message());
+  }
   const Stopwatch watch(clock);
   SopResult result;
   if (!problem.IsFeasible()) {
@@ -109,7 +113,7 @@ Result<SopResult> SolveSop(const SopProblem& problem, const SopOptions& options,
   } else {
     heuristic.time_limit_s = 0.0;
   }
-  HeuristicResult h = SolveSopHeuristic(problem, heuristic, clock);
+  HeuristicResult h = SolveSopHeuristic(problem, heuristic, clock, initial);
   result.iterations = h.iterations;
   if (result.algorithm == SopAlgorithm::kNone) result.algorithm = SopAlgorithm::kHeuristic;
   if (!h.found) {

@@ -80,6 +80,9 @@ struct SopResult {
 
 /// Solves the SOP. Errors (InvalidArgument) only for invalid options; an infeasible problem is a
 /// result with status kInfeasible.
-[[nodiscard]] Result<SopResult> SolveSop(const SopProblem& problem, const SopOptions& options, const Clock& clock);
+/// `initial` (optional): a feasible order to start the heuristic from as well (a warm start, e.g.
+/// the previous solve's order after RepairOrder); InvalidArgument when it is not feasible.
+[[nodiscard]] Result<SopResult> SolveSop(const SopProblem& problem, const SopOptions& options, const Clock& clock,
+                                         const std::vector<int>* initial = nullptr);
 
 }  // namespace airhunt::sop
