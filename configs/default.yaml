@@ -116,7 +116,7 @@ exploration:  # where to search next
         heuristic_weight: 1.2  # A* heuristic inflation (1 = optimal)
         max_expansions: 5000  # node expansion budget
         time_budget_s: 0  # search time budget [s] (0 = none)
-        line_of_sight_step_m: 0.1  # segment check step [m], finer than the map voxels
+        line_of_sight_step_m: 0.2  # segment check step [m], finer than the map voxels
         shorten_path: true  # prune the voxel path by line of sight
         search_margin_m: 5  # search box margin around start and goal [m]
         allow_occupied_start: true  # accept a start inside the inflated margin

@@ -202,6 +202,46 @@ TEST(OccupancyMap, SetStatesIsOneUpdate) {
   EXPECT_EQ(dut.State(VoxelKey{0, 0, 0}), VoxelState::kUnknown);
 }
 
+TEST(OccupancyMap, IsSafeAgreesWithTheDistanceToEveryVoxelBox) {
+  // Reference: a point is safe iff no occupied (or, when asked, unknown) voxel box lies within the
+  // radius, whatever the radius (small, and wider than the per-axis tables) and the sign of keys.
+  Rng rng(17);
+  OccupancyMap dut(Res(0.4));
+  std::vector<std::pair<VoxelKey, VoxelState>> cells;
+  for (std::int32_t x = -6; x <= 6; ++x)
+    for (std::int32_t y = -6; y <= 6; ++y)
+      for (std::int32_t z = -6; z <= 6; ++z) {
+        const double u = rng.Uniform01();
+        if (u < 0.6) cells.push_back({VoxelKey{x, y, z}, u < 0.03 ? VoxelState::kOccupied : VoxelState::kFree});
+      }
+  dut.SetStates(cells);
+  const auto reference = [&](const Vec3d& p, double r, bool unknown_is_unsafe) {
+    const auto lo_key = [&](int i) { return static_cast<std::int32_t>(std::floor((p[i] - r) / 0.4)) - 1; };
+    const auto hi_key = [&](int i) { return static_cast<std::int32_t>(std::floor((p[i] + r) / 0.4)) + 1; };
+    for (std::int32_t x = lo_key(0); x <= hi_key(0); ++x)
+      for (std::int32_t y = lo_key(1); y <= hi_key(1); ++y)
+        for (std::int32_t z = lo_key(2); z <= hi_key(2); ++z) {
+          const VoxelState s = dut.State(VoxelKey{x, y, z});
+          if (!(s == VoxelState::kOccupied || (unknown_is_unsafe && s == VoxelState::kUnknown))) continue;
+          const Vec3d lo(x * 0.4, y * 0.4, z * 0.4);
+          const Vec3d gap = (lo - p).cwiseMax(p - (lo + Vec3d::Constant(0.4))).cwiseMax(0.0);
+          if (gap.squaredNorm() <= r * r) return false;
+        }
+    return true;
+  };
+  int unsafe = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const Vec3d p(rng.Uniform(-2.4, 2.4), rng.Uniform(-2.4, 2.4), rng.Uniform(-2.4, 2.4));
+    const double r = trial % 10 == 0 ? rng.Uniform(6.5, 7.5) : rng.Uniform(0.0, 1.2);  // 7 m: > 32 voxels across
+    const bool unknown_is_unsafe = trial % 3 == 0;
+    const bool expected = reference(p, r, unknown_is_unsafe);
+    EXPECT_EQ(dut.IsSafe(p, r, unknown_is_unsafe), expected) << "trial " << trial << " r " << r;
+    unsafe += expected ? 0 : 1;
+  }
+  EXPECT_GT(unsafe, 50);  // both answers are exercised
+  EXPECT_LT(unsafe, 350);
+}
+
 TEST(OccupancyMap, IsSafeInflatesObstaclesByTheRadius) {
   OccupancyMap dut(Res(0.5));
   dut.SetStates({{VoxelKey{0, 0, 0}, VoxelState::kOccupied}});  // box [0, 0.5]^3

@@ -98,22 +98,34 @@ bool OccupancyMap::IsSafe(const Vec3d& p_W, double radius_m, bool unknown_is_uns
   const VoxelKey hi = geometry_.KeyOf(p_W + Vec3d::Constant(r));
   const double res = geometry_.resolution_m();
   const double r2 = r * r;
+  // Squared distance from p to the voxel's box, per axis: the ball touches voxel (x, y, z) iff
+  // gap_x^2 + gap_y^2 + gap_z^2 <= r^2. Per-axis tables (radii up to 15 voxels) keep the inner loop
+  // to a sum and a lookup; the same test as before, a third of the arithmetic.
+  constexpr int kMaxSpan = 32;
+  const int span[3] = {hi.x - lo.x + 1, hi.y - lo.y + 1, hi.z - lo.z + 1};
+  const std::int32_t first[3] = {lo.x, lo.y, lo.z};
+  double gap2[3][kMaxSpan];
+  const bool tabled = span[0] <= kMaxSpan && span[1] <= kMaxSpan && span[2] <= kMaxSpan;
+  const auto axis_gap2 = [&](int i, std::int32_t k) {
+    const double corner = k * res;
+    const double gap = std::max({corner - p_W[i], p_W[i] - (corner + res), 0.0});
+    return gap * gap;
+  };
+  if (tabled) {
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < span[i]; ++j) gap2[i][j] = axis_gap2(i, first[i] + j);
+    }
+  }
   OccupancyReader reader(*this);
   for (std::int32_t z = lo.z; z <= hi.z; ++z) {
+    const double gz = tabled ? gap2[2][z - lo.z] : axis_gap2(2, z);
+    if (gz > r2) continue;
     for (std::int32_t y = lo.y; y <= hi.y; ++y) {
+      const double gyz = gz + (tabled ? gap2[1][y - lo.y] : axis_gap2(1, y));
+      if (gyz > r2) continue;
       for (std::int32_t x = lo.x; x <= hi.x; ++x) {
-        // Squared distance from p to the voxel's box: the ball touches the voxel iff <= r^2.
-        const VoxelKey k{x, y, z};
-        const Vec3d corner = geometry_.Corner(k);
-        double d2 = 0.0;
-        for (int i = 0; i < 3; ++i) {
-          const double below = corner[i] - p_W[i];
-          const double above = p_W[i] - (corner[i] + res);
-          const double gap = std::max({below, above, 0.0});
-          d2 += gap * gap;
-        }
-        if (d2 > r2) continue;
-        const VoxelState s = reader.State(k);
+        if (gyz + (tabled ? gap2[0][x - lo.x] : axis_gap2(0, x)) > r2) continue;
+        const VoxelState s = reader.State(VoxelKey{x, y, z});
         if (s == VoxelState::kOccupied || (unknown_is_unsafe && s == VoxelState::kUnknown)) return false;
       }
     }

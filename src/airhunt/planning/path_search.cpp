@@ -52,14 +52,25 @@ bool IsTraversable(const OccupancyQuery& map, const Vec3d& p_W, UnknownSpacePoli
   return policy == UnknownSpacePolicy::kFree && !map.IsKnown(p_W) && map.Bounds().Contains(p_W);
 }
 
-bool SegmentIsTraversable(const OccupancyQuery& map, const Vec3d& a_W, const Vec3d& b_W, double step_m,
-                          UnknownSpacePolicy policy) {
+namespace {
+
+// The samples of SegmentIsTraversable strictly between the ends.
+bool InteriorIsTraversable(const OccupancyQuery& map, const Vec3d& a_W, const Vec3d& b_W, double step_m,
+                           UnknownSpacePolicy policy) {
   const double length = (b_W - a_W).norm();
   const int n = std::max(1, static_cast<int>(std::ceil(length / step_m)));
-  for (int i = 0; i <= n; ++i) {
+  for (int i = 1; i < n; ++i) {
     if (!IsTraversable(map, a_W + (b_W - a_W) * (static_cast<double>(i) / n), policy)) return false;
   }
   return true;
+}
+
+}  // namespace
+
+bool SegmentIsTraversable(const OccupancyQuery& map, const Vec3d& a_W, const Vec3d& b_W, double step_m,
+                          UnknownSpacePolicy policy) {
+  return IsTraversable(map, a_W, policy) && IsTraversable(map, b_W, policy) &&
+         InteriorIsTraversable(map, a_W, b_W, step_m, policy);
 }
 
 double PathLength(const std::vector<Vec3d>& path_W) {
@@ -197,12 +208,14 @@ PathSearchResult SearchPath(const OccupancyQuery& map, const Vec3d& start_W, con
           // Edges out of the start node begin at the exact start (its voxel centre may lie in
           // the inflated margin even when the start does not); a start inside the margin only
           // needs free neighbours.
+          // Both ends are known traversable here (the expanded node, or the free start, and the
+          // neighbour just tested), so only the edge's interior samples are left.
           const bool from_start = top.key == start_key;
           const bool check_edge = res > options.line_of_sight_step_m && (!from_start || start_free);
           if (it == nodes.end() && nk != goal_key &&
               (!IsTraversable(map, center(n), policy) ||
-               (check_edge && !SegmentIsTraversable(map, from_start ? start_W : center(c), center(n),
-                                                    options.line_of_sight_step_m, policy)))) {
+               (check_edge && !InteriorIsTraversable(map, from_start ? start_W : center(c), center(n),
+                                                     options.line_of_sight_step_m, policy)))) {
             nodes[nk] = {0.0, -1, true};  // blocked: remember so it is tested once
             continue;
           }

@@ -50,11 +50,15 @@ struct CostOptions {
   /// either side of the drone at most re-plans (measured on paper venice-00: 304 of 386 goal
   /// changes moved the goal > 3 m, net progress 0.4 m/s at 1 m/s flown).
   double direction_change_s_per_rad = 1.5;
-  /// A* settings (unknown-space policy, budget); 5000 expansions bound one call to ~1 ms.
+  /// A* settings (unknown-space policy, budget); 5000 expansions bound one call to ~1 ms. Edges
+  /// are checked every 0.2 m (the path search's default is 0.1 m): these paths only estimate a
+  /// travel time, the flight path is searched again by the trajectory planner, and 0.2 m still
+  /// resolves the 0.4 m map voxels (a 0.3 m ball every 0.2 m covers a 0.28 m capsule).
   PathSearchOptions path_search = [] {
     PathSearchOptions o;
     o.max_expansions = 5000;
     o.search_margin_m = 5.0;
+    o.line_of_sight_step_m = 0.2;
     return o;
   }();
 
