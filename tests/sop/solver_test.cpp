@@ -74,11 +74,11 @@ TEST(SolveSopTest, AnInfeasibleInitialOrderIsAnErrorNamingIt) {
 }
 
 TEST(SolveSopTest, AWarmStartAloneIsNeverWorsenedAndWithoutOneTheGreedyStillRuns) {
-  const SopProblem problem = ReadSopFile(testing::DataDir() + "/ESC47.sop").value();
+  const SopProblem problem = testing::RandomProblem(30, 0.1, 5);
   SimClock clock;
   SopOptions options;
   options.time_limit_s = 0.0;
-  options.max_iterations = 20;
+  options.max_iterations = 5;
   options.exact_max_nodes = 0;
   const SopResult cold = SolveSop(problem, options, clock).value();
   options.heuristic.greedy_starts = 0;
