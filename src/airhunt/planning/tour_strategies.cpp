@@ -44,6 +44,41 @@ Status CheckProblem(const TourProblem& p) {
   return Status::Ok();
 }
 
+// The SOP node order to start from: the problem's previous order of the clusters still in the
+// subset, the new ones each at its cheapest insertion, then repaired for precedences that appeared
+// since. Nodes: 0 = current pose, k + 1 = subset[k], last = end.
+std::vector<int> WarmStartOrder(const sop::SopProblem& sp, const TourProblem& problem, const std::vector<int>& subset) {
+  const int m = static_cast<int>(subset.size());
+  const int n = sp.size();
+  std::vector<int> node_of(problem.values.size(), -1);
+  for (int k = 0; k < m; ++k) node_of[subset[k]] = k + 1;
+  std::vector<bool> placed(static_cast<std::size_t>(n), false);
+  std::vector<int> hint{0};
+  for (int cluster : problem.initial_order) {
+    if (cluster < 0 || cluster >= static_cast<int>(node_of.size())) continue;
+    const int v = node_of[cluster];
+    if (v > 0 && !placed[v]) {
+      placed[v] = true;
+      hint.push_back(v);
+    }
+  }
+  for (int v = 1; v <= m; ++v) {
+    if (placed[v]) continue;
+    std::size_t best_at = hint.size();  // after the last one (the end arc costs nothing)
+    double best = sp.cost(hint.back(), v);
+    for (std::size_t at = 1; at < hint.size(); ++at) {
+      const double d = sp.cost(hint[at - 1], v) + sp.cost(v, hint[at]) - sp.cost(hint[at - 1], hint[at]);
+      if (d < best) {
+        best = d;
+        best_at = at;
+      }
+    }
+    hint.insert(hint.begin() + static_cast<std::ptrdiff_t>(best_at), v);
+  }
+  hint.push_back(n - 1);
+  return sop::RepairOrder(sp, hint);
+}
+
 // Open-path SOP over the clusters in `subset` (indices into the problem), from the current pose,
 // with the given precedences (subset positions). Writes the order (problem indices) into *out.
 void SolveOpenPath(const TourProblem& problem, const std::vector<int>& subset,
@@ -73,38 +108,9 @@ void SolveOpenPath(const TourProblem& problem, const std::vector<int>& subset,
     out->status = sp.status();
     return;
   }
-  // Warm start: the previous order of the clusters still in the subset, the new ones each at its
-  // cheapest insertion, then repaired for precedences that appeared since.
-  std::vector<int> initial;
-  if (options.sop_warm_start && !problem.initial_order.empty() && sp->IsFeasible()) {
-    std::vector<int> node_of(problem.values.size(), -1);
-    for (int k = 0; k < m; ++k) node_of[subset[k]] = k + 1;
-    std::vector<bool> placed(static_cast<std::size_t>(n), false);
-    std::vector<int> hint{0};
-    for (int cluster : problem.initial_order) {
-      if (cluster < 0 || cluster >= static_cast<int>(node_of.size())) continue;
-      const int v = node_of[cluster];
-      if (v > 0 && !placed[v]) {
-        placed[v] = true;
-        hint.push_back(v);
-      }
-    }
-    for (int v = 1; v <= m; ++v) {
-      if (placed[v]) continue;
-      std::size_t best_at = hint.size();  // after the last one (the end arc costs nothing)
-      double best = sp->cost(hint.back(), v);
-      for (std::size_t at = 1; at < hint.size(); ++at) {
-        const double d = sp->cost(hint[at - 1], v) + sp->cost(v, hint[at]) - sp->cost(hint[at - 1], hint[at]);
-        if (d < best) {
-          best = d;
-          best_at = at;
-        }
-      }
-      hint.insert(hint.begin() + static_cast<std::ptrdiff_t>(best_at), v);
-    }
-    hint.push_back(n - 1);
-    initial = sop::RepairOrder(*sp, hint);
-  }
+  const std::vector<int> initial = options.sop_warm_start && !problem.initial_order.empty() && sp->IsFeasible()
+                                       ? WarmStartOrder(*sp, problem, subset)
+                                       : std::vector<int>{};
   sop::SopOptions so;
   so.time_limit_s = options.sop_time_budget_s;
   so.max_iterations = options.sop_max_iterations;
