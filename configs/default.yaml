@@ -127,6 +127,7 @@ exploration:  # where to search next
       sop_exact_max_nodes: 12  # SOP instances up to this size try the exact DP first
       sop_beam_max_width: 0  # widest beam construction of the SOP heuristic (0 = off)
       sop_polish: false  # polish new best orders of the SOP's candidate search with the SOP-3-exchange
+      sop_max_segment_length: 20  # longest segment the SOP-3-exchange local search moves (0 = no limit)
       sop_warm_start: true  # start the SOP from the previous tour (TourProblem::initial_order)
       sop_greedy_starts: 1  # greedy constructions of the SOP heuristic (0 = only the warm start when there is one)
       sop_seed: 1  # SOP heuristic seed
@@ -135,6 +136,7 @@ exploration:  # where to search next
       enabled: true  # refine (false: the route is the prime viewpoints)
     two_stage_value_threshold: 0.5  # two-stage: clusters below this value are skipped
     dormant_retries_per_update: 4  # dormant clusters whose viewpoints are retried per update after a map change
+    max_tour_clusters: 60  # receding horizon: the tour holds the clusters within tour.rho of the best value and the nearest others, at most this many (0 = all)
   replan_period_s: 2  # re-plan the tour at least this often while searching [s]
   reached_distance_m: 1.5  # a goal this close is reached [m]
   min_goal_altitude_m: 3  # mission-made goals: lowest altitude [m]

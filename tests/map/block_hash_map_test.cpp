@@ -1,8 +1,10 @@
 #include "airhunt/map/block_hash_map.hpp"
+#include "airhunt/map/packed_key_map.hpp"
 
 #include <gtest/gtest.h>
 
 #include <map>
+#include <unordered_map>
 
 #include "airhunt/core/rng.hpp"
 
@@ -44,6 +46,49 @@ TEST(BlockHashMap, PointersStayValidAcrossRehash) {
   for (int i = 1; i < 3000; ++i) dut.FindOrCreate(BlockKey{i, -i, 0});
   EXPECT_EQ(dut.Find(BlockKey{0, 0, 0}), first);
   EXPECT_EQ(first->value, 42);
+}
+
+// PackedKeyMap against std::unordered_map under random sets, overwrites and erasures on a small
+// key range (long probe runs, many backward shifts, several rehashes).
+TEST(PackedKeyMap, AgreesWithAStdMapUnderRandomSetsAndErasures) {
+  Rng rng(5);
+  PackedKeyMap dut;
+  std::unordered_map<std::uint64_t, std::uint64_t> reference;
+  const auto random_key = [&] {
+    return PackIndex(VoxelKey{static_cast<std::int32_t>(rng.UniformInt(-12, 12)),
+                              static_cast<std::int32_t>(rng.UniformInt(-12, 12)),
+                              static_cast<std::int32_t>(rng.UniformInt(-2, 2))});
+  };
+  for (int step = 0; step < 20000; ++step) {
+    const std::uint64_t k = random_key();
+    if (rng.Uniform01() < 0.4) {
+      EXPECT_EQ(dut.Erase(k), reference.erase(k) == 1) << "step " << step;
+    } else {
+      const std::uint64_t v = rng.Next();
+      EXPECT_EQ(dut.Set(k, v), reference.count(k) == 0) << "step " << step;
+      reference[k] = v;
+    }
+    ASSERT_EQ(dut.size(), reference.size()) << "step " << step;
+    if (step % 500 == 0) {
+      // Every key of the range: present ones with their value, absent ones absent.
+      for (int z = -2; z <= 2; ++z) {
+        for (int y = -12; y <= 12; ++y) {
+          for (int x = -12; x <= 12; ++x) {
+            const std::uint64_t q = PackIndex(VoxelKey{x, y, z});
+            const auto it = reference.find(q);
+            ASSERT_EQ(dut.Contains(q), it != reference.end()) << "step " << step;
+            if (it != reference.end()) {
+              ASSERT_EQ(dut.Get(q), it->second) << "step " << step;
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(dut.Get(PackIndex(VoxelKey{100, 100, 100}), 7), 7u);  // absent: the default given
+  dut.Clear();
+  EXPECT_TRUE(dut.empty());
+  EXPECT_FALSE(dut.Contains(random_key()));
 }
 
 }  // namespace

@@ -57,6 +57,9 @@ TEST(ExplorationOptions, ValidateNamesTheSection) {
   o = ExplorationOptions{};
   o.viewpoints.max_viewpoints = 0;
   EXPECT_THAT(o.Validate(), ::testing::HasSubstr("viewpoints: max_viewpoints = 0"));
+  o = ExplorationOptions{};
+  o.max_tour_clusters = -1;
+  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("max_tour_clusters = -1"));
 }
 
 TEST(ExplorationOptions, LoadsFromYaml) {
@@ -173,6 +176,59 @@ TEST(ExplorationPlanner, FarHighValueClusterFirstUnderSgcpNotGeometric) {
   EXPECT_EQ(geo.cluster_order.back(), IdNear(geometric, Vec3d(-24, 0, 3.5)));
   EXPECT_TRUE(geo.precedences.empty());
   EXPECT_LT(geo.tour_cost_s, plan.tour_cost_s);
+}
+
+TEST(SelectTourHorizon, PriorityClustersFirstThenTheNearestInIndexOrder) {
+  // 0: far priority, 1: near, 2: farthest, 3: nearest, 4: near priority.
+  const std::vector<bool> priority = {true, false, false, false, true};
+  const std::vector<double> travel_s = {50.0, 3.0, 90.0, 1.0, 20.0};
+  EXPECT_THAT(SelectTourHorizon(priority, travel_s, 3), ::testing::ElementsAre(0, 3, 4));
+  EXPECT_THAT(SelectTourHorizon(priority, travel_s, 4), ::testing::ElementsAre(0, 1, 3, 4));
+  EXPECT_THAT(SelectTourHorizon(priority, travel_s, 1), ::testing::ElementsAre(4));  // the nearer priority one
+  // More priority clusters than room: the nearest of them.
+  EXPECT_THAT(SelectTourHorizon({true, true, true}, {5.0, 1.0, 3.0}, 2), ::testing::ElementsAre(1, 2));
+  // No limit, or no more clusters than the limit: all of them.
+  EXPECT_THAT(SelectTourHorizon(priority, travel_s, 0), ::testing::ElementsAre(0, 1, 2, 3, 4));
+  EXPECT_THAT(SelectTourHorizon(priority, travel_s, 5), ::testing::ElementsAre(0, 1, 2, 3, 4));
+  // Equal travel times break by index.
+  EXPECT_THAT(SelectTourHorizon({false, false, false}, {2.0, 2.0, 2.0}, 2), ::testing::ElementsAre(0, 1));
+}
+
+TEST(ExplorationPlanner, TheHorizonKeepsTheValuableFarClusterAndTheNearestOthers) {
+  Scene s = FarHighValueScene();
+  const PoseYaw start = Pose(0, 0, 3.5);
+  ExplorationOptions options = OptionsFor(s, TourStrategy::kSgcp);
+  options.max_tour_clusters = 2;
+  ExplorationPlanner sgcp(options);
+  (void)sgcp.Update(*s.occupancy, *s.frontiers, *s.values);
+  ASSERT_EQ(sgcp.clusters().size(), 3u);
+  const std::uint64_t west = IdNear(sgcp, Vec3d(-24, 0, 3.5));
+  const std::uint64_t near_east = IdNear(sgcp, Vec3d(8, 0, 3.5));
+  ASSERT_NE(west, 0u);
+  ASSERT_NE(near_east, 0u);
+  const ExplorationPlan plan = sgcp.Plan(start, *s.occupancy);
+  ASSERT_EQ(plan.status, ExplorationStatus::kOk) << plan.message;
+  EXPECT_EQ(plan.clusters_total, 3);
+  EXPECT_EQ(plan.clusters_beyond_horizon, 1);
+  // The high-value west cluster is the farthest, yet it stays in the tour and goes first.
+  EXPECT_THAT(plan.cluster_order, ::testing::ElementsAre(west, near_east));
+
+  // Geometric has no priority clusters: the two nearest.
+  options.strategy = TourStrategy::kGeometric;
+  ExplorationPlanner geometric(options);
+  (void)geometric.Update(*s.occupancy, *s.frontiers, *s.values);
+  const ExplorationPlan geo = geometric.Plan(start, *s.occupancy);
+  ASSERT_EQ(geo.status, ExplorationStatus::kOk) << geo.message;
+  EXPECT_EQ(geo.clusters_beyond_horizon, 1);
+  EXPECT_THAT(geo.cluster_order,
+              ::testing::ElementsAre(IdNear(geometric, Vec3d(8, 0, 3.5)), IdNear(geometric, Vec3d(16, 0, 3.5))));
+
+  options.max_tour_clusters = 0;
+  ExplorationPlanner all(options);
+  (void)all.Update(*s.occupancy, *s.frontiers, *s.values);
+  const ExplorationPlan full = all.Plan(start, *s.occupancy);
+  EXPECT_EQ(full.clusters_beyond_horizon, 0);
+  EXPECT_EQ(full.cluster_order.size(), 3u);
 }
 
 TEST(ExplorationPlanner, EqualValuesGiveTheDistanceTour) {

@@ -41,6 +41,7 @@ std::string ExplorationOptions::Validate() const {
   if (dormant_retries_per_update < 0) {
     return fmt::format("dormant_retries_per_update = {}: must be >= 0", dormant_retries_per_update);
   }
+  if (max_tour_clusters < 0) return fmt::format("max_tour_clusters = {}: must be >= 0 (0 = all)", max_tour_clusters);
   return "";
 }
 
@@ -60,6 +61,23 @@ void VisitFields(FieldVisitor& v, ExplorationOptions& o) {
   v.Field("two_stage_value_threshold", &o.two_stage_value_threshold, "two-stage: clusters below this value are skipped");
   v.Field("dormant_retries_per_update", &o.dormant_retries_per_update,
           "dormant clusters whose viewpoints are retried per update after a map change");
+  v.Field("max_tour_clusters", &o.max_tour_clusters,
+          "receding horizon: the tour holds the clusters within tour.rho of the best value and the nearest others, at most this many (0 = all)");
+}
+
+std::vector<int> SelectTourHorizon(const std::vector<bool>& priority, const std::vector<double>& travel_s,
+                                   int max_clusters) {
+  const int n = static_cast<int>(priority.size());
+  std::vector<int> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  if (max_clusters <= 0 || n <= max_clusters) return order;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    if (priority[a] != priority[b]) return static_cast<bool>(priority[a]);
+    return travel_s[a] < travel_s[b];
+  });
+  order.resize(static_cast<std::size_t>(max_clusters));
+  std::sort(order.begin(), order.end());
+  return order;
 }
 
 ExplorationPlanner::ExplorationPlanner(const ExplorationOptions& options)
@@ -147,7 +165,34 @@ ExplorationPlan ExplorationPlanner::Plan(const PoseYaw& current_W, const map::Oc
     return plan;
   }
   std::sort(live_ids.begin(), live_ids.end());
+  // Every active cluster keeps its cached costs, also one beyond this tour's horizon.
   cost_cache_.Prune(live_ids);
+  if (options_.max_tour_clusters > 0 && static_cast<int>(active.size()) > options_.max_tour_clusters) {
+    double best = 0.0;
+    for (int i : active) best = std::max(best, clusters[i].mean_value);
+    std::vector<bool> priority;
+    std::vector<double> travel_s;
+    for (int i : active) {
+      const double v = clusters[i].mean_value;
+      switch (options_.strategy) {
+        // Same test as the value-gap precedence (s_i - s_j > rho): outside it a cluster has a
+        // predecessor, so SGCP cannot visit it first.
+        case TourStrategy::kSgcp:
+        case TourStrategy::kValueGreedy:
+        case TourStrategy::kScalarization: priority.push_back(!(best - v > options_.tour.rho)); break;
+        case TourStrategy::kTwoStage: priority.push_back(v >= options_.two_stage_value_threshold); break;
+        case TourStrategy::kGeometric: priority.push_back(false); break;
+      }
+      travel_s.push_back(StraightLineCost(current_W, clusters[i].viewpoints.front().pose_W, options_.costs.v_max_mps,
+                                          options_.costs.omega_max_radps));
+    }
+    std::vector<int> kept;
+    for (int k : SelectTourHorizon(priority, travel_s, options_.max_tour_clusters)) {
+      kept.push_back(active[k]);
+    }
+    plan.clusters_beyond_horizon = static_cast<int>(active.size() - kept.size());
+    active = std::move(kept);
+  }
 
   // Cost matrix: 0 = current pose, k+1 = active cluster k's prime viewpoint.
   const int n = static_cast<int>(active.size());

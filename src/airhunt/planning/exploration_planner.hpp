@@ -42,10 +42,26 @@ struct ExplorationOptions {
   /// Dormant clusters retried per Update() (round robin) when the occupancy map changed: a
   /// newly observed region can make a ring position free.
   int dormant_retries_per_update = 4;
+  /// Receding horizon of the tour: at most this many active clusters enter a Plan()'s cost matrix
+  /// and SOP; 0 = all. Chosen first are the clusters the strategy may visit first, nearest first
+  /// (sgcp, value-greedy, scalarization: value within tour.rho of the highest, the only clusters
+  /// SGCP's value-gap precedences let go first; two-stage: value >= two_stage_value_threshold;
+  /// geometric: none), then the nearest others, by straight-line travel time. The rest are
+  /// planned when the drone comes closer: only the route's first viewpoint is flown before the
+  /// next re-plan. Paper episodes reach 150-300 active clusters (FUEL-style planners see tens),
+  /// and the cost matrix and the SOP grow with the square and more. 60: see the closing note of
+  /// issue 8 (sim_speed and SR on 24 paper episodes with and without).
+  int max_tour_clusters = 60;
 
   [[nodiscard]] std::string Validate() const;
 };
 void VisitFields(FieldVisitor& v, ExplorationOptions& o);
+
+/// Indices of the clusters Plan() puts in the tour under ExplorationOptions::max_tour_clusters
+/// (all when 0 or not more than that), in increasing order: the `priority` ones before the others,
+/// each by increasing `travel_s` (straight-line travel time from the current pose), ties by index.
+[[nodiscard]] std::vector<int> SelectTourHorizon(const std::vector<bool>& priority, const std::vector<double>& travel_s,
+                                                 int max_clusters);
 
 struct ExplorationTimings {
   double frontier_viewpoint_ms = 0;  ///< last Update(): clusters + viewpoints
@@ -73,6 +89,8 @@ struct ExplorationPlan {
   double refined_cost_s = 0.0;  ///< travel time of the refined head of the route
   int clusters_total = 0;
   int clusters_dormant = 0;
+  /// Active clusters left out of this tour by ExplorationOptions::max_tour_clusters.
+  int clusters_beyond_horizon = 0;
   int costs_computed = 0;       ///< cache misses in this Plan()
   int warm_start_clusters = 0;  ///< clusters of the previous tour the SOP started from
   std::string message;

@@ -102,8 +102,7 @@ FrontierClusterer::FrontierClusterer(const ClusterOptions& options) : options_(o
 }
 
 std::uint64_t FrontierClusterer::ClusterOf(const VoxelKey& k) const {
-  const auto it = owner_.find(map::PackIndex(k));
-  return it == owner_.end() ? 0 : it->second;
+  return owner_.Get(map::PackIndex(k));
 }
 
 ClusterUpdateResult FrontierClusterer::Update(const map::FrontierTracker& frontiers, const map::ValueMap& values,
@@ -177,12 +176,12 @@ ClusterUpdateResult FrontierClusterer::Update(const map::FrontierTracker& fronti
     ++result.clusters_removed;
     result.removed_ids.push_back(clusters_[i].id);
     for (const VoxelKey& k : clusters_[i].cells) {
-      owner_.erase(map::PackIndex(k));
+      owner_.Erase(map::PackIndex(k));
       seeds.push_back(k);
     }
   }
   clusters_ = std::move(kept);
-  if (result.full_rebuild) owner_.clear();
+  if (result.full_rebuild) owner_.Clear();
 
   Regrow(seeds, frontiers, values, &result);
   initialised_ = true;
@@ -198,14 +197,14 @@ void FrontierClusterer::Regrow(const std::vector<VoxelKey>& seeds_in, const map:
   std::sort(seeds.begin(), seeds.end());
   seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
   const std::vector<VoxelKey> offsets = NeighbourOffsets(options_.neighbourhood);
-  std::unordered_set<std::uint64_t> visited;
+  map::PackedKeyMap visited;  // packed key -> 1
   std::deque<VoxelKey> queue;
   std::vector<VoxelKey> group;
   for (const VoxelKey& seed : seeds) {
     const std::uint64_t sp = map::PackIndex(seed);
-    if (visited.count(sp) != 0 || owner_.count(sp) != 0 || !frontiers.IsFrontier(seed)) continue;
+    if (visited.Contains(sp) || owner_.Contains(sp) || !frontiers.IsFrontier(seed)) continue;
     const double seed_value = values.At(seed).value;
-    visited.insert(sp);
+    visited.Set(sp, 1);
     queue.assign(1, seed);
     group.clear();
     while (!queue.empty()) {
@@ -215,11 +214,11 @@ void FrontierClusterer::Regrow(const std::vector<VoxelKey>& seeds_in, const map:
       for (const VoxelKey& o : offsets) {
         const VoxelKey n = k + o;
         const std::uint64_t np = map::PackIndex(n);
-        if (visited.count(np) != 0 || owner_.count(np) != 0 || !frontiers.IsFrontier(n)) continue;
+        if (visited.Contains(np) || owner_.Contains(np) || !frontiers.IsFrontier(n)) continue;
         // Paper §V-A: c_j joins when |v(c_j) - v(c_s)| < tau_s. A voxel refused here stays
         // unvisited, so a later seed of similar value can still take it.
         if (!(std::abs(values.At(n).value - seed_value) < options_.tau_s)) continue;
-        visited.insert(np);
+        visited.Set(np, 1);
         queue.push_back(n);
       }
     }
@@ -246,7 +245,7 @@ void FrontierClusterer::AddCluster(std::vector<VoxelKey> cells, const VoxelKey& 
     centroid += g.Center(cells[i]);
     c.box_W.Extend(corner);
     c.box_W.Extend(corner + Vec3d::Constant(g.resolution_m()));
-    owner_[map::PackIndex(cells[i])] = c.id;
+    owner_.Set(map::PackIndex(cells[i]), c.id);
   }
   c.mean_value = sum / static_cast<double>(cells.size());
   c.grown_mean_value = c.mean_value;

@@ -20,13 +20,13 @@
 
 #include <cstdint>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "airhunt/core/clock.hpp"
 #include "airhunt/core/geometry.hpp"
 #include "airhunt/core/options.hpp"
 #include "airhunt/map/frontier.hpp"
+#include "airhunt/map/packed_key_map.hpp"
 #include "airhunt/map/value_map.hpp"
 #include "airhunt/map/voxel_key.hpp"
 
@@ -130,7 +130,7 @@ class FrontierClusterer {
 
   ClusterOptions options_;
   std::vector<FrontierCluster> clusters_;
-  std::unordered_map<std::uint64_t, std::uint64_t> owner_;  // packed voxel key -> cluster id
+  map::PackedKeyMap owner_;  // packed voxel key -> cluster id
   std::uint64_t next_id_ = 1;
   std::uint64_t seen_map_update_ = 0;
   bool initialised_ = false;
