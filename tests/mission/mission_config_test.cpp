@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+#include <string>
+
 namespace airhunt::mission {
 namespace {
 
@@ -102,6 +105,24 @@ TEST(MissionConfig, TheShippedDefaultConfigIsTheDefaults) {
   ASSERT_TRUE(shipped.ok()) << shipped.status().ToString();
   EXPECT_EQ(HashOptions(*shipped), HashOptions(MissionConfig{}))
       << path << " is out of date: regenerate it with `airhunt run --print-config` (keep its header)";
+  // The hash only sees the values: a key missing from the file loads as its default. The text
+  // (below the '#' header) must list every key, as the dump does.
+  std::string text;
+  ASSERT_TRUE(ReadTextFile(path, &text).ok());
+  std::size_t body = 0;
+  while (body < text.size() && text[body] == '#') body = text.find('\n', body) + 1;
+  std::istringstream file(text.substr(body));
+  std::istringstream dump(DumpOptionsToYaml(MissionConfig{}));
+  std::string file_line;
+  std::string dump_line;
+  for (int line = 1;; ++line) {
+    const bool more_file = static_cast<bool>(std::getline(file, file_line));
+    const bool more_dump = static_cast<bool>(std::getline(dump, dump_line));
+    if (!more_file && !more_dump) break;
+    ASSERT_EQ(more_file ? file_line : "<end of file>", more_dump ? dump_line : "<end of the defaults>")
+        << path << ", line " << line << " below the header: regenerate it with `airhunt run --print-config` "
+        << "(keep its header)";
+  }
 }
 
 }  // namespace

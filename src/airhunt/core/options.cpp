@@ -337,4 +337,23 @@ std::uint64_t HashImpl(void* opts, void (*visit)(FieldVisitor&, void*)) {
 }
 
 }  // namespace internal
+std::string FormatValue(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+std::string FieldError(std::string_view name, double value, std::string_view why) {
+  std::string out(name);
+  out += " = ";
+  out += FormatValue(value);
+  out += ": ";
+  out += why;
+  return out;
+}
+
+std::string ProbabilityError(std::string_view name, double p) {
+  return p >= 0.0 && p <= 1.0 ? std::string() : FieldError(name, p, "must be in [0, 1]");
+}
+
 }  // namespace airhunt

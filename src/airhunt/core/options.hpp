@@ -118,6 +118,13 @@ std::string DumpOptionsToYaml(const T& opts) {
   return internal::DumpToYamlImpl(&copy, [](FieldVisitor& v, void* o) { VisitFields(v, *static_cast<T*>(o)); });
 }
 
+/// `value` as Validate() messages print it (iostream's default: up to 6 significant digits).
+[[nodiscard]] std::string FormatValue(double value);
+/// "name = value: why", the form of Validate() messages.
+[[nodiscard]] std::string FieldError(std::string_view name, double value, std::string_view why);
+/// "" when `p` is in [0, 1], else FieldError(name, p, "must be in [0, 1]").
+[[nodiscard]] std::string ProbabilityError(std::string_view name, double p);
+
 /// A stable 64-bit hash of every field's name and value (the benchmark's config hash).
 template <class T>
 std::uint64_t HashOptions(const T& opts) {

@@ -6,16 +6,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "airhunt/core/options.hpp"
+
 namespace airhunt::map {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
-
-std::string Quote(const char* name, double v, const char* why) {
-  std::ostringstream s;
-  s << name << " = " << v << ": " << why;
-  return s.str();
-}
 
 // Felzenszwalb–Huttenlocher 1D squared-distance transform of f[0..n) (stride 1) into d.
 // Entries equal to +inf hold no parabola and are skipped, so an all-inf line stays inf.
@@ -59,13 +55,13 @@ void Transform1d(const float* f, int n, float* d, int* v, float* z) {
 std::string EsdfOptions::Validate() const {
   for (const auto& [name, v] : {std::pair{"box_size_x_m", box_size_x_m}, std::pair{"box_size_y_m", box_size_y_m},
                                 std::pair{"box_size_z_m", box_size_z_m}}) {
-    if (!(v > 0.0 && v <= 500.0)) return Quote(name, v, "must be in (0, 500]");
+    if (!(v > 0.0 && v <= 500.0)) return FieldError(name, v, "must be in (0, 500]");
   }
   if (!(recenter_threshold_m >= 0.0 && std::isfinite(recenter_threshold_m))) {
-    return Quote("recenter_threshold_m", recenter_threshold_m, "must be finite and >= 0");
+    return FieldError("recenter_threshold_m", recenter_threshold_m, "must be finite and >= 0");
   }
   if (!(max_distance_m > 0.0 && std::isfinite(max_distance_m))) {
-    return Quote("max_distance_m", max_distance_m, "must be finite and > 0");
+    return FieldError("max_distance_m", max_distance_m, "must be finite and > 0");
   }
   return "";
 }

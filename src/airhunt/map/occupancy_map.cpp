@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "airhunt/core/options.hpp"
 #include "airhunt/map/voxel_traversal.hpp"
 
 namespace airhunt::map {
@@ -17,35 +18,29 @@ std::int16_t ToUnits(double log_odds) {
   return static_cast<std::int16_t>(std::lround(log_odds * kLogOddsUnitsPerLogOdds));
 }
 
-std::string Quote(const char* name, double v, const char* why) {
-  std::ostringstream s;
-  s << name << " = " << v << ": " << why;
-  return s.str();
-}
-
 }  // namespace
 
 std::string OccupancyOptions::Validate() const {
-  if (!(resolution_m >= 0.01 && resolution_m <= 10.0)) return Quote("resolution_m", resolution_m, "must be in [0.01, 10]");
+  if (!(resolution_m >= 0.01 && resolution_m <= 10.0)) return FieldError("resolution_m", resolution_m, "must be in [0.01, 10]");
   const auto open01 = [](double p) { return p > 0.0 && p < 1.0; };
-  if (!open01(prob_hit) || prob_hit <= 0.5) return Quote("prob_hit", prob_hit, "must be in (0.5, 1)");
-  if (!open01(prob_miss) || prob_miss >= 0.5) return Quote("prob_miss", prob_miss, "must be in (0, 0.5)");
-  if (!open01(clamp_min_prob)) return Quote("clamp_min_prob", clamp_min_prob, "must be in (0, 1)");
-  if (!open01(clamp_max_prob)) return Quote("clamp_max_prob", clamp_max_prob, "must be in (0, 1)");
+  if (!open01(prob_hit) || prob_hit <= 0.5) return FieldError("prob_hit", prob_hit, "must be in (0.5, 1)");
+  if (!open01(prob_miss) || prob_miss >= 0.5) return FieldError("prob_miss", prob_miss, "must be in (0, 0.5)");
+  if (!open01(clamp_min_prob)) return FieldError("clamp_min_prob", clamp_min_prob, "must be in (0, 1)");
+  if (!open01(clamp_max_prob)) return FieldError("clamp_max_prob", clamp_max_prob, "must be in (0, 1)");
   if (!open01(occupied_threshold_prob)) {
-    return Quote("occupied_threshold_prob", occupied_threshold_prob, "must be in (0, 1)");
+    return FieldError("occupied_threshold_prob", occupied_threshold_prob, "must be in (0, 1)");
   }
   if (!(clamp_min_prob < occupied_threshold_prob && occupied_threshold_prob < clamp_max_prob)) {
-    return Quote("occupied_threshold_prob", occupied_threshold_prob,
+    return FieldError("occupied_threshold_prob", occupied_threshold_prob,
                  "must lie strictly between clamp_min_prob and clamp_max_prob");
   }
   // Stored as int16 thousandths: keep the clamp well inside the range (|log-odds| <= 30).
-  if (std::abs(LogOddsOf(clamp_min_prob)) > 30.0) return Quote("clamp_min_prob", clamp_min_prob, "too close to 0");
-  if (std::abs(LogOddsOf(clamp_max_prob)) > 30.0) return Quote("clamp_max_prob", clamp_max_prob, "too close to 1");
+  if (std::abs(LogOddsOf(clamp_min_prob)) > 30.0) return FieldError("clamp_min_prob", clamp_min_prob, "too close to 0");
+  if (std::abs(LogOddsOf(clamp_max_prob)) > 30.0) return FieldError("clamp_max_prob", clamp_max_prob, "too close to 1");
   if (early_stop_marked_voxels < 0) {
-    return Quote("early_stop_marked_voxels", early_stop_marked_voxels, "must be >= 0 (0 = trace every ray fully)");
+    return FieldError("early_stop_marked_voxels", early_stop_marked_voxels, "must be >= 0 (0 = trace every ray fully)");
   }
-  if (change_log_max_updates < 1) return Quote("change_log_max_updates", change_log_max_updates, "must be >= 1");
+  if (change_log_max_updates < 1) return FieldError("change_log_max_updates", change_log_max_updates, "must be >= 1");
   return "";
 }
 

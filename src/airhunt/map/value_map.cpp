@@ -6,24 +6,16 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "airhunt/core/options.hpp"
+
 namespace airhunt::map {
-namespace {
-
-std::string Quote(const char* name, double v, const char* why) {
-  std::ostringstream s;
-  s << name << " = " << v << ": " << why;
-  return s.str();
-}
-
-}  // namespace
-
 std::string ValueMapOptions::Validate() const {
-  if (occlusion_rays_x < 1 || occlusion_rays_x > 4096) return Quote("occlusion_rays_x", occlusion_rays_x, "must be in [1, 4096]");
-  if (occlusion_rays_y < 1 || occlusion_rays_y > 4096) return Quote("occlusion_rays_y", occlusion_rays_y, "must be in [1, 4096]");
+  if (occlusion_rays_x < 1 || occlusion_rays_x > 4096) return FieldError("occlusion_rays_x", occlusion_rays_x, "must be in [1, 4096]");
+  if (occlusion_rays_y < 1 || occlusion_rays_y > 4096) return FieldError("occlusion_rays_y", occlusion_rays_y, "must be in [1, 4096]");
   if (!(occlusion_margin_voxels >= 0.0 && occlusion_margin_voxels <= 100.0)) {
-    return Quote("occlusion_margin_voxels", occlusion_margin_voxels, "must be in [0, 100]");
+    return FieldError("occlusion_margin_voxels", occlusion_margin_voxels, "must be in [0, 100]");
   }
-  if (!(unobserved_value >= 0.0 && unobserved_value <= 1.0)) return Quote("unobserved_value", unobserved_value, "must be in [0, 1]");
+  if (!(unobserved_value >= 0.0 && unobserved_value <= 1.0)) return FieldError("unobserved_value", unobserved_value, "must be in [0, 1]");
   return "";
 }
 
@@ -39,7 +31,7 @@ ValueMap::ValueMap(const ValueMapOptions& options, double resolution_m)
     : options_(options), geometry_(resolution_m > 0 ? resolution_m : 1.0) {
   if (const std::string why = options.Validate(); !why.empty()) throw std::invalid_argument("ValueMapOptions: " + why);
   if (!(resolution_m >= 0.01 && resolution_m <= 10.0)) {
-    throw std::invalid_argument(Quote("ValueMap resolution_m", resolution_m, "must be in [0.01, 10]"));
+    throw std::invalid_argument(FieldError("ValueMap resolution_m", resolution_m, "must be in [0.01, 10]"));
   }
 }
 
@@ -55,15 +47,15 @@ ValueUpdateResult ValueMap::Update(const ValueObservation& obs, const OccupancyM
   const double t0 = clock != nullptr ? clock->NowSeconds() : 0.0;
   ValueUpdateResult r;
   if (occupancy.resolution_m() != geometry_.resolution_m()) {
-    r.status = InvalidArgument(Quote("occupancy resolution_m", occupancy.resolution_m(), "differs from the value map's"));
+    r.status = InvalidArgument(FieldError("occupancy resolution_m", occupancy.resolution_m(), "differs from the value map's"));
     return r;
   }
   if (!(obs.value >= 0.0 && obs.value <= 1.0)) {
-    r.status = InvalidArgument(Quote("value", obs.value, "must be in [0, 1]"));
+    r.status = InvalidArgument(FieldError("value", obs.value, "must be in [0, 1]"));
     return r;
   }
   if (!(obs.d_max_m > 0.0 && obs.d_max_m <= 1000.0)) {
-    r.status = InvalidArgument(Quote("d_max_m", obs.d_max_m, "must be in (0, 1000]"));
+    r.status = InvalidArgument(FieldError("d_max_m", obs.d_max_m, "must be in (0, 1000]"));
     return r;
   }
   if (const std::string why = obs.camera.Validate(); !why.empty()) {

@@ -10,18 +10,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "airhunt/core/options.hpp"
 #include "airhunt/core/logging.hpp"
 
 namespace airhunt::reasoning {
 namespace {
 
 using nlohmann::json;
-
-std::string Num(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
 
 void EnsureCurlInitialised() {
   // curl_global_init must run once per process before threads use curl; a function-local
@@ -108,21 +103,21 @@ std::string OpenAiClientOptions::Validate() const {
     return bad("base_url", "'" + base_url + "'", "must start with http:// or https://");
   }
   if (model.empty()) return bad("model", "''", "must not be empty");
-  if (!(temperature >= 0.0 && temperature <= 2.0)) return bad("temperature", Num(temperature), "must be in [0, 2]");
+  if (!(temperature >= 0.0 && temperature <= 2.0)) return bad("temperature", FormatValue(temperature), "must be in [0, 2]");
   if (max_tokens < 0) return bad("max_tokens", std::to_string(max_tokens), "must be >= 0");
   if (jpeg_quality < 1 || jpeg_quality > 100) {
     return bad("jpeg_quality", std::to_string(jpeg_quality), "must be in [1, 100]");
   }
   if (max_image_side_px < 0) return bad("max_image_side_px", std::to_string(max_image_side_px), "must be >= 0");
-  if (!(connect_timeout_s > 0.0)) return bad("connect_timeout_s", Num(connect_timeout_s), "must be > 0");
-  if (!(request_timeout_s > 0.0)) return bad("request_timeout_s", Num(request_timeout_s), "must be > 0");
+  if (!(connect_timeout_s > 0.0)) return bad("connect_timeout_s", FormatValue(connect_timeout_s), "must be > 0");
+  if (!(request_timeout_s > 0.0)) return bad("request_timeout_s", FormatValue(request_timeout_s), "must be > 0");
   if (max_attempts < 1 || max_attempts > 20) {
     return bad("max_attempts", std::to_string(max_attempts), "must be in [1, 20]");
   }
-  if (!(initial_backoff_s >= 0.0)) return bad("initial_backoff_s", Num(initial_backoff_s), "must be >= 0");
-  if (!(backoff_multiplier >= 1.0)) return bad("backoff_multiplier", Num(backoff_multiplier), "must be >= 1");
+  if (!(initial_backoff_s >= 0.0)) return bad("initial_backoff_s", FormatValue(initial_backoff_s), "must be >= 0");
+  if (!(backoff_multiplier >= 1.0)) return bad("backoff_multiplier", FormatValue(backoff_multiplier), "must be >= 1");
   if (!(max_backoff_s >= initial_backoff_s)) {
-    return bad("max_backoff_s", Num(max_backoff_s), "must be >= initial_backoff_s");
+    return bad("max_backoff_s", FormatValue(max_backoff_s), "must be >= initial_backoff_s");
   }
   if (max_response_bytes < 1024) {
     return bad("max_response_bytes", std::to_string(max_response_bytes), "must be >= 1024");
@@ -317,8 +312,8 @@ BackendReply OpenAiCompatibleVlm::Answer(const VlmRequest& request, double /*sen
           break;
         case CURLE_OPERATION_TIMEDOUT:
           last.verdict = options_.retry_on_timeout ? Verdict::kRetry : Verdict::kFail;
-          last.status = Timeout(where + ": no complete reply within " + Num(options_.request_timeout_s) +
-                                " s (connect " + Num(options_.connect_timeout_s) + " s)" + attempt_text);
+          last.status = Timeout(where + ": no complete reply within " + FormatValue(options_.request_timeout_s) +
+                                " s (connect " + FormatValue(options_.connect_timeout_s) + " s)" + attempt_text);
           break;
         case CURLE_WRITE_ERROR:
           last.verdict = Verdict::kFail;

@@ -4,14 +4,10 @@
 #include <set>
 #include <sstream>
 
+#include "airhunt/core/options.hpp"
+
 namespace airhunt::reasoning {
 namespace {
-
-std::string Num(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
 
 Status CheckInstruction(const std::string& instruction) {
   if (instruction.find_first_not_of(" \t\r\n") == std::string::npos) {
@@ -46,11 +42,11 @@ Status CheckTaskKeyframe(const TaskKeyframe& tk, const std::string& field) {
                         std::isfinite(b.y_max);
     if (!finite || b.x_min < 0 || b.y_min < 0 || b.x_max > w || b.y_max > h || b.x_min >= b.x_max ||
         b.y_min >= b.y_max) {
-      return InvalidArgument(cf + ".box: (" + Num(b.x_min) + ", " + Num(b.y_min) + ")-(" + Num(b.x_max) + ", " +
-                             Num(b.y_max) + ") is empty or outside the " + Num(w) + "x" + Num(h) + " image");
+      return InvalidArgument(cf + ".box: (" + FormatValue(b.x_min) + ", " + FormatValue(b.y_min) + ")-(" + FormatValue(b.x_max) + ", " +
+                             FormatValue(b.y_max) + ") is empty or outside the " + FormatValue(w) + "x" + FormatValue(h) + " image");
     }
     if (!(c.score >= 0.0 && c.score <= 1.0)) {
-      return InvalidArgument(cf + ".score: " + Num(c.score) + " is outside [0, 1]");
+      return InvalidArgument(cf + ".score: " + FormatValue(c.score) + " is outside [0, 1]");
     }
   }
   return Status::Ok();

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "airhunt/core/options.hpp"
 #include "airhunt/world/catalog.hpp"
 
 namespace airhunt::sim {
@@ -19,11 +20,6 @@ double Ramp(double x, double zero_at, double one_at) {
 
 bool Requested(const std::vector<int>& requested, int category) {
   return std::find(requested.begin(), requested.end(), category) != requested.end();
-}
-
-std::string ProbabilityError(const char* name, double p) {
-  if (p >= 0.0 && p <= 1.0) return "";
-  return fmt::format("{} = {}: must be in [0, 1]", name, p);
 }
 
 }  // namespace

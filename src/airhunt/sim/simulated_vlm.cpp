@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "airhunt/core/options.hpp"
 #include "airhunt/sim/instruction.hpp"
 #include "airhunt/world/catalog.hpp"
 
@@ -34,11 +35,6 @@ Result<double> ReadAffinity(const std::string& source, const YAML::Node& node, c
     return InvalidArgument(fmt::format("{}: {}: {} is outside [0, 1]", Where(source, node), what, value));
   }
   return value;
-}
-
-std::string ProbabilityError(const char* name, double p) {
-  if (p >= 0.0 && p <= 1.0) return "";
-  return fmt::format("{} = {}: must be in [0, 1]", name, p);
 }
 
 struct CategoryCounts {

@@ -4,11 +4,6 @@
 #include <numeric>
 
 namespace airhunt::sop {
-namespace {
-// Moves must gain more than this (relative to the path cost), so rounding noise of double costs
-// cannot make the search cycle.
-constexpr double kRelativeEpsilon = 1e-12;
-}  // namespace
 
 CandidateSearch::CandidateSearch(const SopProblem& problem, int neighbours, int max_segment, bool segment_swaps)
     : problem_(problem),
@@ -214,7 +209,7 @@ bool CandidateSearch::SearchReversal(int p) {
 
 bool CandidateSearch::SearchOrOpt(int p) {
   if (p < 1 || p > n_ - 2) return false;
-  const double eps = kRelativeEpsilon * (1.0 + cost_);
+  const double eps = kRelativeMoveEpsilon * (1.0 + cost_);
   const int* o = order_.data();
   for (int len = 1; len <= max_segment_; ++len) {
     for (int side = 0; side < (len == 1 ? 1 : 2); ++side) {
@@ -264,7 +259,7 @@ bool CandidateSearch::SearchOrOpt(int p) {
 }
 
 bool CandidateSearch::SearchSegmentSwap(int p) {
-  const double eps = kRelativeEpsilon * (1.0 + cost_);
+  const double eps = kRelativeMoveEpsilon * (1.0 + cost_);
   const int v = order_[p];
   const auto try_after = [&](int s, int e, int lo, int hi) {
     // Segment order[s..e] goes after order[k] for some k in [lo, hi], k chosen by candidates of
@@ -331,7 +326,7 @@ bool CandidateSearch::SearchAt(int p) {
 }
 
 bool CandidateSearch::Search(int v) {
-  const double eps = kRelativeEpsilon * (1.0 + cost_);
+  const double eps = kRelativeMoveEpsilon * (1.0 + cost_);
   need_ = -eps;
   collect_ = chain_max_delta_ > 0.0;
   first_.delta = chain_max_delta_;

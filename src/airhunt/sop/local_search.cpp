@@ -3,11 +3,6 @@
 #include <algorithm>
 
 namespace airhunt::sop {
-namespace {
-// Moves must gain more than this (relative to the path cost) to count, so rounding noise of
-// double costs cannot make the search cycle.
-constexpr double kRelativeEpsilon = 1e-12;
-}  // namespace
 
 Sop3Exchange::Sop3Exchange(const SopProblem& problem, bool reversals, int max_segment, bool gain_filter,
                            bool reversed_exchanges)
@@ -102,7 +97,7 @@ bool Sop3Exchange::SearchReversal(int h) {
   const int* o = order_.data();
   const int a = o[h];
   const int first = o[i];
-  const double eps = kRelativeEpsilon * (1.0 + cost_);
+  const double eps = kRelativeMoveEpsilon * (1.0 + cost_);
   NextStamp(mark_, stamp_);
   for (int x : problem_.ImmediateSuccessors(first)) mark_[x] = stamp_;
   double forward = 0.0;
@@ -131,7 +126,7 @@ bool Sop3Exchange::SearchForward(int h) {
   const int a = o[h];
   const int first_l = o[i];
   const double c_a_first = c(a, first_l);
-  const double eps = kRelativeEpsilon * (1.0 + cost_);
+  const double eps = kRelativeMoveEpsilon * (1.0 + cost_);
   NextStamp(mark_, stamp_);
   const int j_end = std::min(n_ - 3, i + max_segment_ - 1);
   bool l_free = true;  // L has no precedence pair inside (so L' is feasible)
@@ -222,7 +217,7 @@ bool Sop3Exchange::SearchBackward(int e) {
   const int b = o[e];
   const int last_r = o[k];
   const double c_last_b = c(last_r, b);
-  const double eps = kRelativeEpsilon * (1.0 + cost_);
+  const double eps = kRelativeMoveEpsilon * (1.0 + cost_);
   NextStamp(mark_, stamp_);
   const int j_begin = std::max(1, k - max_segment_);
   bool r_free = true;

@@ -14,6 +14,10 @@
 
 namespace airhunt::sop {
 
+/// The local searches apply a move only when it gains more than this times (1 + the path cost),
+/// so rounding noise of double costs cannot make them cycle.
+inline constexpr double kRelativeMoveEpsilon = 1e-12;
+
 /// "Node `before` must be visited before node `after`".
 struct Precedence {
   int before = 0;
