@@ -136,7 +136,7 @@ exploration:  # where to search next
       enabled: true  # refine (false: the route is the prime viewpoints)
     two_stage_value_threshold: 0.5  # two-stage: clusters below this value are skipped
     dormant_retries_per_update: 4  # dormant clusters whose viewpoints are retried per update after a map change
-    max_tour_clusters: 60  # receding horizon: the tour holds the clusters within tour.rho of the best value and the nearest others, at most this many (0 = all)
+    max_tour_clusters: 60  # receding horizon: clusters per tour, first those the strategy may visit first (sgcp: value within tour.rho of the best), then the nearest (0 = all)
   replan_period_s: 2  # re-plan the tour at least this often while searching [s]
   reached_distance_m: 1.5  # a goal this close is reached [m]
   min_goal_altitude_m: 3  # mission-made goals: lowest altitude [m]

@@ -62,7 +62,7 @@ void VisitFields(FieldVisitor& v, ExplorationOptions& o) {
   v.Field("dormant_retries_per_update", &o.dormant_retries_per_update,
           "dormant clusters whose viewpoints are retried per update after a map change");
   v.Field("max_tour_clusters", &o.max_tour_clusters,
-          "receding horizon: the tour holds the clusters within tour.rho of the best value and the nearest others, at most this many (0 = all)");
+          "receding horizon: clusters per tour, first those the strategy may visit first (sgcp: value within tour.rho of the best), then the nearest (0 = all)");
 }
 
 std::vector<int> SelectTourHorizon(const std::vector<bool>& priority, const std::vector<double>& travel_s,
