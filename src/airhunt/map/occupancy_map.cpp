@@ -94,32 +94,36 @@ bool OccupancyMap::IsSafe(const Vec3d& p_W, double radius_m, bool unknown_is_uns
   const double res = geometry_.resolution_m();
   const double r2 = r * r;
   // Squared distance from p to the voxel's box, per axis: the ball touches voxel (x, y, z) iff
-  // gap_x^2 + gap_y^2 + gap_z^2 <= r^2. Per-axis tables (radii up to 15 voxels) keep the inner loop
-  // to a sum and a lookup; the same test as before, a third of the arithmetic.
-  constexpr int kMaxSpan = 32;
+  // gap_x^2 + gap_y^2 + gap_z^2 <= r^2. Per-axis tables keep the inner loop to a sum and a
+  // lookup; on the stack up to 32 voxels per axis (radii up to ~15 voxels), else on the heap.
+  constexpr int kStackSpan = 32;
   const int span[3] = {hi.x - lo.x + 1, hi.y - lo.y + 1, hi.z - lo.z + 1};
   const std::int32_t first[3] = {lo.x, lo.y, lo.z};
-  double gap2[3][kMaxSpan];
-  const bool tabled = span[0] <= kMaxSpan && span[1] <= kMaxSpan && span[2] <= kMaxSpan;
-  const auto axis_gap2 = [&](int i, std::int32_t k) {
-    const double corner = k * res;
-    const double gap = std::max({corner - p_W[i], p_W[i] - (corner + res), 0.0});
-    return gap * gap;
-  };
-  if (tabled) {
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < span[i]; ++j) gap2[i][j] = axis_gap2(i, first[i] + j);
+  double stack[3 * kStackSpan];
+  std::vector<double> heap;
+  double* table = stack;
+  if (span[0] > kStackSpan || span[1] > kStackSpan || span[2] > kStackSpan) {
+    heap.resize(static_cast<std::size_t>(span[0] + span[1] + span[2]));
+    table = heap.data();
+  }
+  const double* gap2[3];
+  for (int i = 0; i < 3; ++i) {
+    gap2[i] = table;
+    for (int j = 0; j < span[i]; ++j) {
+      const double corner = (first[i] + j) * res;
+      const double gap = std::max({corner - p_W[i], p_W[i] - (corner + res), 0.0});
+      *table++ = gap * gap;
     }
   }
   OccupancyReader reader(*this);
   for (std::int32_t z = lo.z; z <= hi.z; ++z) {
-    const double gz = tabled ? gap2[2][z - lo.z] : axis_gap2(2, z);
+    const double gz = gap2[2][z - lo.z];
     if (gz > r2) continue;
     for (std::int32_t y = lo.y; y <= hi.y; ++y) {
-      const double gyz = gz + (tabled ? gap2[1][y - lo.y] : axis_gap2(1, y));
+      const double gyz = gz + gap2[1][y - lo.y];
       if (gyz > r2) continue;
       for (std::int32_t x = lo.x; x <= hi.x; ++x) {
-        if (gyz + (tabled ? gap2[0][x - lo.x] : axis_gap2(0, x)) > r2) continue;
+        if (gyz + gap2[0][x - lo.x] > r2) continue;
         const VoxelState s = reader.State(VoxelKey{x, y, z});
         if (s == VoxelState::kOccupied || (unknown_is_unsafe && s == VoxelState::kUnknown)) return false;
       }

@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// PackedKeyMap: packed voxel key (PackIndex) -> 64-bit value, open addressing with linear
-/// probing in one flat array (BlockHashMap's layout, plus erasure). For the per-voxel bookkeeping
-/// of the planning layers (cluster ownership, visited marks), where std::unordered_map's node
-/// per entry made the frontier clusterer's lookups ~10 % of a whole episode's CPU.
+/// PackedKeyMap: packed voxel or block key (PackIndex) -> 64-bit value, open addressing with
+/// linear probing in one flat array. BlockHashMap's index, and the per-voxel bookkeeping of the
+/// planning layers (cluster ownership, visited marks), where std::unordered_map's node per entry
+/// made the frontier clusterer's lookups ~10 % of a whole episode's CPU.
 /// Erasure shifts the following entries of the probe run back (no tombstones), so lookups stay
 /// short however many entries come and go.
 
@@ -78,6 +78,8 @@ class PackedKeyMap {
   }
   [[nodiscard]] std::size_t size() const { return size_; }
   [[nodiscard]] bool empty() const { return size_ == 0; }
+  /// Bytes of the slot table.
+  [[nodiscard]] std::size_t MemoryBytes() const { return slots_.capacity() * sizeof(Slot); }
 
  private:
   struct Slot {
