@@ -1,5 +1,6 @@
 #include "airhunt/map/block_hash_map.hpp"
 #include "airhunt/map/packed_key_map.hpp"
+#include "airhunt/map/voxel_labels.hpp"
 
 #include <gtest/gtest.h>
 
@@ -89,6 +90,62 @@ TEST(PackedKeyMap, AgreesWithAStdMapUnderRandomSetsAndErasures) {
   dut.Clear();
   EXPECT_TRUE(dut.empty());
   EXPECT_FALSE(dut.Contains(random_key()));
+}
+
+// VoxelLabels through one cursor (reads and writes) against std::map, on keys that straddle
+// block boundaries and negative coordinates; a second cursor and the cursor-less Get agree.
+TEST(VoxelLabels, CursorReadsAndWritesAgreeWithAStdMap) {
+  Rng rng(11);
+  VoxelLabels<std::uint32_t> dut;
+  VoxelLabels<std::uint32_t>::Cursor cursor(&dut);
+  std::map<VoxelKey, std::uint32_t> reference;
+  const auto random_key = [&] {
+    return VoxelKey{static_cast<std::int32_t>(rng.UniformInt(-20, 20)),
+                    static_cast<std::int32_t>(rng.UniformInt(-20, 20)),
+                    static_cast<std::int32_t>(rng.UniformInt(-9, 9))};
+  };
+  for (int step = 0; step < 20000; ++step) {
+    const VoxelKey k = random_key();
+    const auto it = reference.find(k);
+    const std::uint32_t expected = it == reference.end() ? 0u : it->second;
+    ASSERT_EQ(cursor.Get(k), expected) << "step " << step;
+    if (rng.Uniform01() < 0.5) {
+      const std::uint32_t v = rng.Uniform01() < 0.2 ? 0u : static_cast<std::uint32_t>(rng.UniformInt(1, 1000));
+      cursor.Set(k, v);
+      reference[k] = v;
+      ASSERT_EQ(cursor.Get(k), v) << "step " << step;  // a block created by Set is seen at once
+    }
+  }
+  VoxelLabels<std::uint32_t>::Cursor other(&dut);
+  for (int z = -9; z <= 9; ++z) {
+    for (int y = -20; y <= 20; ++y) {
+      for (int x = -20; x <= 20; ++x) {
+        const VoxelKey k{x, y, z};
+        const auto it = reference.find(k);
+        const std::uint32_t expected = it == reference.end() ? 0u : it->second;
+        ASSERT_EQ(dut.Get(k), expected);
+        ASSERT_EQ(other.Get(k), expected);
+      }
+    }
+  }
+  // One block per 8^3 region that was ever set (reads create none).
+  std::map<BlockKey, int> blocks_set;
+  for (const auto& [k, v] : reference) ++blocks_set[BlockOf(k)];
+  EXPECT_EQ(dut.NumBlocks(), blocks_set.size());
+  dut.Clear();
+  EXPECT_EQ(dut.NumBlocks(), 0u);
+  EXPECT_EQ(dut.Get(VoxelKey{1, 2, 3}), 0u);
+}
+
+// A cursor that cached a missing block sees a later Set of that block through the same cursor.
+TEST(VoxelLabels, AMissCachedByTheCursorDoesNotHideALaterSet) {
+  VoxelLabels<std::uint8_t> dut;
+  VoxelLabels<std::uint8_t>::Cursor cursor(&dut);
+  EXPECT_EQ(cursor.Get(VoxelKey{3, 3, 3}), 0);
+  cursor.Set(VoxelKey{4, 4, 4}, 7);  // same block as (3, 3, 3)
+  EXPECT_EQ(cursor.Get(VoxelKey{4, 4, 4}), 7);
+  EXPECT_EQ(cursor.Get(VoxelKey{3, 3, 3}), 0);
+  EXPECT_EQ(dut.Get(VoxelKey{4, 4, 4}), 7);
 }
 
 }  // namespace

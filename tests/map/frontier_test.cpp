@@ -57,6 +57,19 @@ TEST(FrontierTracker, FreeCubeInUnknownSpaceHasItsSurfaceAsFrontier) {
   EXPECT_TRUE(dut.IsFrontier(VoxelKey{4, 4, 4}));
   EXPECT_FALSE(dut.IsFrontier(VoxelKey{2, 2, 2}));   // interior: all neighbours known
   EXPECT_FALSE(dut.IsFrontier(VoxelKey{5, 2, 2}));   // unknown voxels are never frontiers
+  // The cached reader answers as IsFrontier, in the cube's block and in blocks that do not exist.
+  FrontierTracker::Reader reader(dut);
+  int frontiers = 0;
+  for (int z = -9; z <= 12; ++z) {
+    for (int y = -9; y <= 12; ++y) {
+      for (int x = -9; x <= 12; ++x) {
+        const VoxelKey k{x, y, z};
+        ASSERT_EQ(reader.IsFrontier(k), dut.IsFrontier(k)) << x << " " << y << " " << z;
+        frontiers += reader.IsFrontier(k) ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_EQ(frontiers, 98);
 }
 
 TEST(FrontierTracker, FlightVolumeClipsVoxelsAndTheirUnknownNeighbours) {

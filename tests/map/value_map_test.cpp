@@ -135,6 +135,40 @@ TEST(ValueMap, ManyRandomUpdatesNeverProduceNaNAndStayInRange) {
       }
 }
 
+// update_counter moves exactly when a voxel changed; the Reader answers as At() everywhere.
+TEST(ValueMap, UpdateCounterAndReaderFollowTheStoredVoxels) {
+  const OccupancyMap occupancy(Res(1.0));
+  ValueMapOptions options;
+  options.unobserved_value = 0.3;
+  ValueMap dut(options, 1.0);
+  EXPECT_EQ(dut.update_counter(), 0u);
+  ASSERT_TRUE(dut.Update(LookAlongX(Vec3d(0.5, 0.5, 0.5), 0.8, 10.0), occupancy).status.ok());
+  EXPECT_EQ(dut.update_counter(), 1u);
+  ASSERT_TRUE(dut.Update(LookAlongX(Vec3d(-3.5, 2.5, 0.5), 0.1, 6.0), occupancy).status.ok());
+  EXPECT_EQ(dut.update_counter(), 2u);
+  ValueObservation bad = LookAlongX(Vec3d(0.5, 0.5, 0.5), 1.5, 10.0);
+  EXPECT_FALSE(dut.Update(bad, occupancy).status.ok());
+  EXPECT_EQ(dut.update_counter(), 2u);  // rejected: nothing changed
+  ValueMap::Reader reader(dut);
+  int observed = 0;
+  for (int z = -6; z < 6; ++z) {
+    for (int y = -12; y < 12; ++y) {
+      for (int x = -12; x < 12; ++x) {
+        const VoxelKey k{x, y, z};
+        const ValueVoxel expected = dut.At(k);
+        const ValueVoxel got = reader.At(k);
+        ASSERT_EQ(got.value, expected.value) << x << " " << y << " " << z;
+        ASSERT_EQ(got.confidence, expected.confidence);
+        observed += expected.confidence > 0.0f ? 1 : 0;
+        if (expected.confidence == 0.0f) {
+          ASSERT_EQ(got.value, 0.3f);
+        }
+      }
+    }
+  }
+  EXPECT_GT(observed, 200);
+}
+
 TEST(ValueMap, RejectsBadObservations) {
   const OccupancyMap occupancy(Res(1.0));
   ValueMap dut(ValueMapOptions{}, 1.0);

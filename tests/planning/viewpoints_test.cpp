@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "airhunt/core/rng.hpp"
 #include "exploration_scene.hpp"
 
 namespace airhunt::planning {
@@ -46,6 +47,47 @@ TEST(ViewpointOptions, ValidateQuotesBadValues) {
   o = ViewpointOptions{};
   o.flight_volume_max_m = {1, 2};
   EXPECT_THAT(o.Validate(), ::testing::HasSubstr("need 3 values"));
+}
+
+// The angle form FovTest must reproduce exactly.
+bool InsideByAngles(const Vec3d& d, double yaw_rad, double half_h, double half_v) {
+  const double horizontal = std::hypot(d.x(), d.y());
+  return !(AngleDistance(std::atan2(d.y(), d.x()), yaw_rad) > half_h) &&
+         !(std::abs(std::atan2(d.z(), horizontal)) > half_v);
+}
+
+TEST(FovTest, AgreesWithTheAngleFormAlsoOnTheBoundary) {
+  Rng rng(3);
+  const double half_h = kPi / 4.0;
+  const double half_v = kPi / 6.0;
+  const FovTest fov(half_h, half_v);
+  int inside = 0;
+  int near_boundary = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double yaw = rng.Uniform(-kPi, kPi);
+    const Vec2d heading(std::cos(yaw), std::sin(yaw));
+    Vec3d d;
+    if (i % 2 == 0) {
+      d = Vec3d(rng.Uniform(-10, 10), rng.Uniform(-10, 10), rng.Uniform(-10, 10));
+    } else {
+      // On or within a few ulps of a boundary: azimuth yaw +- half_h, or elevation +- half_v.
+      const double jitter = rng.Uniform(-4e-16, 4e-16) * (1 + i % 3);
+      const double az = yaw + (i % 4 == 1 ? (rng.Uniform01() < 0.5 ? half_h : -half_h) + jitter : rng.Uniform(-1, 1));
+      const double el = i % 4 == 3 ? (rng.Uniform01() < 0.5 ? half_v : -half_v) + jitter : rng.Uniform(-0.5, 0.5);
+      const double r = rng.Uniform(0.5, 10);
+      d = Vec3d(r * std::cos(el) * std::cos(az), r * std::cos(el) * std::sin(az), r * std::sin(el));
+      ++near_boundary;
+    }
+    const bool expected = InsideByAngles(d, yaw, half_h, half_v);
+    ASSERT_EQ(fov.Inside(d, std::hypot(d.x(), d.y()), yaw, heading), expected)
+        << "d = " << d.transpose() << ", yaw = " << yaw;
+    inside += expected ? 1 : 0;
+  }
+  EXPECT_GT(inside, 20000);  // both answers occur often
+  EXPECT_LT(inside, 180000);
+  EXPECT_EQ(near_boundary, 100000);
+  // Straight up or down: no azimuth (atan2(0, 0) = 0), outside the vertical field of view.
+  EXPECT_FALSE(fov.Inside(Vec3d(0, 0, 1), 0.0, 0.0, Vec2d(1, 0)));
 }
 
 TEST(GenerateViewpoints, SafeFacingTheClusterBestFirst) {

@@ -47,6 +47,29 @@ class BlockHashMap {
     return blocks_.back().get();
   }
 
+  /// Find() through a one-block cache, for spatially coherent reads (ray walks, region growing,
+  /// the voxels of a cluster): consecutive keys in one block cost one comparison. The cached
+  /// answer goes stale when the block is created after it was found missing: Forget() then.
+  class Cursor {
+   public:
+    explicit Cursor(const BlockHashMap& map) : map_(&map) {}
+    [[nodiscard]] T* Find(const BlockKey& k) {
+      if (!(valid_ && k == key_)) {
+        key_ = k;
+        block_ = map_->Find(k);
+        valid_ = true;
+      }
+      return block_;
+    }
+    void Forget() { valid_ = false; }
+
+   private:
+    const BlockHashMap* map_;
+    BlockKey key_;
+    T* block_ = nullptr;
+    bool valid_ = false;
+  };
+
   [[nodiscard]] std::size_t size() const { return blocks_.size(); }
   [[nodiscard]] bool empty() const { return blocks_.empty(); }
 

@@ -48,13 +48,6 @@ FrontierTracker::FrontierTracker(const FrontierOptions& options) : options_(opti
   volume_ = options.FlightVolume();
 }
 
-bool FrontierTracker::IsFrontier(const VoxelKey& k) const {
-  const FrontierBlock* b = blocks_.Find(BlockOf(k));
-  if (b == nullptr) return false;
-  const int li = LocalIndex(k);
-  return (b->bits[li >> 6] >> (li & 63)) & 1U;
-}
-
 std::vector<VoxelKey> FrontierTracker::Frontiers() const {
   std::vector<VoxelKey> out;
   out.reserve(num_frontiers_);

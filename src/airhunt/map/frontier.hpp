@@ -57,6 +57,16 @@ struct FrontierDelta {
 };
 
 class FrontierTracker {
+  struct FrontierBlock {
+    std::array<std::uint64_t, kBlockVoxels / 64> bits{};
+  };
+  // Whether voxel `k` of `block` (nullptr: never created) is a frontier.
+  [[nodiscard]] static bool IsSet(const FrontierBlock* block, const VoxelKey& k) {
+    if (block == nullptr) return false;
+    const int li = LocalIndex(k);
+    return (block->bits[static_cast<std::size_t>(li >> 6)] >> (li & 63)) & 1U;
+  }
+
  public:
   /// Throws std::invalid_argument with Validate()'s message when `options` are invalid.
   explicit FrontierTracker(const FrontierOptions& options);
@@ -67,7 +77,19 @@ class FrontierTracker {
   /// change log).
   FrontierUpdateResult Update(const OccupancyMap& map, const Clock* clock = nullptr);
 
-  [[nodiscard]] bool IsFrontier(const VoxelKey& k) const;
+  [[nodiscard]] bool IsFrontier(const VoxelKey& k) const { return IsSet(blocks_.Find(BlockOf(k)), k); }
+
+  /// IsFrontier through a one-block cache, for spatially coherent reads (region growing). Valid
+  /// until the tracker's next Update().
+  class Reader {
+   public:
+    explicit Reader(const FrontierTracker& tracker) : blocks_(tracker.blocks_) {}
+    [[nodiscard]] bool IsFrontier(const VoxelKey& k) { return IsSet(blocks_.Find(BlockOf(k)), k); }
+
+   private:
+    BlockHashMap<FrontierBlock>::Cursor blocks_;
+  };
+
   [[nodiscard]] std::size_t NumFrontiers() const { return num_frontiers_; }
   /// All frontier voxels, sorted.
   [[nodiscard]] std::vector<VoxelKey> Frontiers() const;
@@ -78,9 +100,6 @@ class FrontierTracker {
   [[nodiscard]] const FrontierOptions& options() const { return options_; }
 
  private:
-  struct FrontierBlock {
-    std::array<std::uint64_t, kBlockVoxels / 64> bits{};
-  };
   struct Event {
     std::uint64_t update;
     VoxelKey key;

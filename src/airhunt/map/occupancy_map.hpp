@@ -163,6 +163,7 @@ class OccupancyMap {
 
  private:
   friend ScanIntegrationResult IntegrateScan(const Scan& scan, OccupancyMap* map, const Clock* clock);
+  friend class OccupancyReader;
 
   OccupancyBlock* TouchBlock(const BlockKey& b, std::uint64_t update);
   void MarkChanged(OccupancyBlock* block, const BlockKey& b, std::uint64_t update);
@@ -189,23 +190,16 @@ ScanIntegrationResult IntegrateScan(const Scan& scan, OccupancyMap* map, const C
 /// Cached read access for loops that walk neighbouring voxels: one hash lookup per block change.
 class OccupancyReader {
  public:
-  explicit OccupancyReader(const OccupancyMap& map) : map_(&map) {}
+  explicit OccupancyReader(const OccupancyMap& map) : map_(&map), blocks_(map.blocks_) {}
   [[nodiscard]] VoxelState State(const VoxelKey& k) {
-    const BlockKey b = BlockOf(k);
-    if (!(b == block_key_) || !valid_) {
-      block_key_ = b;
-      block_ = map_->FindBlock(b);
-      valid_ = true;
-    }
-    if (block_ == nullptr) return VoxelState::kUnknown;
-    return map_->Classify(block_->log_odds[LocalIndex(k)]);
+    const OccupancyBlock* block = blocks_.Find(BlockOf(k));
+    if (block == nullptr) return VoxelState::kUnknown;
+    return map_->Classify(block->log_odds[LocalIndex(k)]);
   }
 
  private:
   const OccupancyMap* map_;
-  BlockKey block_key_;
-  const OccupancyBlock* block_ = nullptr;
-  bool valid_ = false;
+  BlockHashMap<OccupancyBlock>::Cursor blocks_;
 };
 
 }  // namespace airhunt::map

@@ -1,9 +1,9 @@
 #pragma once
 /// @file
 /// PackedKeyMap: packed voxel or block key (PackIndex) -> 64-bit value, open addressing with
-/// linear probing in one flat array. BlockHashMap's index, and the per-voxel bookkeeping of the
-/// planning layers (cluster ownership, visited marks), where std::unordered_map's node per entry
-/// made the frontier clusterer's lookups ~10 % of a whole episode's CPU.
+/// linear probing in one flat array: BlockHashMap's index (std::unordered_map's node per entry
+/// was too slow for the ray casters' block lookups). Per-voxel bookkeeping read in spatial order
+/// belongs in VoxelLabels (blocks), not here: hashed voxel keys scatter neighbours over memory.
 /// Erasure shifts the following entries of the probe run back (no tombstones), so lookups stay
 /// short however many entries come and go.
 

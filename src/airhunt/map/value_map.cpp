@@ -36,11 +36,7 @@ ValueMap::ValueMap(const ValueMapOptions& options, double resolution_m)
 }
 
 ValueVoxel ValueMap::At(const VoxelKey& k) const {
-  const ValueBlock* b = blocks_.Find(BlockOf(k));
-  if (b == nullptr) return {static_cast<float>(options_.unobserved_value), 0.0f};
-  ValueVoxel v = b->voxels[LocalIndex(k)];
-  if (v.confidence == 0.0f) v.value = static_cast<float>(options_.unobserved_value);
-  return v;
+  return Stored(blocks_.Find(BlockOf(k)), k);
 }
 
 ValueUpdateResult ValueMap::Update(const ValueObservation& obs, const OccupancyMap& occupancy, const Clock* clock) {
@@ -157,6 +153,7 @@ ValueUpdateResult ValueMap::Update(const ValueObservation& obs, const OccupancyM
       }
     }
   }
+  if (r.voxels_updated > 0) ++update_counter_;
   if (clock != nullptr) r.duration_s = clock->NowSeconds() - t0;
   return r;
 }

@@ -74,6 +74,10 @@ struct ValueVoxel {
 };
 
 class ValueMap {
+  struct ValueBlock {
+    std::array<ValueVoxel, kBlockVoxels> voxels;
+  };
+
  public:
   /// Throws std::invalid_argument when `options` are invalid or the resolution is not in
   /// [0.01, 10] m. Use the occupancy map's resolution.
@@ -86,6 +90,21 @@ class ValueMap {
 
   /// Stored channels; {unobserved_value, 0} for never-observed voxels.
   [[nodiscard]] ValueVoxel At(const VoxelKey& k) const;
+  /// At() through a one-block cache, for spatially coherent reads (a cluster's voxels, a region
+  /// growing's neighbours). Valid until the map's next Update().
+  class Reader {
+   public:
+    explicit Reader(const ValueMap& map) : map_(&map), blocks_(map.blocks_) {}
+    [[nodiscard]] ValueVoxel At(const VoxelKey& k) { return map_->Stored(blocks_.Find(BlockOf(k)), k); }
+
+   private:
+    const ValueMap* map_;
+    BlockHashMap<ValueBlock>::Cursor blocks_;
+  };
+
+  /// Counts the Update() calls that changed at least one voxel: while it stays the same, every
+  /// At() answers the same.
+  [[nodiscard]] std::uint64_t update_counter() const { return update_counter_; }
   [[nodiscard]] double Value(const Vec3d& p_W) const { return At(geometry_.KeyOf(p_W)).value; }
   [[nodiscard]] double Confidence(const Vec3d& p_W) const { return At(geometry_.KeyOf(p_W)).confidence; }
 
@@ -109,12 +128,17 @@ class ValueMap {
   [[nodiscard]] const ValueMapOptions& options() const { return options_; }
 
  private:
-  struct ValueBlock {
-    std::array<ValueVoxel, kBlockVoxels> voxels;
-  };
+  // The voxel `k` of `block` (nullptr: never created), unobserved voxels as unobserved_value.
+  [[nodiscard]] ValueVoxel Stored(const ValueBlock* block, const VoxelKey& k) const {
+    if (block == nullptr) return {static_cast<float>(options_.unobserved_value), 0.0f};
+    ValueVoxel v = block->voxels[static_cast<std::size_t>(LocalIndex(k))];
+    if (v.confidence == 0.0f) v.value = static_cast<float>(options_.unobserved_value);
+    return v;
+  }
 
   ValueMapOptions options_;
   VoxelGeometry geometry_;
+  std::uint64_t update_counter_ = 0;
   BlockHashMap<ValueBlock> blocks_;
   std::vector<float> depth_;  // occlusion grid scratch
 };

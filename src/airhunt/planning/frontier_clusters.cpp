@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <stdexcept>
 #include <unordered_set>
 
@@ -101,9 +102,7 @@ FrontierClusterer::FrontierClusterer(const ClusterOptions& options) : options_(o
   }
 }
 
-std::uint64_t FrontierClusterer::ClusterOf(const VoxelKey& k) const {
-  return owner_.Get(map::PackIndex(k));
-}
+std::uint64_t FrontierClusterer::ClusterOf(const VoxelKey& k) const { return owner_.Get(k); }
 
 ClusterUpdateResult FrontierClusterer::Update(const map::FrontierTracker& frontiers, const map::ValueMap& values,
                                               const Clock* clock) {
@@ -112,6 +111,7 @@ ClusterUpdateResult FrontierClusterer::Update(const map::FrontierTracker& fronti
   std::vector<VoxelKey> seeds;
   std::vector<bool> remove(clusters_.size(), false);
 
+  OwnerLabels::Cursor owner(&owner_);
   map::FrontierDelta delta;
   if (initialised_ && frontiers.map_update() != seen_map_update_) {
     delta = frontiers.ChangesSince(seen_map_update_);
@@ -124,13 +124,13 @@ ClusterUpdateResult FrontierClusterer::Update(const map::FrontierTracker& fronti
     // Clusters touched by the frontier change: they lost a voxel, or a new voxel borders them.
     std::unordered_set<std::uint64_t> touched;
     for (const VoxelKey& k : delta.removed) {
-      if (const std::uint64_t id = ClusterOf(k); id != 0) touched.insert(id);
+      if (const std::uint64_t id = owner.Get(k); id != 0) touched.insert(id);
     }
     const std::vector<VoxelKey> offsets = NeighbourOffsets(options_.neighbourhood);
     for (const VoxelKey& k : delta.added) {
       seeds.push_back(k);
       for (const VoxelKey& o : offsets) {
-        if (const std::uint64_t id = ClusterOf(k + o); id != 0) touched.insert(id);
+        if (const std::uint64_t id = owner.Get(k + o); id != 0) touched.insert(id);
       }
     }
     for (std::size_t i = 0; i < clusters_.size(); ++i) {
@@ -138,16 +138,19 @@ ClusterUpdateResult FrontierClusterer::Update(const map::FrontierTracker& fronti
     }
   }
 
-  // Value refresh of the clusters that survive the frontier change (see the file comment).
-  for (std::size_t i = 0; i < clusters_.size(); ++i) {
+  // Value refresh of the clusters that survive the frontier change (see the file comment). Every
+  // cluster's cell_values were read from the value map as it is now when nothing changed it since.
+  const bool values_changed = values.update_counter() != seen_value_update_;
+  map::ValueMap::Reader value_reader(values);
+  for (std::size_t i = 0; i < clusters_.size() && values_changed; ++i) {
     if (remove[i]) continue;
     FrontierCluster& c = clusters_[i];
-    const double seed_value = values.At(c.seed).value;
+    const double seed_value = value_reader.At(c.seed).value;
     bool changed = false;
     bool violates = false;
     double sum = 0.0;
     for (std::size_t j = 0; j < c.cells.size(); ++j) {
-      const float v = values.At(c.cells[j]).value;
+      const float v = value_reader.At(c.cells[j]).value;
       if (v != c.cell_values[j]) {
         changed = true;
         c.cell_values[j] = v;
@@ -176,35 +179,46 @@ ClusterUpdateResult FrontierClusterer::Update(const map::FrontierTracker& fronti
     ++result.clusters_removed;
     result.removed_ids.push_back(clusters_[i].id);
     for (const VoxelKey& k : clusters_[i].cells) {
-      owner_.Erase(map::PackIndex(k));
+      owner.Set(k, 0);
       seeds.push_back(k);
     }
   }
   clusters_ = std::move(kept);
-  if (result.full_rebuild) owner_.Clear();
+  if (result.full_rebuild) {
+    owner_.Clear();
+    owner = OwnerLabels::Cursor(&owner_);
+  }
 
-  Regrow(seeds, frontiers, values, &result);
+  Regrow(seeds, frontiers, values, &owner, &result);
   initialised_ = true;
   seen_map_update_ = frontiers.map_update();
+  seen_value_update_ = values.update_counter();
   if (clock != nullptr) result.duration_s = clock->NowSeconds() - t0;
   return result;
 }
 
 void FrontierClusterer::Regrow(const std::vector<VoxelKey>& seeds_in, const map::FrontierTracker& frontiers,
-                               const map::ValueMap& values, ClusterUpdateResult* result) {
+                               const map::ValueMap& values, OwnerLabels::Cursor* owner, ClusterUpdateResult* result) {
   // Sorted seeds: the clusters do not depend on hash-table order.
   std::vector<VoxelKey> seeds = seeds_in;
   std::sort(seeds.begin(), seeds.end());
   seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
   const std::vector<VoxelKey> offsets = NeighbourOffsets(options_.neighbourhood);
-  map::PackedKeyMap visited;  // packed key -> 1
+  // Every test of a neighbour reads one of the few blocks around the voxel grown: cursors.
+  map::VoxelLabels<std::uint8_t> visited_labels;
+  map::VoxelLabels<std::uint8_t>::Cursor visited(&visited_labels);
+  map::FrontierTracker::Reader frontier(frontiers);
+  map::ValueMap::Reader value(values);
+  // Cheapest and most selective test first: most neighbours of a frontier voxel are no frontier.
+  const auto free_frontier = [&](const VoxelKey& k) {
+    return frontier.IsFrontier(k) && visited.Get(k) == 0 && owner->Get(k) == 0;
+  };
   std::deque<VoxelKey> queue;
   std::vector<VoxelKey> group;
   for (const VoxelKey& seed : seeds) {
-    const std::uint64_t sp = map::PackIndex(seed);
-    if (visited.Contains(sp) || owner_.Contains(sp) || !frontiers.IsFrontier(seed)) continue;
-    const double seed_value = values.At(seed).value;
-    visited.Set(sp, 1);
+    if (!free_frontier(seed)) continue;
+    const double seed_value = value.At(seed).value;
+    visited.Set(seed, 1);
     queue.assign(1, seed);
     group.clear();
     while (!queue.empty()) {
@@ -213,39 +227,40 @@ void FrontierClusterer::Regrow(const std::vector<VoxelKey>& seeds_in, const map:
       group.push_back(k);
       for (const VoxelKey& o : offsets) {
         const VoxelKey n = k + o;
-        const std::uint64_t np = map::PackIndex(n);
-        if (visited.Contains(np) || owner_.Contains(np) || !frontiers.IsFrontier(n)) continue;
+        if (!free_frontier(n)) continue;
         // Paper §V-A: c_j joins when |v(c_j) - v(c_s)| < tau_s. A voxel refused here stays
         // unvisited, so a later seed of similar value can still take it.
-        if (!(std::abs(values.At(n).value - seed_value) < options_.tau_s)) continue;
-        visited.Set(np, 1);
+        if (!(std::abs(value.At(n).value - seed_value) < options_.tau_s)) continue;
+        visited.Set(n, 1);
         queue.push_back(n);
       }
     }
     if (static_cast<int>(group.size()) < options_.min_cluster_size) continue;
     for (auto& part : SplitByPrincipalAxis(group, values.geometry(), options_.max_cluster_extent_m)) {
-      AddCluster(std::move(part), seed, values, result);
+      AddCluster(std::move(part), seed, values, owner, result);
     }
   }
 }
 
 void FrontierClusterer::AddCluster(std::vector<VoxelKey> cells, const VoxelKey& seed, const map::ValueMap& values,
-                                   ClusterUpdateResult* result) {
+                                   OwnerLabels::Cursor* owner, ClusterUpdateResult* result) {
   FrontierCluster c;
   c.id = next_id_++;
+  AIRHUNT_CHECK(c.id <= std::numeric_limits<std::uint32_t>::max());  // 4e9 clusters: never in practice
   c.seed = seed;
   const map::VoxelGeometry& g = values.geometry();
+  map::ValueMap::Reader value(values);
   c.cell_values.resize(cells.size());
   double sum = 0.0;
   Vec3d centroid = Vec3d::Zero();
   for (std::size_t i = 0; i < cells.size(); ++i) {
-    c.cell_values[i] = values.At(cells[i]).value;
+    c.cell_values[i] = value.At(cells[i]).value;
     sum += c.cell_values[i];
     const Vec3d corner = g.Corner(cells[i]);
     centroid += g.Center(cells[i]);
     c.box_W.Extend(corner);
     c.box_W.Extend(corner + Vec3d::Constant(g.resolution_m()));
-    owner_.Set(map::PackIndex(cells[i]), c.id);
+    owner->Set(cells[i], static_cast<std::uint32_t>(c.id));
   }
   c.mean_value = sum / static_cast<double>(cells.size());
   c.grown_mean_value = c.mean_value;

@@ -10,9 +10,9 @@
 /// one of its voxels; touched clusters are removed and their voxels, with the new ones, regrown.
 /// Untouched clusters keep their id, voxels and viewpoints.
 ///
-/// Value-map changes (a VLM answer re-values voxels without changing any frontier): every Update
-/// re-reads the value of every clustered voxel (one hash lookup each; the value map keeps no
-/// change log) and refreshes each cluster's mean. A cluster whose voxels no longer satisfy the
+/// Value-map changes (a VLM answer re-values voxels without changing any frontier): an Update
+/// that finds the value map changed (ValueMap::update_counter) re-reads the value of every
+/// clustered voxel (the value map keeps no change log) and refreshes each cluster's mean. A cluster whose voxels no longer satisfy the
 /// growth rule against its seed (|v(c) - v(c_s)| >= tau_s), or whose mean drifted by >= tau_s
 /// since it was grown, is regrown like a touched one: its voxels may now belong with a neighbour,
 /// or split into a high- and a low-value part. Smaller drifts only refresh the mean and the
@@ -26,9 +26,9 @@
 #include "airhunt/core/geometry.hpp"
 #include "airhunt/core/options.hpp"
 #include "airhunt/map/frontier.hpp"
-#include "airhunt/map/packed_key_map.hpp"
 #include "airhunt/map/value_map.hpp"
 #include "airhunt/map/voxel_key.hpp"
+#include "airhunt/map/voxel_labels.hpp"
 
 namespace airhunt::planning {
 
@@ -123,16 +123,18 @@ class FrontierClusterer {
   [[nodiscard]] const ClusterOptions& options() const { return options_; }
 
  private:
+  using OwnerLabels = map::VoxelLabels<std::uint32_t>;  // voxel -> cluster id, 0 = none
   void Regrow(const std::vector<map::VoxelKey>& seeds, const map::FrontierTracker& frontiers,
-              const map::ValueMap& values, ClusterUpdateResult* result);
+              const map::ValueMap& values, OwnerLabels::Cursor* owner, ClusterUpdateResult* result);
   void AddCluster(std::vector<map::VoxelKey> cells, const map::VoxelKey& seed, const map::ValueMap& values,
-                  ClusterUpdateResult* result);
+                  OwnerLabels::Cursor* owner, ClusterUpdateResult* result);
 
   ClusterOptions options_;
   std::vector<FrontierCluster> clusters_;
-  map::PackedKeyMap owner_;  // packed voxel key -> cluster id
+  OwnerLabels owner_;  // ids fit 32 bits: AddCluster checks
   std::uint64_t next_id_ = 1;
   std::uint64_t seen_map_update_ = 0;
+  std::uint64_t seen_value_update_ = 0;  // ValueMap::update_counter at the latest Update
   bool initialised_ = false;
 };
 

@@ -109,6 +109,25 @@ void VisitFields(FieldVisitor& v, ViewpointOptions& o) {
   v.Field("gain_value_floor", &o.gain_value_floor, "added to each visible voxel's value in the gain");
 }
 
+bool FovTest::Inside(const Vec3d& d, double horizontal, double yaw_rad, const Vec2d& heading) const {
+  constexpr double kMargin = 1e-9;  // far above the rounding of either form, far below any real angle
+  if (horizontal > 0.0) {
+    const double cos_angle = (d.x() * heading.x() + d.y() * heading.y()) / horizontal;
+    if (cos_angle < cos_h - kMargin) return false;
+    if (!(cos_angle > cos_h + kMargin) && AngleDistance(std::atan2(d.y(), d.x()), yaw_rad) > half_h) return false;
+  } else if (AngleDistance(std::atan2(d.y(), d.x()), yaw_rad) > half_h) {
+    return false;
+  }
+  const double excess = std::abs(d.z()) - tan_v * horizontal;
+  const double scale = kMargin * (std::abs(d.z()) + horizontal);
+  if (excess > scale) return false;
+  if (excess < -scale) return true;
+  return !(std::abs(std::atan2(d.z(), horizontal)) > half_v);
+}
+
+FovTest::FovTest(double half_h_rad, double half_v_rad)
+    : half_h(half_h_rad), half_v(half_v_rad), cos_h(std::cos(half_h_rad)), tan_v(std::tan(half_v_rad)) {}
+
 bool IsSafeViewpoint(const map::OccupancyMap& occupancy, const Vec3d& p_W, const Aabb& volume, double drone_radius_m) {
   return volume.Contains(p_W) && occupancy.State(p_W) == map::VoxelState::kFree &&
          occupancy.IsSafe(p_W, drone_radius_m, /*unknown_is_unsafe=*/false);
@@ -130,8 +149,7 @@ void GenerateViewpoints(const map::OccupancyMap& occupancy, const ViewpointOptio
     sample_index.push_back(i);
   }
   const double scale = GainScale(c, sample_index.size());
-  const double half_h = 0.5 * options.hfov_rad;
-  const double half_v = 0.5 * options.vfov_rad;
+  const FovTest fov(0.5 * options.hfov_rad, 0.5 * options.vfov_rad);
   map::OccupancyReader reader(occupancy);
   const int steps = std::max(1, static_cast<int>(std::floor(2.0 * kPi / options.angular_step_rad + 1e-9)));
   std::vector<Viewpoint> candidates;
@@ -144,14 +162,13 @@ void GenerateViewpoints(const map::OccupancyMap& occupancy, const ViewpointOptio
         Viewpoint vp;
         vp.pose_W.p_W = p;
         vp.pose_W.yaw_rad = std::atan2(c.centroid_W.y() - p.y(), c.centroid_W.x() - p.x());
+        const Vec2d heading(std::cos(vp.pose_W.yaw_rad), std::sin(vp.pose_W.yaw_rad));
         double gain = 0.0;
         for (std::size_t k = 0; k < sample_p.size(); ++k) {
           const Vec3d d = sample_p[k] - p;
           const double dist = d.norm();
           if (!(dist > 1e-6) || dist > options.max_range_m) continue;
-          const double horizontal = std::hypot(d.x(), d.y());
-          if (AngleDistance(std::atan2(d.y(), d.x()), vp.pose_W.yaw_rad) > half_h) continue;
-          if (std::abs(std::atan2(d.z(), horizontal)) > half_v) continue;
+          if (!fov.Inside(d, std::hypot(d.x(), d.y()), vp.pose_W.yaw_rad, heading)) continue;
           if (Occluded(&reader, p * g.inv_resolution(), sample_p[k] * g.inv_resolution(), options.unknown_occludes)) {
             continue;
           }

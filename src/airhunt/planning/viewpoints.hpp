@@ -73,6 +73,20 @@ void GenerateViewpoints(const map::OccupancyMap& occupancy, const ViewpointOptio
 /// values, and re-sorts them best first (after a value-map change; no ray casts).
 void RefreshViewpointGains(FrontierCluster* cluster, const ViewpointOptions& options);
 
+/// The gain's field-of-view test of a direction `d` from a viewpoint with heading `yaw_rad`:
+/// horizontally within half_h of the heading (AngleDistance(atan2(d.y, d.x), yaw) <= half_h) and
+/// vertically within half_v of level (|atan2(d.z, horizontal)| <= half_v). Decided from a dot
+/// product and a tangent — no atan2 or angle wrapping per voxel — except within a 1e-9 margin of
+/// either boundary, where the angles are compared as such: the answer is exactly the angle form's.
+struct FovTest {
+  /// half_h_rad, half_v_rad in (0, pi/2).
+  FovTest(double half_h_rad, double half_v_rad);
+  /// `horizontal` = hypot(d.x, d.y); `heading` = (cos yaw, sin yaw).
+  [[nodiscard]] bool Inside(const Vec3d& d, double horizontal, double yaw_rad, const Vec2d& heading) const;
+
+  double half_h, half_v, cos_h, tan_v;
+};
+
 /// True when `p_W` is a valid viewpoint position: inside `volume`, voxel observed free, no occupied
 /// voxel within `drone_radius_m`.
 [[nodiscard]] bool IsSafeViewpoint(const map::OccupancyMap& occupancy, const Vec3d& p_W, const Aabb& volume,

@@ -1,0 +1,73 @@
+#pragma once
+/// @file
+/// VoxelLabels<T>: a sparse per-voxel label (T, 0 = none) stored in 8^3 blocks, with a cursor that
+/// caches the last block it touched. For bookkeeping that is read voxel by voxel in spatially
+/// coherent order — the frontier clusterer's cluster ownership and its region-growing visited
+/// marks, read for the 26 neighbours of every grown voxel. A hash table keyed by voxel scatters
+/// those neighbours over memory (its lookups were a quarter of the clusterer's time, mostly cache
+/// misses); here 26 neighbours fall in one or a few blocks, found once per block by the cursor.
+/// Memory: one block of kBlockVoxels labels per 8^3 region that ever held a label (blocks are not
+/// freed when their labels return to 0; Clear() frees all).
+
+#include <array>
+#include <cstddef>
+#include <type_traits>
+
+#include "airhunt/map/block_hash_map.hpp"
+#include "airhunt/map/voxel_key.hpp"
+
+namespace airhunt::map {
+
+template <class T>
+class VoxelLabels {
+  static_assert(std::is_trivially_copyable_v<T>, "labels are plain values");
+
+ public:
+  struct Block {
+    std::array<T, kBlockVoxels> labels{};
+  };
+
+  /// Reads and writes through a one-block cache. Valid while the VoxelLabels lives and is not
+  /// Clear()ed; several cursors may read one VoxelLabels, but writes need the only cursor.
+  class Cursor {
+   public:
+    explicit Cursor(VoxelLabels* labels) : labels_(labels), blocks_(labels->blocks_) {}
+
+    /// The label of `k` (T{} when never set). Requires IsPackable(k).
+    [[nodiscard]] T Get(const VoxelKey& k) {
+      const Block* b = blocks_.Find(BlockOf(k));
+      return b == nullptr ? T{} : b->labels[static_cast<std::size_t>(LocalIndex(k))];
+    }
+    /// Sets the label of `k`. Requires IsPackable(k).
+    void Set(const VoxelKey& k, T label) {
+      const BlockKey b = BlockOf(k);
+      Block* block = blocks_.Find(b);
+      if (block == nullptr) {
+        block = labels_->blocks_.FindOrCreate(b);
+        blocks_.Forget();  // it cached the block as missing
+      }
+      block->labels[static_cast<std::size_t>(LocalIndex(k))] = label;
+    }
+
+   private:
+    VoxelLabels* labels_;
+    typename BlockHashMap<Block>::Cursor blocks_;
+  };
+
+  /// The label of `k` (T{} when never set) without a cursor: one block lookup.
+  [[nodiscard]] T Get(const VoxelKey& k) const {
+    if (!IsPackable(k)) return T{};
+    const Block* b = blocks_.Find(BlockOf(k));
+    return b == nullptr ? T{} : b->labels[static_cast<std::size_t>(LocalIndex(k))];
+  }
+
+  [[nodiscard]] std::size_t NumBlocks() const { return blocks_.size(); }
+  [[nodiscard]] std::size_t MemoryBytes() const { return sizeof(*this) + blocks_.MemoryBytes(); }
+  /// Frees every block (cursors made before become invalid).
+  void Clear() { blocks_.Clear(); }
+
+ private:
+  BlockHashMap<Block> blocks_;
+};
+
+}  // namespace airhunt::map
