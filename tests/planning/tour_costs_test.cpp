@@ -1,10 +1,13 @@
 #include "airhunt/planning/tour_costs.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <set>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "airhunt/core/rng.hpp"
 #include "exploration_scene.hpp"
 
 namespace airhunt::planning {
@@ -132,6 +135,41 @@ TEST(TourCostCache, RecomputesOnlyChangedPairs) {
   EXPECT_EQ(dut.size(), 2u);
   dut.Prune({1, 3});
   EXPECT_EQ(dut.size(), 1u);
+}
+
+// Prune keeps exactly the pairs of live ids, under random insertions and prunes (ids come and go
+// as clusters are regrown; a pruned pair that comes back is a new entry).
+TEST(TourCostCache, PruneKeepsExactlyThePairsOfLiveIds) {
+  auto s = MakeSlab(Vec3d(-10, -10, 0), Vec3d(10, 10, 6));
+  TourCostCache dut;
+  const CostOptions o;  // a straight, safe segment: the costs are cheap and not what is tested
+  std::set<std::pair<std::uint64_t, std::uint64_t>> reference;
+  Rng rng(17);
+  std::size_t dropped = 0;
+  for (int round = 0; round < 200; ++round) {
+    for (int k = 0; k < 30; ++k) {
+      std::uint64_t a = static_cast<std::uint64_t>(rng.UniformInt(1, 40));
+      std::uint64_t b = static_cast<std::uint64_t>(rng.UniformInt(1, 40));
+      if (a == b) continue;
+      (void)dut.Get(a, 1, At(-5, 0, 3), b, 1, At(5, 0, 3), *s.occupancy, o, nullptr, nullptr);
+      reference.insert({std::min(a, b), std::max(a, b)});
+    }
+    std::vector<std::uint64_t> live;
+    for (std::uint64_t id = 1; id <= 40; ++id) {
+      if (rng.Uniform01() < 0.8) live.push_back(id);
+    }
+    dut.Prune(live);
+    for (auto it = reference.begin(); it != reference.end();) {
+      const bool keep = std::binary_search(live.begin(), live.end(), it->first) &&
+                        std::binary_search(live.begin(), live.end(), it->second);
+      dropped += keep ? 0 : 1;
+      it = keep ? std::next(it) : reference.erase(it);
+    }
+    ASSERT_EQ(dut.size(), reference.size()) << "round " << round;
+    for (const auto& [a, b] : reference) ASSERT_TRUE(dut.Contains(b, a)) << a << "-" << b;
+  }
+  EXPECT_GT(reference.size(), 20u);  // a real mix of kept and dropped pairs
+  EXPECT_GT(dropped, 1000u);
 }
 
 TEST(TourCostCache, RegeneratedViewpointThatBarelyMovedKeepsItsCost) {

@@ -113,6 +113,10 @@ PathCost TourCostCache::Get(std::uint64_t id_a, std::uint64_t version_a, const P
   }
   auto [it, inserted] = entries_.try_emplace({id_a, id_b});
   Entry& e = it->second;
+  if (inserted) {
+    partners_[id_a].push_back(id_b);
+    partners_[id_b].push_back(id_a);
+  }
   const auto close = [&](const PoseYaw& cached, const PoseYaw& now) {
     return (cached.p_W - now.p_W).norm() <= options.cache_reuse_distance_m &&
            AngleDistance(cached.yaw_rad, now.yaw_rad) <= options.cache_reuse_yaw_rad;
@@ -130,10 +134,13 @@ PathCost TourCostCache::Get(std::uint64_t id_a, std::uint64_t version_a, const P
 }
 
 void TourCostCache::Prune(const std::vector<std::uint64_t>& live_ids) {
-  for (auto it = entries_.begin(); it != entries_.end();) {
-    const bool live = std::binary_search(live_ids.begin(), live_ids.end(), it->first.first) &&
-                      std::binary_search(live_ids.begin(), live_ids.end(), it->first.second);
-    it = live ? std::next(it) : entries_.erase(it);
+  for (auto it = partners_.begin(); it != partners_.end();) {
+    if (std::binary_search(live_ids.begin(), live_ids.end(), it->first)) {
+      ++it;
+      continue;
+    }
+    for (std::uint64_t other : it->second) entries_.erase({std::min(it->first, other), std::max(it->first, other)});
+    it = partners_.erase(it);
   }
 }
 

@@ -108,10 +108,18 @@ class TourCostCache {
   PathCost Get(std::uint64_t id_a, std::uint64_t version_a, const PoseYaw& pose_a, std::uint64_t id_b,
                std::uint64_t version_b, const PoseYaw& pose_b, const map::OccupancyMap& occupancy,
                const CostOptions& options, const Clock* clock, int* computed);
-  /// Drops every entry involving a cluster not in `live_ids` (sorted).
+  /// Drops every entry involving a cluster not in `live_ids` (sorted). Costs O(clusters with
+  /// entries + entries dropped), not O(entries): it is called at every plan, over up to ~10^5 pairs.
   void Prune(const std::vector<std::uint64_t>& live_ids);
-  void Clear() { entries_.clear(); }
+  void Clear() {
+    entries_.clear();
+    partners_.clear();
+  }
   [[nodiscard]] std::size_t size() const { return entries_.size(); }
+  /// Whether the pair (either order) has an entry.
+  [[nodiscard]] bool Contains(std::uint64_t id_a, std::uint64_t id_b) const {
+    return entries_.count({std::min(id_a, id_b), std::max(id_a, id_b)}) != 0;
+  }
 
  private:
   struct PairHash {
@@ -120,6 +128,9 @@ class TourCostCache {
     }
   };
   std::unordered_map<std::pair<std::uint64_t, std::uint64_t>, Entry, PairHash> entries_;
+  // id -> the ids it was paired with when an entry was made (entries dropped since may remain
+  // listed: erasing them again is a no-op).
+  std::unordered_map<std::uint64_t, std::vector<std::uint64_t>> partners_;
 };
 
 }  // namespace airhunt::planning
