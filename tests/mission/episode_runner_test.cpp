@@ -110,6 +110,8 @@ TEST_F(EpisodeRunnerTest, EveryMethodRunsToAnEnding) {
     EXPECT_GT(r->flight_time_s, 0.0) << MethodName(m);
     EXPECT_LE(r->flight_time_s, config_->mission.sim_time_limit_s + 1.0) << MethodName(m);
     EXPECT_EQ(r->timing_ms.count("trajectory"), 1u);
+    ASSERT_EQ(r->timing_ms.count("frontier_viewpoint_per_scan"), 1u);
+    EXPECT_GE(r->timing_ms.at("frontier_viewpoint_per_scan"), 0.0) << MethodName(m);
   }
 }
 

@@ -1,6 +1,7 @@
 #include "airhunt/mission/episode_runner.hpp"
 
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -968,6 +969,13 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   result.timing_ms["value_map"] = Median(reasoning.value_map_ms());
   result.timing_ms["frontier_viewpoint"] = Median(frontier_ms);
   result.timing_ms["frontier_detection"] = Median(frontier_scan_ms);
+  // Front.+VP. per LiDAR scan: the updates run at the tour rate, each absorbing the frontier
+  // changes of several scans, while a per-update budget (issue 5's, the paper's table) counts an
+  // update per map update. Total update time over the scans integrated, so the two compare.
+  result.timing_ms["frontier_viewpoint_per_scan"] =
+      frontier_scan_ms.empty() ? 0.0
+                               : std::accumulate(frontier_ms.begin(), frontier_ms.end(), 0.0) /
+                                     static_cast<double>(frontier_scan_ms.size());
   result.timing_ms["global_tour"] = Median(tour_ms);
   result.timing_ms["local_refinement"] = Median(refinement_ms);
   result.timing_ms["trajectory"] = Median(trajectory_ms);
