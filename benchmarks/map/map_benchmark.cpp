@@ -107,6 +107,31 @@ void BM_EsdfEvaluate(benchmark::State& state) {
 }
 BENCHMARK(BM_EsdfEvaluate);
 
+// Straight-segment safety checks as the tour costs issue them: 5-15 m segments between viewpoints
+// at 2-5 m height, 0.3 m drone radius, 0.4 m voxels, through an explored outdoor neighbourhood.
+void BM_IsSegmentSafe(benchmark::State& state) {
+  OccupancyMap map(OccupancyOptions{});
+  FlyThrough(&map, OutdoorScene(), 5);
+  Rng rng(4);
+  std::vector<std::pair<Vec3d, Vec3d>> segments;
+  for (int i = 0; i < 256; ++i) {
+    const Vec3d a(rng.Uniform(-12, 12), rng.Uniform(-12, 12), rng.Uniform(2, 5));
+    const double heading = rng.Uniform(-kPi, kPi);
+    const double length = rng.Uniform(5, 15);
+    segments.emplace_back(a, a + Vec3d(length * std::cos(heading), length * std::sin(heading), rng.Uniform(-1, 1)));
+  }
+  std::size_t i = 0;
+  int safe = 0;
+  for (auto _ : state) {
+    const auto& [a, b] = segments[i++ & 255];
+    const bool ok = map.IsSegmentSafe(a, b, 0.3, /*unknown_is_unsafe=*/false);
+    safe += ok ? 1 : 0;
+    benchmark::DoNotOptimize(ok);
+  }
+  state.counters["safe_fraction"] = static_cast<double>(safe) / static_cast<double>(std::max<std::size_t>(i, 1));
+}
+BENCHMARK(BM_IsSegmentSafe)->Unit(benchmark::kMicrosecond);
+
 // Frontier update after one new scan (the scan itself is not timed).
 void BM_FrontierUpdate(benchmark::State& state) {
   OccupancyMap map(OccupancyOptions{});

@@ -242,6 +242,43 @@ TEST(OccupancyMap, IsSafeAgreesWithTheDistanceToEveryVoxelBox) {
   EXPECT_LT(unsafe, 350);
 }
 
+// IsSegmentSafe answers as its definition, IsSafe at every half-voxel sample, on random segments
+// through a random map (also segments with samples on voxel faces: axis-aligned, on the grid).
+TEST(OccupancyMap, IsSegmentSafeEqualsIsSafeAtEverySample) {
+  Rng rng(23);
+  OccupancyMap dut(Res(0.4));
+  std::vector<std::pair<VoxelKey, VoxelState>> cells;
+  for (std::int32_t x = -10; x <= 10; ++x)
+    for (std::int32_t y = -10; y <= 10; ++y)
+      for (std::int32_t z = -4; z <= 4; ++z) {
+        const double u = rng.Uniform01();
+        if (u < 0.8) cells.push_back({VoxelKey{x, y, z}, u < 0.004 ? VoxelState::kOccupied : VoxelState::kFree});
+      }
+  dut.SetStates(cells);
+  int unsafe = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    Vec3d a(rng.Uniform(-3.5, 3.5), rng.Uniform(-3.5, 3.5), rng.Uniform(-1.2, 1.2));
+    Vec3d b(rng.Uniform(-3.5, 3.5), rng.Uniform(-3.5, 3.5), rng.Uniform(-1.2, 1.2));
+    if (trial % 4 == 0) {  // on the voxel grid, along an axis
+      a = Vec3d(std::round(a.x() / 0.4) * 0.4, std::round(a.y() / 0.4) * 0.4, 0.4);
+      b = Vec3d(a.x() + 0.4 * rng.UniformInt(-8, 8), a.y(), a.z());
+    }
+    const double r = trial % 3 == 0 ? 0.4 : rng.Uniform(0.0, 1.0);
+    const bool unknown_is_unsafe = trial % 5 == 0;
+    const double len = (b - a).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(len / 0.2)));
+    bool expected = true;
+    for (int i = 0; i <= n && expected; ++i) {
+      expected = dut.IsSafe(a + (b - a) * (static_cast<double>(i) / n), r, unknown_is_unsafe);
+    }
+    ASSERT_EQ(dut.IsSegmentSafe(a, b, r, unknown_is_unsafe), expected)
+        << "trial " << trial << ": " << a.transpose() << " -> " << b.transpose() << " r " << r;
+    unsafe += expected ? 0 : 1;
+  }
+  EXPECT_GT(unsafe, 300);  // both answers are exercised
+  EXPECT_LT(unsafe, 2700);
+}
+
 TEST(OccupancyMap, IsSafeInflatesObstaclesByTheRadius) {
   OccupancyMap dut(Res(0.5));
   dut.SetStates({{VoxelKey{0, 0, 0}, VoxelState::kOccupied}});  // box [0, 0.5]^3
