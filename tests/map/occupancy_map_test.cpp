@@ -202,19 +202,26 @@ TEST(OccupancyMap, SetStatesIsOneUpdate) {
   EXPECT_EQ(dut.State(VoxelKey{0, 0, 0}), VoxelState::kUnknown);
 }
 
+// Voxels of the box [lo, hi]: known with probability `known`, then occupied with probability
+// `occupied` (of all voxels), else free; the rest stay unknown.
+void SetRandomStates(const VoxelKey& lo, const VoxelKey& hi, double known, double occupied, Rng* rng,
+                     OccupancyMap* map) {
+  std::vector<std::pair<VoxelKey, VoxelState>> cells;
+  for (std::int32_t x = lo.x; x <= hi.x; ++x)
+    for (std::int32_t y = lo.y; y <= hi.y; ++y)
+      for (std::int32_t z = lo.z; z <= hi.z; ++z) {
+        const double u = rng->Uniform01();
+        if (u < known) cells.push_back({VoxelKey{x, y, z}, u < occupied ? VoxelState::kOccupied : VoxelState::kFree});
+      }
+  map->SetStates(cells);
+}
+
 TEST(OccupancyMap, IsSafeAgreesWithTheDistanceToEveryVoxelBox) {
   // Reference: a point is safe iff no occupied (or, when asked, unknown) voxel box lies within the
   // radius, whatever the radius (small, and wider than the per-axis tables) and the sign of keys.
   Rng rng(17);
   OccupancyMap dut(Res(0.4));
-  std::vector<std::pair<VoxelKey, VoxelState>> cells;
-  for (std::int32_t x = -6; x <= 6; ++x)
-    for (std::int32_t y = -6; y <= 6; ++y)
-      for (std::int32_t z = -6; z <= 6; ++z) {
-        const double u = rng.Uniform01();
-        if (u < 0.6) cells.push_back({VoxelKey{x, y, z}, u < 0.03 ? VoxelState::kOccupied : VoxelState::kFree});
-      }
-  dut.SetStates(cells);
+  SetRandomStates(VoxelKey{-6, -6, -6}, VoxelKey{6, 6, 6}, 0.6, 0.03, &rng, &dut);
   const auto reference = [&](const Vec3d& p, double r, bool unknown_is_unsafe) {
     const auto lo_key = [&](int i) { return static_cast<std::int32_t>(std::floor((p[i] - r) / 0.4)) - 1; };
     const auto hi_key = [&](int i) { return static_cast<std::int32_t>(std::floor((p[i] + r) / 0.4)) + 1; };
@@ -247,14 +254,7 @@ TEST(OccupancyMap, IsSafeAgreesWithTheDistanceToEveryVoxelBox) {
 TEST(OccupancyMap, IsSegmentSafeEqualsIsSafeAtEverySample) {
   Rng rng(23);
   OccupancyMap dut(Res(0.4));
-  std::vector<std::pair<VoxelKey, VoxelState>> cells;
-  for (std::int32_t x = -10; x <= 10; ++x)
-    for (std::int32_t y = -10; y <= 10; ++y)
-      for (std::int32_t z = -4; z <= 4; ++z) {
-        const double u = rng.Uniform01();
-        if (u < 0.8) cells.push_back({VoxelKey{x, y, z}, u < 0.004 ? VoxelState::kOccupied : VoxelState::kFree});
-      }
-  dut.SetStates(cells);
+  SetRandomStates(VoxelKey{-10, -10, -4}, VoxelKey{10, 10, 4}, 0.8, 0.004, &rng, &dut);
   int unsafe = 0;
   for (int trial = 0; trial < 3000; ++trial) {
     Vec3d a(rng.Uniform(-3.5, 3.5), rng.Uniform(-3.5, 3.5), rng.Uniform(-1.2, 1.2));

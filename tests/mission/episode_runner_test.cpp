@@ -111,7 +111,9 @@ TEST_F(EpisodeRunnerTest, EveryMethodRunsToAnEnding) {
     EXPECT_LE(r->flight_time_s, config_->mission.sim_time_limit_s + 1.0) << MethodName(m);
     EXPECT_EQ(r->timing_ms.count("trajectory"), 1u);
     ASSERT_EQ(r->timing_ms.count("frontier_viewpoint_per_scan"), 1u);
-    EXPECT_GE(r->timing_ms.at("frontier_viewpoint_per_scan"), 0.0) << MethodName(m);
+    // Positive whenever cluster/viewpoint updates took time (methods without them: 0).
+    EXPECT_EQ(r->timing_ms.at("frontier_viewpoint_per_scan") > 0.0, r->timing_ms.at("frontier_viewpoint") > 0.0)
+        << MethodName(m);
   }
 }
 

@@ -34,10 +34,7 @@ class VoxelLabels {
     explicit Cursor(VoxelLabels* labels) : labels_(labels), blocks_(labels->blocks_) {}
 
     /// The label of `k` (T{} when never set). Requires IsPackable(k).
-    [[nodiscard]] T Get(const VoxelKey& k) {
-      const Block* b = blocks_.Find(BlockOf(k));
-      return b == nullptr ? T{} : b->labels[static_cast<std::size_t>(LocalIndex(k))];
-    }
+    [[nodiscard]] T Get(const VoxelKey& k) { return LabelIn(blocks_.Find(BlockOf(k)), k); }
     /// Sets the label of `k`. Requires IsPackable(k).
     void Set(const VoxelKey& k, T label) {
       const BlockKey b = BlockOf(k);
@@ -55,11 +52,7 @@ class VoxelLabels {
   };
 
   /// The label of `k` (T{} when never set) without a cursor: one block lookup.
-  [[nodiscard]] T Get(const VoxelKey& k) const {
-    if (!IsPackable(k)) return T{};
-    const Block* b = blocks_.Find(BlockOf(k));
-    return b == nullptr ? T{} : b->labels[static_cast<std::size_t>(LocalIndex(k))];
-  }
+  [[nodiscard]] T Get(const VoxelKey& k) const { return IsPackable(k) ? LabelIn(blocks_.Find(BlockOf(k)), k) : T{}; }
 
   [[nodiscard]] std::size_t NumBlocks() const { return blocks_.size(); }
   [[nodiscard]] std::size_t MemoryBytes() const { return sizeof(*this) + blocks_.MemoryBytes(); }
@@ -67,6 +60,11 @@ class VoxelLabels {
   void Clear() { blocks_.Clear(); }
 
  private:
+  // The label of `k` in `block` (nullptr: never created).
+  [[nodiscard]] static T LabelIn(const Block* block, const VoxelKey& k) {
+    return block == nullptr ? T{} : block->labels[static_cast<std::size_t>(LocalIndex(k))];
+  }
+
   BlockHashMap<Block> blocks_;
 };
 

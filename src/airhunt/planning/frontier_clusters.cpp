@@ -142,7 +142,7 @@ ClusterUpdateResult FrontierClusterer::Update(const map::FrontierTracker& fronti
   // cluster's cell_values were read from the value map as it is now when nothing changed it since.
   const bool values_changed = values.update_counter() != seen_value_update_;
   map::ValueMap::Reader value_reader(values);
-  for (std::size_t i = 0; i < clusters_.size() && values_changed; ++i) {
+  for (std::size_t i = 0; values_changed && i < clusters_.size(); ++i) {
     if (remove[i]) continue;
     FrontierCluster& c = clusters_[i];
     const double seed_value = value_reader.At(c.seed).value;
