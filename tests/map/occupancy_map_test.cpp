@@ -216,32 +216,34 @@ void SetRandomStates(const VoxelKey& lo, const VoxelKey& hi, double known, doubl
   map->SetStates(cells);
 }
 
+// Reference for IsSafe: no occupied (or, when asked, unknown) voxel box lies within `r` of p.
+bool SafeByEveryVoxelBox(const OccupancyMap& map, const Vec3d& p, double r, bool unknown_is_unsafe) {
+  const double res = map.resolution_m();
+  const auto lo_key = [&](int i) { return static_cast<std::int32_t>(std::floor((p[i] - r) / res)) - 1; };
+  const auto hi_key = [&](int i) { return static_cast<std::int32_t>(std::floor((p[i] + r) / res)) + 1; };
+  for (std::int32_t x = lo_key(0); x <= hi_key(0); ++x)
+    for (std::int32_t y = lo_key(1); y <= hi_key(1); ++y)
+      for (std::int32_t z = lo_key(2); z <= hi_key(2); ++z) {
+        const VoxelState s = map.State(VoxelKey{x, y, z});
+        if (!(s == VoxelState::kOccupied || (unknown_is_unsafe && s == VoxelState::kUnknown))) continue;
+        const Vec3d lo(x * res, y * res, z * res);
+        const Vec3d gap = (lo - p).cwiseMax(p - (lo + Vec3d::Constant(res))).cwiseMax(0.0);
+        if (gap.squaredNorm() <= r * r) return false;
+      }
+  return true;
+}
+
 TEST(OccupancyMap, IsSafeAgreesWithTheDistanceToEveryVoxelBox) {
-  // Reference: a point is safe iff no occupied (or, when asked, unknown) voxel box lies within the
-  // radius, whatever the radius (small, and wider than the per-axis tables) and the sign of keys.
+  // Against the reference, whatever the radius (small, and wider than the per-axis tables) and the sign of keys.
   Rng rng(17);
   OccupancyMap dut(Res(0.4));
   SetRandomStates(VoxelKey{-6, -6, -6}, VoxelKey{6, 6, 6}, 0.6, 0.03, &rng, &dut);
-  const auto reference = [&](const Vec3d& p, double r, bool unknown_is_unsafe) {
-    const auto lo_key = [&](int i) { return static_cast<std::int32_t>(std::floor((p[i] - r) / 0.4)) - 1; };
-    const auto hi_key = [&](int i) { return static_cast<std::int32_t>(std::floor((p[i] + r) / 0.4)) + 1; };
-    for (std::int32_t x = lo_key(0); x <= hi_key(0); ++x)
-      for (std::int32_t y = lo_key(1); y <= hi_key(1); ++y)
-        for (std::int32_t z = lo_key(2); z <= hi_key(2); ++z) {
-          const VoxelState s = dut.State(VoxelKey{x, y, z});
-          if (!(s == VoxelState::kOccupied || (unknown_is_unsafe && s == VoxelState::kUnknown))) continue;
-          const Vec3d lo(x * 0.4, y * 0.4, z * 0.4);
-          const Vec3d gap = (lo - p).cwiseMax(p - (lo + Vec3d::Constant(0.4))).cwiseMax(0.0);
-          if (gap.squaredNorm() <= r * r) return false;
-        }
-    return true;
-  };
   int unsafe = 0;
   for (int trial = 0; trial < 400; ++trial) {
     const Vec3d p(rng.Uniform(-2.4, 2.4), rng.Uniform(-2.4, 2.4), rng.Uniform(-2.4, 2.4));
     const double r = trial % 10 == 0 ? rng.Uniform(6.5, 7.5) : rng.Uniform(0.0, 1.2);  // 7 m: > 32 voxels across
     const bool unknown_is_unsafe = trial % 3 == 0;
-    const bool expected = reference(p, r, unknown_is_unsafe);
+    const bool expected = SafeByEveryVoxelBox(dut, p, r, unknown_is_unsafe);
     EXPECT_EQ(dut.IsSafe(p, r, unknown_is_unsafe), expected) << "trial " << trial << " r " << r;
     unsafe += expected ? 0 : 1;
   }
@@ -277,6 +279,66 @@ TEST(OccupancyMap, IsSegmentSafeEqualsIsSafeAtEverySample) {
   }
   EXPECT_GT(unsafe, 300);  // both answers are exercised
   EXPECT_LT(unsafe, 2700);
+}
+
+// Every block's occupied-voxel count equals a recount of its voxels after scans (hits and misses
+// flip voxels both ways) and direct edits; IsSafe, which skips blocks whose count is zero,
+// still answers as the distance to every occupied voxel box, on a map where most blocks are
+// empty of obstacles (the skip is taken) and some are not.
+TEST(OccupancyMap, BlockOccupiedCountsFollowEveryStateChangeAndIsSafeStaysExact) {
+  testing::SyntheticScene scene;
+  scene.boxes.push_back(Aabb(Vec3d(3.0, -1.0, 0.0), Vec3d(3.6, 1.0, 2.5)));
+  scene.cylinders.push_back(testing::Cylinder{Vec2d(-2.5, 2.0), 0.4, 0.0, 3.0});
+  OccupancyMap dut(Res(0.4));
+  Rng rng(31);
+  const auto recount_matches = [&](const char* when) {
+    for (std::size_t i = 0; i < dut.NumBlocks(); ++i) {
+      const BlockKey b = dut.BlockKeyAt(i);
+      int occupied = 0;
+      for (int z = 0; z < kBlockSize; ++z)
+        for (int y = 0; y < kBlockSize; ++y)
+          for (int x = 0; x < kBlockSize; ++x) {
+            const VoxelKey k{b.x * kBlockSize + x, b.y * kBlockSize + y, b.z * kBlockSize + z};
+            occupied += dut.State(k) == VoxelState::kOccupied ? 1 : 0;
+          }
+      ASSERT_EQ(dut.FindBlock(b)->occupied_voxels, occupied) << when << ", block " << i;
+    }
+  };
+  for (int step = 0; step < 6; ++step) {
+    const Vec3d origin(rng.Uniform(-1.0, 1.0), rng.Uniform(-1.0, 1.0), rng.Uniform(0.8, 2.0));
+    ASSERT_TRUE(IntegrateScan(testing::MakeStandardScan(scene, origin), &dut).status.ok());
+    recount_matches("after a scan");
+  }
+  // Edits: free some occupied voxels, occupy some free ones, forget some.
+  std::vector<std::pair<VoxelKey, VoxelState>> edits;
+  for (int i = 0; i < 400; ++i) {
+    const VoxelKey k{static_cast<std::int32_t>(rng.UniformInt(-12, 12)), static_cast<std::int32_t>(rng.UniformInt(-12, 12)),
+                     static_cast<std::int32_t>(rng.UniformInt(-2, 8))};
+    const VoxelState s = i % 3 == 0 ? VoxelState::kOccupied : (i % 3 == 1 ? VoxelState::kFree : VoxelState::kUnknown);
+    edits.push_back({k, s});
+  }
+  dut.SetStates(edits);
+  recount_matches("after SetStates");
+  // Scans again over the edited voxels: misses now free voxels that were set occupied.
+  ASSERT_TRUE(IntegrateScan(testing::MakeStandardScan(scene, Vec3d(0.2, 0.1, 1.5)), &dut).status.ok());
+  recount_matches("after the last scan");
+
+  int clean_blocks = 0;
+  for (std::size_t i = 0; i < dut.NumBlocks(); ++i) clean_blocks += dut.FindBlock(dut.BlockKeyAt(i))->occupied_voxels == 0;
+  EXPECT_GT(clean_blocks, 0);
+  EXPECT_LT(clean_blocks, static_cast<int>(dut.NumBlocks()));
+  int unsafe = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const Vec3d p(rng.Uniform(-6.0, 6.0), rng.Uniform(-6.0, 6.0), rng.Uniform(-0.5, 4.0));
+    const double r = rng.Uniform(0.0, 0.7);
+    const bool unknown_is_unsafe = trial % 4 == 0;
+    const bool expected = SafeByEveryVoxelBox(dut, p, r, unknown_is_unsafe);
+    ASSERT_EQ(dut.IsSafe(p, r, unknown_is_unsafe), expected)
+        << "trial " << trial << " at " << p.transpose() << " r " << r << " unknown_is_unsafe " << unknown_is_unsafe;
+    unsafe += expected ? 0 : 1;
+  }
+  EXPECT_GT(unsafe, 400);  // both answers are exercised
+  EXPECT_LT(unsafe, 3600);
 }
 
 TEST(OccupancyMap, IsSafeInflatesObstaclesByTheRadius) {

@@ -86,12 +86,22 @@ double OccupancyMap::Probability(const VoxelKey& k) const {
   return 1.0 / (1.0 + std::exp(-l));
 }
 
-bool OccupancyMap::IsSafe(const Vec3d& p_W, double radius_m, bool unknown_is_unsafe) const {
-  if (!geometry_.IsRepresentable(p_W)) return false;
+namespace {
+
+// OccupancyMap::IsSafe through a caller's reader, so that the samples of a segment share its
+// block cache.
+bool IsBallSafe(OccupancyReader& reader, const Vec3d& p_W, double radius_m, bool unknown_is_unsafe) {
+  const VoxelGeometry& geometry = reader.map().geometry();
+  if (!geometry.IsRepresentable(p_W)) return false;
   const double r = std::max(0.0, radius_m);
-  const VoxelKey lo = geometry_.KeyOf(p_W - Vec3d::Constant(r));
-  const VoxelKey hi = geometry_.KeyOf(p_W + Vec3d::Constant(r));
-  const double res = geometry_.resolution_m();
+  const VoxelKey lo = geometry.KeyOf(p_W - Vec3d::Constant(r));
+  const VoxelKey hi = geometry.KeyOf(p_W + Vec3d::Constant(r));
+  // The ball's box inside one block that holds no occupied voxel: safe, whatever the voxels.
+  if (!unknown_is_unsafe && BlockOf(lo) == BlockOf(hi)) {
+    const OccupancyBlock* block = reader.Block(BlockOf(lo));
+    if (block == nullptr || block->occupied_voxels == 0) return true;
+  }
+  const double res = geometry.resolution_m();
   const double r2 = r * r;
   // Squared distance from p to the voxel's box, per axis: the ball touches voxel (x, y, z) iff
   // gap_x^2 + gap_y^2 + gap_z^2 <= r^2. Per-axis tables keep the inner loop to a sum and a
@@ -115,7 +125,6 @@ bool OccupancyMap::IsSafe(const Vec3d& p_W, double radius_m, bool unknown_is_uns
       *table++ = gap * gap;
     }
   }
-  OccupancyReader reader(*this);
   for (std::int32_t z = lo.z; z <= hi.z; ++z) {
     const double gz = gap2[2][z - lo.z];
     if (gz > r2) continue;
@@ -132,14 +141,22 @@ bool OccupancyMap::IsSafe(const Vec3d& p_W, double radius_m, bool unknown_is_uns
   return true;
 }
 
+}  // namespace
+
+bool OccupancyMap::IsSafe(const Vec3d& p_W, double radius_m, bool unknown_is_unsafe) const {
+  OccupancyReader reader(*this);
+  return IsBallSafe(reader, p_W, radius_m, unknown_is_unsafe);
+}
+
 bool OccupancyMap::IsSegmentSafe(const Vec3d& a_W, const Vec3d& b_W, double radius_m,
                                  bool unknown_is_unsafe) const {
   const double len = (b_W - a_W).norm();
   if (!std::isfinite(len)) return false;
   const int n = std::max(1, static_cast<int>(std::ceil(len / (0.5 * geometry_.resolution_m()))));
+  OccupancyReader reader(*this);
   for (int i = 0; i <= n; ++i) {
     const Vec3d p = a_W + (b_W - a_W) * (static_cast<double>(i) / n);
-    if (!IsSafe(p, radius_m, unknown_is_unsafe)) return false;
+    if (!IsBallSafe(reader, p, radius_m, unknown_is_unsafe)) return false;
   }
   return true;
 }
@@ -222,7 +239,7 @@ void OccupancyMap::SetStates(const std::vector<std::pair<VoxelKey, VoxelState>>&
     std::int16_t& lo = block->log_odds[LocalIndex(k)];
     const VoxelState before = Classify(lo);
     lo = s == VoxelState::kUnknown ? kUnknownLogOdds : (s == VoxelState::kFree ? min_units_ : max_units_);
-    if (before != s) MarkChanged(block, bk, update);
+    if (before != s) NoteStateChange(block, bk, update, before, s);
   }
   FinishUpdate(update);
 }
@@ -330,7 +347,9 @@ ScanIntegrationResult IntegrateScan(const Scan& scan, OccupancyMap* map, const C
       const std::int16_t before = lo;
       lo = lo == kUnknownLogOdds ? hit : static_cast<std::int16_t>(std::min<int>(lo + hit, lo_max));
       ++result.voxels_hit;
-      if (map->Classify(before) != map->Classify(lo)) map->MarkChanged(block, bk, update);
+      if (const VoxelState b0 = map->Classify(before), b1 = map->Classify(lo); b0 != b1) {
+        map->NoteStateChange(block, bk, update, b0, b1);
+      }
     } else {
       const Vec3d end_W = origin_W + d * (max_range / range);
       if (!geo.IsRepresentable(end_W)) {
@@ -408,7 +427,9 @@ ScanIntegrationResult IntegrateScan(const Scan& scan, OccupancyMap* map, const C
           const std::int16_t before = lo;
           lo = before == kUnknownLogOdds ? miss : static_cast<std::int16_t>(std::max<int>(before + miss, lo_min));
           ++missed;
-          if (map->Classify(before) != map->Classify(lo)) map->MarkChanged(block, bk, update);
+          if (const VoxelState b0 = map->Classify(before), b1 = map->Classify(lo); b0 != b1) {
+            map->NoteStateChange(block, bk, update, b0, b1);
+          }
         }
       }
       skip = false;

@@ -78,6 +78,9 @@ struct OccupancyBlock {
   std::uint64_t scan_stamp = 0;
   /// Last update in which a voxel of this block changed state.
   std::uint64_t changed_update = 0;
+  /// Voxels of this block classified occupied. A block with none cannot make a ball unsafe
+  /// (unless unknown space counts as unsafe), so IsSafe answers for it without reading voxels.
+  std::uint16_t occupied_voxels = 0;
 
   OccupancyBlock() { log_odds.fill(kUnknownLogOdds); }
 };
@@ -167,6 +170,14 @@ class OccupancyMap {
 
   OccupancyBlock* TouchBlock(const BlockKey& b, std::uint64_t update);
   void MarkChanged(OccupancyBlock* block, const BlockKey& b, std::uint64_t update);
+  // A voxel of `block` went from state `before` to `after` (!= before) in `update`: its
+  // occupied count and the change log follow.
+  void NoteStateChange(OccupancyBlock* block, const BlockKey& b, std::uint64_t update, VoxelState before,
+                       VoxelState after) {
+    block->occupied_voxels = static_cast<std::uint16_t>(block->occupied_voxels + (after == VoxelState::kOccupied) -
+                                                        (before == VoxelState::kOccupied));
+    MarkChanged(block, b, update);
+  }
   void FinishUpdate(std::uint64_t update);
 
   OccupancyOptions options_;
@@ -196,6 +207,9 @@ class OccupancyReader {
     if (block == nullptr) return VoxelState::kUnknown;
     return map_->Classify(block->log_odds[LocalIndex(k)]);
   }
+  /// The block, or nullptr when it was never observed.
+  [[nodiscard]] const OccupancyBlock* Block(const BlockKey& b) { return blocks_.Find(b); }
+  [[nodiscard]] const OccupancyMap& map() const { return *map_; }
 
  private:
   const OccupancyMap* map_;

@@ -51,7 +51,10 @@ std::vector<Vec3f> LidarDirections_B(const LidarOptions& o, std::uint64_t scan_i
     const std::uint64_t first = scan_index * static_cast<std::uint64_t>(o.rays_per_scan);
     for (std::size_t i = 0; i < dirs.size(); ++i) {
       const double k = static_cast<double>((first + i) % 1000000007ULL);
-      const double u = std::fmod(0.5 + a1 * k, 1.0), w = std::fmod(0.5 + a2 * k, 1.0);
+      // Fractional parts. x - floor(x) equals fmod(x, 1) exactly for 0 <= x < 2^53 (both are
+      // exact), and costs a rounding instead of fmod's bit-by-bit division of a ~1e9 quotient.
+      const double x1 = 0.5 + a1 * k, x2 = 0.5 + a2 * k;
+      const double u = x1 - std::floor(x1), w = x2 - std::floor(x2);
       const double az = 2.0 * kPi * u;
       const double sz = s_lo + (s_hi - s_lo) * w;  // uniform in sin(elevation): uniform on the sphere band
       const double cz = std::sqrt(std::max(0.0, 1.0 - sz * sz));
