@@ -123,7 +123,8 @@ exploration:  # where to search next
     tour:  # global tour and SOP (paper V-C)
       rho: 0.15  # value gap s_i - s_j above which cluster i must precede j
       sop_time_budget_s: 0.004  # SOP time budget [s] on the injected clock
-      sop_max_iterations: 50  # SOP heuristic iteration cap (>= 1)
+      sop_max_iterations: 200  # SOP heuristic iteration cap (>= 1)
+      sop_chain_max_arcs: 0  # depth-2 chains of the SOP candidate search, in average arcs (0 = off)
       sop_exact_max_nodes: 12  # SOP instances up to this size try the exact DP first
       sop_beam_max_width: 0  # widest beam construction of the SOP heuristic (0 = off)
       sop_polish: false  # polish new best orders of the SOP's candidate search with the SOP-3-exchange

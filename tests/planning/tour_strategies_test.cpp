@@ -99,6 +99,9 @@ TEST(TourOptions, ValidateQuotesBadValues) {
   o.sop_max_iterations = 0;
   EXPECT_THAT(o.Validate(), HasSubstr("sop_max_iterations = 0"));
   o = TourOptions{};
+  o.sop_chain_max_arcs = -1.0;
+  EXPECT_THAT(o.Validate(), HasSubstr("sop_chain_max_arcs = -1"));
+  o = TourOptions{};
   o.sop_greedy_starts = -1;
   EXPECT_THAT(o.Validate(), HasSubstr("sop_greedy_starts = -1"));
 }

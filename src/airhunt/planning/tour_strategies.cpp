@@ -123,6 +123,7 @@ void SolveOpenPath(const TourProblem& problem, const std::vector<int>& subset,
   so.heuristic.candidate_polish = options.sop_polish;
   so.heuristic.greedy_starts = options.sop_greedy_starts;
   so.heuristic.max_segment_length = options.sop_max_segment_length;
+  so.heuristic.candidate_chain_max_arcs = options.sop_chain_max_arcs;
   Result<sop::SopResult> r = sop::SolveSop(*sp, so, clock, initial.empty() ? nullptr : &initial);
   out->sop_used = true;
   if (!r.ok()) {
@@ -167,6 +168,9 @@ std::string TourOptions::Validate() const {
     return fmt::format("sop_time_budget_s = {}: must be finite and >= 0", sop_time_budget_s);
   }
   if (sop_max_iterations < 1) return fmt::format("sop_max_iterations = {}: must be >= 1", sop_max_iterations);
+  if (!(sop_chain_max_arcs >= 0.0) || !std::isfinite(sop_chain_max_arcs)) {
+    return fmt::format("sop_chain_max_arcs = {}: must be finite and >= 0", sop_chain_max_arcs);
+  }
   if (sop_max_segment_length < 0) {
     return fmt::format("sop_max_segment_length = {}: must be >= 0", sop_max_segment_length);
   }
@@ -182,6 +186,8 @@ void VisitFields(FieldVisitor& v, TourOptions& o) {
   v.Field("rho", &o.rho, "value gap s_i - s_j above which cluster i must precede j");
   v.Field("sop_time_budget_s", &o.sop_time_budget_s, "SOP time budget [s] on the injected clock");
   v.Field("sop_max_iterations", &o.sop_max_iterations, "SOP heuristic iteration cap (>= 1)");
+  v.Field("sop_chain_max_arcs", &o.sop_chain_max_arcs,
+          "depth-2 chains of the SOP candidate search, in average arcs (0 = off)");
   v.Field("sop_exact_max_nodes", &o.sop_exact_max_nodes, "SOP instances up to this size try the exact DP first");
   v.Field("sop_beam_max_width", &o.sop_beam_max_width, "widest beam construction of the SOP heuristic (0 = off)");
   v.Field("sop_polish", &o.sop_polish, "polish new best orders of the SOP's candidate search with the SOP-3-exchange");

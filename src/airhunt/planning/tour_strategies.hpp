@@ -40,11 +40,17 @@ struct TourOptions {
   /// target at 40 clusters.
   double sop_time_budget_s = 0.004;
   /// SOP iteration cap (always applies; with a simulated clock, which does not advance while
-  /// planning, it alone bounds the solve, keeping runs deterministic and fast). One ILS iteration at
-  /// 40-70 clusters costs ~0.05-0.2 ms on this machine, so 50 iterations fit the time budget too;
-  /// on a random 67-cluster instance with 847 precedences the cost after 50 iterations was within
-  /// 0.5 % of the cost after 4000 (which took 280 ms).
-  std::int64_t sop_max_iterations = 50;
+  /// planning, it alone bounds the solve, keeping runs deterministic and fast). Chosen with
+  /// sop_chain_max_arcs on 1606 tours recorded from four paper episodes (40-cluster horizon,
+  /// warm-started as in flight), against 2000 iterations: 50 iterations with chains cost 2.56 ms
+  /// median, +0.15 % tour cost (mean), the same first cluster in 95.4 % of the tours; 200 without
+  /// chains 1.51 ms, +0.14 %, 95.6 %; 150 without 1.14 ms, +0.17 %; 50 without 0.65 ms, +0.28 %.
+  std::int64_t sop_max_iterations = 200;
+  /// Depth-2 chains of the SOP's candidate search (sop::HeuristicOptions::candidate_chain_max_arcs,
+  /// in average arcs; 0 = off). The solver's default (12) pays off in long runs on large TSPLIB
+  /// instances; on exploration tours an iteration with chains costs ~8x one without, and the
+  /// iterations buy more (see sop_max_iterations).
+  double sop_chain_max_arcs = 0.0;
   /// Widest restricted-DP (beam) construction of the SOP heuristic; 0 = off (default). On that
   /// instance width 64 found a 2.5 % cheaper order but cost ~17 ms by itself, three times the
   /// global-tour budget, and it is bounded by nothing but its width on a simulated clock.
