@@ -15,6 +15,7 @@
 #include "airhunt/core/clock.hpp"
 #include "airhunt/core/logging.hpp"
 #include "airhunt/mission/episode_runner.hpp"
+#include "airhunt/planning/tour_record.hpp"
 #include "airhunt/reasoning/openai_client.hpp"
 #include "airhunt/reasoning/prompt_template.hpp"
 #include "airhunt/replay/episode_recorder.hpp"
@@ -46,6 +47,7 @@ struct RunFlags {
   std::string episode;
   int run = 0;
   std::string events_file;  // every runner event as one JSON line (debugging)
+  std::string record_tours_file;  // every tour problem as one JSON line (planning/tour_record.hpp)
 };
 
 // --suite S --episode ID [--suite-seed N] [--run R]: the spec `airhunt bench` runs for that key.
@@ -188,6 +190,16 @@ int RunRun(const RunFlags& flags) {
       events << nlohmann::json{{"t", e.t_s}, {"kind", e.kind}, {"data", e.payload}}.dump() << "\n";
     };
   }
+  std::ofstream tours;
+  if (!flags.record_tours_file.empty()) {
+    tours.open(flags.record_tours_file);
+    if (!tours) return ReportError(IoError("--record-tours '" + flags.record_tours_file + "': cannot open for writing"));
+    const double threshold = config.exploration.planner.two_stage_value_threshold;
+    hooks.on_plan = [&tours, threshold](double t, const planning::ExplorationPlan& plan) {
+      if (plan.tour_problem.values.empty()) return;
+      tours << planning::FormatTourRecord({t, plan.strategy, threshold, plan.tour_problem}) << "\n";
+    };
+  }
   hooks.progress = [](double t, double limit) {
     if (static_cast<int>(t) % 30 == 0) Logger().debug("episode: t = {:.0f} / {:.0f} s", t, limit);
   };
@@ -248,6 +260,8 @@ void AddRunCommand(CLI::App& app, Action* action) {
   cmd->add_flag("--print-config", flags->print_config, "print the effective config as YAML and exit");
   cmd->add_option("--out", flags->out_dir, "write config.yaml, result.json and the replay episode.replay.gz here");
   cmd->add_option("--events", flags->events_file, "write every runner event (state changes, plans, VLM answers) as JSON lines");
+  cmd->add_option("--record-tours", flags->record_tours_file,
+                  "write every tour problem (values, travel-time matrix, warm start) as JSON lines, for `airhunt sop tours`");
   cmd->add_option("--vlm", flags->vlm,
                   "VLM back end: simulated (default) or openai (an OpenAI-compatible server, real time; "
                   "API key from the variable named by vlm.openai.api_key_env)");

@@ -14,6 +14,7 @@
 #include "airhunt/core/clock.hpp"
 #include "airhunt/core/logging.hpp"
 #include "airhunt/core/options.hpp"
+#include "airhunt/planning/tour_record.hpp"
 #include "airhunt/sop/best_known.hpp"
 #include "airhunt/sop/solver.hpp"
 #include "airhunt/sop/tsplib.hpp"
@@ -214,6 +215,99 @@ int RunBench(const BenchFlags& flags) {
   return kExitOk;
 }
 
+struct ToursFlags {
+  std::vector<std::string> files;
+  std::string config;
+  std::int64_t reference_iterations = 2000;
+  int repeats = 3;
+  bool json = false;
+};
+
+// A sorted sample's q-quantile (nearest rank); NaN when empty.
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
+// Solves recorded in-flight tour problems again (planning/tour_record.hpp) with the given tour
+// options: wall time per solve, and the tour cost and first cluster against a long solve.
+int RunTours(const ToursFlags& flags) {
+  planning::TourOptions options;
+  if (!flags.config.empty()) {
+    if (Status s = LoadOptionsFromYamlFile(flags.config, &options); !s.ok()) return ReportError(s);
+  }
+  if (const std::string why = options.Validate(); !why.empty()) return ReportError(InvalidArgument("tour options: " + why));
+  if (flags.reference_iterations < 0) {
+    return ReportError(InvalidArgument("--reference-iterations must be >= 0, got " + std::to_string(flags.reference_iterations)));
+  }
+  if (flags.repeats < 1) return ReportError(InvalidArgument("--repeats must be >= 1, got " + std::to_string(flags.repeats)));
+  std::vector<planning::TourRecord> records;
+  for (const std::string& file : flags.files) {
+    Result<std::vector<planning::TourRecord>> r = planning::ReadTourRecords(file);
+    if (!r.ok()) return ReportError(r.status());
+    records.insert(records.end(), r->begin(), r->end());
+  }
+  if (records.empty()) return ReportError(InvalidArgument("no tour records in the given files"));
+  planning::TourOptions reference = options;
+  if (flags.reference_iterations > 0) reference.sop_max_iterations = flags.reference_iterations;
+  // A simulated clock does not advance while solving: the iteration caps bound every solve, so the
+  // orders do not depend on the machine; the steady clock only times.
+  const SimClock still;
+  const SteadyClock wall;
+  std::vector<double> solve_ms, gap_percent;
+  int same_first = 0;
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const planning::TourRecord& rec = records[i];
+    planning::TourResult r;
+    for (int k = 0; k < flags.repeats; ++k) {
+      const double t0 = wall.NowSeconds();
+      r = planning::PlanTour(rec.strategy, rec.problem, options, rec.two_stage_value_threshold, still);
+      solve_ms.push_back(1e3 * (wall.NowSeconds() - t0));
+    }
+    if (!r.status.ok()) return ReportError(r.status.WithContext("tour record " + std::to_string(i + 1)));
+    if (flags.reference_iterations > 0) {
+      const planning::TourResult ref =
+          planning::PlanTour(rec.strategy, rec.problem, reference, rec.two_stage_value_threshold, still);
+      if (!ref.status.ok()) return ReportError(ref.status.WithContext("tour record " + std::to_string(i + 1)));
+      gap_percent.push_back(ref.cost_s > 0.0 ? 100.0 * (r.cost_s - ref.cost_s) / ref.cost_s : 0.0);
+      same_first += !r.order.empty() && !ref.order.empty() && r.order.front() == ref.order.front() ? 1 : 0;
+    }
+  }
+  double gap_mean = NAN;
+  if (!gap_percent.empty()) {
+    gap_mean = 0.0;
+    for (double g : gap_percent) gap_mean += g / static_cast<double>(gap_percent.size());
+  }
+  const double same_first_percent =
+      gap_percent.empty() ? NAN : 100.0 * same_first / static_cast<double>(records.size());
+  const auto or_null = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  if (flags.json) {
+    std::cout << nlohmann::json{{"records", records.size()},
+                                {"sop_max_iterations", options.sop_max_iterations},
+                                {"sop_chain_max_arcs", options.sop_chain_max_arcs},
+                                {"reference_iterations", flags.reference_iterations},
+                                {"solve_ms_median", Quantile(solve_ms, 0.5)},
+                                {"solve_ms_p90", Quantile(solve_ms, 0.9)},
+                                {"gap_percent_mean", or_null(gap_mean)},
+                                {"gap_percent_p90", or_null(Quantile(gap_percent, 0.9))},
+                                {"gap_percent_max", or_null(Quantile(gap_percent, 1.0))},
+                                {"same_first_cluster_percent", or_null(same_first_percent)}}
+                     .dump()
+              << "\n";
+  } else {
+    std::printf("%zu tours, %lld iterations, chains %g arcs: solve median %.3f ms, p90 %.3f ms\n", records.size(),
+                static_cast<long long>(options.sop_max_iterations), options.sop_chain_max_arcs,
+                Quantile(solve_ms, 0.5), Quantile(solve_ms, 0.9));
+    if (!gap_percent.empty()) {
+      std::printf("against %lld iterations: tour cost +%.3f %% mean, +%.3f %% p90, +%.3f %% max; same first cluster %.1f %%\n",
+                  static_cast<long long>(flags.reference_iterations), gap_mean, Quantile(gap_percent, 0.9),
+                  Quantile(gap_percent, 1.0), same_first_percent);
+    }
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 void AddSopCommand(CLI::App& app, Action* action) {
@@ -253,6 +347,20 @@ void AddSopCommand(CLI::App& app, Action* action) {
                   "measure budgets and times in process CPU seconds instead of wall time (loaded machines)");
   bench->add_option("--config", bench_flags->config, "YAML file with SopOptions fields");
   bench->callback([action, bench_flags] { *action = [bench_flags] { return RunBench(*bench_flags); }; });
+
+  auto tours_flags = std::make_shared<ToursFlags>();
+  CLI::App* tours = sop->add_subcommand(
+      "tours", "Solve tour problems recorded in flight (`airhunt run --record-tours FILE`) again: solve time, and "
+               "tour cost and first cluster against a long solve");
+  tours->add_option("files", tours_flags->files, "files written by --record-tours")->required();
+  tours->add_option("--config", tours_flags->config,
+                    "YAML file with tour options (the fields of exploration.planner.tour in configs/default.yaml)");
+  tours->add_option("--reference-iterations", tours_flags->reference_iterations,
+                    "SOP iterations of the reference solve (0 = no reference, times only)")
+      ->capture_default_str();
+  tours->add_option("--repeats", tours_flags->repeats, "timed solves per tour")->capture_default_str();
+  tours->add_flag("--json", tours_flags->json, "print one JSON object on stdout");
+  tours->callback([action, tours_flags] { *action = [tours_flags] { return RunTours(*tours_flags); }; });
 }
 
 }  // namespace airhunt::app

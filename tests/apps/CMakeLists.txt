@@ -59,6 +59,7 @@ airhunt_cli_test(NAME demo RC 0 ARGS demo --figure ${CLI_TMP}/demo.png STDOUT "i
 # run: one episode; the JSON contract; bad input exits 2 naming what is wrong.
 airhunt_cli_test(NAME run_json RC 0 JSON
   ARGS run --world neighborhood --seed 3 --config ${CLI_DATA}/mission_small.yaml --json --out ${CLI_TMP}/run3
+       --record-tours ${CLI_TMP}/run3_tours.jsonl
   STDOUT "\"failure\": *\"(success|collision|max_steps|wrong_object|timeout)\".*\"sim_speed\".*\"spl\".*\"timing_ms\": *{.*\"global_tour\".*\"trajectory\".*\"value_map\"")
 # run --out writes DIR/episode.replay.gz (src/airhunt/replay/README.md) that view and figure read.
 airhunt_cli_test(NAME run_out_replay_is_readable RC 0 JSON
@@ -67,7 +68,18 @@ airhunt_cli_test(NAME run_out_replay_is_readable RC 0 JSON
 airhunt_cli_test(NAME run_out_replay_figure RC 0 JSON
   ARGS figure ${CLI_TMP}/run3/episode.replay.gz --out ${CLI_TMP}/run3/figure.png --json STDOUT "\"complete\": *true")
 set_tests_properties(cli.run_json PROPERTIES FIXTURES_SETUP run3_replay)
-set_tests_properties(cli.run_out_replay_is_readable cli.run_out_replay_figure PROPERTIES FIXTURES_REQUIRED run3_replay)
+# run --record-tours: the tours it wrote solve again with `sop tours` (times, and cost against a reference).
+airhunt_cli_test(NAME sop_tours_of_a_recorded_run RC 0 JSON
+  ARGS sop tours ${CLI_TMP}/run3_tours.jsonl --reference-iterations 400 --json
+  STDOUT "\"gap_percent_mean\": *[-0-9].*\"records\": *[1-9].*\"same_first_cluster_percent\": *[0-9]")
+set_tests_properties(cli.run_out_replay_is_readable cli.run_out_replay_figure cli.sop_tours_of_a_recorded_run
+  PROPERTIES FIXTURES_REQUIRED run3_replay)
+airhunt_cli_test(NAME sop_tours_malformed_names_line RC 2
+  ARGS sop tours ${CLI_DATA}/bad_tours.jsonl STDERR "bad_tours\\.jsonl:3: field 'costs_s' has 3 entries")
+airhunt_cli_test(NAME sop_tours_missing_file RC 2
+  ARGS sop tours ${CLI_DATA}/no_such_tours.jsonl STDERR "no_such_tours\\.jsonl")
+airhunt_cli_test(NAME sop_tours_unknown_config_key RC 2
+  ARGS sop tours ${CLI_DATA}/bad_tours.jsonl --config ${CLI_DATA}/unknown_key.yaml STDERR "unknown key")
 airhunt_cli_test(NAME run_unknown_method RC 2
   ARGS run --world neighborhood --seed 3 --method teleport STDERR "teleport")
 airhunt_cli_test(NAME run_unknown_family RC 2

@@ -12,3 +12,4 @@ airhunt_test(NAME planning_tour_costs SOURCES tour_costs_test.cpp DEPS airhunt::
 airhunt_test(NAME planning_viewpoints SOURCES viewpoints_test.cpp DEPS airhunt::planning)
 airhunt_test(NAME planning_frontier_clusters SOURCES frontier_clusters_test.cpp DEPS airhunt::planning)
 airhunt_test(NAME planning_exploration_planner SOURCES exploration_planner_test.cpp DEPS airhunt::planning)
+airhunt_test(NAME planning_tour_record SOURCES tour_record_test.cpp DEPS airhunt::planning)

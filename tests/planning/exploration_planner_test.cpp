@@ -298,6 +298,44 @@ TEST(ExplorationPlanner, ValueUpdateReordersTheTour) {
   EXPECT_EQ(plan.cluster_order.front(), IdNear(dut, Vec3d(-24, 0, 3.5)));
 }
 
+// The plan carries the problem its strategy ordered: solving that problem again gives the plan's
+// order and cost (what `airhunt sop tours` relies on), also for a warm-started second plan.
+TEST(ExplorationPlanner, ThePlansTourProblemReproducesItsTour) {
+  Scene s = MakeSlab(Vec3d(-32, -8, 0), Vec3d(24, 8, 7));
+  s.AddPocket(Vec3d(8, 0, 3.5), 2.0);
+  s.AddPocket(Vec3d(16, 0, 3.5), 2.0);
+  s.AddPocket(Vec3d(-24, 0, 3.5), 2.0);
+  s.AddPocket(Vec3d(-10, 4, 3.5), 2.0);
+  s.UpdateFrontiers();
+  s.Paint(Vec3d(-24, 0, 3.5), kPi, 5.0, 9.0, 0.8);
+  const ExplorationOptions options = OptionsFor(s, TourStrategy::kSgcp);
+  ExplorationPlanner dut(options);
+  (void)dut.Update(*s.occupancy, *s.frontiers, *s.values);
+  for (const PoseYaw& start : {Pose(0, 0, 3.5), Pose(2, 0, 3.5)}) {
+    const ExplorationPlan plan = dut.Plan(start, *s.occupancy);
+    ASSERT_EQ(plan.status, ExplorationStatus::kOk);
+    const TourProblem& p = plan.tour_problem;
+    ASSERT_EQ(p.values.size(), plan.cluster_order.size());
+    ASSERT_GE(p.values.size(), 2u);
+    EXPECT_EQ(p.costs_s.size(), (p.values.size() + 1) * (p.values.size() + 1));
+    SimClock still;
+    const TourResult again = PlanTour(TourStrategy::kSgcp, p, options.tour, options.two_stage_value_threshold, still);
+    ASSERT_TRUE(again.status.ok()) << again.status.ToString();
+    EXPECT_DOUBLE_EQ(again.cost_s, plan.tour_cost_s);
+    // The problem's values are the clusters' mean values: the re-solved order visits clusters of
+    // the same values, in the same order, as the plan.
+    std::vector<double> plan_values;
+    for (std::uint64_t id : plan.cluster_order) {
+      for (const FrontierCluster& c : dut.clusters()) {
+        if (c.id == id) plan_values.push_back(c.mean_value);
+      }
+    }
+    std::vector<double> again_values;
+    for (int k : again.order) again_values.push_back(p.values[static_cast<std::size_t>(k)]);
+    EXPECT_EQ(again_values, plan_values);
+  }
+}
+
 TEST(ExplorationPlanner, AMovingDroneKeepsItsDirectionBetweenEqualClusters) {
   // Two equal-value pockets on either side of the drone: hovering, either may come first; flying
   // at v_max, the tour starts with the one ahead (a U-turn costs direction_change_s_per_rad x pi).

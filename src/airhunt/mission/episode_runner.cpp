@@ -860,6 +860,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
         const planning::ExplorationPlan plan =
             planner.Plan(drone.Pose(), occupancy, realtime ? &wall : nullptr, drone.v_W, &wall);
         tour_ms.push_back(plan.timings.global_tour_ms);
+        if (hooks.on_plan) hooks.on_plan(now, plan);
         refinement_ms.push_back(plan.timings.local_refinement_ms);
         last_goal_selection_s = now;
         value_changed = false;

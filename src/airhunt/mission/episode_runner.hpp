@@ -18,6 +18,7 @@
 #include "airhunt/core/geometry.hpp"
 #include "airhunt/core/status.hpp"
 #include "airhunt/mission/mission_config.hpp"
+#include "airhunt/planning/exploration_planner.hpp"
 #include "airhunt/sim/metrics.hpp"
 #include "airhunt/world/ray_caster.hpp"
 #include "airhunt/world/scene.hpp"
@@ -124,6 +125,8 @@ struct RunHooks {
   /// Typed observer (episode_observer.hpp; the replay recorder), called in simulated-time order;
   /// may be null. It must outlive the call.
   EpisodeObserver* observer = nullptr;
+  /// Called after every exploration plan (sim time, the plan); may be empty.
+  std::function<void(double t_s, const planning::ExplorationPlan& plan)> on_plan;
   /// Called about once per simulated second with (sim time, limit); may be empty.
   std::function<void(double t_s, double limit_s)> progress;
   /// A scene (and its caster) generated earlier for this spec's family and seed: reused instead

@@ -14,7 +14,8 @@ airhunt_module(NAME planning
     viewpoints.cpp
     tour_costs.cpp
     tour_strategies.cpp
+    tour_record.cpp
     local_refinement.cpp
     exploration_planner.cpp
   DEPS airhunt::core airhunt::map airhunt::sop
-  PRIVATE_LIBS NLopt::nlopt fmt::fmt)
+  PRIVATE_LIBS NLopt::nlopt fmt::fmt nlohmann_json::nlohmann_json)

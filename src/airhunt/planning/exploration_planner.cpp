@@ -274,6 +274,7 @@ ExplorationPlan ExplorationPlanner::Plan(const PoseYaw& current_W, const map::Oc
     plan.route.push_back(c.viewpoints[k < head ? static_cast<std::size_t>(choice[k]) : 0]);
   }
   plan.timings.local_refinement_ms = Ms(timer, t_ref);
+  plan.tour_problem = std::move(problem);
   plan.status = ExplorationStatus::kOk;
   return plan;
 }

@@ -79,6 +79,10 @@ struct ExplorationPlan {
   std::vector<std::uint64_t> cluster_order;  ///< cluster ids in visiting order
   /// Refined viewpoints in visiting order; route[0] is the next goal.
   std::vector<Viewpoint> route;
+  /// What the strategy ordered: the active clusters' values, their travel-time matrix with the
+  /// drone's pose as node 0 and the warm start (empty when no tour was solved). For recording
+  /// and offline study of the tour (planning/tour_record.hpp).
+  TourProblem tour_problem;
   ExplorationTimings timings;
   TourStrategy strategy = TourStrategy::kSgcp;
   /// Precedences the tour honoured, as cluster ids (before, after); sgcp only.
