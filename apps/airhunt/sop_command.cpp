@@ -218,6 +218,7 @@ int RunBench(const BenchFlags& flags) {
 struct ToursFlags {
   std::vector<std::string> files;
   std::string config;
+  std::string reference_config;
   std::int64_t reference_iterations = 2000;
   int repeats = 3;
   bool json = false;
@@ -242,6 +243,16 @@ int RunTours(const ToursFlags& flags) {
     return ReportError(InvalidArgument("--reference-iterations must be >= 0, got " + std::to_string(flags.reference_iterations)));
   }
   if (flags.repeats < 1) return ReportError(InvalidArgument("--repeats must be >= 1, got " + std::to_string(flags.repeats)));
+  // One reference for every --config, so that their gaps compare: the built-in tour options (or
+  // --reference-config) with --reference-iterations.
+  planning::TourOptions reference;
+  if (!flags.reference_config.empty()) {
+    if (Status st = LoadOptionsFromYamlFile(flags.reference_config, &reference); !st.ok()) return ReportError(st);
+  }
+  if (flags.reference_iterations > 0) reference.sop_max_iterations = flags.reference_iterations;
+  if (const std::string why = reference.Validate(); !why.empty()) {
+    return ReportError(InvalidArgument("reference tour options: " + why));
+  }
   std::vector<planning::TourRecord> records;
   for (const std::string& file : flags.files) {
     Result<std::vector<planning::TourRecord>> r = planning::ReadTourRecords(file);
@@ -249,8 +260,6 @@ int RunTours(const ToursFlags& flags) {
     records.insert(records.end(), r->begin(), r->end());
   }
   if (records.empty()) return ReportError(InvalidArgument("no tour records in the given files"));
-  planning::TourOptions reference = options;
-  if (flags.reference_iterations > 0) reference.sop_max_iterations = flags.reference_iterations;
   // A simulated clock does not advance while solving: the iteration caps bound every solve, so the
   // orders do not depend on the machine; the steady clock only times.
   const SimClock still;
@@ -358,6 +367,9 @@ void AddSopCommand(CLI::App& app, Action* action) {
   tours->add_option("--reference-iterations", tours_flags->reference_iterations,
                     "SOP iterations of the reference solve (0 = no reference, times only)")
       ->capture_default_str();
+  tours->add_option("--reference-config", tours_flags->reference_config,
+                    "YAML tour options of the reference solve (default: the built-in ones; its iterations are "
+                    "--reference-iterations)");
   tours->add_option("--repeats", tours_flags->repeats, "timed solves per tour")->capture_default_str();
   tours->add_flag("--json", tours_flags->json, "print one JSON object on stdout");
   tours->callback([action, tours_flags] { *action = [tours_flags] { return RunTours(*tours_flags); }; });

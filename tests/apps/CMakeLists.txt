@@ -80,6 +80,8 @@ airhunt_cli_test(NAME sop_tours_missing_file RC 2
   ARGS sop tours ${CLI_DATA}/no_such_tours.jsonl STDERR "no_such_tours\\.jsonl")
 airhunt_cli_test(NAME sop_tours_unknown_config_key RC 2
   ARGS sop tours ${CLI_DATA}/bad_tours.jsonl --config ${CLI_DATA}/unknown_key.yaml STDERR "unknown key")
+airhunt_cli_test(NAME sop_tours_unknown_reference_config_key RC 2
+  ARGS sop tours ${CLI_DATA}/bad_tours.jsonl --reference-config ${CLI_DATA}/unknown_key.yaml STDERR "unknown key")
 airhunt_cli_test(NAME run_unknown_method RC 2
   ARGS run --world neighborhood --seed 3 --method teleport STDERR "teleport")
 airhunt_cli_test(NAME run_unknown_family RC 2

@@ -41,10 +41,13 @@ struct TourOptions {
   double sop_time_budget_s = 0.004;
   /// SOP iteration cap (always applies; with a simulated clock, which does not advance while
   /// planning, it alone bounds the solve, keeping runs deterministic and fast). Chosen with
-  /// sop_chain_max_arcs on 1606 tours recorded from four paper episodes (40-cluster horizon,
-  /// warm-started as in flight), against 2000 iterations: 50 iterations with chains cost 2.56 ms
-  /// median, +0.15 % tour cost (mean), the same first cluster in 95.4 % of the tours; 200 without
-  /// chains 1.51 ms, +0.14 %, 95.6 %; 150 without 1.14 ms, +0.17 %; 50 without 0.65 ms, +0.28 %.
+  /// sop_chain_max_arcs on 1606 tours recorded in flight (`airhunt run --suite paper --episode E
+  /// --record-tours F` for venice-00, downtown-03, neighborhood-05, cabinlake-02 at a 40-cluster
+  /// horizon with the old setting, then `airhunt sop tours F... --config C`), against 2000
+  /// iterations: 50 iterations with chains 2.63 ms median, +0.14 % tour cost (mean), the same
+  /// first cluster in 95.1 % of the tours; 200 without chains 1.38 ms, +0.13 %, 95.7 %. (Scratch
+  /// runs before the recorder, same tours: 150 without chains 1.14 ms, +0.17 %; 50 without 0.65 ms,
+  /// +0.28 %; 25 with chains 1.53 ms, +0.21 %.)
   std::int64_t sop_max_iterations = 200;
   /// Depth-2 chains of the SOP's candidate search (sop::HeuristicOptions::candidate_chain_max_arcs,
   /// in average arcs; 0 = off). The solver's default (12) pays off in long runs on large TSPLIB
