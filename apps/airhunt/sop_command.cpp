@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -224,11 +225,10 @@ struct ToursFlags {
   bool json = false;
 };
 
-// A sorted sample's q-quantile (nearest rank); NaN when empty.
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+// The q-quantile (nearest rank) of an ascending sample; NaN when empty.
+double Quantile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return NAN;
+  return sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(q * static_cast<double>(sorted.size())))];
 }
 
 // Solves recorded in-flight tour problems again (planning/tour_record.hpp) with the given tour
@@ -283,11 +283,11 @@ int RunTours(const ToursFlags& flags) {
       same_first += !r.order.empty() && !ref.order.empty() && r.order.front() == ref.order.front() ? 1 : 0;
     }
   }
-  double gap_mean = NAN;
-  if (!gap_percent.empty()) {
-    gap_mean = 0.0;
-    for (double g : gap_percent) gap_mean += g / static_cast<double>(gap_percent.size());
-  }
+  std::sort(solve_ms.begin(), solve_ms.end());
+  std::sort(gap_percent.begin(), gap_percent.end());
+  const double gap_mean = gap_percent.empty() ? NAN
+                                              : std::accumulate(gap_percent.begin(), gap_percent.end(), 0.0) /
+                                                    static_cast<double>(gap_percent.size());
   const double same_first_percent =
       gap_percent.empty() ? NAN : 100.0 * same_first / static_cast<double>(records.size());
   const auto or_null = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };

@@ -78,7 +78,7 @@ Result<std::vector<TourRecord>> ReadTourRecords(const std::string& path) {
   for (int number = 1; std::getline(in, line); ++number) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     Result<TourRecord> r = ParseTourRecord(line);
-    if (!r.ok()) return Status(r.status().code(), fmt::format("{}:{}: {}", path, number, r.status().message()));
+    if (!r.ok()) return r.status().WithContext(fmt::format("{}:{}", path, number));
     out.push_back(std::move(*r));
   }
   if (in.bad()) return IoError(fmt::format("{}: read error", path));
