@@ -96,10 +96,20 @@ bool IsBallSafe(OccupancyReader& reader, const Vec3d& p_W, double radius_m, bool
   const double r = std::max(0.0, radius_m);
   const VoxelKey lo = geometry.KeyOf(p_W - Vec3d::Constant(r));
   const VoxelKey hi = geometry.KeyOf(p_W + Vec3d::Constant(r));
-  // The ball's box inside one block that holds no occupied voxel: safe, whatever the voxels.
-  if (!unknown_is_unsafe && BlockOf(lo) == BlockOf(hi)) {
-    const OccupancyBlock* block = reader.Block(BlockOf(lo));
-    if (block == nullptr || block->occupied_voxels == 0) return true;
+  // The ball's box inside blocks that hold no occupied voxel: safe, whatever the voxels.
+  if (!unknown_is_unsafe) {
+    const BlockKey b_lo = BlockOf(lo);
+    const BlockKey b_hi = BlockOf(hi);
+    bool clean = true;
+    for (std::int32_t z = b_lo.z; clean && z <= b_hi.z; ++z) {
+      for (std::int32_t y = b_lo.y; clean && y <= b_hi.y; ++y) {
+        for (std::int32_t x = b_lo.x; clean && x <= b_hi.x; ++x) {
+          const OccupancyBlock* block = reader.Block(BlockKey{x, y, z});
+          clean = block == nullptr || block->occupied_voxels == 0;
+        }
+      }
+    }
+    if (clean) return true;
   }
   const double res = geometry.resolution_m();
   const double r2 = r * r;
