@@ -126,7 +126,7 @@ airhunt_cli_test(NAME world_generate_unknown_family RC 2
 # and merge of its results.
 if(TARGET airhunt::bench)
   airhunt_cli_test(NAME bench_unknown_suite RC 2 ARGS bench --suite huge --out ${CLI_TMP}/b0
-    STDERR "unknown suite 'huge' \\(known: paper, quick, ci\\)")
+    STDERR "unknown suite 'huge' \\(known: paper, quick, ci, far\\)")
   airhunt_cli_test(NAME bench_bad_shard RC 2 ARGS bench --suite ci --shard 3/2 --out ${CLI_TMP}/b0
     STDERR "--shard '3/2' must be k/n")
   airhunt_cli_test(NAME bench_unknown_method RC 2 ARGS bench --suite ci --methods airhunt,teleport --out ${CLI_TMP}/b0

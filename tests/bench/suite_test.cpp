@@ -4,7 +4,11 @@
 
 #include <map>
 
+#include "airhunt/mission/mission_config.hpp"
+#include "airhunt/sim/detector.hpp"
+#include "airhunt/sim/episode.hpp"
 #include "airhunt/sim/instruction.hpp"
+#include "airhunt/world/ray_caster.hpp"
 
 namespace airhunt::bench {
 namespace {
@@ -20,7 +24,7 @@ TEST(SuiteTest, UnknownSuiteListsTheKnownOnes) {
   const auto dut = BuildSuite("huge", std::nullopt, SmallWorld);
   ASSERT_FALSE(dut.ok());
   EXPECT_EQ(dut.status().code(), StatusCode::kInvalidArgument);
-  EXPECT_NE(dut.status().message().find("unknown suite 'huge' (known: paper, quick, ci)"), std::string::npos)
+  EXPECT_NE(dut.status().message().find("unknown suite 'huge' (known: paper, quick, ci, far)"), std::string::npos)
       << dut.status().message();
 }
 
@@ -30,9 +34,9 @@ TEST(SuiteTest, CiSuiteIsTwoShortEpisodesAndDeterministicFromItsSeed) {
   ASSERT_EQ(a->episodes.size(), 2u);
   EXPECT_EQ(a->seed, *DefaultSuiteSeed("ci"));
   for (const EpisodeSpec& e : a->episodes) {
-    EXPECT_LE(e.time_limit_s, 120.0);
-    EXPECT_GE(e.start_distance_m, 15.0 - 1e-9);
-    EXPECT_LE(e.start_distance_m, 30.0 + 1e-9);
+    EXPECT_LE(e.time_limit_s, 300.0);
+    EXPECT_GE(e.start_distance_m, 7.0 - 1e-9);
+    EXPECT_LE(e.start_distance_m, 61.0 + 1e-9);
     EXPECT_EQ(e.max_vlm_queries, 50);
     EXPECT_FALSE(e.instruction.empty());
   }
@@ -62,9 +66,40 @@ TEST(SuiteTest, QuickSuiteHasTwoEpisodesPerFamilyWithDistinctTargetsNamedInTheWo
     ASSERT_NE(target, nullptr) << e.id;
     EXPECT_EQ(world::CategoryInfoOf(target->category).name, e.target_category);
     const double d = (e.start.p_W - target->p_W).head<2>().norm();
-    EXPECT_GE(d, 40.0 - 1e-6) << e.id;
-    EXPECT_LE(d, 120.0 + 1e-6) << e.id;
+    EXPECT_GE(d, 7.0 - 1e-6) << e.id;
+    EXPECT_LE(d, 61.0 + 1e-6) << e.id;
     EXPECT_TRUE(scene->flight_volume.Contains(e.start.p_W));
+  }
+}
+
+// The paper regime (docs/bench.md): from every start, the default mission's cameras and detector
+// model cannot detect the target during the initial rotation (recomputed here from scratch).
+TEST(SuiteTest, QuickSuiteTargetsAreHiddenFromTheStart) {
+  const auto dut = BuildSuite("quick", 5, SmallWorld);
+  ASSERT_TRUE(dut.ok()) << dut.status().ToString();
+  const mission::MissionConfig sensors;
+  for (const EpisodeSpec& e : dut->episodes) {
+    const auto scene = SmallWorld(WorldOptionsOf(e));
+    ASSERT_TRUE(scene.ok());
+    auto caster = world::RayCaster::Create(*scene);
+    ASSERT_TRUE(caster.ok());
+    const sim::SimulatedDetector detector(*scene, sensors.perception.detector, 0);
+    const double p = sim::MaxDetectionProbabilityDuringRotation(
+        **caster, e.start, sim::ThreeCameraRig(sensors.sim.camera), detector, *scene->FindObject(e.target_instance));
+    EXPECT_LT(p, 0.01) << e.id;
+  }
+}
+
+// `far` keeps the earlier suite: the same episodes as `paper` had for the same seed before the
+// paper regime (starts 60-180 m, 900 s), the target possibly in view.
+TEST(SuiteTest, FarSuiteStartsSixtyToHundredEightyMetresAway) {
+  const auto dut = BuildSuite("far", std::nullopt);
+  ASSERT_TRUE(dut.ok()) << dut.status().ToString();
+  ASSERT_EQ(dut->episodes.size(), 85u);
+  for (const EpisodeSpec& e : dut->episodes) {
+    EXPECT_GE(e.start_distance_m, 60.0 - 1e-6) << e.id;
+    EXPECT_LE(e.start_distance_m, 180.0 + 1e-6) << e.id;
+    EXPECT_EQ(e.time_limit_s, 900.0);
   }
 }
 

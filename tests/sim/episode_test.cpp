@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "airhunt/sim/detector.hpp"
 #include "airhunt/world/generator.hpp"
 
 namespace airhunt::sim {
@@ -64,4 +67,72 @@ TEST(EpisodeTest, ImpossibleBandIsInfeasible) {
 }
 
 }  // namespace
+world::Scene SmallNeighborhood() {
+  world::GeneratorOptions g;
+  g.family = "neighborhood";
+  g.seed = 3;
+  g.size_m = 250.0;
+  return std::move(world::GenerateScene(g)).value();
+}
+
+TEST(EpisodeTest, SpawnFilterDecidesBeyondTheGeometry) {
+  const world::Scene scene = SmallNeighborhood();
+  const auto caster = std::move(world::RayCaster::Create(scene)).value();
+  SpawnOptions o;
+  o.min_distance_to_target_m = 10.0;
+  o.max_distance_to_target_m = 60.0;
+  const world::SceneObject& target = scene.objects.front();
+  Rng rng(5);
+  const auto none = FindSpawnPose(scene, *caster, target, o, rng, [](const PoseYaw&) { return false; });
+  ASSERT_FALSE(none.ok());
+  EXPECT_EQ(none.status().code(), StatusCode::kInfeasible);
+  int calls = 0;
+  const auto east = FindSpawnPose(scene, *caster, target, o, rng, [&](const PoseYaw& p) {
+    ++calls;
+    return p.p_W.x() > target.p_W.x();
+  });
+  ASSERT_TRUE(east.ok()) << east.status().ToString();
+  EXPECT_GT(east->p_W.x(), target.p_W.x());
+  EXPECT_GE(calls, 1);
+}
+
+// The frustum culling of MaxDetectionProbabilityDuringRotation is exact: it gives the maximum
+// over every rendered frame of the rotation, for targets that are seen and targets that are not.
+TEST(EpisodeTest, RotationDetectionProbabilityIsTheMaximumOverEveryFrame) {
+  const world::Scene scene = SmallNeighborhood();
+  const auto caster = std::move(world::RayCaster::Create(scene)).value();
+  CameraOptions camera;
+  camera.width_px = 64;
+  camera.height_px = 40;
+  camera.shadows = false;
+  const auto rig = ThreeCameraRig(camera);
+  const SimulatedDetector detector(scene, SimulatedDetectorOptions{}, 0);
+  RotationViewOptions rotation;
+  rotation.yaw_step_rad = 0.5;
+  SpawnOptions o;
+  o.min_distance_to_target_m = 8.0;
+  o.max_distance_to_target_m = 40.0;
+  Rng rng(9);
+  int seen = 0, hidden = 0;
+  for (std::size_t i = 0; i < scene.objects.size() && seen + hidden < 12; i += 5) {
+    const world::SceneObject& target = scene.objects[i];
+    const auto start = FindSpawnPose(scene, *caster, target, o, rng);
+    if (!start.ok()) continue;
+    double brute = 0.0;
+    const int steps = static_cast<int>(std::ceil(rotation.rotation_rad / rotation.yaw_step_rad));
+    for (int k = 0; k <= steps; ++k) {
+      const PoseYaw pose{start->p_W, start->yaw_rad + std::min(rotation.rotation_rad, k * rotation.yaw_step_rad)};
+      for (const CameraMount& m : rig) {
+        brute = std::max(brute, detector.InstanceProbability(ToCameraFrame(RenderCamera(*caster, pose, m, 0.0)),
+                                                             target.instance_id));
+      }
+    }
+    EXPECT_EQ(MaxDetectionProbabilityDuringRotation(*caster, *start, rig, detector, target, rotation), brute)
+        << "target " << target.instance_id;
+    (brute >= 0.01 ? seen : hidden) += 1;
+  }
+  EXPECT_GE(seen, 1);
+  EXPECT_GE(hidden, 1);
+}
+
 }  // namespace airhunt::sim

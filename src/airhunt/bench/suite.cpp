@@ -7,6 +7,8 @@
 #include <set>
 
 #include "airhunt/core/rng.hpp"
+#include "airhunt/mission/mission_config.hpp"
+#include "airhunt/sim/detector.hpp"
 #include "airhunt/sim/episode.hpp"
 #include "airhunt/sim/instruction.hpp"
 #include "airhunt/world/catalog.hpp"
@@ -15,25 +17,44 @@
 namespace airhunt::bench {
 namespace {
 
-/// What a suite looks like; the numbers not given by the paper are choices documented here.
+/// What a suite looks like. The regime of each suite (start band, hidden-target rule, time
+/// limit) and where each number comes from is written in docs/bench.md; it was fixed before any
+/// method was run in it and is not tuned to a method.
 struct SuiteShape {
   std::string name;
   std::uint64_t default_seed;
   std::vector<std::pair<std::string, int>> episodes_per_family;
   int worlds_per_family;
   double world_size_m;     ///< 0 = family default (the paper's 160 000–562 500 m²)
-  double min_start_m;      ///< start distance band to the target: far enough to need search
+  double min_start_m;      ///< horizontal start-to-target distance band
   double max_start_m;
-  double time_limit_s;     ///< sim time; baselines in the paper average 300–770 s of flight
+  double time_limit_s;     ///< sim time
+  /// The target must stay undetectable from the start: under the simulated detector's own model
+  /// its detection probability stays below this in every frame of the initial rotation
+  /// (sim::MaxDetectionProbabilityDuringRotation). 1 = no such rule.
+  double max_start_detection_probability;
 };
+
+// Paper regime (docs/bench.md): starts 7–61 m from the target (the public UAV-ON subset the
+// paper's scenes come from), the target not detectable from the start (< 1 %), 900 s (the paper's
+// slowest baseline averages 767.7 s of flight, so its limit is above that).
+constexpr double kPaperMinStartM = 7.0;
+constexpr double kPaperMaxStartM = 61.0;
+constexpr double kPaperTimeLimitS = 900.0;
+constexpr double kHiddenBelow = 0.01;
 
 const std::vector<SuiteShape>& Shapes() {
   static const std::vector<SuiteShape> shapes = {
-      {"paper", 2026, {{"downtown", 22}, {"cabinlake", 21}, {"neighborhood", 21}, {"venice", 21}}, 2, 0.0, 60.0,
-       180.0, 900.0},
-      {"quick", 7, {{"downtown", 2}, {"cabinlake", 2}, {"neighborhood", 2}, {"venice", 2}}, 1, 0.0, 40.0, 120.0,
-       600.0},
-      {"ci", 1, {{"downtown", 1}, {"neighborhood", 1}}, 1, 150.0, 15.0, 30.0, 120.0},
+      {"paper", 2026, {{"downtown", 22}, {"cabinlake", 21}, {"neighborhood", 21}, {"venice", 21}}, 2, 0.0,
+       kPaperMinStartM, kPaperMaxStartM, kPaperTimeLimitS, kHiddenBelow},
+      {"quick", 7, {{"downtown", 2}, {"cabinlake", 2}, {"neighborhood", 2}, {"venice", 2}}, 1, 0.0, kPaperMinStartM,
+       kPaperMaxStartM, kPaperTimeLimitS, kHiddenBelow},
+      // Small worlds and a short limit so CI can fly it; the same start band and hidden rule.
+      {"ci", 1, {{"downtown", 1}, {"neighborhood", 1}}, 1, 150.0, kPaperMinStartM, kPaperMaxStartM, 300.0, kHiddenBelow},
+      // Beyond the paper: the 60–180 m starts of sessions 3–9 (the same episodes as the old
+      // `paper` suite for the same seed), the target may be visible from the start.
+      {"far", 2026, {{"downtown", 22}, {"cabinlake", 21}, {"neighborhood", 21}, {"venice", 21}}, 2, 0.0, 60.0, 180.0,
+       900.0, 1.0},
   };
   return shapes;
 }
@@ -137,7 +158,15 @@ Result<Suite> BuildSuite(const std::string& name, std::optional<std::uint64_t> s
       sim::SpawnOptions spawn;
       spawn.min_distance_to_target_m = shape.min_start_m;
       spawn.max_distance_to_target_m = shape.max_start_m;
-      spawn.max_attempts = 500;
+      spawn.max_attempts = shape.max_start_detection_probability < 1.0 ? 2000 : 500;
+      // The hidden-target rule sees the start as the mission's default sensors would: its
+      // camera rig, its detector model, its initial rotation.
+      const mission::MissionConfig sensors;
+      const auto rig = sim::ThreeCameraRig(sensors.sim.camera);
+      const sim::SimulatedDetector detector(*scene, sensors.perception.detector, 0);
+      sim::RotationViewOptions rotation;
+      rotation.rotation_rad = sensors.mission.initial_rotation_rad;
+      rotation.stop_at_probability = shape.max_start_detection_probability;
       for (int e = 0; e < want; ++e) {
         bool placed = false;
         while (!placed && !candidates.empty()) {
@@ -152,7 +181,14 @@ Result<Suite> BuildSuite(const std::string& name, std::optional<std::uint64_t> s
           const std::size_t pick = pool[static_cast<std::size_t>(rng.UniformInt(0, pool.size() - 1))];
           const world::SceneObject& target = *candidates[pick];
           candidates.erase(candidates.begin() + static_cast<std::ptrdiff_t>(pick));
-          auto start = sim::FindSpawnPose(*scene, **caster, target, spawn, rng);
+          sim::SpawnFilter hidden;
+          if (shape.max_start_detection_probability < 1.0) {
+            hidden = [&](const PoseYaw& pose) {
+              return sim::MaxDetectionProbabilityDuringRotation(**caster, pose, rig, detector, target, rotation) <
+                     shape.max_start_detection_probability;
+            };
+          }
+          auto start = sim::FindSpawnPose(*scene, **caster, target, spawn, rng, hidden);
           if (!start.ok()) continue;
           EpisodeSpec ep;
           ep.id = fmt::format("{}-{:02d}", family, made);

@@ -3,10 +3,13 @@
 /// Benchmark suites (paper §VI-A): lists of episodes built deterministically from a suite seed.
 /// `paper` — 85 episodes over the four families (22 downtown, 21 each of the others, two worlds
 /// per family), as many target categories as the worlds hold (≥ 25), instructions that use the
-/// target's surroundings (sim::GenerateInstruction, which the simulated VLM parses back), starts
-/// 60–180 m from the target; `quick` — 8 episodes, two per family;
-/// `ci` — 2 short episodes on small worlds with a small time limit. Another suite seed gives a
-/// fresh suite of the same shape (episodes nobody tuned for).
+/// target's surroundings (sim::GenerateInstruction, which the simulated VLM parses back), in the
+/// regime the paper evaluates: starts 7–61 m from the target from which the target is not
+/// detectable (below 1 % in every frame of the initial rotation), 900 s; `quick` — 8 episodes of
+/// the same regime, two per family; `ci` — 2 short episodes of that regime on small worlds;
+/// `far` — the 85 episodes of the earlier suite, starts 60–180 m, beyond the paper. Another suite
+/// seed gives a fresh suite of the same shape (episodes nobody tuned for). docs/bench.md gives
+/// each choice and its source.
 
 #include <cstdint>
 #include <functional>
@@ -49,7 +52,7 @@ struct Suite {
   [[nodiscard]] int CategoryCount() const;
 };
 
-/// "paper", "quick", "ci".
+/// "paper", "quick", "ci", "far".
 [[nodiscard]] const std::vector<std::string>& SuiteNames();
 /// The seed a suite is built from when no --suite-seed is given.
 [[nodiscard]] std::optional<std::uint64_t> DefaultSuiteSeed(const std::string& name);

@@ -109,6 +109,33 @@ double SimulatedDetector::DetectionProbability(double range_m, int pixels, doubl
   return options_.max_detection_probability * g_dist * g_area * g_vis;
 }
 
+double SimulatedDetector::ProbabilityOf(const InstanceInfo& info, std::size_t pixel_count,
+                                        const perception::CameraFrame& frame) const {
+  const double fx = frame.intrinsics.fx, fy = frame.intrinsics.fy;
+  const Vec3d to_object = info.center_W - frame.X_WC.translation();
+  const double range = std::max(to_object.norm(), 1e-3);
+  // Unoccluded silhouette of the box: its side seen at the elevation angle plus its top.
+  const double sin_elev = std::min(1.0, std::abs(to_object.z()) / range);
+  const double cos_elev = std::sqrt(std::max(0.0, 1.0 - sin_elev * sin_elev));
+  const double side = 0.5 * (info.size_m.x() + info.size_m.y()) * info.size_m.z();
+  const double top = info.size_m.x() * info.size_m.y();
+  const double expected_px = std::max(1.0, (side * cos_elev + top * sin_elev) * fx * fy / (range * range));
+  const double visible = std::min(1.0, static_cast<double>(pixel_count) / expected_px);
+  // Pixels of this frame -> pixels of the reference camera (see reference_width_px).
+  const double px_scale = options_.reference_width_px > 0
+                              ? std::pow(static_cast<double>(options_.reference_width_px) / frame.width(), 2)
+                              : 1.0;
+  const int reference_pixels = static_cast<int>(std::min(1e9, std::round(static_cast<double>(pixel_count) * px_scale)));
+  return DetectionProbability(range, reference_pixels, visible);
+}
+
+double SimulatedDetector::InstanceProbability(const perception::CameraFrame& frame, std::uint32_t instance) const {
+  if (!frame.labels || instance == 0 || instance >= instances_.size() || instances_[instance].category < 0) return 0.0;
+  const auto& ids = frame.labels->instance_ids;
+  const auto pixels = static_cast<std::size_t>(std::count(ids.begin(), ids.end(), instance));
+  return pixels == 0 ? 0.0 : ProbabilityOf(instances_[instance], pixels, frame);
+}
+
 Result<std::vector<perception::Detection>> SimulatedDetector::Detect(const perception::CameraFrame& frame,
                                                                       std::span<const std::string> categories) {
   if (std::string why = frame.Validate(); !why.empty()) {
@@ -130,8 +157,6 @@ Result<std::vector<perception::Detection>> SimulatedDetector::Detect(const perce
   const perception::FrameLabels& labels = *frame.labels;
   const int width = frame.width();
   const std::size_t n = frame.PixelCount();
-  const double fx = frame.intrinsics.fx, fy = frame.intrinsics.fy;
-  const Vec3d p_WC = frame.X_WC.translation();
   // Pixels of this frame → pixels of the reference camera (see reference_width_px).
   const double px_scale = options_.reference_width_px > 0
                               ? std::pow(static_cast<double>(options_.reference_width_px) / width, 2)
@@ -164,16 +189,7 @@ Result<std::vector<perception::Detection>> SimulatedDetector::Detect(const perce
   }
   for (auto& [id, mask] : pixels_of) {
     const InstanceInfo& info = instances_[id];
-    const Vec3d to_object = info.center_W - p_WC;
-    const double range = std::max(to_object.norm(), 1e-3);
-    // Unoccluded silhouette of the box: its side seen at the elevation angle plus its top.
-    const double sin_elev = std::min(1.0, std::abs(to_object.z()) / range);
-    const double cos_elev = std::sqrt(std::max(0.0, 1.0 - sin_elev * sin_elev));
-    const double side = 0.5 * (info.size_m.x() + info.size_m.y()) * info.size_m.z();
-    const double top = info.size_m.x() * info.size_m.y();
-    const double expected_px = std::max(1.0, (side * cos_elev + top * sin_elev) * fx * fy / (range * range));
-    const double visible = std::min(1.0, static_cast<double>(mask.size()) / expected_px);
-    const double p = DetectionProbability(range, reference_pixels(mask.size()), visible);
+    const double p = ProbabilityOf(info, mask.size(), frame);
     if (!rng_.Bernoulli(p)) continue;
     const double quality = p / options_.max_detection_probability;
     int reported = info.category;

@@ -82,12 +82,21 @@ class SimulatedDetector final : public perception::Detector {
   /// The detection probability the model gives an instance (for tests and docs).
   [[nodiscard]] double DetectionProbability(double range_m, int pixels, double visible_fraction) const;
 
+  /// The probability with which Detect() would fire on object `instance` in `frame` (before the
+  /// look-alike and category filters), from the same range, pixel-area and visible-fraction
+  /// model; 0 when the instance covers no pixel or is unknown. Draws nothing. The benchmark uses
+  /// it to keep starts from which the target is detectable out of the paper regime.
+  [[nodiscard]] double InstanceProbability(const perception::CameraFrame& frame, std::uint32_t instance) const;
+
  private:
   struct InstanceInfo {
     int category = -1;
     Vec3d center_W = Vec3d::Zero();
     Vec3d size_m = Vec3d::Zero();
   };
+  // Detection probability of `info` covering `pixel_count` pixels of `frame`.
+  [[nodiscard]] double ProbabilityOf(const InstanceInfo& info, std::size_t pixel_count,
+                                     const perception::CameraFrame& frame) const;
   SimulatedDetectorOptions options_;
   std::vector<InstanceInfo> instances_;  // indexed by instance id
   Rng rng_;
