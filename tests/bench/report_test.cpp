@@ -29,6 +29,8 @@ RunRecord Row(const std::string& method, const std::string& family, int run, Fai
   r.metrics.dtg_m = dtg;
   r.metrics.ft_s = ft;
   r.timings_ms = {{"global", 20.0 + run}};
+  r.value_signal = {{"precedence_share", 0.5 + 0.25 * run}};
+  if (r.metrics.success) r.value_signal["auroc_end"] = 0.9;  // undefined in the others
   return r;
 }
 
@@ -120,6 +122,38 @@ TEST(ReportTest, MarkdownHasEveryTableAndThePaperNumbers) {
   EXPECT_NE(md.find("| airhunt (paper) | — | 73.1 | 80.5 | 42.0 | 11.6 | 120.8 |"), std::string::npos);
   EXPECT_NE(md.find("| venice | airhunt | 2 | 50.0 [9.5, 90.5] | "), std::string::npos) << md;
   EXPECT_NE(md.find("| geometric | 0 | 0 | 2 | 0 | 0 |"), std::string::npos);
+}
+
+TEST(ReportTest, McNemarExactPMatchesTheBinomialTail) {
+  EXPECT_DOUBLE_EQ(McNemarExactP(0, 0), 1.0);
+  EXPECT_DOUBLE_EQ(McNemarExactP(4, 4), 1.0);
+  EXPECT_NEAR(McNemarExactP(3, 0), 0.25, 1e-12);          // 2 / 2^3
+  EXPECT_NEAR(McNemarExactP(0, 10), 2.0 / 1024.0, 1e-12);
+  EXPECT_NEAR(McNemarExactP(8, 2), 2.0 * 56.0 / 1024.0, 1e-12);  // 2 (1 + 10 + 45) / 2^10
+  EXPECT_LT(McNemarExactP(300, 200), 1e-5);                 // large n stays finite
+}
+
+// Success paired by (episode, run): downtown-00 run 0 and run 1 both succeed for airhunt and fail
+// for geometric; the venice runs have no geometric partner.
+TEST(ReportTest, PairedSuccessAndValueSignalAreSummarised) {
+  const BenchSummary dut = Summarize(kId, TinyRows());
+  ASSERT_EQ(dut.paired.size(), 1u);
+  EXPECT_EQ(dut.paired[0].first, "airhunt");
+  EXPECT_EQ(dut.paired[0].second, "geometric");
+  EXPECT_EQ(dut.paired[0].pairs, 2);
+  EXPECT_EQ(dut.paired[0].only_first, 2);
+  EXPECT_EQ(dut.paired[0].only_second, 0);
+  EXPECT_DOUBLE_EQ(dut.paired[0].p_value, 0.5);
+  const GroupSummary& a = dut.methods[0];
+  EXPECT_EQ(a.value_signal.at("auroc_end").n, 3);  // the collision run has none
+  EXPECT_DOUBLE_EQ(a.value_signal.at("auroc_end").mean, 0.9);
+  EXPECT_DOUBLE_EQ(a.value_signal.at("precedence_share").mean, 0.625);
+  const nlohmann::json j = SummaryToJson(dut);
+  EXPECT_EQ(j.at("paired_success").at(0).at("only_first").get<int>(), 2);
+  EXPECT_EQ(j.at("methods").at("airhunt").at("value_signal").at("auroc_end").at("n").get<int>(), 3);
+  const std::string md = ReportMarkdown(dut);
+  EXPECT_NE(md.find("| airhunt | geometric | 2 | 2 | 0 | 0.5 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| airhunt | — | 0.900 (3) | 0.625 (4) |"), std::string::npos) << md;
 }
 
 TEST(ReportTest, FailureChartBarsAreSplitByReasonInProportion) {

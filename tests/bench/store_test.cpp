@@ -31,6 +31,7 @@ RunRecord Row(const std::string& episode, const std::string& method, int run) {
   r.metrics.failure = sim::FailureReason::kSuccess;
   r.vlm_queries = 17;
   r.timings_ms = {{"task1", 3041.5}, {"global", 24.3}};
+  r.value_signal = {{"auroc_end", 0.8125}, {"precedence_share", 0.25}};
   r.wall_s = 1.5;
   return r;
 }
@@ -56,6 +57,7 @@ TEST(StoreTest, RowsRoundTripWithEveryField) {
   EXPECT_EQ(got.metrics.failure, sim::FailureReason::kWrongObject);
   EXPECT_EQ(got.vlm_queries, 17);
   EXPECT_DOUBLE_EQ(got.timings_ms.at("task1"), 3041.5);
+  EXPECT_EQ(got.value_signal, r.value_signal);
   EXPECT_DOUBLE_EQ(got.wall_s, 1.5);
   EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(dir) / kStoreFileName));
 }

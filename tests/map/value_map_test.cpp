@@ -186,5 +186,93 @@ TEST(ValueMap, RejectsBadObservations) {
   EXPECT_EQ(dut.Update(LookAlongX(Vec3d(0, 0, 0), 0.5, 10.0), other).status.code(), StatusCode::kInvalidArgument);
 }
 
+TEST(ValueMapOptions, VoxelFactorIsAPowerOfTwoUpToEight) {
+  ValueMapOptions o;
+  for (int f : {1, 2, 4, 8}) {
+    o.voxel_factor = f;
+    EXPECT_EQ(o.Validate(), "") << f;
+  }
+  for (int f : {0, 3, 16, -4}) {
+    o.voxel_factor = f;
+    EXPECT_THAT(o.Validate(), ::testing::HasSubstr("voxel_factor = " + std::to_string(f))) << f;
+  }
+}
+
+// Value voxels four occupancy voxels wide: every key-grid voxel inside one reads that voxel.
+TEST(ValueMap, CoarseVoxelsAreReadThroughTheKeyGrid) {
+  const OccupancyMap occupancy(Res(0.5));
+  ValueMapOptions o;
+  o.voxel_factor = 4;
+  ValueMap dut(o, 0.5);
+  EXPECT_DOUBLE_EQ(dut.geometry().resolution_m(), 0.5);
+  EXPECT_DOUBLE_EQ(dut.storage_geometry().resolution_m(), 2.0);
+  ASSERT_TRUE(dut.Update(LookAlongX(Vec3d(1.0, 1.0, 1.0), 0.6, 20.0), occupancy).status.ok());
+  // Stored voxel (3, 0, 0) spans x in [6, 8): key-grid voxels 12..15 along x (and -3 .. 0 at the
+  // negative side of voxel (-1, ...), floor division).
+  const ValueVoxel stored = dut.At(VoxelKey{12, 0, 0});
+  EXPECT_NEAR(stored.value, 0.6, 1e-6);
+  EXPECT_NEAR(stored.confidence, 1.0 - 6.0 / 20.0, 1e-6);  // its centre (7, 1, 1) is 6 m away
+  for (int x = 12; x < 16; ++x) {
+    for (int y = 0; y < 4; ++y) EXPECT_EQ(dut.At(VoxelKey{x, y, 3}).confidence, stored.confidence) << x << "," << y;
+  }
+  EXPECT_NE(dut.At(VoxelKey{16, 0, 0}).confidence, stored.confidence);
+  int visited = 0;
+  dut.ForEachObserved([&](const VoxelKey& k, const ValueVoxel&) {
+    ++visited;
+    EXPECT_GE(k.x, -1);  // storage keys: x spans 20 m / 2 m, never the key grid's 40
+    EXPECT_LE(k.x, 11);
+  });
+  EXPECT_GT(visited, 50);
+}
+
+// Occlusion by the keyframe's own depth image: a surface 4 m ahead across the left half of the
+// image hides what lies behind it there; the right half (sky, depth 0) hides nothing.
+TEST(ValueMap, DepthOcclusionUsesTheKeyframesDepthImage) {
+  const OccupancyMap occupancy(Res(0.5));
+  ValueMapOptions o;
+  o.occlusion = ValueOcclusion::kDepth;
+  o.occlusion_margin_voxels = 1.0;
+  ValueMap dut(o, 0.5);
+  ValueObservation obs = LookAlongX(Vec3d(0.25, 0.25, 0.25), 0.7, 15.0);
+  std::vector<float> depth(static_cast<std::size_t>(obs.camera.width) * obs.camera.height, 0.0f);
+  for (int v = 0; v < obs.camera.height; ++v) {
+    for (int u = 0; u < obs.camera.width / 2; ++u) depth[static_cast<std::size_t>(v) * obs.camera.width + u] = 4.0f;
+  }
+  EXPECT_EQ(dut.Update(obs, occupancy).status.code(), StatusCode::kInvalidArgument);  // no depth given
+  obs.depth_m = depth;
+  const auto r = dut.Update(obs, occupancy);
+  ASSERT_TRUE(r.status.ok()) << r.status.ToString();
+  EXPECT_EQ(r.occlusion_rays, 0);
+  EXPECT_GT(r.voxels_occluded, 100);
+  // Camera axes: x right, so the image's left half looks to the world's +y (yaw 0 looks along +x).
+  EXPECT_GT(dut.Confidence(Vec3d(3.0, 1.0, 0.25)), 0.0);   // in front of the surface
+  EXPECT_EQ(dut.Confidence(Vec3d(8.0, 3.0, 0.25)), 0.0);   // behind it
+  EXPECT_GT(dut.Confidence(Vec3d(8.0, -3.0, 0.25)), 0.0);  // under the sky half
+  EXPECT_GT(dut.Confidence(Vec3d(12.0, -2.0, 0.25)), 0.0);
+}
+
+TEST(ValueMap, RankRegionIsTheAurocOfTheRegionsValues) {
+  const OccupancyMap occupancy(Res(1.0));
+  ValueMap dut(ValueMapOptions{}, 1.0);
+  const Aabb region(Vec3d(20, -2, -2), Vec3d(22, 2, 2));
+  EXPECT_FALSE(RankRegion(dut, region, 1.0).auroc.has_value());  // nothing observed
+  // Low everywhere from far back, then high from a camera that sees only around the region.
+  ASSERT_TRUE(dut.Update(LookAlongX(Vec3d(0.5, 0.5, 0.5), 0.2, 15.0), occupancy).status.ok());
+  EXPECT_FALSE(RankRegion(dut, region, 1.0).auroc.has_value());  // the region is beyond d_max
+  ASSERT_TRUE(dut.Update(LookAlongX(Vec3d(16.5, 0.5, 0.5), 0.9, 10.0), occupancy).status.ok());
+  const ValueRanking r = RankRegion(dut, region, 1.0);
+  ASSERT_TRUE(r.auroc.has_value());
+  EXPECT_GT(r.inside, 10);
+  EXPECT_GT(r.outside, r.inside);
+  // Every region voxel has only the 0.9 view; outside, voxels seen by both lie below it, and
+  // voxels seen only by the second camera tie with the region's.
+  EXPECT_GT(*r.auroc, 0.6);
+  EXPECT_LE(*r.auroc, 1.0);
+  // The same map ranks a region only the first (0.2) camera saw below everything else.
+  const ValueRanking low = RankRegion(dut, Aabb(Vec3d(3, -1, -1), Vec3d(4, 1, 1)), 0.5);
+  ASSERT_TRUE(low.auroc.has_value());
+  EXPECT_LT(*low.auroc, 0.45);  // ties with the other 0.2 voxels count half: ~0.5 * 2600 / 3400
+}
+
 }  // namespace
 }  // namespace airhunt::map

@@ -70,6 +70,19 @@ TEST_F(EpisodeRunnerTest, AirHuntFindsTheTargetOnASmallWorld) {
   EXPECT_GT(r->vlm_queries, 0);
   EXPECT_GT(r->path_length_m, r->shortest_path_m * 0.99);
   EXPECT_FALSE(r->instruction.empty());
+  // The value signal: the drone came within 5 m of the target, so the value map holds voxels of
+  // its surroundings at the end; the first Task-1 answer came after take-off.
+  const ValueSignal& v = r->value_signal;
+  EXPECT_GT(v.first_t_s, 0.0);
+  ASSERT_TRUE(v.auroc_end.has_value()) << j.dump(1);
+  EXPECT_GE(*v.auroc_end, 0.0);
+  EXPECT_LE(*v.auroc_end, 1.0);
+  EXPECT_GT(v.target_voxels_end, 0);
+  EXPECT_GT(v.plans, 0);
+  EXPECT_GE(v.precedence_share, 0.0);
+  EXPECT_LE(v.precedence_share, 1.0);
+  EXPECT_GE(v.value_spread_median, v.value_std_median);
+  EXPECT_TRUE(j.at("value_signal").contains("auroc_first"));
 }
 
 TEST_F(EpisodeRunnerTest, SameSeedGivesTheSameResult) {

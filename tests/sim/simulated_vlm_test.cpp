@@ -129,8 +129,22 @@ std::vector<reasoning::Image> Scenery(SurfaceClass main, SurfaceClass second, Su
   return images;
 }
 
+// The calibration of one image's own value: answers not spread by rank (comparative_weight 0).
+SimulatedVlmOptions Absolute() {
+  SimulatedVlmOptions o;
+  o.comparative_weight = 0.0;
+  return o;
+}
+
+// Comparative answers as data/prompts/task1.txt asks for them.
+SimulatedVlmOptions Comparative() {
+  SimulatedVlmOptions o;
+  o.comparative_weight = 0.5;
+  return o;
+}
+
 TEST(SimulatedVlmCalibrationTest, TentOnTheBeachScoresBeachAboveRoad) {
-  SimulatedVlm dut(SimulatedVlmOptions{}, 2024, {}, LoadTable());
+  SimulatedVlm dut(Absolute(), 2024, {}, LoadTable());
   Rng rng(3);
   const std::vector<reasoning::Image> beach = Scenery(SurfaceClass::kBeach, SurfaceClass::kWater, SurfaceClass::kTree, 60, rng);
   const std::vector<reasoning::Image> road = Scenery(SurfaceClass::kRoad, SurfaceClass::kSidewalk, SurfaceClass::kBuilding, 60, rng);
@@ -157,7 +171,7 @@ TEST(SimulatedVlmCalibrationTest, TentOnTheBeachScoresBeachAboveRoad) {
 
 // Figures per surrounding for the report: pure views of one surface, 200 noisy answers each.
 TEST(SimulatedVlmCalibrationTest, PerSurroundingFigures) {
-  SimulatedVlm dut(SimulatedVlmOptions{}, 11, {}, LoadTable());
+  SimulatedVlm dut(Absolute(), 11, {}, LoadTable());
   std::map<SurfaceClass, double> means;
   for (SurfaceClass s : {SurfaceClass::kBeach, SurfaceClass::kGrass, SurfaceClass::kForestFloor, SurfaceClass::kWater,
                          SurfaceClass::kRoad, SurfaceClass::kBuilding}) {
@@ -224,6 +238,79 @@ TEST(SimulatedVlmCalibrationTest, ObjectsInViewRaiseTheValue) {
   // 9 of 200 pixels are the umbrella: road term 0.05 over the other 191 + 0.15 x 0.5 bonus.
   EXPECT_NEAR(*dut.ExpectedValue("a tent", with_umbrella), 0.05 + 0.075, 1e-9);
   EXPECT_NEAR(*dut.ExpectedValue("a tent", with_tent), options.target_in_view_value, 1e-9);
+}
+
+// Comparative Task 1 (the images of one query scored together, data/prompts/task1.txt) ------
+
+TEST(SimulatedVlmComparativeTest, ScoresKeepTheOrderAreDistinctAndSpread) {
+  SimulatedVlmOptions o = Comparative();  // weight 0.5, rank scores 0.1 .. 0.9
+  const std::vector<double> own = {0.50, 0.52, 0.48, 0.51, 0.49};  // five equally promising views
+  const std::vector<double> s = ComparativeScores(own, o);
+  ASSERT_EQ(s.size(), own.size());
+  for (std::size_t i = 0; i < own.size(); ++i) {
+    for (std::size_t j = 0; j < own.size(); ++j) {
+      if (own[i] < own[j]) {
+        EXPECT_LT(s[i], s[j]) << i << " " << j;
+      }
+    }
+  }
+  // 0.5 x own + 0.5 x (0.1, 0.3, 0.5, 0.7, 0.9): the least promising 0.29, the most 0.71.
+  EXPECT_NEAR(s[2], 0.5 * 0.48 + 0.5 * 0.1, 1e-12);
+  EXPECT_NEAR(s[1], 0.5 * 0.52 + 0.5 * 0.9, 1e-12);
+  EXPECT_NEAR(*std::max_element(s.begin(), s.end()) - *std::min_element(s.begin(), s.end()), 0.42, 1e-12);
+  // Equal own values still get distinct answers, in image order.
+  const std::vector<double> ties = ComparativeScores({0.3, 0.3, 0.3}, o);
+  EXPECT_LT(ties[0], ties[1]);
+  EXPECT_LT(ties[1], ties[2]);
+  // Weight 0: every image on its own; a single image is never spread.
+  o.comparative_weight = 0.0;
+  EXPECT_EQ(ComparativeScores(own, o), own);
+  EXPECT_EQ(ComparativeScores({0.37}, Comparative()), std::vector<double>{0.37});
+}
+
+// What a model shown a beach view beside road views answers: the beach far above the roads,
+// further apart than their own values (0.95 against 0.03) scored on their own would be.
+TEST(SimulatedVlmComparativeTest, AMixedQueryRanksTheBeachFirst) {
+  SimulatedVlm dut(Comparative(), 5, {}, LoadTable());
+  const reasoning::Task1Request request =
+      Task1("the tent on the beach", {Blank(SurfaceClass::kRoad), Blank(SurfaceClass::kBeach), Blank(SurfaceClass::kRoad),
+                                      Blank(SurfaceClass::kBuilding)});
+  int beach_first = 0;
+  for (int i = 0; i < 200; ++i) {
+    const std::vector<double> v = AskTask1(dut, request);
+    ASSERT_EQ(v.size(), 4u);
+    beach_first += v[1] == *std::max_element(v.begin(), v.end()) ? 1 : 0;
+    EXPECT_GT(v[1], 0.7);
+  }
+  EXPECT_EQ(beach_first, 200);
+}
+
+// An image that shows the target itself ranks above an image of its surroundings alone, though a
+// named surface filling the view is worth more on its own (0.95 against target_in_view_value 0.9).
+TEST(SimulatedVlmComparativeTest, TheTargetInViewRanksAboveItsSurroundings) {
+  AppearanceTable appearance{{3, {"tent", "orange", "dome"}}};
+  SimulatedVlm dut(Comparative(), 5, appearance, LoadTable());
+  reasoning::Image with_tent = Blank(SurfaceClass::kRoad);
+  Paint(with_tent, 2, 2, 6, 6, world::LabelOfCategory(*world::CategoryFromName("tent")), 3);
+  EXPECT_TRUE(dut.ShowsTargetCategory("the tent on the beach", with_tent));
+  EXPECT_FALSE(dut.ShowsTargetCategory("the tent on the beach", Blank(SurfaceClass::kBeach)));
+  const reasoning::Task1Request request =
+      Task1("the tent on the beach", {Blank(SurfaceClass::kBeach), with_tent, Blank(SurfaceClass::kBeach)});
+  for (int i = 0; i < 50; ++i) {
+    const std::vector<double> v = AskTask1(dut, request);
+    EXPECT_GT(v[1], v[0]);
+    EXPECT_GT(v[1], v[2]);
+  }
+}
+
+TEST(SimulatedVlmComparativeTest, BadComparativeOptionsAreRejected) {
+  SimulatedVlmOptions o;
+  o.comparative_weight = 1.5;
+  EXPECT_THAT(o.Validate(), HasSubstr("comparative_weight"));
+  o = SimulatedVlmOptions{};
+  o.comparative_low = 0.8;
+  o.comparative_high = 0.2;
+  EXPECT_THAT(o.Validate(), HasSubstr("comparative_low = 0.8"));
 }
 
 // Latency -------------------------------------------------------------------------------------

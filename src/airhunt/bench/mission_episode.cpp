@@ -95,6 +95,10 @@ EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const mission::Mis
     out.metrics.min_distance_m = closest;
     out.vlm_queries = r->vlm_queries;
     out.timings_ms = r->timing_ms;
+    const nlohmann::json signal = mission::ToJson(r->value_signal);
+    for (const auto& [k, v] : signal.items()) {
+      if (v.is_number()) out.value_signal[k] = v.get<double>();
+    }
     return out;
   };
 }

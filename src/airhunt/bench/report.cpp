@@ -72,6 +72,11 @@ GroupSummary Group(const std::string& method, const std::string& family, const s
   g.dtg_m = MeanWithCi(dtg, 0.0);
   g.ft_s = MeanWithCi(ft, 0.0);
   for (const auto& [k, v] : timings) g.timings_ms[k] = MeanWithCi(v, 0.0);
+  std::map<std::string, std::vector<double>> signal;
+  for (const RunRecord* r : rows) {
+    for (const auto& [k, v] : r->value_signal) signal[k].push_back(v);
+  }
+  for (const auto& [k, v] : signal) g.value_signal[k] = MeanWithCi(v);
   g.mean_vlm_queries = rows.empty() ? 0.0 : queries / static_cast<double>(rows.size());
   return g;
 }
@@ -101,6 +106,7 @@ std::string PaperColumns(const std::string& method) {
 
 MeanCi MeanWithCi(const std::vector<double>& v, double lower_bound, double upper_bound) {
   MeanCi out;
+  out.n = static_cast<int>(v.size());
   if (v.empty()) return out;
   double sum = 0.0;
   for (double x : v) sum += x;
@@ -119,6 +125,7 @@ MeanCi MeanWithCi(const std::vector<double>& v, double lower_bound, double upper
 
 MeanCi ProportionWithCi(int successes, int trials) {
   MeanCi out;
+  out.n = std::max(0, trials);
   if (trials <= 0) return out;
   constexpr double kZ = 1.959964;
   const double n = trials;
@@ -132,6 +139,40 @@ MeanCi ProportionWithCi(int successes, int trials) {
   out.ci95 = 0.5 * (out.hi - out.lo);
   return out;
 }
+
+double McNemarExactP(int b, int c) {
+  const int n = b + c;
+  if (n == 0) return 1.0;
+  // 2 * P(X <= min(b, c)) for X ~ Binomial(n, 1/2), summed in logs (n may be in the hundreds).
+  const int k_max = std::min(b, c);
+  double tail = 0.0;
+  for (int k = 0; k <= k_max; ++k) {
+    tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0) - n * std::log(2.0));
+  }
+  return std::min(1.0, 2.0 * tail);
+}
+
+namespace {
+PairedSuccess Pair(const std::string& first, const std::string& second, const std::vector<RunRecord>& rows) {
+  PairedSuccess p;
+  p.first = first;
+  p.second = second;
+  std::map<std::pair<std::string, int>, bool> of_first;
+  for (const RunRecord& r : rows) {
+    if (r.key.method == first) of_first[{r.key.episode_id, r.key.run}] = r.metrics.success;
+  }
+  for (const RunRecord& r : rows) {
+    if (r.key.method != second) continue;
+    const auto it = of_first.find({r.key.episode_id, r.key.run});
+    if (it == of_first.end()) continue;
+    ++p.pairs;
+    if (it->second && !r.metrics.success) ++p.only_first;
+    if (!it->second && r.metrics.success) ++p.only_second;
+  }
+  p.p_value = McNemarExactP(p.only_first, p.only_second);
+  return p;
+}
+}  // namespace
 
 BenchSummary Summarize(const StoreIdentity& identity, const std::vector<RunRecord>& rows) {
   BenchSummary s;
@@ -159,6 +200,17 @@ BenchSummary Summarize(const StoreIdentity& identity, const std::vector<RunRecor
       if (!fam.empty()) s.per_family.push_back(Group(m, f, fam));
     }
   }
+  const auto present = [&](const std::string& m) { return std::find(methods.begin(), methods.end(), m) != methods.end(); };
+  if (present("airhunt")) {
+    for (const std::string& m : methods) {
+      if (m != "airhunt") s.paired.push_back(Pair("airhunt", m, rows));
+    }
+  }
+  // Table II's ladder: each rung against the one below it.
+  const std::vector<std::string> ladder = {"two-stage", "scalarization", "value-greedy"};
+  for (std::size_t i = 0; i + 1 < ladder.size(); ++i) {
+    if (present(ladder[i]) && present(ladder[i + 1])) s.paired.push_back(Pair(ladder[i], ladder[i + 1], rows));
+  }
   return s;
 }
 
@@ -171,9 +223,12 @@ nlohmann::json SummaryToJson(const BenchSummary& s) {
     }
     nlohmann::json timings = nlohmann::json::object();
     for (const auto& [k, v] : g.timings_ms) timings[k] = {{"mean", v.mean}, {"ci95", v.ci95}};
+    nlohmann::json signal = nlohmann::json::object();
+    for (const auto& [k, v] : g.value_signal) signal[k] = {{"mean", v.mean}, {"ci95", v.ci95}, {"n", v.n}};
     nlohmann::json j{{"n_runs", g.n_runs},
                      {"failures", failures},
                      {"timings_ms", timings},
+                     {"value_signal", signal},
                      {"mean_vlm_queries", g.mean_vlm_queries},
                      {"wall_s", g.wall_s}};
     // "<metric>", "<metric>_ci95" (half width) and the interval itself, "<metric>_ci95_lo/_hi".
@@ -190,12 +245,22 @@ nlohmann::json SummaryToJson(const BenchSummary& s) {
   for (const GroupSummary& g : s.methods) methods[g.method] = group_json(g);
   nlohmann::json families = nlohmann::json::object();
   for (const GroupSummary& g : s.per_family) families[g.family][g.method] = group_json(g);
+  nlohmann::json paired = nlohmann::json::array();
+  for (const PairedSuccess& p : s.paired) {
+    paired.push_back({{"first", p.first},
+                      {"second", p.second},
+                      {"pairs", p.pairs},
+                      {"only_first", p.only_first},
+                      {"only_second", p.only_second},
+                      {"mcnemar_p", p.p_value}});
+  }
   return {{"suite", s.identity.suite},
           {"suite_seed", s.identity.suite_seed},
           {"suite_hash", s.identity.suite_hash},
           {"config_hash", s.identity.config_hash},
           {"methods", methods},
-          {"families", families}};
+          {"families", families},
+          {"paired_success", paired}};
 }
 
 std::string ReportMarkdown(const BenchSummary& s) {
@@ -219,6 +284,35 @@ std::string ReportMarkdown(const BenchSummary& s) {
     }
   }
   if (!any) md += "| (no ablation method in this store) | | | | | | |\n";
+
+  md += "\n## Paired success (McNemar, exact, two-sided)\n\n"
+        "Runs paired by (episode, run). A claim that one method beats another needs p < 0.01 here, "
+        "not non-overlapping intervals above.\n\n";
+  if (s.paired.empty()) {
+    md += "No two methods share episodes in this store.\n";
+  } else {
+    md += "| first | second | pairs | only first | only second | p |\n|---|---|---:|---:|---:|---:|\n";
+    for (const PairedSuccess& p : s.paired) {
+      md += fmt::format("| {} | {} | {} | {} | {} | {:.3g} |\n", p.first, p.second, p.pairs, p.only_first,
+                        p.only_second, p.p_value);
+    }
+  }
+
+  md += "\n## Value signal (means over the runs that define each figure, n in brackets)\n\n"
+        "AUROC of the value map at the target's surroundings (voxels within 10 m of its box) against every "
+        "other observed voxel: after the first Task-1 answer and at the end (0.5 = no signal). Precedence: "
+        "share of plans whose cluster values differ by more than rho (SGCP then orders by value). Spread: "
+        "median over plans of max - min cluster value.\n\n"
+        "| method | AUROC first | AUROC end | precedence share | value spread | value std |\n"
+        "|---|---:|---:|---:|---:|---:|\n";
+  for (const GroupSummary& g : s.methods) {
+    const auto cell = [&](const char* key) {
+      const auto it = g.value_signal.find(key);
+      return it == g.value_signal.end() ? std::string("—") : fmt::format("{:.3f} ({})", it->second.mean, it->second.n);
+    };
+    md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", g.method, cell("auroc_first"), cell("auroc_end"),
+                      cell("precedence_share"), cell("value_spread_median"), cell("value_std_median"));
+  }
 
   md += "\n## Computation time (mean ms per update / planning iteration)\n\n";
   std::set<std::string> keys;

@@ -29,6 +29,7 @@ struct MeanCi {
   double ci95 = 0.0;  ///< (hi - lo) / 2; 0 with fewer than two runs
   double lo = 0.0;
   double hi = 0.0;
+  int n = 0;          ///< how many values (runs) it was computed from
 };
 
 /// Mean and Student-t 95 % interval mean ± t_{0.975, n-1} · s / sqrt(n), clipped to
@@ -48,14 +49,33 @@ struct GroupSummary {
   MeanCi sr, osr, spl, dtg_m, ft_s;  ///< sr/osr/spl as fractions in [0, 1]
   std::array<int, sim::kFailureReasonCount> failures{};
   std::map<std::string, MeanCi> timings_ms;
+  /// The runs' value-signal figures (RunRecord::value_signal), each over the runs that define it.
+  std::map<std::string, MeanCi> value_signal;
   double mean_vlm_queries = 0.0;
   double wall_s = 0.0;  ///< total wall time of the runs
 };
+
+/// Success of two methods paired per (episode, run), with McNemar's exact test: of the pairs
+/// where they differ, `only_first` were solved by the first method alone, `only_second` by the
+/// second; p is the two-sided binomial probability of a split at least this uneven under
+/// H0 "either method equally likely to be the one that succeeds".
+struct PairedSuccess {
+  std::string first, second;
+  int pairs = 0;
+  int only_first = 0;
+  int only_second = 0;
+  double p_value = 1.0;
+};
+/// McNemar's exact two-sided p for b and c discordant pairs.
+[[nodiscard]] double McNemarExactP(int b, int c);
 
 struct BenchSummary {
   StoreIdentity identity;
   std::vector<GroupSummary> methods;     ///< one per method, in KnownMethods() order
   std::vector<GroupSummary> per_family;  ///< one per (method, family)
+  /// airhunt against every other method present (when airhunt is), then each ablation against the
+  /// next lower rung of the paper's Table II ladder.
+  std::vector<PairedSuccess> paired;
 };
 
 [[nodiscard]] BenchSummary Summarize(const StoreIdentity& identity, const std::vector<RunRecord>& rows);

@@ -169,6 +169,7 @@ Result<RunnerSummary> RunSweep(const Suite& suite, const RunnerOptions& o, const
         row.metrics = out->metrics;
         row.vlm_queries = out->vlm_queries;
         row.timings_ms = out->timings_ms;
+        row.value_signal = out->value_signal;
         row.wall_s = wall;
         auto inserted = store->Insert(row);
         insert_status = inserted.status();

@@ -55,6 +55,7 @@ struct EpisodeRunOutput {
   sim::EpisodeMetrics metrics;
   int vlm_queries = 0;
   std::map<std::string, double> timings_ms;
+  std::map<std::string, double> value_signal;  ///< RunRecord::value_signal
   std::string replay_path;  ///< the replay written for this run, "" when none
   Status replay_status;     ///< why a replay that was asked for is missing (the run itself counts)
 };

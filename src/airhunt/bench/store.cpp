@@ -60,6 +60,7 @@ CREATE TABLE IF NOT EXISTS runs (
   success INTEGER NOT NULL, oracle_success INTEGER NOT NULL, spl REAL NOT NULL, dtg_m REAL NOT NULL,
   ft_s REAL NOT NULL, path_length_m REAL NOT NULL, shortest_path_m REAL NOT NULL, min_distance_m REAL NOT NULL,
   failure TEXT NOT NULL, vlm_queries INTEGER NOT NULL, timings_ms TEXT NOT NULL, wall_s REAL NOT NULL,
+  value_signal TEXT NOT NULL,
   PRIMARY KEY (episode_id, method, run));
 )sql";
 
@@ -157,7 +158,7 @@ Result<std::unique_ptr<Store>> Store::OpenExisting(const std::string& dir) {
 Result<bool> Store::Insert(const RunRecord& r) {
   std::lock_guard<std::mutex> lock(mutex_);
   Statement s(db_, R"sql(INSERT OR IGNORE INTO runs VALUES
-      (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))sql");
+      (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))sql");
   if (!s.ok()) return SqlError(db_, "preparing insert");
   const sim::EpisodeMetrics& m = r.metrics;
   s.Text(1, r.key.episode_id);
@@ -179,6 +180,7 @@ Result<bool> Store::Insert(const RunRecord& r) {
   s.Int(17, r.vlm_queries);
   s.Text(18, nlohmann::json(r.timings_ms).dump());
   s.Real(19, r.wall_s);
+  s.Text(20, nlohmann::json(r.value_signal).dump());
   // Autocommit: the single statement is its own transaction, durable once step returns.
   if (sqlite3_step(s.get()) != SQLITE_DONE) return SqlError(db_, fmt::format("inserting run {}/{}/{}", r.key.episode_id, r.key.method, r.key.run));
   return sqlite3_changes(db_) == 1;
@@ -197,7 +199,7 @@ Result<std::vector<RunRecord>> Store::ReadAll() const {
   std::lock_guard<std::mutex> lock(mutex_);
   Statement s(db_, R"sql(SELECT episode_id, method, run, family, target_category, run_seed, version, success,
       oracle_success, spl, dtg_m, ft_s, path_length_m, shortest_path_m, min_distance_m, failure, vlm_queries,
-      timings_ms, wall_s FROM runs ORDER BY episode_id, method, run)sql");
+      timings_ms, wall_s, value_signal FROM runs ORDER BY episode_id, method, run)sql");
   if (!s.ok()) return SqlError(db_, "reading runs");
   std::vector<RunRecord> rows;
   while (sqlite3_step(s.get()) == SQLITE_ROW) {
@@ -220,10 +222,12 @@ Result<std::vector<RunRecord>> Store::ReadAll() const {
                                                      r.key.episode_id, r.key.method, r.key.run, s.ColText(15)));
     r.metrics.failure = *failure;
     r.vlm_queries = static_cast<int>(s.ColInt(16));
-    const auto timings = nlohmann::json::parse(s.ColText(17), nullptr, false);
-    if (timings.is_object()) {
-      for (const auto& [k, v] : timings.items()) {
-        if (v.is_number()) r.timings_ms[k] = v.get<double>();
+    for (const auto& [column, into] : {std::pair{17, &r.timings_ms}, std::pair{19, &r.value_signal}}) {
+      const auto parsed = nlohmann::json::parse(s.ColText(column), nullptr, false);
+      if (parsed.is_object()) {
+        for (const auto& [k, v] : parsed.items()) {
+          if (v.is_number()) (*into)[k] = v.get<double>();
+        }
       }
     }
     r.wall_s = s.ColReal(18);

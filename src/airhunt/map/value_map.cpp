@@ -1,5 +1,7 @@
 #include "airhunt/map/value_map.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,6 +12,9 @@
 
 namespace airhunt::map {
 std::string ValueMapOptions::Validate() const {
+  if (voxel_factor != 1 && voxel_factor != 2 && voxel_factor != 4 && voxel_factor != 8) {
+    return FieldError("voxel_factor", voxel_factor, "must be 1, 2, 4 or 8");
+  }
   if (occlusion_rays_x < 1 || occlusion_rays_x > 4096) return FieldError("occlusion_rays_x", occlusion_rays_x, "must be in [1, 4096]");
   if (occlusion_rays_y < 1 || occlusion_rays_y > 4096) return FieldError("occlusion_rays_y", occlusion_rays_y, "must be in [1, 4096]");
   if (!(occlusion_margin_voxels >= 0.0 && occlusion_margin_voxels <= 100.0)) {
@@ -20,6 +25,9 @@ std::string ValueMapOptions::Validate() const {
 }
 
 void VisitFields(FieldVisitor& v, ValueMapOptions& o) {
+  v.Field("voxel_factor", &o.voxel_factor, "value voxel edge in occupancy voxels: 1, 2, 4 or 8");
+  v.Enum("occlusion", &o.occlusion, {{"occupancy", ValueOcclusion::kOccupancy}, {"depth", ValueOcclusion::kDepth}},
+         "what hides voxels from a keyframe: rays through the occupancy map, or the keyframe's depth image");
   v.Field("occlusion_rays_x", &o.occlusion_rays_x, "occlusion ray grid columns");
   v.Field("occlusion_rays_y", &o.occlusion_rays_y, "occlusion ray grid rows");
   v.Field("occlusion_margin_voxels", &o.occlusion_margin_voxels, "visible depth beyond the first occupied entry [voxels]");
@@ -28,7 +36,10 @@ void VisitFields(FieldVisitor& v, ValueMapOptions& o) {
 }
 
 ValueMap::ValueMap(const ValueMapOptions& options, double resolution_m)
-    : options_(options), geometry_(resolution_m > 0 ? resolution_m : 1.0) {
+    : options_(options),
+      geometry_(resolution_m > 0 ? resolution_m : 1.0),
+      factor_log2_(options.voxel_factor >= 8 ? 3 : options.voxel_factor >= 4 ? 2 : options.voxel_factor >= 2 ? 1 : 0),
+      storage_(geometry_.resolution_m() * (1 << factor_log2_)) {
   if (const std::string why = options.Validate(); !why.empty()) throw std::invalid_argument("ValueMapOptions: " + why);
   if (!(resolution_m >= 0.01 && resolution_m <= 10.0)) {
     throw std::invalid_argument(FieldError("ValueMap resolution_m", resolution_m, "must be in [0.01, 10]"));
@@ -36,7 +47,8 @@ ValueMap::ValueMap(const ValueMapOptions& options, double resolution_m)
 }
 
 ValueVoxel ValueMap::At(const VoxelKey& k) const {
-  return Stored(blocks_.Find(BlockOf(k)), k);
+  const VoxelKey s = StorageKey(k);
+  return Stored(blocks_.Find(BlockOf(s)), s);
 }
 
 ValueUpdateResult ValueMap::Update(const ValueObservation& obs, const OccupancyMap& occupancy, const Clock* clock) {
@@ -66,24 +78,34 @@ ValueUpdateResult ValueMap::Update(const ValueObservation& obs, const OccupancyM
     return r;
   }
   const PinholeCamera& cam = obs.camera;
-  const double res = geometry_.resolution_m();
+  const bool by_depth = options_.occlusion == ValueOcclusion::kDepth;
+  if (by_depth && obs.depth_m.size() != static_cast<std::size_t>(cam.width) * static_cast<std::size_t>(cam.height)) {
+    r.status = InvalidArgument(fmt::format("depth_m has {} pixels, the camera {} x {}: occlusion 'depth' needs the "
+                                           "keyframe's depth image",
+                                           obs.depth_m.size(), cam.width, cam.height));
+    return r;
+  }
+  const double res = storage_.resolution_m();
   const double d_max = obs.d_max_m;
 
-  // 1. Occlusion depth per grid cell: where the cell's central ray enters its first occupied voxel.
-  const int gx = options_.occlusion_rays_x;
-  const int gy = options_.occlusion_rays_y;
-  depth_.assign(static_cast<std::size_t>(gx) * gy, std::numeric_limits<float>::infinity());
+  // 1. Occlusion depth per grid cell: where the cell's central ray enters its first occupied voxel
+  // (occupancy), or the keyframe's own depth image (depth: nothing to cast).
+  const int gx = by_depth ? cam.width : options_.occlusion_rays_x;
+  const int gy = by_depth ? cam.height : options_.occlusion_rays_y;
   const double margin = options_.occlusion_margin_voxels * res;
-  for (int j = 0; j < gy; ++j) {
-    for (int i = 0; i < gx; ++i) {
-      const double u = (i + 0.5) * cam.width / gx;
-      const double v = (j + 0.5) * cam.height / gy;
-      const Vec3d dir_W = R_WC * cam.RayThroughPixel(u, v).normalized();
-      const RaycastHit hit = occupancy.CastRay(p_WC, dir_W, d_max + margin);
-      if (hit.hit) depth_[static_cast<std::size_t>(j) * gx + i] = static_cast<float>(hit.distance_m);
+  if (!by_depth) {
+    depth_.assign(static_cast<std::size_t>(gx) * gy, std::numeric_limits<float>::infinity());
+    for (int j = 0; j < gy; ++j) {
+      for (int i = 0; i < gx; ++i) {
+        const double u = (i + 0.5) * cam.width / gx;
+        const double v = (j + 0.5) * cam.height / gy;
+        const Vec3d dir_W = R_WC * cam.RayThroughPixel(u, v).normalized();
+        const RaycastHit hit = occupancy.CastRay(p_WC, dir_W, d_max + margin);
+        if (hit.hit) depth_[static_cast<std::size_t>(j) * gx + i] = static_cast<float>(hit.distance_m);
+      }
     }
+    r.occlusion_rays = gx * gy;
   }
-  r.occlusion_rays = gx * gy;
 
   // 2. Bounding box of the frustum truncated at d_max: the camera centre plus points at d_max
   // along a grid of image directions (the far cap bulges between the corners).
@@ -97,8 +119,8 @@ ValueUpdateResult ValueMap::Update(const ValueObservation& obs, const OccupancyM
       box.Extend(p_WC + R_WC * dir * d_max);
     }
   }
-  const VoxelKey lo = geometry_.KeyOf(box.min - Vec3d::Constant(res));
-  const VoxelKey hi = geometry_.KeyOf(box.max + Vec3d::Constant(res));
+  const VoxelKey lo = storage_.KeyOf(box.min - Vec3d::Constant(res));
+  const VoxelKey hi = storage_.KeyOf(box.max + Vec3d::Constant(res));
   if (!IsPackable(lo) || !IsPackable(hi)) {
     r.status = InvalidArgument("frustum leaves the representable grid");
     return r;
@@ -118,7 +140,7 @@ ValueUpdateResult ValueMap::Update(const ValueObservation& obs, const OccupancyM
   ValueBlock* cached = nullptr;
   for (std::int32_t z = lo.z; z <= hi.z; ++z) {
     for (std::int32_t y = lo.y; y <= hi.y; ++y) {
-      Vec3d p_C = R_CW * (geometry_.Center(VoxelKey{lo.x, y, z}) - p_WC);
+      Vec3d p_C = R_CW * (storage_.Center(VoxelKey{lo.x, y, z}) - p_WC);
       for (std::int32_t x = lo.x; x <= hi.x; ++x, p_C += step_C) {
         if (p_C.z() <= 0.0) continue;
         const double d2 = p_C.squaredNorm();
@@ -130,12 +152,22 @@ ValueUpdateResult ValueMap::Update(const ValueObservation& obs, const OccupancyM
         const double d = std::sqrt(d2);
         const int ci = std::min(gx - 1, static_cast<int>(u * cell_u));
         const int cj = std::min(gy - 1, static_cast<int>(v * cell_v));
-        if (d > depth_[static_cast<std::size_t>(cj) * gx + ci] + margin) {
+        if (by_depth) {
+          // z-buffer test against the pixel's depth along the optical axis; 0 = sky, hides nothing.
+          const float pixel_depth = obs.depth_m[static_cast<std::size_t>(cj) * gx + ci];
+          if (pixel_depth > 0.0f && p_C.z() > pixel_depth + margin) {
+            ++r.voxels_occluded;
+            continue;
+          }
+        } else if (d > depth_[static_cast<std::size_t>(cj) * gx + ci] + margin) {
           ++r.voxels_occluded;
           continue;
         }
         const VoxelKey k{x, y, z};
-        if (!options_.update_unknown_voxels && reader.State(k) == VoxelState::kUnknown) continue;
+        if (!options_.update_unknown_voxels &&
+            reader.State(factor_log2_ == 0 ? k : geometry_.KeyOf(storage_.Center(k))) == VoxelState::kUnknown) {
+          continue;
+        }
         const float c = static_cast<float>(1.0 - d * inv_d_max);
         if (!(c > 0.0f)) continue;  // rounding at d ~ d_max: keep c > 0 for every write
         const BlockKey bk = BlockOf(k);
@@ -155,6 +187,36 @@ ValueUpdateResult ValueMap::Update(const ValueObservation& obs, const OccupancyM
   }
   if (r.voxels_updated > 0) ++update_counter_;
   if (clock != nullptr) r.duration_s = clock->NowSeconds() - t0;
+  return r;
+}
+
+ValueRanking RankRegion(const ValueMap& map, const Aabb& region, double radius_m) {
+  constexpr int kBins = 1024;
+  std::array<std::int64_t, kBins> in{}, out{};
+  const VoxelGeometry& g = map.storage_geometry();
+  const double r2 = radius_m * radius_m;
+  map.ForEachObserved([&](const VoxelKey& k, const ValueVoxel& v) {
+    const Vec3d c = g.Center(k);
+    const Vec3d q = c.cwiseMax(region.min).cwiseMin(region.max);
+    const int bin = std::clamp(static_cast<int>(static_cast<double>(v.value) * kBins), 0, kBins - 1);
+    ++((c - q).squaredNorm() <= r2 ? in : out)[static_cast<std::size_t>(bin)];
+  });
+  ValueRanking r;
+  for (int b = 0; b < kBins; ++b) {
+    r.inside += in[static_cast<std::size_t>(b)];
+    r.outside += out[static_cast<std::size_t>(b)];
+  }
+  if (r.inside == 0 || r.outside == 0) return r;
+  // Sum over region voxels of (outside voxels below + half the outside voxels in the same bin).
+  double wins = 0.0;
+  std::int64_t below = 0;
+  for (int b = 0; b < kBins; ++b) {
+    const auto n_in = static_cast<double>(in[static_cast<std::size_t>(b)]);
+    const auto n_out = out[static_cast<std::size_t>(b)];
+    wins += n_in * (static_cast<double>(below) + 0.5 * static_cast<double>(n_out));
+    below += n_out;
+  }
+  r.auroc = wins / (static_cast<double>(r.inside) * static_cast<double>(r.outside));
   return r;
 }
 

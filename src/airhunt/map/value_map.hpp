@@ -13,12 +13,25 @@
 /// voxel written: no division by zero can happen. A never-observed voxel has c_old = 0, so its
 /// first update gives v = v_i, c = c.
 ///
-/// Occlusion: a coarse grid of rays through the image is cast against the occupancy map; a voxel
-/// counts as visible when its distance is at most the distance at which its grid cell's ray
-/// entered the first occupied voxel, plus a margin (so the surface voxel itself is included).
+/// Occlusion, one of two sources (ValueMapOptions::occlusion):
+///  - occupancy: a coarse grid of rays through the image is cast against the occupancy map; a
+///    voxel counts as visible when its distance is at most the distance at which its grid cell's
+///    ray entered the first occupied voxel, plus a margin (so the surface voxel itself is
+///    included). The occupancy map knows only what the 10 m LiDAR has seen, so beyond that
+///    nothing occludes.
+///  - depth: the keyframe's own depth image is the z-buffer: a voxel is visible when its centre's
+///    depth along the optical axis is at most the depth of the pixel it projects to plus the
+///    margin (pixels without depth, sky, hide nothing). Exact out to the camera's range, and no
+///    ray is cast, so value can reach as far as the cameras see at little cost.
+///
+/// Value voxels may be coarser than the occupancy voxels (ValueMapOptions::voxel_factor): keys
+/// passed to At() and Reader::At() are occupancy-grid keys (geometry()), the voxel they fall in
+/// is read; ForEachObserved visits the stored voxels with keys of storage_geometry().
 
 #include <array>
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -33,7 +46,14 @@
 
 namespace airhunt::map {
 
+enum class ValueOcclusion { kOccupancy, kDepth };
+
 struct ValueMapOptions {
+  /// Value voxel edge in occupancy voxels: 1, 2, 4 or 8 (1 = the occupancy grid itself). The
+  /// frustum holds (d_max / edge)^3 voxels, so long range needs coarse voxels.
+  int voxel_factor = 1;
+  /// What hides voxels from a keyframe (see the file comment).
+  ValueOcclusion occlusion = ValueOcclusion::kOccupancy;
   /// Occlusion grid: rays cast across the image (columns x rows). 48 x 32 over 90 deg x 60 deg
   /// is ~1.9 deg per ray: one 0.4 m voxel at 12 m.
   int occlusion_rays_x = 48;
@@ -58,6 +78,9 @@ struct ValueObservation {
   PinholeCamera camera;
   double value = 0.0;              ///< v_i in [0, 1]
   double d_max_m = 10.0;           ///< maximum sensing range (paper: d_max)
+  /// The keyframe's z-depth image (camera.width x camera.height, row-major, 0 = no depth), needed
+  /// when ValueMapOptions::occlusion is kDepth; must outlive the call.
+  std::span<const float> depth_m;
 };
 
 struct ValueUpdateResult {
@@ -80,7 +103,8 @@ class ValueMap {
 
  public:
   /// Throws std::invalid_argument when `options` are invalid or the resolution is not in
-  /// [0.01, 10] m. Use the occupancy map's resolution.
+  /// [0.01, 10] m. `resolution_m` is the occupancy map's (the key grid); value voxels are
+  /// options.voxel_factor times larger.
   ValueMap(const ValueMapOptions& options, double resolution_m);
   ValueMap(const ValueMap&) = delete;
   ValueMap& operator=(const ValueMap&) = delete;
@@ -95,7 +119,10 @@ class ValueMap {
   class Reader {
    public:
     explicit Reader(const ValueMap& map) : map_(&map), blocks_(map.blocks_) {}
-    [[nodiscard]] ValueVoxel At(const VoxelKey& k) { return map_->Stored(blocks_.Find(BlockOf(k)), k); }
+    [[nodiscard]] ValueVoxel At(const VoxelKey& k) {
+      const VoxelKey s = map_->StorageKey(k);
+      return map_->Stored(blocks_.Find(BlockOf(s)), s);
+    }
 
    private:
     const ValueMap* map_;
@@ -122,13 +149,20 @@ class ValueMap {
     }
   }
 
+  /// The key grid (the occupancy map's): what At() takes.
   [[nodiscard]] const VoxelGeometry& geometry() const { return geometry_; }
+  /// The stored voxels' grid (voxel_factor times coarser): what ForEachObserved() yields.
+  [[nodiscard]] const VoxelGeometry& storage_geometry() const { return storage_; }
   [[nodiscard]] std::size_t NumBlocks() const { return blocks_.size(); }
   [[nodiscard]] std::size_t MemoryBytes() const { return sizeof(*this) + blocks_.MemoryBytes(); }
   [[nodiscard]] const ValueMapOptions& options() const { return options_; }
 
  private:
-  // The voxel `k` of `block` (nullptr: never created), unobserved voxels as unobserved_value.
+  // The stored voxel a key-grid voxel falls in (floor division by voxel_factor).
+  [[nodiscard]] VoxelKey StorageKey(const VoxelKey& k) const {
+    return {k.x >> factor_log2_, k.y >> factor_log2_, k.z >> factor_log2_};
+  }
+  // The stored voxel `k` of `block` (nullptr: never created), unobserved voxels as unobserved_value.
   [[nodiscard]] ValueVoxel Stored(const ValueBlock* block, const VoxelKey& k) const {
     if (block == nullptr) return {static_cast<float>(options_.unobserved_value), 0.0f};
     ValueVoxel v = block->voxels[static_cast<std::size_t>(LocalIndex(k))];
@@ -138,9 +172,23 @@ class ValueMap {
 
   ValueMapOptions options_;
   VoxelGeometry geometry_;
+  int factor_log2_ = 0;
+  VoxelGeometry storage_;
   std::uint64_t update_counter_ = 0;
   BlockHashMap<ValueBlock> blocks_;
   std::vector<float> depth_;  // occlusion grid scratch
 };
+
+/// How well the value map singles out a region (the value signal the benchmark reports): the
+/// AUROC of the values of observed voxels whose centres lie within `radius_m` of `region` (an
+/// axis-aligned box, e.g. the target's) against the values of every other observed voxel, i.e.
+/// the probability that a voxel of the region outranks one outside it (ties count half). 0.5 is
+/// no signal, 1 a perfect ranking. Values are binned to 1/1024, so the AUROC is exact to ~1e-3.
+struct ValueRanking {
+  std::optional<double> auroc;  ///< nullopt when either side has no observed voxel
+  std::int64_t inside = 0;      ///< observed voxels within radius_m of the region
+  std::int64_t outside = 0;
+};
+[[nodiscard]] ValueRanking RankRegion(const ValueMap& map, const Aabb& region, double radius_m);
 
 }  // namespace airhunt::map

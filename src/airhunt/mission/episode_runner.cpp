@@ -98,6 +98,20 @@ const std::vector<Method>& AllMethods() {
   return all;
 }
 
+nlohmann::json ToJson(const ValueSignal& v) {
+  const auto opt = [](const std::optional<double>& x) { return x ? nlohmann::json(*x) : nlohmann::json(nullptr); };
+  return {{"auroc_first", opt(v.auroc_first)},
+          {"auroc_end", opt(v.auroc_end)},
+          {"first_t_s", v.first_t_s},
+          {"target_voxels_first", v.target_voxels_first},
+          {"target_voxels_end", v.target_voxels_end},
+          {"target_radius_m", ValueSignal::kTargetRadiusM},
+          {"plans", v.plans},
+          {"precedence_share", v.precedence_share},
+          {"value_spread_median", v.value_spread_median},
+          {"value_std_median", v.value_std_median}};
+}
+
 nlohmann::json ToJson(const EpisodeResult& r) {
   nlohmann::json j;
   j["success"] = r.success;
@@ -115,6 +129,7 @@ nlohmann::json ToJson(const EpisodeResult& r) {
   j["wall_time_s"] = r.wall_time_s;
   j["timing_ms"] = r.timing_ms;
   j["wall_breakdown_s"] = r.wall_breakdown_s;
+  j["value_signal"] = ToJson(r.value_signal);
   j["instruction"] = r.instruction;
   j["target_id"] = r.target_id;
   j["target_description"] = r.target_description;
@@ -288,7 +303,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   if (hooks.observer) {
     hooks.observer->OnStart({spec.family, spec.world_seed, config.world.size_m, instruction, MethodName(spec.method),
                              spec.run_seed, target->instance_id, target->Describe(), target->Bounds(), start,
-                             values.geometry().resolution_m(), world::HashToHex(HashOptions(config)), scene});
+                             values.storage_geometry().resolution_m(), world::HashToHex(HashOptions(config)), scene});
   }
 
   std::unique_ptr<Executor> executor;
@@ -372,6 +387,11 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   bool view_given_up = false;
   const auto viewing = [&] { return needs_confirmation() && !view_given_up; };
   std::vector<double> frontier_ms, tour_ms, trajectory_ms;
+  // Value signal (ground truth after the fact, see ValueSignal): per plan, the clusters' values.
+  std::vector<double> plan_spreads, plan_stds;
+  int plans_with_precedence = 0;
+  ValueSignal& signal = result.value_signal;
+  const auto rank_target = [&] { return map::RankRegion(values, target->Bounds(), ValueSignal::kTargetRadiusM); };
   std::vector<double> frontier_scan_ms;  // the tracker's per-scan frontier detection
   std::vector<Vec3d> flown_W{start.p_W};  // every physics step, for sim::ComputeMetrics
   std::map<std::string, double>& wall_s = result.wall_breakdown_s;
@@ -707,6 +727,12 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     if (realtime) poll_answers(now);
     WallTimer timer(wall, &wall_s["planning"]);
     if (phase == Phase::kInitialise && now < 1e-9) reasoning.Start(now);
+    if (signal.first_t_s < 0.0 && values.update_counter() > 0) {
+      const map::ValueRanking first = rank_target();
+      signal.first_t_s = now;
+      signal.auroc_first = first.auroc;
+      signal.target_voxels_first = first.inside;
+    }
     const bool stopped = drone.v_W.norm() < config.mission.stop_speed_mps;
     PhaseInputs in;
     in.t_s = now;
@@ -860,6 +886,15 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
         const planning::ExplorationPlan plan =
             planner.Plan(drone.Pose(), occupancy, realtime ? &wall : nullptr, drone.v_W, &wall);
         tour_ms.push_back(plan.timings.global_tour_ms);
+        if (const std::vector<double>& v = plan.tour_problem.values; !v.empty()) {
+          const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+          const double mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+          double var = 0.0;
+          for (const double x : v) var += (x - mean) * (x - mean);
+          plan_spreads.push_back(*hi - *lo);
+          plan_stds.push_back(std::sqrt(var / static_cast<double>(v.size())));
+          if (*hi - *lo > config.exploration.planner.tour.rho) ++plans_with_precedence;
+        }
         if (hooks.on_plan) hooks.on_plan(now, plan);
         refinement_ms.push_back(plan.timings.local_refinement_ms);
         last_goal_selection_s = now;
@@ -980,6 +1015,14 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   result.timing_ms["global_tour"] = Median(tour_ms);
   result.timing_ms["local_refinement"] = Median(refinement_ms);
   result.timing_ms["trajectory"] = Median(trajectory_ms);
+  const map::ValueRanking end_rank = rank_target();
+  signal.auroc_end = end_rank.auroc;
+  signal.target_voxels_end = end_rank.inside;
+  signal.plans = static_cast<int>(plan_spreads.size());
+  signal.precedence_share =
+      plan_spreads.empty() ? 0.0 : plans_with_precedence / static_cast<double>(plan_spreads.size());
+  signal.value_spread_median = Median(plan_spreads);
+  signal.value_std_median = Median(plan_stds);
   std::ostringstream msg;
   msg << "ended by " << EndingName(*ending) << " at t = " << result.sim_time_s << " s in phase " << PhaseName(phase)
       << "; " << FailureReasonName(result.failure) << "; target at (" << target->Center().transpose() << ")";

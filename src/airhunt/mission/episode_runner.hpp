@@ -73,6 +73,28 @@ struct TrajectorySample {
   double speed_mps = 0.0;
 };
 
+/// How informative the value map and the tours were (issue 21: measure the signal, not only the
+/// outcome). Ground truth is used only here, after the fact: nothing of it reaches the mission.
+struct ValueSignal {
+  /// Voxels within this distance of the target's box are "the target's surroundings" [m].
+  static constexpr double kTargetRadiusM = 10.0;
+  /// AUROC of the values at the target's surroundings against every other observed voxel
+  /// (map::RankRegion), right after the first Task-1 answer was fused (what the initial rotation's
+  /// keyframes told) and at the end; nullopt when no voxel of the surroundings was observed.
+  std::optional<double> auroc_first;
+  std::optional<double> auroc_end;
+  double first_t_s = -1.0;        ///< when auroc_first was taken (-1: never)
+  std::int64_t target_voxels_first = 0;
+  std::int64_t target_voxels_end = 0;
+  int plans = 0;                  ///< exploration plans with at least one cluster
+  /// Share of those plans whose cluster values differ by more than rho, i.e. in which SGCP's
+  /// value-gap precedence constrains the tour (for every method: what SGCP would have had).
+  double precedence_share = 0.0;
+  double value_spread_median = 0.0;  ///< median over plans of max - min of the clusters' values
+  double value_std_median = 0.0;     ///< median over plans of their standard deviation
+};
+[[nodiscard]] nlohmann::json ToJson(const ValueSignal& signal);
+
 /// The outcome and the metrics of one episode.
 struct EpisodeResult {
   bool success = false;
@@ -97,6 +119,7 @@ struct EpisodeResult {
   /// Total wall time per component [s] (lidar, cameras, integration, planning, ...): where the
   /// episode's time went.
   std::map<std::string, double> wall_breakdown_s;
+  ValueSignal value_signal;
   std::string instruction;
   std::uint32_t target_id = 0;
   std::string target_description;

@@ -396,6 +396,7 @@ std::vector<reasoning::VlmAnswer> ReasoningPathway::Poll(double now_s, const map
           obs.camera = f.intrinsics;
           obs.value = t1->values[i];
           obs.d_max_m = options_.value_d_max_m;
+          obs.depth_m = f.depth_m;
           const map::ValueUpdateResult r = values_->Update(obs, occupancy, wall);
           if (r.status.ok() && wall != nullptr) value_map_ms_.push_back(r.duration_s * 1000.0);
           new_values_.push_back({f.X_WC, t1->values[i], f.t_s});

@@ -45,7 +45,7 @@ ValueSnapshot ValueDeltaTracker::Take(const map::ValueMap& map, double t_s) {
   ValueSnapshot snap;
   snap.t_s = t_s;
   const int stride = options_.stride;
-  snap.resolution_m = map.geometry().resolution_m() * stride;
+  snap.resolution_m = map.storage_geometry().resolution_m() * stride;
   snap.full = first_;
   ++generation_;
   auto consider = [&](const map::VoxelKey& k, double value, double confidence) {

@@ -68,6 +68,22 @@ CategoryCounts CountLabels(const reasoning::PixelLabels& labels, std::size_t beg
   return c;
 }
 
+// Whether an instance of category `target` covers at least min_object_pixels.
+bool TargetCategoryIn(const CategoryCounts& counts, int target, const AppearanceTable& appearance,
+                      int min_object_pixels) {
+  for (const auto& [instance, pixels] : counts.instances) {
+    if (static_cast<int>(pixels) < min_object_pixels) continue;
+    auto it = appearance.find(instance);
+    if (it != appearance.end() && world::CategoryFromName(it->second.category) == target) return true;
+  }
+  // Objects with no appearance entry still show their category through the class label.
+  for (const auto& [category, pixels] : counts.object_classes) {
+    if (category == target && static_cast<int>(pixels) >= min_object_pixels) return true;
+  }
+  return false;
+}
+
+
 bool IsLookAlike(int a, int b) {
   for (std::string_view name : world::CategoryInfoOf(a).confusable_with) {
     if (!name.empty() && world::CategoryFromName(name) == b) return true;
@@ -222,6 +238,13 @@ std::string SimulatedVlmOptions::Validate() const {
                          std::pair{"task2_latency", &task2_latency}}) {
     if (std::string why = m->Validate(); !why.empty()) return std::string(name) + "." + why;
   }
+  for (auto [name, p] : {std::pair{"comparative_weight", comparative_weight}, std::pair{"comparative_low", comparative_low},
+                         std::pair{"comparative_high", comparative_high}}) {
+    if (std::string why = ProbabilityError(name, p); !why.empty()) return why;
+  }
+  if (!(comparative_low <= comparative_high)) {
+    return fmt::format("comparative_low = {}: must be <= comparative_high = {}", comparative_low, comparative_high);
+  }
   if (!(value_noise_stddev >= 0.0) || !std::isfinite(value_noise_stddev)) {
     return fmt::format("value_noise_stddev = {}: must be finite and >= 0", value_noise_stddev);
   }
@@ -260,6 +283,10 @@ void VisitFields(FieldVisitor& v, SimulatedVlmOptions& o) {
   v.Field("target_in_view_value", &o.target_in_view_value, "Task 1: least value of an image showing the target category");
   v.Field("min_object_pixels", &o.min_object_pixels, "instances with fewer pixels go unnoticed");
   v.Field("no_evidence_value", &o.no_evidence_value, "Task 1: value of an image without labels or ground");
+  v.Field("comparative_weight", &o.comparative_weight,
+          "Task 1: weight of the image's rank in its query (0 = each image scored on its own)");
+  v.Field("comparative_low", &o.comparative_low, "Task 1: rank score of the least promising image of a query");
+  v.Field("comparative_high", &o.comparative_high, "Task 1: rank score of the most promising image of a query");
   v.Field("reference_width_px", &o.reference_width_px,
           "Task 2: apparent sizes are pixel counts rescaled to an image this wide (same field of view) [px]");
   v.Field("small_apparent_px", &o.small_apparent_px, "Task 2: apparent size of view quality 0 [px]");
@@ -315,6 +342,32 @@ struct Judged {
 
 }  // namespace
 
+std::vector<double> ComparativeScores(const std::vector<double>& own, const SimulatedVlmOptions& o,
+                                      const std::vector<bool>& shows_target) {
+  const std::size_t n = own.size();
+  std::vector<double> out = own;
+  if (n < 2 || o.comparative_weight == 0.0) return out;
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  const auto shows = [&](std::size_t i) { return i < shows_target.size() && shows_target[i]; };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return shows(a) != shows(b) ? shows(b) : own[a] < own[b];
+  });
+  const double w = o.comparative_weight;
+  double previous = -1.0;
+  for (std::size_t r = 0; r < n; ++r) {
+    const std::size_t i = order[r];
+    const double rank_score = o.comparative_low + (o.comparative_high - o.comparative_low) * static_cast<double>(r) /
+                                                      static_cast<double>(n - 1);
+    double s = (1.0 - w) * own[i] + w * rank_score;
+    // Distinct scores, in rank order: at least 0.01 above the previous rank's.
+    s = std::max(s, previous + 0.01);
+    out[i] = std::clamp(s, 0.0, 1.0);
+    previous = s;
+  }
+  return out;
+}
+
 Result<double> SimulatedVlm::ExpectedValue(const std::string& instruction, const reasoning::Image& image) const {
   Result<ParsedInstruction> parsed = ParseInstruction(instruction);
   if (!parsed.ok()) return parsed.status();
@@ -338,30 +391,27 @@ Result<double> SimulatedVlm::ExpectedValue(const std::string& instruction, const
   }
   // Objects in view: related categories add evidence, the target category itself is strong evidence.
   double bonus = 0.0;
-  bool target_seen = false;
   for (const auto& [instance, pixels] : counts.instances) {
     if (static_cast<int>(pixels) < options_.min_object_pixels) continue;
     auto it = appearance_.find(instance);
     std::optional<int> category;
     if (it != appearance_.end()) category = world::CategoryFromName(it->second.category);
-    if (!category) continue;
-    if (*category == target) {
-      target_seen = true;
-      continue;
-    }
+    if (!category || *category == target) continue;
     for (const auto& [name, affinity] : affinity_.related[static_cast<std::size_t>(target)]) {
       if (world::CategoryFromName(name) == *category) bonus += options_.related_object_bonus * affinity;
     }
   }
-  if (!target_seen) {
-    // Objects with no appearance entry still show their category through the class label.
-    for (const auto& [category, pixels] : counts.object_classes) {
-      if (category == target && static_cast<int>(pixels) >= options_.min_object_pixels) target_seen = true;
-    }
-  }
   value = std::clamp(value + std::min(bonus, 2.0 * options_.related_object_bonus), 0.0, 1.0);
-  if (target_seen) value = std::max(value, options_.target_in_view_value);
+  if (TargetCategoryIn(counts, target, appearance_, options_.min_object_pixels)) value = std::max(value, options_.target_in_view_value);
   return value;
+}
+
+bool SimulatedVlm::ShowsTargetCategory(const std::string& instruction, const reasoning::Image& image) const {
+  Result<ParsedInstruction> parsed = ParseInstruction(instruction);
+  if (!parsed.ok() || !image.labels || image.width <= 0 || image.height <= 0) return false;
+  const CategoryCounts counts = CountLabels(*image.labels, 0, static_cast<std::size_t>(image.height), 0,
+                                            static_cast<std::size_t>(image.width), static_cast<std::size_t>(image.width));
+  return TargetCategoryIn(counts, parsed->category, appearance_, options_.min_object_pixels);
 }
 
 reasoning::BackendReply SimulatedVlm::Answer(const reasoning::VlmRequest& request, double send_time_s, std::stop_token) {
@@ -395,11 +445,18 @@ reasoning::BackendReply SimulatedVlm::Answer(const reasoning::VlmRequest& reques
     categories.resize(std::min<std::size_t>(categories.size(), static_cast<std::size_t>(std::max(r0->k, 1))));
     answer["categories"] = categories;
   } else if (const auto* r1 = std::get_if<reasoning::Task1Request>(&request)) {
-    nlohmann::json values = nlohmann::json::array();
-    for (std::size_t i = 0; i < r1->keyframes.size(); ++i) {
+    const std::size_t n = r1->keyframes.size();
+    std::vector<double> own(n);
+    std::vector<bool> shows_target(n);
+    for (std::size_t i = 0; i < n; ++i) {
       Result<double> expected = ExpectedValue(r1->instruction, r1->keyframes[i].image);
-      const double v = std::clamp(*expected + options_.value_noise_stddev * rng.Normal(), 0.0, 1.0);
-      values.push_back({{"image", i + 1}, {"value", std::round(v * 1000.0) / 1000.0}});
+      own[i] = std::clamp(*expected + options_.value_noise_stddev * rng.Normal(), 0.0, 1.0);
+      shows_target[i] = ShowsTargetCategory(r1->instruction, r1->keyframes[i].image);
+    }
+    const std::vector<double> scores = ComparativeScores(own, options_, shows_target);
+    nlohmann::json values = nlohmann::json::array();
+    for (std::size_t i = 0; i < n; ++i) {
+      values.push_back({{"image", i + 1}, {"value", std::round(scores[i] * 1000.0) / 1000.0}});
     }
     answer["values"] = values;
   } else {

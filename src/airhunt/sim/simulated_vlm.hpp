@@ -11,7 +11,9 @@
 ///
 ///  - Task 0: the instruction's category, then its catalogue look-alikes, then the affinity
 ///    table's related categories, truncated to K.
-///  - Task 1: per keyframe, v = surface term + object term + noise, clamped to [0, 1]:
+///  - Task 1: per keyframe, v = surface term + object term + noise, clamped to [0, 1], then the
+///    query's images are ranked against each other and the answers spread
+///    (SimulatedVlmOptions::comparative_weight):
 ///    the surface term is the affinity of the target category with each surface class weighted by
 ///    that class's share of the labelled non-sky pixels (surfaces the instruction names count at
 ///    `named_surface_affinity`, the others are scaled by `unnamed_surface_factor`); the object
@@ -101,6 +103,18 @@ struct SimulatedVlmOptions {
   int min_object_pixels = 4;
   /// Value of an image without labels or with only sky (nothing to judge).
   double no_evidence_value = 0.2;
+  /// Task 1 is asked for all images of a query at once, comparatively, with distinct scores
+  /// (data/prompts/task1.txt; the authors' release asks for "SCORES: [0.35, 0.72, 0.18]"). A model
+  /// asked so ranks the images and spreads its answers: the answer for the image of rank r
+  /// (0 = least promising) of n is
+  ///   (1 - w) * v_i + w * (low + (high - low) * r / (n - 1)),
+  /// v_i the image's own noisy value, w = `comparative_weight`; ties are split by 0.01.
+  /// w = 0 scores every image on its own (the model before issue 21). Calibration: with the
+  /// defaults a query of five equally promising images spans 0.4 (0.5 with the noise), close to
+  /// the 0.54 of the authors' example answer; no real model could be queried here to measure more.
+  double comparative_weight = 0.0;
+  double comparative_low = 0.1;
+  double comparative_high = 0.9;
 
   /// Task 2 accuracy depends on how well a candidate is seen. Its apparent size is the pixels the
   /// shown instance covers inside the box (occluded parts do not count), rescaled to an image
@@ -142,6 +156,13 @@ struct SimulatedVlmOptions {
 };
 void VisitFields(FieldVisitor& v, SimulatedVlmOptions& o);
 
+/// Task 1's comparative answers for one query: the images' own values `own` (noise included)
+/// ranked and spread as SimulatedVlmOptions::comparative_weight describes. Images that show the
+/// target's category (`shows_target`, empty = none) rank above every image that does not, as a
+/// model shown the tent itself would rank it above an empty beach. Same order as `own`.
+[[nodiscard]] std::vector<double> ComparativeScores(const std::vector<double>& own, const SimulatedVlmOptions& options,
+                                                    const std::vector<bool>& shows_target = {});
+
 class SimulatedVlm final : public reasoning::VlmBackend {
  public:
   /// Throws std::invalid_argument when options.Validate() fails or the affinity table does not
@@ -157,6 +178,9 @@ class SimulatedVlm final : public reasoning::VlmBackend {
 
   /// The noise-free Task-1 value of one image for an instruction (for calibration and tests).
   [[nodiscard]] Result<double> ExpectedValue(const std::string& instruction, const reasoning::Image& image) const;
+  /// Whether the image shows an instance of the instruction's category (what lifts its value to
+  /// target_in_view_value).
+  [[nodiscard]] bool ShowsTargetCategory(const std::string& instruction, const reasoning::Image& image) const;
 
   [[nodiscard]] const SimulatedVlmOptions& options() const { return options_; }
 
