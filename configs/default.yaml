@@ -69,8 +69,8 @@ maps:  # maps of the planning pathway
     unknown_is_occupied: false  # unknown voxels are obstacles (else free)
     max_distance_m: 10  # distances are clamped to +- this [m]
   value:  # semantic value map
-    voxel_factor: 1  # value voxel edge in occupancy voxels: 1, 2, 4 or 8
-    occlusion: occupancy  # what hides voxels from a keyframe: rays through the occupancy map, or the keyframe's depth image; one of: occupancy, depth
+    voxel_factor: 4  # value voxel edge in occupancy voxels: 1, 2, 4 or 8
+    occlusion: depth  # what hides voxels from a keyframe: rays through the occupancy map, or the keyframe's depth image; one of: occupancy, depth
     occlusion_rays_x: 48  # occlusion ray grid columns
     occlusion_rays_y: 32  # occlusion ray grid rows
     occlusion_margin_voxels: 1  # visible depth beyond the first occupied entry [voxels]
@@ -234,7 +234,7 @@ perception:  # keyframes and detection
     false_positive_score: 0.45  # score of confusions and hallucinations before noise
   top_k: 3  # Task 0: number of relevant categories
   visibility_stride_px: 3  # pixel stride for a frame's visible-voxel set
-  value_d_max_m: 20  # d_max of the value confidence [m]
+  value_d_max_m: 50  # d_max of the value confidence [m]
   max_task1_in_flight: 2  # Task-1 queries in flight at most
   min_task1_interval_s: 10  # at least this long between Task-1 queries [s]
   min_task2_interval_s: 4  # at least this long between Task-2 queries [s]
@@ -279,7 +279,7 @@ vlm:  # vision-language model
     target_in_view_value: 0.9  # Task 1: least value of an image showing the target category
     min_object_pixels: 4  # instances with fewer pixels go unnoticed
     no_evidence_value: 0.2  # Task 1: value of an image without labels or ground
-    comparative_weight: 0  # Task 1: weight of the image's rank in its query (0 = each image scored on its own)
+    comparative_weight: 0.5  # Task 1: weight of the image's rank in its query (0 = each image scored on its own)
     comparative_low: 0.1  # Task 1: rank score of the least promising image of a query
     comparative_high: 0.9  # Task 1: rank score of the most promising image of a query
     reference_width_px: 640  # Task 2: apparent sizes are pixel counts rescaled to an image this wide (same field of view) [px]

@@ -179,6 +179,41 @@ void BM_ValueMapUpdate(benchmark::State& state) {
 BENCHMARK(BM_ValueMapUpdate)->ArgNames({"res_cm", "d_max_m"})->Args({40, 10})->Args({30, 10})->Args({40, 20})
     ->Unit(benchmark::kMillisecond);
 
+// Long-range value (issue 21: >= 25 m at <= 1 ms per keyframe): value voxels `factor` occupancy
+// voxels wide, occluded by the keyframe's own 96 x 56 depth image (the mission's cameras), which
+// here is a flat ground plane 3 m below the camera and sky above the horizon.
+void BM_ValueMapUpdateDepth(benchmark::State& state) {
+  OccupancyOptions o;
+  o.resolution_m = 0.4;
+  OccupancyMap map(o);
+  FlyThrough(&map, OutdoorScene(), 5);
+  ValueMapOptions vo;
+  vo.voxel_factor = static_cast<int>(state.range(0));
+  vo.occlusion = ValueOcclusion::kDepth;
+  ValueMap values(vo, o.resolution_m);
+  ValueObservation obs;
+  obs.camera = PinholeCamera::FromFov(96, 56, kPi / 2, kPi / 3);
+  obs.d_max_m = static_cast<double>(state.range(1));
+  obs.value = 0.6;
+  std::vector<float> depth(96 * 56, 0.0f);
+  for (int v = 0; v < 56; ++v) {
+    const double down = (v + 0.5 - obs.camera.cy) / obs.camera.fy;  // tan of the angle below the axis
+    for (int u = 0; u < 96; ++u) depth[static_cast<std::size_t>(v) * 96 + u] = down > 0.0 ? static_cast<float>(3.0 / down) : 0.0f;
+  }
+  obs.depth_m = depth;
+  int i = 0;
+  int updated = 0;
+  for (auto _ : state) {
+    obs.X_WC = CameraPoseLookingAlong(Vec3d(0.0, -1.0, 3.0), 0.4 * (i++ % 16));
+    const auto r = values.Update(obs, map);
+    updated = r.voxels_updated;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["voxels_updated"] = updated;
+}
+BENCHMARK(BM_ValueMapUpdateDepth)->ArgNames({"factor", "d_max_m"})->Args({1, 20})->Args({4, 25})->Args({4, 50})
+    ->Args({4, 70})->Unit(benchmark::kMillisecond);
+
 // V(I) of one camera frame (64 x 43 rays, 20 m).
 void BM_VisibilitySet(benchmark::State& state) {
   OccupancyMap map(OccupancyOptions{});

@@ -160,5 +160,32 @@ TEST(DispatcherTest, LogKeepsEveryDeliveredQueryForTheReplay) {
   EXPECT_TRUE(dut.log().empty());
 }
 
+// An episode that ends with a query in flight: the log still holds every counted query.
+TEST(DispatcherTest, CloseUnansweredLogsTheQueriesInFlightAndDropsTheirLateAnswers) {
+  SimClock clock;
+  auto backend = std::make_unique<ScriptedSimBackend>();
+  backend->latency_s = [](int i) { return i == 0 ? 1.0 : 5.0; };
+  VlmDispatcher dut(std::move(backend), clock, DispatcherOptions{});
+  dut.Submit(testing::MakeTask1(1), 10.0);
+  const Ticket late = dut.Submit(testing::MakeTask2(), 10.0);
+  ASSERT_EQ(dut.Poll(12.0).size(), 1u);
+  EXPECT_EQ(dut.pending(), 1);
+  EXPECT_EQ(dut.CloseUnanswered(12.5), 1);
+  EXPECT_EQ(dut.pending(), 0);
+  ASSERT_EQ(dut.log().size(), 2u);
+  EXPECT_EQ(static_cast<int>(dut.log().size()), dut.queries_used());
+  const VlmAnswer& closed = dut.log()[1].answer;
+  EXPECT_EQ(closed.ticket, late);
+  EXPECT_EQ(closed.task, VlmTask::kTask2);
+  EXPECT_EQ(closed.status, QueryStatus::kFailed);
+  EXPECT_EQ(closed.error.code(), StatusCode::kTimeout);
+  EXPECT_DOUBLE_EQ(closed.send_time_s, 10.0);
+  EXPECT_DOUBLE_EQ(closed.receive_time_s, 12.5);
+  EXPECT_EQ(ToJson(dut.log()[1])["request"]["candidates"][1][0]["id"], 9);
+  EXPECT_TRUE(dut.Poll(20.0).empty());  // its answer, due at 15 s, is not delivered
+  EXPECT_EQ(dut.log().size(), 2u);
+  EXPECT_EQ(dut.CloseUnanswered(21.0), 0);
+}
+
 }  // namespace
 }  // namespace airhunt::reasoning

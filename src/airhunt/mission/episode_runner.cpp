@@ -1030,6 +1030,12 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   msg << ", stopped at (" << drone.p_W.transpose() << ")";
   if (!collision_detail.empty()) msg << "; " << collision_detail;
   result.message = msg.str();
+  // Queries still in flight are counted in vlm_queries: the replay logs them too, as unanswered.
+  if (dispatcher.CloseUnanswered(result.sim_time_s) > 0) {
+    for (; hooks.observer && observed_queries < dispatcher.log().size(); ++observed_queries) {
+      hooks.observer->OnVlmQuery(dispatcher.log()[observed_queries]);
+    }
+  }
   emit(result.sim_time_s, "end", {{"ending", EndingName(*ending)}, {"failure", FailureReasonName(result.failure)}});
   if (hooks.observer) hooks.observer->OnEnd(result);
   return result;

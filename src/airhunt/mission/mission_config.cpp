@@ -124,6 +124,16 @@ MissionConfig::MissionConfig() {
   // clusters (global tour median 128 ms) against ~40 at 14 m (15 ms); a 14 m cluster is still
   // covered by one viewpoint ring of the 10 m LiDAR and the cameras.
   exploration.planner.clusters.max_cluster_extent_m = 14.0;
+  // Value as far as the cameras usefully see (issue 21): d_max 50 m, where the detector's
+  // probability has fallen to half; 1.6 m value voxels (4 occupancy voxels) occluded by each
+  // keyframe's own depth image keep a keyframe's update at ~0.8 ms (20 m on the 0.4 m grid with
+  // occupancy rays: ~4.7 ms, paper suite medians). The first Task-1 answer then reaches the
+  // target's surroundings in 52 of 85 paper episodes instead of 4 (value_signal.auroc_first).
+  maps.value.voxel_factor = 4;
+  maps.value.occlusion = map::ValueOcclusion::kDepth;
+  perception.value_d_max_m = 50.0;
+  // Task 1 answered comparatively, as data/prompts/task1.txt asks the real model to.
+  vlm.simulated.comparative_weight = 0.5;
   // The optimiser's default of 3 knot-span re-allocations ends with the limits a few per cent
   // exceeded on many replans from a moving start (measured: 10 of ~60 plans in 60 s rejected at
   // a = 1.56-2.1 against 1.5, each leaving the drone braking); 8 rounds left none rejected at the

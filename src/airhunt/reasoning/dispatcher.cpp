@@ -126,7 +126,7 @@ VlmDispatcher::~VlmDispatcher() {
 Ticket VlmDispatcher::Submit(VlmRequest request, double now_s) {
   if (Status s = ValidateRequest(request); !s.ok()) throw std::invalid_argument(s.ToString());
   const Ticket ticket{next_ticket_++};
-  summaries_[ticket.id] = SummariseRequest(request);
+  summaries_[ticket.id] = Pending{TaskOf(request), now_s, SummariseRequest(request)};
   if (queries_used_ >= options_.query_budget) {
     VlmAnswer refused;
     refused.ticket = ticket;
@@ -167,10 +167,11 @@ std::vector<VlmAnswer> VlmDispatcher::Poll(double now_s) {
   std::move(held_.begin(), due, std::back_inserter(out));
   held_.erase(held_.begin(), due);
   std::sort(out.begin(), out.end(), DeliveredBefore);
+  // An answer whose ticket CloseUnanswered() closed is dropped: it was logged as unanswered.
+  std::erase_if(out, [&](const VlmAnswer& a) { return summaries_.find(a.ticket.id) == summaries_.end(); });
   for (const VlmAnswer& a : out) {
     const auto it = summaries_.find(a.ticket.id);
-    AIRHUNT_CHECK(it != summaries_.end());
-    log_.push_back(QueryLogRecord{a, std::move(it->second)});
+    log_.push_back(QueryLogRecord{a, std::move(it->second.summary)});
     summaries_.erase(it);
     if (!a.ok()) {
       Logger().warn("vlm {} ticket {}: {}: {}", VlmTaskName(a.task), a.ticket.id, QueryStatusName(a.status),
@@ -178,6 +179,23 @@ std::vector<VlmAnswer> VlmDispatcher::Poll(double now_s) {
     }
   }
   return out;
+}
+
+int VlmDispatcher::CloseUnanswered(double now_s) {
+  for (auto& [id, p] : summaries_) {
+    VlmAnswer a;
+    a.ticket = Ticket{id};
+    a.task = p.task;
+    a.status = QueryStatus::kFailed;
+    a.error = Status(StatusCode::kTimeout, "the episode ended before the answer arrived");
+    a.send_time_s = p.send_time_s;
+    a.receive_time_s = now_s;
+    log_.push_back(QueryLogRecord{std::move(a), std::move(p.summary)});
+  }
+  const int closed = static_cast<int>(summaries_.size());
+  summaries_.clear();
+  held_.clear();
+  return closed;
 }
 
 std::optional<double> VlmDispatcher::NextDeliveryTime() const {

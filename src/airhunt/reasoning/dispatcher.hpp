@@ -129,6 +129,11 @@ class VlmDispatcher {
   [[nodiscard]] int pending() const { return static_cast<int>(summaries_.size()); }
   /// Every delivered answer so far, in delivery order.
   [[nodiscard]] const std::vector<QueryLogRecord>& log() const { return log_; }
+  /// When the episode ends with queries in flight: logs each of them as failed (kTimeout, "the
+  /// episode ended before the answer arrived", received at now_s) so the log holds every query
+  /// counted in queries_used(), and forgets them (an answer that arrives later is dropped).
+  /// Returns how many were closed.
+  int CloseUnanswered(double now_s);
   /// Moves the log out (a replay writer drains it as it goes); log() is empty afterwards.
   [[nodiscard]] std::vector<QueryLogRecord> TakeLog() { return std::exchange(log_, {}); }
   [[nodiscard]] const VlmBackend& backend() const { return *backend_; }
@@ -151,7 +156,12 @@ class VlmDispatcher {
   std::uint64_t next_ticket_ = 1;
   int queries_used_ = 0;
   std::vector<VlmAnswer> held_;                          // simulated answers and refusals
-  std::map<std::uint64_t, nlohmann::json> summaries_;    // pending tickets -> request summary
+  struct Pending {
+    VlmTask task = VlmTask::kTask0;
+    double send_time_s = 0.0;
+    nlohmann::json summary;
+  };
+  std::map<std::uint64_t, Pending> summaries_;           // pending tickets -> what was asked
   std::vector<QueryLogRecord> log_;
 
   // Shared with the workers, guarded by mutex_.
