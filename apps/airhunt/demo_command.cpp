@@ -5,6 +5,14 @@
 #include <memory>
 #include <string>
 
+#include <algorithm>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "airhunt/bench/mission_episode.hpp"
+#include "airhunt/bench/runner.hpp"
+#include "airhunt/bench/suite.hpp"
 #include "airhunt/core/logging.hpp"
 #include "airhunt/mission/episode_runner.hpp"
 #include "airhunt/replay/episode_recorder.hpp"
@@ -18,19 +26,28 @@ namespace airhunt::app {
 namespace {
 
 struct DemoFlags {
-  std::string family = "neighborhood";
-  std::uint64_t seed = 3;
-  /// Demo world side [m]: smaller than the family's default so `make demo` stays well under a minute.
-  double size_m = 160.0;
+  /// The demo flies a benchmark episode of the paper regime (docs/bench.md): the first episode of
+  /// the quick suite unless told otherwise, so what `make demo` shows is a draw from the
+  /// benchmark's distribution, not an episode picked for its outcome.
+  std::string suite = "quick";
+  std::string episode;  // "" = the suite's first
   std::string method = "airhunt";
   std::string out_dir = "demo-out";
   std::string figure;  // "" = OUT/airhunt_demo.png
-  double time_limit_s = 200.0;  // episodes run at ~25-45x real time: `make demo` stays within ~10 s
 };
 
 int RunDemo(const DemoFlags& flags) {
   Result<mission::Method> method = mission::ParseMethod(flags.method);
   if (!method.ok()) return ReportError(method.status().WithContext("--method"));
+  Result<bench::Suite> suite = bench::BuildSuite(flags.suite, std::nullopt);
+  if (!suite.ok()) return ReportError(suite.status().WithContext("--suite"));
+  const auto episode = std::find_if(suite->episodes.begin(), suite->episodes.end(), [&](const bench::EpisodeSpec& e) {
+    return flags.episode.empty() || e.id == flags.episode;
+  });
+  if (episode == suite->episodes.end()) {
+    return ReportError(InvalidArgument("--episode '" + flags.episode + "': not in suite '" + flags.suite +
+                                       "' (list them with `airhunt bench suite --suite " + flags.suite + "`)"));
+  }
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(flags.out_dir, ec);
@@ -39,22 +56,14 @@ int RunDemo(const DemoFlags& flags) {
   const std::string figure_path = flags.figure.empty() ? (fs::path(flags.out_dir) / "airhunt_demo.png").string() : flags.figure;
 
   mission::MissionConfig config;
-  config.world.family = flags.family;
-  config.world.seed = flags.seed;
-  config.world.size_m = flags.size_m;
-  config.mission.sim_time_limit_s = flags.time_limit_s;
-  config.sim.spawn.min_distance_to_target_m = 25.0;
-  config.sim.spawn.max_distance_to_target_m = 60.0;
-  Result<world::Scene> scene = world::GenerateScene(config.world);
+  mission::EpisodeSpec spec;
+  bench::ToMission(*episode, *method, bench::RunSeed(*suite, bench::RunKey{episode->id, flags.method, 0}), &spec,
+                   &config);
+  Result<world::Scene> scene = world::GenerateScene(bench::WorldOptionsOf(*episode));
   if (!scene.ok()) return ReportError(scene.status());
   Result<std::unique_ptr<world::RayCaster>> caster = world::RayCaster::Create(*scene);
   if (!caster.ok()) return ReportError(caster.status());
 
-  mission::EpisodeSpec spec;
-  spec.family = flags.family;
-  spec.world_seed = flags.seed;
-  spec.run_seed = flags.seed;
-  spec.method = *method;
   replay::EpisodeRecorder recorder(replay_path, replay::RecorderOptions{}, nlohmann::json{{"command", "demo"}});
   mission::RunHooks hooks;
   hooks.cached_scene = &*scene;
@@ -64,8 +73,10 @@ int RunDemo(const DemoFlags& flags) {
   if (!run.ok()) return ReportError(run.status());
   const mission::EpisodeResult& r = *run;
 
-  std::printf("AirHunt demo: one episode in a %s world (seed %llu, %.0f m x %.0f m), method %s\n", flags.family.c_str(),
-              static_cast<unsigned long long>(flags.seed), scene->size_x_m, scene->size_y_m, r.method.c_str());
+  std::printf("AirHunt demo: episode %s of the %s suite (the paper regime: target hidden from the start), a %s "
+              "world (seed %llu, %.0f m x %.0f m), method %s\n",
+              episode->id.c_str(), flags.suite.c_str(), episode->family.c_str(),
+              static_cast<unsigned long long>(episode->world_seed), scene->size_x_m, scene->size_y_m, r.method.c_str());
   std::printf("  instruction   \"%s\"\n", r.instruction.c_str());
   std::printf("  target        object %u, %s\n", r.target_id, r.target_description.c_str());
   std::printf("  outcome       %s (%s)\n", r.success ? "SUCCESS: stopped within 5 m of the target" : "failure",
@@ -73,6 +84,12 @@ int RunDemo(const DemoFlags& flags) {
   std::printf("  flight        %.1f s, %.1f m flown (straight-line bound %.1f m), SPL %.3f, DTG %.1f m\n",
               r.flight_time_s, r.path_length_m, r.shortest_path_m, r.spl, r.dtg_m);
   std::printf("  VLM           %d queries (simulated, answered while the drone kept flying)\n", r.vlm_queries);
+  const mission::ValueSignal& v = r.value_signal;
+  const auto auroc = [](const std::optional<double>& a) { return a ? fmt::format("{:.3f}", *a) : std::string("n/a"); };
+  std::printf("  value signal  AUROC at the target's surroundings %s after the first answer (t = %.1f s), %s at the "
+              "end (0.5 = none); SGCP precedence in %.0f %% of %d plans; cluster values spread %.2f\n",
+              auroc(v.auroc_first).c_str(), v.first_t_s, auroc(v.auroc_end).c_str(), 100.0 * v.precedence_share, v.plans,
+              v.value_spread_median);
   std::printf("  speed         %.1fx real time (%.2f s of wall time, replay recording included)\n", r.sim_speed,
               r.wall_time_s);
   std::printf("  timings [ms]  value map %.3f, frontiers %.3f, tour %.3f, trajectory %.3f (medians)\n",
@@ -106,13 +123,11 @@ void AddDemoCommand(CLI::App& app, Action* action) {
   auto flags = std::make_shared<DemoFlags>();
   CLI::App* cmd = app.add_subcommand("demo", "Run the demo: one episode with the simulated VLM, a summary, its replay "
                                              "and a PNG figure");
-  cmd->add_option("--world", flags->family, "world family")->capture_default_str();
-  cmd->add_option("--seed", flags->seed, "world and run seed")->capture_default_str();
-  cmd->add_option("--size", flags->size_m, "world side [m]")->capture_default_str();
+  cmd->add_option("--suite", flags->suite, "benchmark suite whose episode to fly (paper, quick, ci, far)")->capture_default_str();
+  cmd->add_option("--episode", flags->episode, "episode id (default: the suite's first; `airhunt bench suite`)");
   cmd->add_option("--method", flags->method, "method name")->capture_default_str();
   cmd->add_option("--out", flags->out_dir, "output folder: episode.replay.gz and the figure")->capture_default_str();
   cmd->add_option("--figure", flags->figure, "PNG figure path (default: OUT/airhunt_demo.png)");
-  cmd->add_option("--time-limit", flags->time_limit_s, "simulated-time limit [s]")->capture_default_str();
   cmd->callback([action, flags] { *action = [flags] { return RunDemo(*flags); }; });
 }
 

@@ -19,6 +19,19 @@ sim::GroundTruthPathOptions GroundTruthOptionsOf(const mission::MissionConfig& c
   return gt;
 }
 
+void ToMission(const EpisodeSpec& e, mission::Method method, std::uint64_t run_seed, mission::EpisodeSpec* spec,
+               mission::MissionConfig* config) {
+  spec->family = e.family;
+  spec->world_seed = e.world_seed;
+  spec->instruction = e.instruction;
+  spec->target_id = e.target_instance;
+  spec->start_W = e.start;
+  spec->method = method;
+  spec->run_seed = run_seed;
+  config->mission.sim_time_limit_s = e.time_limit_s;
+  config->mission.max_vlm_queries = e.max_vlm_queries;
+}
+
 EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const mission::MissionConfig& config,
                                            const Clock* wall_clock, const SweepReplayOptions& replays,
                                            const std::string& results_dir) {
@@ -33,16 +46,8 @@ EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const mission::Mis
     auto world = cache->World(e);
     if (!world.ok()) return world.status();
     mission::EpisodeSpec spec;
-    spec.family = e.family;
-    spec.world_seed = e.world_seed;
-    spec.instruction = e.instruction;
-    spec.target_id = e.target_instance;
-    spec.start_W = e.start;
-    spec.method = *parsed;
-    spec.run_seed = run_seed;
     mission::MissionConfig c = config;
-    c.mission.sim_time_limit_s = e.time_limit_s;
-    c.mission.max_vlm_queries = e.max_vlm_queries;
+    ToMission(e, *parsed, run_seed, &spec, &c);
     mission::RunHooks hooks;
     hooks.cached_scene = &(*world)->scene;
     hooks.cached_caster = (*world)->caster.get();

@@ -9,6 +9,7 @@
 #include "airhunt/bench/replays.hpp"
 #include "airhunt/bench/runner.hpp"
 #include "airhunt/core/clock.hpp"
+#include "airhunt/mission/episode_runner.hpp"
 #include "airhunt/mission/mission_config.hpp"
 
 namespace airhunt::bench {
@@ -16,6 +17,12 @@ namespace airhunt::bench {
 /// The ground-truth path options the mission uses (its lattice options, drone radius and success
 /// radius), for a WorldCache whose oracle and SPL must agree with the mission's.
 [[nodiscard]] sim::GroundTruthPathOptions GroundTruthOptionsOf(const mission::MissionConfig& config);
+
+/// What the runner flies for one bench episode: its world (family, seed), target, start,
+/// instruction, sim-time limit and query budget set into `spec` and `config` (whose other fields
+/// are kept); the world's size is WorldOptionsOf(e).size_m.
+void ToMission(const EpisodeSpec& e, mission::Method method, std::uint64_t run_seed, mission::EpisodeSpec* spec,
+               mission::MissionConfig* config);
 
 /// `cache` and `wall_clock` (may be null) must outlive the function. Methods are parsed with
 /// mission::ParseMethod (kInvalidArgument for unknown names); "oracle" is routed to the oracle.
