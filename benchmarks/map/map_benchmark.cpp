@@ -155,6 +155,19 @@ void BM_FrontierUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_FrontierUpdate)->Unit(benchmark::kMillisecond);
 
+// Fuses `obs` again and again from one point, turning 0.4 rad between updates.
+void TimeValueUpdates(benchmark::State& state, ValueMap* values, ValueObservation* obs, const OccupancyMap& map) {
+  int i = 0;
+  int updated = 0;
+  for (auto _ : state) {
+    obs->X_WC = CameraPoseLookingAlong(Vec3d(0.0, -1.0, 3.0), 0.4 * (i++ % 16));
+    const auto r = values->Update(*obs, map);
+    updated = r.voxels_updated;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["voxels_updated"] = updated;
+}
+
 // One Task-1 answer fused into the value map: horizontal 90 x 60 deg camera, d_max = 10 m.
 void BM_ValueMapUpdate(benchmark::State& state) {
   OccupancyOptions o;
@@ -166,15 +179,7 @@ void BM_ValueMapUpdate(benchmark::State& state) {
   obs.camera = PinholeCamera::FromFov(640, 480, kPi / 2, kPi / 3);
   obs.d_max_m = static_cast<double>(state.range(1));
   obs.value = 0.6;
-  int i = 0;
-  int updated = 0;
-  for (auto _ : state) {
-    obs.X_WC = CameraPoseLookingAlong(Vec3d(0.0, -1.0, 3.0), 0.4 * (i++ % 16));
-    const auto r = values.Update(obs, map);
-    updated = r.voxels_updated;
-    benchmark::DoNotOptimize(r);
-  }
-  state.counters["voxels_updated"] = updated;
+  TimeValueUpdates(state, &values, &obs, map);
 }
 BENCHMARK(BM_ValueMapUpdate)->ArgNames({"res_cm", "d_max_m"})->Args({40, 10})->Args({30, 10})->Args({40, 20})
     ->Unit(benchmark::kMillisecond);
@@ -201,15 +206,7 @@ void BM_ValueMapUpdateDepth(benchmark::State& state) {
     for (int u = 0; u < 96; ++u) depth[static_cast<std::size_t>(v) * 96 + u] = down > 0.0 ? static_cast<float>(3.0 / down) : 0.0f;
   }
   obs.depth_m = depth;
-  int i = 0;
-  int updated = 0;
-  for (auto _ : state) {
-    obs.X_WC = CameraPoseLookingAlong(Vec3d(0.0, -1.0, 3.0), 0.4 * (i++ % 16));
-    const auto r = values.Update(obs, map);
-    updated = r.voxels_updated;
-    benchmark::DoNotOptimize(r);
-  }
-  state.counters["voxels_updated"] = updated;
+  TimeValueUpdates(state, &values, &obs, map);
 }
 BENCHMARK(BM_ValueMapUpdateDepth)->ArgNames({"factor", "d_max_m"})->Args({1, 20})->Args({4, 25})->Args({4, 50})
     ->Args({4, 70})->Unit(benchmark::kMillisecond);
