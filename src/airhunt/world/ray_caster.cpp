@@ -184,12 +184,11 @@ void RayCaster::CastMany(std::span<const Ray> rays, std::span<RayHit> hits, bool
   for (std::size_t base = 0; base < rays.size(); base += 16) {
     const std::size_t n = std::min<std::size_t>(16, rays.size() - base);
     for (std::size_t k = 0; k < 16; ++k) {
-      if (k >= n) {
-        valid[k] = 0;
-        continue;
-      }
-      const Ray& r = rays[base + k];
-      valid[k] = -1;
+      // Lanes past the last ray are masked off but still hold a copy of a real ray: Embree's
+      // coherent 8-wide kernels (AVX2) assert on what the masked lanes of a half-packet hold, and
+      // uninitialised stack floats there aborted RasterizeWorld on such machines.
+      valid[k] = k < n ? -1 : 0;
+      const Ray& r = rays[base + (k < n ? k : 0)];
       rh.ray.org_x[k] = r.origin_W.x();
       rh.ray.org_y[k] = r.origin_W.y();
       rh.ray.org_z[k] = r.origin_W.z();
@@ -249,9 +248,8 @@ void RayCaster::OccludedMany(std::span<const Ray> rays, std::span<std::uint8_t> 
   for (std::size_t base = 0; base < rays.size(); base += 16) {
     const std::size_t n = std::min<std::size_t>(16, rays.size() - base);
     for (std::size_t k = 0; k < 16; ++k) {
-      valid[k] = k < n ? -1 : 0;
-      if (k >= n) continue;
-      const Ray& r = rays[base + k];
+      valid[k] = k < n ? -1 : 0;  // masked lanes hold a copy of a real ray (see CastMany)
+      const Ray& r = rays[base + (k < n ? k : 0)];
       r16.org_x[k] = r.origin_W.x();
       r16.org_y[k] = r.origin_W.y();
       r16.org_z[k] = r.origin_W.z();
