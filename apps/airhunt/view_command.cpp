@@ -37,6 +37,13 @@ void AddViewCommand(CLI::App& app, Action* action) {
   cmd->add_flag("--json", a->json, "print the URL (or the --check summary) as one JSON object");
   cmd->callback([a, action] {
     *action = [a] {
+      if (!a->check && !replay::IsLoopbackHost(a->viewer.host)) {
+        // Said before the replay is read, so the warning comes first whatever fails after.
+        Logger().warn("--host {}: the viewer is reachable from other machines and has no authentication; "
+                      "anyone who can reach this address can read the replay (use 127.0.0.1 unless you "
+                      "mean it)",
+                      a->viewer.host);
+      }
       replay::ReadOptions ro;
       ro.allow_truncated = a->allow_truncated;
       ro.skip_frame_bytes = true;

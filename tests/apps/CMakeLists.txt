@@ -157,3 +157,9 @@ if(TARGET airhunt::bench)
   airhunt_cli_test(NAME bench_suite_lists_episodes RC 0 JSON ARGS bench suite --suite ci
     STDOUT "\"suite\": *\"ci\"")
 endif()
+
+# Hardening (issue 23): the viewer warns when it listens beyond loopback (it has no
+# authentication); the warning comes before anything can fail.
+airhunt_cli_test(NAME view_public_host_warns RC 2
+  ARGS view ${CLI_DATA}/no_such.replay.gz --host 0.0.0.0
+  STDERR "--host 0\\.0\\.0\\.0: the viewer is reachable from other machines")

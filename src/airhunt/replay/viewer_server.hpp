@@ -8,6 +8,11 @@
 /// page's own error); GET /api/world (WorldRasterToJson of the regenerated world, or 404 when
 /// the header names no family); GET /api/info (path, size, whether the C++ reader found the
 /// file complete, and its truncation message).
+///
+/// Every request passes two checks before routing: its decoded path holds no control character
+/// (a NUL would cut the file name the static handler opens: `/index.html%00.js` served
+/// index.html as JavaScript) -> 400; its Host header names this server (AllowedViewerHost) -> 421,
+/// so a page whose DNS name was rebound to 127.0.0.1 cannot read the API.
 
 #include <memory>
 #include <string>
@@ -26,6 +31,15 @@ struct ViewerOptions {
   WorldRasterOptions world;        ///< raster sent as the 3D world
   [[nodiscard]] std::string Validate() const;
 };
+
+/// True when `host` (a name or an address, IPv6 with or without brackets) is a loopback
+/// address or "localhost": binding anywhere else exposes the unauthenticated viewer.
+[[nodiscard]] bool IsLoopbackHost(const std::string& host);
+
+/// True when the Host header value `host_header` may reach a viewer bound to `bound_host`:`port`:
+/// "localhost", an IP literal (a DNS rebinding attack needs a name the attacker controls) or
+/// `bound_host`, each with no port or with `port`. An empty header is refused.
+[[nodiscard]] bool AllowedViewerHost(const std::string& host_header, const std::string& bound_host, int port);
 
 class ViewerServer {
  public:
