@@ -163,3 +163,18 @@ endif()
 airhunt_cli_test(NAME view_public_host_warns RC 2
   ARGS view ${CLI_DATA}/no_such.replay.gz --host 0.0.0.0
   STDERR "--host 0\\.0\\.0\\.0: the viewer is reachable from other machines")
+
+# Hardening (issue 23): declared counts are checked against the file's size before anything is
+# allocated; a directory given as a file says so.
+airhunt_cli_test(NAME world_import_ply_count_beyond_file_size RC 2
+  ARGS world import --mesh ${CLI_DATA}/huge_count.ply --labels ${CLI_DATA}/all_grass_labels.json --out ${CLI_TMP}/huge_ply
+  STDERR "huge_count\\.ply' line 3: element 'vertex' declares 100000000000 entries")
+airhunt_cli_test(NAME world_import_header_only_ply RC 2
+  ARGS world import --mesh ${CLI_DATA}/header_only.ply --labels ${CLI_DATA}/all_grass_labels.json --out ${CLI_TMP}/header_ply
+  STDERR "header_only\\.ply' line 3: element 'vertex' declares 10000000 entries")
+airhunt_cli_test(NAME sop_solve_directory RC 2
+  ARGS sop solve ${CLI_DATA} STDERR "sop file '.*data' is a directory, not a file")
+airhunt_cli_test(NAME run_config_directory RC 2
+  ARGS run --world neighborhood --seed 3 --config ${CLI_DATA} STDERR "is a directory, not a file")
+airhunt_cli_test(NAME view_directory RC 2
+  ARGS view ${CLI_DATA} --check STDERR "replay '.*data' is a directory, not a file")

@@ -178,6 +178,14 @@ TEST(LoadOptionsFromYamlFile, MissingFileIsNotFound) {
   EXPECT_THAT(s.message(), HasSubstr("/nonexistent/airhunt.yaml"));
 }
 
+// Regression (issue 23): a directory opened as an empty stream and read as an empty config.
+TEST(LoadOptionsFromYamlFile, DirectoryIsNamedAsADirectory) {
+  DemoOptions dut;
+  const Status s = LoadOptionsFromYamlFile(::testing::TempDir(), &dut);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(s.message(), HasSubstr("is a directory, not a file"));
+}
+
 TEST(LoadOptionsFromYamlFile, ReadsFile) {
   const std::string path = ::testing::TempDir() + "/airhunt_options_test.yaml";
   {

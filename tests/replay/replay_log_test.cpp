@@ -217,6 +217,57 @@ TEST_F(ReplayLogTest, AFileCutInTheMiddleNamesWhereItStops) {
   EXPECT_THAT(r.status().message(), HasSubstr("truncated"));
 }
 
+// Regression (issue 23): zlib drops the block whose check fails, so a CRC error looked like a
+// file cut inside a record ("truncated").
+TEST_F(ReplayLogTest, ACrcErrorIsReportedAsACrcError) {
+  const std::string path = Path("crc.replay.gz");
+  auto w = ReplayWriter::Open(path, testing::SyntheticHeader());
+  ASSERT_TRUE(w.ok());
+  ASSERT_TRUE(testing::WriteSyntheticEpisode(&*w, {}).ok());
+  std::string bytes = ReadBytes(path);
+  bytes[bytes.size() - 8] = static_cast<char>(bytes[bytes.size() - 8] ^ 0x5a);  // the trailer's CRC-32
+  WriteBytes(path, bytes);
+  auto r = ReadReplay(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kParseError);
+  EXPECT_THAT(r.status().message(), HasSubstr("crc.replay.gz"));
+  EXPECT_THAT(r.status().message(), HasSubstr("gzip CRC check failed (" ));
+  EXPECT_THAT(r.status().message(), HasSubstr("the file is corrupt"));
+  EXPECT_THAT(r.status().message(), ::testing::Not(HasSubstr("the file is truncated")));
+  EXPECT_THAT(r.status().message(), ::testing::Not(HasSubstr("ends inside this record")));
+  ReadOptions lenient;
+  lenient.allow_truncated = true;
+  auto prefix = ReadReplay(path, lenient);
+  ASSERT_TRUE(prefix.ok()) << prefix.status().ToString();
+  EXPECT_FALSE(prefix->complete);
+  EXPECT_THAT(prefix->truncation, HasSubstr("CRC"));
+}
+
+// Regression (issue 23): a 306 KB file holding one 300 MB line took 1.25 GB to read.
+TEST_F(ReplayLogTest, AnOverlongRecordIsRefusedNamingTheLine) {
+  const std::string header = R"({"type":"header","format_version":1,"airhunt_version":"x","world":{"family":"","seed":1,"size_m":0},"instruction":"i","method":"m","target":{"instance_id":0,"description":"","box":null},"start":[0,0,0,0],"config_hash":"","value_resolution_m":0.4})";
+  const std::string path = Path("long.replay.gz");
+  WriteGzipText(path, header + "\n{\"type\":\"pose\",\"pad\":\"" + std::string(300000, 'a') + "\"}\n");
+  ReadOptions small;
+  small.max_record_bytes = 100000;
+  auto r = ReadReplay(path, small);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kParseError);
+  EXPECT_THAT(r.status().message(), HasSubstr("long.replay.gz' record 2 (line 2, byte " +
+                                              std::to_string(header.size() + 1) + "): the record is longer than 100000 bytes"));
+  auto text = ParseReplayText(header + "\n" + std::string(200000, 'x'), "t.jsonl", small);
+  ASSERT_FALSE(text.ok());
+  EXPECT_THAT(text.status().message(), HasSubstr("t.jsonl' record 2 (line 2"));
+  EXPECT_THAT(text.status().message(), HasSubstr("longer than 100000 bytes"));
+}
+
+TEST_F(ReplayLogTest, ADirectoryIsNamedAsADirectory) {
+  auto r = ReadReplay(dir_.string());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(r.status().message(), HasSubstr("is a directory, not a file"));
+}
+
 TEST_F(ReplayLogTest, MissingEndRecordIsTruncation) {
   const std::string path = Path("noend.replay.gz");
   {

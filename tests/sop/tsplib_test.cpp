@@ -154,6 +154,13 @@ TEST(TsplibTest, MissingFileIsNotFound) {
   EXPECT_THAT(s.message(), HasSubstr("/nonexistent/x.sop"));
 }
 
+// Regression (issue 23): a directory opened as an empty stream: "missing EDGE_WEIGHT_SECTION".
+TEST(TsplibTest, DirectoryIsNamedAsADirectory) {
+  const Status s = ReadSopFile(::testing::TempDir()).status();
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(s.message(), HasSubstr("is a directory, not a file"));
+}
+
 void ExpectSameProblem(const SopProblem& a, const SopProblem& b) {
   ASSERT_EQ(a.size(), b.size());
   for (int i = 0; i < a.size(); ++i) {

@@ -1,7 +1,9 @@
 #include "airhunt/world/obj_import.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -159,6 +161,63 @@ TEST_F(ObjImportTest, MeshImportErrorsNameTheFile) {
   const auto obj = ImportMeshScene(P("scene.obj"), P("labels.json"));
   ASSERT_TRUE(obj.ok()) << obj.status().ToString();
   EXPECT_EQ(obj->mesh.TriangleCount(), 6u);
+}
+
+// Regression (issue 23): a ~100-byte PLY header declaring 1e11 vertices grew past 3.9 GB in 15 s
+// inside Assimp; the declared counts are now checked against the file's size first.
+TEST_F(ObjImportTest, PlyCountsBeyondTheFileSizeFailFastNamingFileAndElement) {
+  Write("huge.ply",
+        "ply\nformat ascii 1.0\nelement vertex 100000000000\nproperty float x\nproperty float y\n"
+        "property float z\nend_header\n");
+  Write("all_grass.json", R"({"default": "grass", "groups": {}})");
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = ImportMeshScene(P("huge.ply"), P("all_grass.json"));
+  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kParseError);
+  EXPECT_THAT(r.status().message(), ::testing::HasSubstr("huge.ply' line 3: element 'vertex' declares 100000000000 "
+                                                         "entries of at least 6 bytes each"));
+  EXPECT_LT(elapsed_s, 1.0);
+}
+
+// Regression (issue 23): a header-only binary PLY declaring 1e7 faces burned over a minute.
+TEST_F(ObjImportTest, HeaderOnlyBinaryPlyFailsFast) {
+  Write("faces.ply",
+        "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 10000000\nproperty list uchar int vertex_indices\nend_header\n");
+  Write("all_grass.json", R"({"default": "grass", "groups": {}})");
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = ImportMeshScene(P("faces.ply"), P("all_grass.json"));
+  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_FALSE(r.ok());
+  // The vertices (3 x 12 bytes) already do not fit in the empty body.
+  EXPECT_THAT(r.status().message(), ::testing::HasSubstr("faces.ply' line 3: element 'vertex' declares 3 entries"));
+  EXPECT_LT(elapsed_s, 1.0);
+}
+
+TEST_F(ObjImportTest, PlyHeaderChecks) {
+  Write("ok.ply",
+        "ply\nformat binary_little_endian 1.0\ncomment x\nelement vertex 1\nproperty double x\nend_header\n"
+        "12345678");
+  EXPECT_TRUE(CheckPlyHeader(P("ok.ply")).ok());
+  Write("short.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty double x\nend_header\n1234567");
+  EXPECT_THAT(CheckPlyHeader(P("short.ply")).message(), ::testing::HasSubstr("element 'vertex' declares 1 entries"));
+  Write("neg.ply", "ply\nformat ascii 1.0\nelement vertex -5\nproperty float x\nend_header\n");
+  EXPECT_THAT(CheckPlyHeader(P("neg.ply")).message(),
+              ::testing::HasSubstr("element 'vertex' count '-5' is not a non-negative integer"));
+  Write("type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty quaternion x\nend_header\n1\n");
+  EXPECT_THAT(CheckPlyHeader(P("type.ply")).message(), ::testing::HasSubstr("unknown property type 'quaternion'"));
+  Write("noend.ply", "ply\nformat ascii 1.0\nelement vertex 1\n");
+  EXPECT_THAT(CheckPlyHeader(P("noend.ply")).message(), ::testing::HasSubstr("no 'end_header' line"));
+  EXPECT_TRUE(CheckPlyHeader(P("scene.obj")).ok());  // not a PLY: left to the importer
+}
+
+TEST_F(ObjImportTest, DirectoryGivenAsAFileIsNamedAsADirectory) {
+  const auto mesh = ImportMeshScene(dir_.string(), P("labels.json"));
+  EXPECT_EQ(mesh.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(mesh.status().message(), ::testing::HasSubstr("is a directory, not a file"));
+  const auto obj = ImportObjScene(P("scene.obj"), dir_.string());
+  EXPECT_THAT(obj.status().message(), ::testing::HasSubstr("label file '" + dir_.string() + "' is a directory"));
 }
 
 }  // namespace

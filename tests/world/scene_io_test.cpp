@@ -118,6 +118,38 @@ TEST_F(SceneIoTest, TruncatedMeshIsReported) {
   EXPECT_NE(r.status().message().find("truncated"), std::string::npos) << r.status().message();
 }
 
+// Regression (issue 23): counts chosen so that header + 12 nv + 21 nt wraps around 2^64 back to
+// the file's size passed the size check and ended in a raw vector::_M_default_append.
+TEST_F(SceneIoTest, CountsThatOverflowTheSizeCheckNameTheField) {
+  const std::uint64_t nv = scene_.mesh.vertices.size() + (std::uint64_t{1} << 62);  // 12 * 2^62 = 3 * 2^64
+  {
+    std::fstream f(dir_ / kSceneMeshName, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(16);
+    f.write(reinterpret_cast<const char*>(&nv), 8);
+  }
+  std::string text = ReadJson();
+  const std::string old_count = "\"vertices\": " + std::to_string(scene_.mesh.vertices.size());
+  const auto pos = text.find(old_count);
+  ASSERT_NE(pos, std::string::npos);
+  text.replace(pos, old_count.size(), "\"vertices\": " + std::to_string(nv));
+  WriteJson(text);
+  const auto r = LoadScene(dir_.string());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kParseError);
+  EXPECT_NE(r.status().message().find("mesh.bin': field 'vertices' = " + std::to_string(nv)), std::string::npos)
+      << r.status().message();
+}
+
+TEST_F(SceneIoTest, DirectoryWhereAFileIsExpectedIsNamed) {
+  fs::remove(dir_ / kSceneJsonName);
+  fs::create_directory(dir_ / kSceneJsonName);
+  const auto r = LoadScene(dir_.string());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(r.status().message().find("scene.json' is a directory, not a file"), std::string::npos)
+      << r.status().message();
+}
+
 TEST_F(SceneIoTest, BadMagicIsReported) {
   {
     std::fstream f(dir_ / kSceneMeshName, std::ios::in | std::ios::out | std::ios::binary);

@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "airhunt/core/input_file.hpp"
 #include "airhunt/core/rng.hpp"
 
 namespace airhunt {
@@ -282,6 +283,7 @@ class Hasher final : public FieldVisitor {
 }  // namespace
 
 Status ReadTextFile(const std::string& path, std::string* text) {
+  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(path, "file"));
   std::ifstream in(path, std::ios::binary);
   if (!in) return NotFound("cannot open file '" + path + "'");
   std::ostringstream ss;

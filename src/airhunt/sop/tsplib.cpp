@@ -12,6 +12,8 @@
 #include <string_view>
 #include <vector>
 
+#include "airhunt/core/input_file.hpp"
+
 namespace airhunt::sop {
 namespace {
 
@@ -233,6 +235,8 @@ Result<SopProblem> ParseSop(const std::string& text, const std::string& source_n
 }
 
 Result<SopProblem> ReadSopFile(const std::string& path) {
+  // A directory opens as a stream on Linux and reads as empty ("missing EDGE_WEIGHT_SECTION").
+  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(path, "sop file"));
   std::ifstream in(path, std::ios::binary);
   if (!in) return NotFound("sop file '" + path + "' cannot be opened");
   std::ostringstream buffer;

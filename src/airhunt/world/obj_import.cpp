@@ -9,11 +9,14 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
+
+#include "airhunt/core/input_file.hpp"
 
 namespace airhunt::world {
 
@@ -90,6 +93,7 @@ Result<GroupLabel> ParseLabel(const std::string& file, const std::string& where,
 }
 
 Result<LabelTable> ReadLabels(const std::string& path) {
+  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(path, "label file"));
   std::ifstream in(path);
   if (!in) return NotFound(fmt::format("label file '{}' does not exist or cannot be read", path));
   json j;
@@ -276,13 +280,113 @@ Status AddAssimpNode(const aiScene& ai, const aiNode& node, const aiMatrix4x4& p
   return Status::Ok();
 }
 
+// The fewest bytes a PLY scalar or list-count of `type` takes in a binary body; 0 for an unknown type.
+std::uint64_t PlyTypeBytes(std::string_view type) {
+  if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
+  if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
+  if (type == "int" || type == "uint" || type == "float" || type == "int32" || type == "uint32" ||
+      type == "float32") {
+    return 4;
+  }
+  if (type == "double" || type == "float64") return 8;
+  return 0;
+}
+
 }  // namespace
+
+Status CheckPlyHeader(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const std::uint64_t file_size = fs::file_size(path, ec);
+  if (ec) return IoError(fmt::format("mesh file '{}': cannot read its size: {}", path, ec.message()));
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return NotFound(fmt::format("mesh file '{}' does not exist or cannot be read", path));
+  // A header longer than this is not a mesh header (Assimp would read it all first).
+  constexpr std::size_t kMaxHeaderBytes = 1 << 16;
+  std::string line;
+  std::uint64_t header_bytes = 0;
+  int line_no = 0;
+  auto next_line = [&]() -> bool {
+    line.clear();
+    char c = 0;
+    while (header_bytes < kMaxHeaderBytes && in.get(c)) {
+      ++header_bytes;
+      if (c == '\n') break;
+      line.push_back(c);
+    }
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    ++line_no;
+    return c == '\n';
+  };
+  if (!next_line() || line != "ply") return Status::Ok();  // not a PLY file: Assimp decides
+  const auto error = [&](const std::string& what) {
+    return ParseError(fmt::format("PLY file '{}' line {}: {}", path, line_no, what));
+  };
+  struct Element {
+    std::string name;
+    std::uint64_t count = 0;
+    std::uint64_t min_bytes = 0;  // per entry
+    int line = 0;
+  };
+  std::vector<Element> elements;
+  bool ascii = false;
+  bool ended = false;
+  while (!ended) {
+    if (!next_line()) {
+      return ParseError(fmt::format("PLY file '{}': no 'end_header' line in its first {} bytes", path,
+                                    std::min<std::uint64_t>(header_bytes, kMaxHeaderBytes)));
+    }
+    std::istringstream ls(line);
+    std::string word;
+    ls >> word;
+    if (word == "format") {
+      std::string format;
+      ls >> format;
+      ascii = format == "ascii";
+    } else if (word == "element") {
+      Element e;
+      std::string count_text;
+      ls >> e.name >> count_text;
+      const auto [ptr, err] = std::from_chars(count_text.data(), count_text.data() + count_text.size(), e.count);
+      if (err != std::errc() || ptr != count_text.data() + count_text.size()) {
+        return error(fmt::format("element '{}' count '{}' is not a non-negative integer", e.name, count_text));
+      }
+      e.line = line_no;
+      elements.push_back(std::move(e));
+    } else if (word == "property") {
+      if (elements.empty()) return error("a property before any element");
+      std::string type;
+      ls >> type;
+      if (type == "list") ls >> type;  // the count's type: an empty list still stores its count
+      const std::uint64_t bytes = PlyTypeBytes(type);
+      if (bytes == 0) return error(fmt::format("unknown property type '{}'", type));
+      // ASCII: at least one digit and one separator per value.
+      elements.back().min_bytes += ascii ? 2 : bytes;
+    } else if (word == "end_header") {
+      ended = true;
+    }
+  }
+  const std::uint64_t body = file_size > header_bytes ? file_size - header_bytes : 0;
+  std::uint64_t needed = 0;
+  for (const Element& e : elements) {
+    const std::uint64_t per = std::max<std::uint64_t>(e.min_bytes, 1);
+    // Compared by division: count * per may not fit in 64 bits.
+    if (e.count > (body - std::min(body, needed)) / per) {
+      return ParseError(fmt::format("PLY file '{}' line {}: element '{}' declares {} entries of at least {} bytes each, "
+                                    "but the file holds only {} bytes after its header (truncated or corrupt)",
+                                    path, e.line, e.name, e.count, per, body));
+    }
+    needed += e.count * per;
+  }
+  return Status::Ok();
+}
 
 Result<Scene> ImportObjScene(const std::string& obj_path, const std::string& labels_path,
                              const ObjImportOptions& options) {
   if (const std::string why = options.Validate(); !why.empty()) return InvalidArgument("obj import options: " + why);
   auto labels = ReadLabels(labels_path);
   if (!labels.ok()) return labels.status();
+  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(obj_path, "OBJ file"));
   std::ifstream in(obj_path);
   if (!in) return NotFound(fmt::format("OBJ file '{}' does not exist or cannot be read", obj_path));
 
@@ -340,9 +444,10 @@ Result<Scene> ImportMeshScene(const std::string& mesh_path, const std::string& l
   if (const std::string why = options.Validate(); !why.empty()) return InvalidArgument("mesh import options: " + why);
   auto labels = ReadLabels(labels_path);
   if (!labels.ok()) return labels.status();
-  if (!std::ifstream(mesh_path)) {
-    return NotFound(fmt::format("mesh file '{}' does not exist or cannot be read", mesh_path));
-  }
+  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(mesh_path, "mesh file"));
+  // Assimp reserves what a PLY header declares before reading the body: 1e11 vertices in a
+  // 100-byte file grew past 3.9 GB. The counts are checked against the file's size first.
+  AIRHUNT_RETURN_IF_ERROR(CheckPlyHeader(mesh_path));
   Assimp::Importer importer;
   // Triangulate polygons and join identical vertices; no other post-processing, so the geometry
   // stays as authored.

@@ -42,10 +42,19 @@ void VisitFields(FieldVisitor& v, ObjImportOptions& o);
 /// Reads any mesh format Assimp knows (PLY, glTF/GLB, FBX, DAE, STL, ...) plus the label file into a
 /// Scene, with the same label rules as the OBJ reader: a group is an Assimp node (or mesh) name,
 /// the material is its material name. `.obj` files go to ImportObjScene (line-numbered errors).
-/// Errors: missing files (kNotFound), a file Assimp cannot read (kParseError with its reason), a
-/// mesh with no label (kParseError naming the mesh).
+/// Errors: missing files (kNotFound), a directory given as a file (kInvalidArgument), a PLY header
+/// that declares more than the file holds (CheckPlyHeader), a file Assimp cannot read (kParseError
+/// with its reason), a mesh with no label (kParseError naming the mesh).
 [[nodiscard]] Result<Scene> ImportMeshScene(const std::string& mesh_path, const std::string& labels_path,
                                             const ObjImportOptions& options = {});
+
+/// Checks a PLY file's header against the file's size before Assimp reads it: Assimp reserves
+/// what the header declares, so 1e11 vertices in a 100-byte file grew past 3.9 GB. Each element's
+/// count times its smallest entry (binary: the sizes of its scalars and list counts; ASCII: two
+/// characters per value) must fit in the bytes after the header, and the header must end within
+/// 64 KiB. Ok for a file that does not start with "ply". Errors: kParseError naming the file, the
+/// header line and the element.
+[[nodiscard]] Status CheckPlyHeader(const std::string& path);
 
 /// Reads the OBJ and the label file into a Scene (family "external"). Errors: missing files
 /// (kNotFound), malformed OBJ (kParseError with file and line), malformed label file or an

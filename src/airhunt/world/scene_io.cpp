@@ -7,6 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "airhunt/core/input_file.hpp"
+
 namespace airhunt::world {
 namespace {
 
@@ -158,6 +160,7 @@ Status SaveScene(const Scene& scene, const std::string& dir) {
 namespace {
 
 Status ReadMesh(const std::string& path, std::uint64_t nv, std::uint64_t nt, Mesh* mesh) {
+  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(path, "mesh file"));
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) return NotFound(fmt::format("mesh file '{}' does not exist or cannot be read", path));
   const auto file_size = static_cast<std::uint64_t>(in.tellg());
@@ -185,7 +188,22 @@ Status ReadMesh(const std::string& path, std::uint64_t nv, std::uint64_t nt, Mes
     return ParseError(fmt::format("mesh file '{}': holds {} vertices and {} triangles but scene.json says {} and {}",
                                   path, fnv, fnt, nv, nt));
   }
-  const std::uint64_t expected = header + nv * 12 + nt * (12 + 2 + 4 + 3);
+  // Each count is bounded by the file's size before the products are formed: counts from a
+  // corrupt header could otherwise wrap the sum back to the file's size and reach resize().
+  constexpr std::uint64_t kVertexBytes = 12;
+  constexpr std::uint64_t kTriangleBytes = 12 + 2 + 4 + 3;
+  const std::uint64_t body = file_size - header;
+  if (nv > body / kVertexBytes) {
+    return ParseError(fmt::format("mesh file '{}': field 'vertices' = {} needs {} bytes each, more than the file's {} "
+                                  "bytes (corrupt header)",
+                                  path, nv, kVertexBytes, file_size));
+  }
+  if (nt > body / kTriangleBytes) {
+    return ParseError(fmt::format("mesh file '{}': field 'triangles' = {} needs {} bytes each, more than the file's {} "
+                                  "bytes (corrupt header)",
+                                  path, nt, kTriangleBytes, file_size));
+  }
+  const std::uint64_t expected = header + nv * kVertexBytes + nt * kTriangleBytes;
   if (file_size != expected) {
     return ParseError(fmt::format("mesh file '{}': size is {} bytes, expected {} (truncated or corrupt)", path,
                                   file_size, expected));
@@ -209,6 +227,7 @@ Status ReadMesh(const std::string& path, std::uint64_t nv, std::uint64_t nt, Mes
 Result<Scene> LoadScene(const std::string& dir) {
   if (!fs::is_directory(dir)) return NotFound(fmt::format("scene directory '{}' does not exist", dir));
   const std::string json_path = (fs::path(dir) / kSceneJsonName).string();
+  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(json_path, "scene file"));
   std::ifstream in(json_path);
   if (!in) return NotFound(fmt::format("scene file '{}' does not exist or cannot be read", json_path));
   json j;
