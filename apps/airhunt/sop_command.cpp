@@ -1,4 +1,5 @@
 // `airhunt sop solve FILE.sop` and `airhunt sop bench DIR`: the SOP solver on TSPLIB files.
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -279,6 +280,13 @@ int RunTours(const ToursFlags& flags) {
       const planning::TourResult ref =
           planning::PlanTour(rec.strategy, rec.problem, reference, rec.two_stage_value_threshold, still);
       if (!ref.status.ok()) return ReportError(ref.status.WithContext("tour record " + std::to_string(i + 1)));
+      // Costs of 1e308 sum to inf, and inf - inf gave a gap of nan ("+-nan %").
+      if (!std::isfinite(r.cost_s) || !std::isfinite(ref.cost_s)) {
+        return ReportError(InvalidArgument(fmt::format(
+            "tour record {}: the tour costs {} s (reference {} s), not a finite number: the record's costs_s are too "
+            "large to add up; no gap can be computed",
+            i + 1, r.cost_s, ref.cost_s)));
+      }
       gap_percent.push_back(ref.cost_s > 0.0 ? 100.0 * (r.cost_s - ref.cost_s) / ref.cost_s : 0.0);
       same_first += !r.order.empty() && !ref.order.empty() && r.order.front() == ref.order.front() ? 1 : 0;
     }
@@ -309,9 +317,12 @@ int RunTours(const ToursFlags& flags) {
                 static_cast<long long>(options.sop_max_iterations), options.sop_chain_max_arcs,
                 Quantile(solve_ms, 0.5), Quantile(solve_ms, 0.9));
     if (!gap_percent.empty()) {
-      std::printf("against %lld iterations: tour cost +%.3f %% mean, +%.3f %% p90, +%.3f %% max; same first cluster %.1f %%\n",
-                  static_cast<long long>(flags.reference_iterations), gap_mean, Quantile(gap_percent, 0.9),
-                  Quantile(gap_percent, 1.0), same_first_percent);
+      // Never "nan %": a value that is not finite prints as n/a.
+      const auto percent = [](double x) { return std::isfinite(x) ? fmt::format("{:+.3f} %", x) : std::string("n/a"); };
+      std::printf("against %lld iterations: tour cost %s mean, %s p90, %s max; same first cluster %s\n",
+                  static_cast<long long>(flags.reference_iterations), percent(gap_mean).c_str(),
+                  percent(Quantile(gap_percent, 0.9)).c_str(), percent(Quantile(gap_percent, 1.0)).c_str(),
+                  std::isfinite(same_first_percent) ? fmt::format("{:.1f} %", same_first_percent).c_str() : "n/a");
     }
   }
   return kExitOk;

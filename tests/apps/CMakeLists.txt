@@ -178,3 +178,12 @@ airhunt_cli_test(NAME run_config_directory RC 2
   ARGS run --world neighborhood --seed 3 --config ${CLI_DATA} STDERR "is a directory, not a file")
 airhunt_cli_test(NAME view_directory RC 2
   ARGS view ${CLI_DATA} --check STDERR "replay '.*data' is a directory, not a file")
+
+# Hardening (issue 23): weights whose sum overflows are bad input, not a "feasible" tour of cost
+# null; `sop tours` never prints a gap of nan.
+airhunt_cli_test(NAME sop_solve_overflowing_weights RC 2
+  ARGS sop solve ${CLI_DATA}/overflow_weights.sop --json
+  STDERR "overflow_weights\\.sop': SOP problem: costs too large")
+airhunt_cli_test(NAME sop_tours_overflowing_costs RC 2
+  ARGS sop tours ${CLI_DATA}/overflow_tours.jsonl
+  STDERR "tour record 1: SOP problem: costs too large" NOT_STDOUT "nan")

@@ -32,6 +32,19 @@ TEST(SopProblemTest, RejectsNegativeNanAndInfiniteCosts) {
   }
 }
 
+// Regression (issue 23): weights of 1e308 are finite but a tour's cost overflowed to inf, and
+// `sop solve` exited 0 with cost null and a misleading "infeasible".
+TEST(SopProblemTest, RejectsCostsWhoseTourSumCanOverflow) {
+  std::vector<double> costs(9, 1e308);
+  for (int i = 0; i < 3; ++i) costs[static_cast<std::size_t>(i * 3 + i)] = 0.0;
+  const Status s = SopProblem::Create(3, costs, {}).status();
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(s.message(), HasSubstr("costs too large"));
+  EXPECT_THAT(s.message(), HasSubstr("could overflow"));
+  std::vector<double> large(9, 1e299);  // sums to 3e299: still fine
+  EXPECT_TRUE(SopProblem::Create(3, large, {}).ok());
+}
+
 TEST(SopProblemTest, RejectsOutOfRangePrecedence) {
   const Status s = SopProblem::Create(4, Zeros(4), {{1, 2}, {2, 4}}).status();
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);

@@ -161,6 +161,12 @@ TEST(TsplibTest, DirectoryIsNamedAsADirectory) {
   EXPECT_THAT(s.message(), HasSubstr("is a directory, not a file"));
 }
 
+TEST(TsplibTest, WeightsWhoseSumOverflowsNameTheFile) {
+  const Status s = ParseStatus(Tiny("", "3", "3", "0 1e308 1e308\n-1 0 1e308\n-1 -1 0\n"));
+  EXPECT_EQ(s.code(), StatusCode::kParseError);
+  EXPECT_THAT(s.message(), HasSubstr("sop file 't.sop': SOP problem: costs too large"));
+}
+
 void ExpectSameProblem(const SopProblem& a, const SopProblem& b) {
   ASSERT_EQ(a.size(), b.size());
   for (int i = 0; i < a.size(); ++i) {

@@ -25,6 +25,20 @@ Result<SopProblem> SopProblem::Create(int n, std::vector<double> costs, std::vec
       return InvalidArgument(os.str());
     }
   }
+  // Every tour's cost (and every partial sum the solvers form) is at most the sum of each row's
+  // largest cost; weights of 1e308 made it inf, and the solvers then reported "infeasible".
+  constexpr double kMaxTourCostBound = 1e300;
+  double bound = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const auto row = costs.begin() + static_cast<std::ptrdiff_t>(i) * n;
+    bound += *std::max_element(row, row + n);
+  }
+  if (!(bound <= kMaxTourCostBound)) {
+    std::ostringstream os;
+    os << "SOP problem: costs too large: the largest cost of each row sums to " << bound << ", above " << kMaxTourCostBound
+       << ", so a tour's cost could overflow; scale the weights down";
+    return InvalidArgument(os.str());
+  }
   for (std::size_t k = 0; k < precedences.size(); ++k) {
     const Precedence& p = precedences[k];
     if (p.before < 0 || p.before >= n || p.after < 0 || p.after >= n) {
