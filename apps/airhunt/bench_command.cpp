@@ -158,7 +158,8 @@ void AddBenchCommand(CLI::App& app, Action* action) {
   CLI::App* cmd = app.add_subcommand("bench", "Run a benchmark suite (paper, quick, ci); merge shards; write the report");
   auto a = std::make_shared<BenchArgs>();
   cmd->add_option("--suite", a->suite, "paper (85 episodes), quick (8) or ci (2)");
-  cmd->add_option("--suite-seed", a->suite_seed, "build a fresh suite of the same shape from this seed");
+  cmd->add_option("--suite-seed", a->suite_seed, "build a fresh suite of the same shape from this seed")
+      ->transform(SeedCheck());
   cmd->add_option("--methods", a->methods, "comma-separated methods (airhunt, rec-task1, …, oracle)")->capture_default_str();
   cmd->add_option("--runs", a->runs, "runs per episode and method")->capture_default_str();
   cmd->add_option("--jobs", a->jobs, "parallel worker threads")->capture_default_str();
@@ -188,7 +189,7 @@ void AddBenchCommand(CLI::App& app, Action* action) {
   auto suite_args = std::make_shared<BenchArgs>();
   CLI::App* list = cmd->add_subcommand("suite", "Print a suite's episodes as JSON");
   list->add_option("--suite", suite_args->suite, "paper, quick or ci")->required();
-  list->add_option("--suite-seed", suite_args->suite_seed, "suite seed");
+  list->add_option("--suite-seed", suite_args->suite_seed, "suite seed")->transform(SeedCheck());
 
   merge->callback([action, merge_out, merge_in] {
     *action = [merge_out, merge_in] {

@@ -21,6 +21,12 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
 
+/// The check of every seed flag, added with `->transform(SeedCheck())`: decimal digits only, at
+/// most 2^64 - 1, leading zeros dropped. CLI11 reads unsigned flags with strtoull in base 0,
+/// which wraps "-1" to 2^64 - 1, saturates values past 2^64 and reads "0x10" as hex and "010" as
+/// octal; the bad ones are refused (exit 2) naming the flag and the value.
+const CLI::Validator& SeedCheck();
+
 /// 2 for errors in what the user gave (bad file, bad key, missing file), 1 otherwise.
 int ExitCodeFor(const Status& status);
 /// Prints "airhunt: <message>" to stderr and returns ExitCodeFor(status).

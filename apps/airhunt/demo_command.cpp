@@ -107,7 +107,7 @@ void AddDemoCommand(CLI::App& app, Action* action) {
   CLI::App* cmd = app.add_subcommand("demo", "Run the demo: one episode with the simulated VLM, a summary, its replay "
                                              "and a PNG figure");
   cmd->add_option("--world", flags->family, "world family")->capture_default_str();
-  cmd->add_option("--seed", flags->seed, "world and run seed")->capture_default_str();
+  cmd->add_option("--seed", flags->seed, "world and run seed")->capture_default_str()->transform(SeedCheck());
   cmd->add_option("--size", flags->size_m, "world side [m]")->capture_default_str();
   cmd->add_option("--method", flags->method, "method name")->capture_default_str();
   cmd->add_option("--out", flags->out_dir, "output folder: episode.replay.gz and the figure")->capture_default_str();

@@ -20,6 +20,24 @@ int ExitCodeFor(const Status& status) {
   }
 }
 
+const CLI::Validator& SeedCheck() {
+  static const CLI::Validator check(
+      [](std::string& text) -> std::string {
+        const std::string max = "18446744073709551615";  // 2^64 - 1
+        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        const std::size_t first = text.find_first_not_of('0');
+        const std::string significant = first == std::string::npos ? "0" : text.substr(first);
+        const bool fits = significant.size() < max.size() || (significant.size() == max.size() && significant <= max);
+        if (digits && fits) {
+          text = significant;  // CLI11 converts with strtoull in base 0: "010" would be octal 8
+          return "";
+        }
+        return "'" + text + "' is not a seed: it must be an integer in [0, 2^64 - 1] written in decimal digits";
+      },
+      "SEED");
+  return check;
+}
+
 int ReportError(const Status& status) {
   std::fprintf(stderr, "airhunt: %s\n", status.ToString().c_str());
   return ExitCodeFor(status);

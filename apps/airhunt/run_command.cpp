@@ -244,15 +244,18 @@ void AddRunCommand(CLI::App& app, Action* action) {
   auto flags = std::make_shared<RunFlags>();
   CLI::App* cmd = app.add_subcommand("run", "Run one episode: a world, an instruction, a method");
   cmd->add_option("--world", flags->family, "world family (downtown, cabinlake, neighborhood, venice)");
-  cmd->add_option("--seed", flags->seed, "world seed (also the run seed unless --run-seed)");
-  cmd->add_option("--run-seed", flags->run_seed, "seed of the VLM, detector, spawn and target pick");
+  cmd->add_option("--seed", flags->seed, "world seed (also the run seed unless --run-seed)")
+      ->transform(SeedCheck());
+  cmd->add_option("--run-seed", flags->run_seed, "seed of the VLM, detector, spawn and target pick")
+      ->transform(SeedCheck());
   cmd->add_option("--instruction", flags->instruction, "what to find; default: generated for a target picked by the seed");
   cmd->add_option("--target-id", flags->target_id, "target object instance id");
   cmd->add_option("--method", flags->method,
                   "airhunt, rec-task1, rec-task2, value-greedy, scalarization, two-stage, geometric, sequential, naive-async")
       ->capture_default_str();
   cmd->add_option("--suite", flags->suite, "run a benchmark episode instead of --world/--seed: paper, quick or ci");
-  cmd->add_option("--suite-seed", flags->suite_seed, "--suite: the suite seed (default: the suite's own)");
+  cmd->add_option("--suite-seed", flags->suite_seed, "--suite: the suite seed (default: the suite's own)")
+      ->transform(SeedCheck());
   cmd->add_option("--episode", flags->episode, "--suite: episode id, e.g. cabinlake-06 (`airhunt bench suite`)");
   cmd->add_option("--run", flags->run, "--suite: run index (the run seed is the one `airhunt bench` uses)");
   cmd->add_option("--config", flags->config_file, "YAML config: any subset of configs/default.yaml (every key, its default and its meaning)");

@@ -341,7 +341,7 @@ void AddSopCommand(CLI::App& app, Action* action) {
   solve->add_option("file", solve_flags->file, "TSPLIB .sop file")->required();
   CLI::Option* time_limit =
       solve->add_option("--time-limit", solve_flags->time_limit_s, "time budget [s] (default 1, or the config's)");
-  CLI::Option* seed = solve->add_option("--seed", solve_flags->seed, "random seed of the heuristic");
+  CLI::Option* seed = solve->add_option("--seed", solve_flags->seed, "random seed of the heuristic")->transform(SeedCheck());
   solve->add_flag("--json", solve_flags->json, "print one JSON object on stdout");
   solve->add_flag("--cpu-time", solve_flags->cpu_time,
                   "measure the budget and time in process CPU seconds instead of wall time (loaded machines)");
@@ -361,7 +361,7 @@ void AddSopCommand(CLI::App& app, Action* action) {
       ->capture_default_str();
   bench->add_option("--large-time-limit", bench_flags->large_time_limit_s, "time budget per larger instance [s]")
       ->capture_default_str();
-  bench->add_option("--seed", bench_flags->seed, "random seed")->capture_default_str();
+  bench->add_option("--seed", bench_flags->seed, "random seed")->capture_default_str()->transform(SeedCheck());
   bench->add_flag("--json", bench_flags->json, "print one JSON object on stdout");
   bench->add_flag("--cpu-time", bench_flags->cpu_time,
                   "measure budgets and times in process CPU seconds instead of wall time (loaded machines)");

@@ -113,7 +113,7 @@ void AddWorldCommand(CLI::App& app, Action* action) {
   auto gen_json = std::make_shared<bool>(false);
   CLI::App* g = world_cmd->add_subcommand("generate", "Generate a scene of a family from a seed into a directory");
   g->add_option("--family", gen->family, "downtown, cabinlake, neighborhood or venice")->required();
-  g->add_option("--seed", gen->seed, "generator seed")->required();
+  g->add_option("--seed", gen->seed, "generator seed")->required()->transform(SeedCheck());
   g->add_option("--size", gen->size_m, "side of the square scene [m] (0 = family default)");
   g->add_option("--config", *gen_config, "YAML file whose `generator:` section holds generator options (flags override it)");
   g->add_option("--out", *gen_out, "output directory")->required();

@@ -187,3 +187,22 @@ airhunt_cli_test(NAME sop_solve_overflowing_weights RC 2
 airhunt_cli_test(NAME sop_tours_overflowing_costs RC 2
   ARGS sop tours ${CLI_DATA}/overflow_tours.jsonl
   STDERR "tour record 1: SOP problem: costs too large" NOT_STDOUT "nan")
+
+# Hardening (issue 23): a repeated config key is an error naming it and both lines; seed flags
+# outside [0, 2^64 - 1] (or not decimal) are refused instead of wrapped.
+airhunt_cli_test(NAME run_duplicate_config_key RC 2
+  ARGS run --world neighborhood --seed 3 --config ${CLI_DATA}/duplicate_key.yaml
+  STDERR "duplicate_key\\.yaml: key 'world\\.size_m' \\(line 4\\): duplicate key \\(first at line 3\\)")
+airhunt_cli_test(NAME world_generate_negative_seed RC 2
+  ARGS world generate --family venice --seed -1 --out ${CLI_TMP}/seed_neg STDERR "--seed: '-1' is not a seed")
+airhunt_cli_test(NAME world_generate_seed_past_2_64 RC 2
+  ARGS world generate --family venice --seed 18446744073709551616 --out ${CLI_TMP}/seed_big
+  STDERR "--seed: '18446744073709551616' is not a seed")
+airhunt_cli_test(NAME world_generate_octal_looking_seed RC 2
+  ARGS world generate --family venice --seed 0x10 --out ${CLI_TMP}/seed_hex STDERR "--seed: '0x10' is not a seed")
+airhunt_cli_test(NAME world_generate_leading_zero_seed_is_decimal RC 0 JSON
+  ARGS world generate --family venice --seed 010 --size 150 --out ${CLI_TMP}/seed_010 --json STDOUT "\"seed\": *10[,}]")
+airhunt_cli_test(NAME run_negative_run_seed RC 2
+  ARGS run --world neighborhood --seed 3 --run-seed -5 STDERR "--run-seed: '-5' is not a seed")
+airhunt_cli_test(NAME sop_solve_fractional_seed RC 2
+  ARGS sop solve ${CMAKE_SOURCE_DIR}/data/sop/ESC12.sop --seed 1.5 STDERR "--seed: '1\\.5' is not a seed")

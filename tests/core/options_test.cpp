@@ -88,6 +88,47 @@ TEST(LoadOptionsFromYaml, RejectsNegativeUnsignedAndBadBool) {
   EXPECT_THAT(LoadOptionsFromYaml("verbose: maybe\n", "", &dut).message(), HasSubstr("expected a boolean"));
 }
 
+// Regression (issue 23): a repeated key was accepted and the first value silently won.
+TEST(LoadOptionsFromYaml, DuplicateKeyNamesKeyAndBothLines) {
+  DemoOptions dut;
+  const Status s = LoadOptionsFromYaml("voxel_size_m: 0.5\ninner:\n  hit_probability: 0.1\n  hit_probability: 0.9\n"
+                                       "voxel_size_m: 0.75\n",
+                                       "dup.yaml", &dut);
+  ASSERT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(s.message(), HasSubstr("dup.yaml: key 'inner.hit_probability' (line 4): duplicate key (first at line 3)"));
+  EXPECT_THAT(s.message(), HasSubstr("dup.yaml: key 'voxel_size_m' (line 5): duplicate key (first at line 1)"));
+  EXPECT_EQ(dut.voxel_size_m, 0.25);  // nothing was read
+}
+
+TEST(LoadOptionsFromYaml, DuplicateKeyInAnotherSectionIsAnErrorToo) {
+  DemoOptions dut;
+  const Status s = LoadOptionsFromYaml("other:\n  a: 1\n  a: 2\ninner:\n  hit_probability: 0.1\n", "d.yaml", &dut,
+                                       "inner");
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr("key 'other.a' (line 3): duplicate key"));
+}
+
+// Regression (issue 23): 500 000 unknown keys printed 194 MB of errors.
+TEST(LoadOptionsFromYaml, ManyErrorsAreSummarised) {
+  std::string yaml;
+  for (int i = 0; i < 5000; ++i) yaml += "unknown_" + std::to_string(i) + ": 1\n";
+  DemoOptions dut;
+  const Status s = LoadOptionsFromYaml(yaml, "many.yaml", &dut);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr("... and 4980 more errors"));
+  EXPECT_LT(s.message().size(), 20000u);
+}
+
+TEST(LoadOptionsFromYaml, RejectsSeedsOutsideUnsigned64) {
+  DemoOptions dut;
+  EXPECT_THAT(LoadOptionsFromYaml("seed: 18446744073709551616\n", "", &dut).message(),
+              HasSubstr("expected a non-negative integer, got '18446744073709551616'"));
+  EXPECT_THAT(LoadOptionsFromYaml("seed: 1.5\n", "", &dut).message(), HasSubstr("expected a non-negative integer"));
+  EXPECT_THAT(LoadOptionsFromYaml("seed: 1e3\n", "", &dut).message(), HasSubstr("expected a non-negative integer"));
+  ASSERT_TRUE(LoadOptionsFromYaml("seed: 18446744073709551615\n", "", &dut).ok());
+  EXPECT_EQ(dut.seed, 18446744073709551615ULL);
+}
+
 TEST(LoadOptionsFromYaml, RejectsBadEnumListingChoices) {
   DemoOptions dut;
   const Status s = LoadOptionsFromYaml("mode: reckless\n", "c.yaml", &dut);

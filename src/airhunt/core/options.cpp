@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -35,6 +36,43 @@ std::string Describe(const YAML::Node& node) {
     default: return "an undefined value";
   }
 }
+
+// yaml-cpp keeps every copy of a repeated key and a lookup returns the first: `a: 1` then `a: 2`
+// silently meant 1. Every mapping of the document is checked before any field is read. Aliases
+// can make a small document a huge tree; the walk stops after kMaxNodes nodes or kMaxDepth
+// levels (far above any config).
+class DuplicateKeyFinder {
+ public:
+  explicit DuplicateKeyFinder(std::string source) : source_(std::move(source)) {}
+
+  void Walk(const YAML::Node& node, const std::string& path, int depth = 0) {
+    if (++visited_ > kMaxNodes || depth > kMaxDepth) return;
+    if (node.IsMap()) {
+      std::map<std::string, int> first_line;
+      for (const auto& kv : node) {
+        if (!kv.first.IsScalar()) continue;  // a complex key: no config has one; reported as unknown
+        const std::string key = kv.first.Scalar();
+        const int line = kv.first.Mark().line + 1;
+        const auto [it, inserted] = first_line.emplace(key, line);
+        if (!inserted) {
+          errors_.push_back((source_.empty() ? "" : source_ + ": ") + "key '" + JoinPath(path, key) + "'" +
+                            LineOf(kv.first) + ": duplicate key (first at line " + std::to_string(it->second) + ")");
+        }
+        Walk(kv.second, JoinPath(path, key), depth + 1);
+      }
+    } else if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) Walk(node[i], path + "[" + std::to_string(i) + "]", depth + 1);
+    }
+  }
+  [[nodiscard]] const std::vector<std::string>& errors() const { return errors_; }
+
+ private:
+  static constexpr std::size_t kMaxNodes = 1'000'000;
+  static constexpr int kMaxDepth = 256;
+  std::string source_;
+  std::size_t visited_ = 0;
+  std::vector<std::string> errors_;
+};
 
 // Reads fields from a YAML mapping, recording every key it consumed so the rest can be reported.
 class YamlReader final : public FieldVisitor {
@@ -293,6 +331,20 @@ Status ReadTextFile(const std::string& path, std::string* text) {
   return Status::Ok();
 }
 
+namespace {
+
+// One error per line, the first kMaxShown of them: a generated file with 500 000 unknown keys
+// printed 194 MB of errors.
+std::string JoinErrors(const std::vector<std::string>& errors) {
+  constexpr std::size_t kMaxShown = 20;
+  std::string message;
+  for (std::size_t i = 0; i < errors.size() && i < kMaxShown; ++i) message += (i == 0 ? "" : "\n") + errors[i];
+  if (errors.size() > kMaxShown) message += "\n... and " + std::to_string(errors.size() - kMaxShown) + " more errors";
+  return message;
+}
+
+}  // namespace
+
 namespace internal {
 
 Status LoadFromYamlImpl(const std::string& yaml_text, const std::string& source_name,
@@ -307,6 +359,11 @@ Status LoadFromYamlImpl(const std::string& yaml_text, const std::string& source_
   }
   if (root.IsNull() || !root.IsDefined()) return Status::Ok();  // empty document: all defaults
   if (!root.IsMap()) return InvalidArgument(where + "expected a mapping of options at the top level");
+  DuplicateKeyFinder duplicates(source_name);
+  duplicates.Walk(root, "");
+  if (!duplicates.errors().empty()) {
+    return InvalidArgument(JoinErrors(duplicates.errors()));
+  }
   YAML::Node node = root;
   if (!section.empty()) {
     node = root[section];
@@ -319,9 +376,7 @@ Status LoadFromYamlImpl(const std::string& yaml_text, const std::string& source_
   visit(reader, opts);
   reader.Finish();
   if (!reader.errors().empty()) {
-    std::string message;
-    for (const auto& e : reader.errors()) message += (message.empty() ? "" : "\n") + e;
-    return InvalidArgument(message);
+    return InvalidArgument(JoinErrors(reader.errors()));
   }
   return Status::Ok();
 }
