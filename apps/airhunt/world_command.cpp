@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -95,6 +96,21 @@ Status ParsePose(const std::string& text, PoseYaw* pose) {
     }
   }
   if (v.size() != 4) return InvalidArgument(fmt::format("--pose '{}' must be x,y,z,yaw (4 numbers)", text));
+  // Checked here, where the pose enters: nan, inf or 1e20 reached an Embree assertion (exit 134).
+  // 100 km is far outside any scene (at most 1 km square); the yaw is an angle, not a count of turns.
+  constexpr double kMaxCoordinateM = 1e5;
+  constexpr double kMaxYawRad = 1e3;
+  static constexpr const char* kNames[] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    if (!(std::abs(v[i]) <= kMaxCoordinateM)) {
+      return InvalidArgument(fmt::format("--pose '{}': {} = {} must be finite and within +-{} m", text, kNames[i],
+                                         v[i], kMaxCoordinateM));
+    }
+  }
+  if (!(std::abs(v[3]) <= kMaxYawRad)) {
+    return InvalidArgument(
+        fmt::format("--pose '{}': yaw = {} must be finite and within +-{} rad", text, v[3], kMaxYawRad));
+  }
   pose->p_W = Vec3d(v[0], v[1], v[2]);
   pose->yaw_rad = v[3];
   return Status::Ok();

@@ -206,3 +206,20 @@ airhunt_cli_test(NAME run_negative_run_seed RC 2
   ARGS run --world neighborhood --seed 3 --run-seed -5 STDERR "--run-seed: '-5' is not a seed")
 airhunt_cli_test(NAME sop_solve_fractional_seed RC 2
   ARGS sop solve ${CMAKE_SOURCE_DIR}/data/sop/ESC12.sop --seed 1.5 STDERR "--seed: '1\\.5' is not a seed")
+
+# Hardening (issue 23): poses and altitudes are bounded where they enter, not by an Embree
+# assertion (exit 134).
+airhunt_cli_test(NAME world_shoot_nan_pose RC 2
+  ARGS world shoot ${CLI_TMP}/venice3 --pose nan,0,5,0 --out ${CLI_TMP}/shoot_nan
+  STDERR "--pose 'nan,0,5,0': x = nan must be finite and within")
+airhunt_cli_test(NAME world_shoot_far_pose RC 2
+  ARGS world shoot ${CLI_TMP}/venice3 --pose 1e20,0,5,0 --out ${CLI_TMP}/shoot_far
+  STDERR "--pose '1e20,0,5,0': x = 1e\\+20 must be finite")
+airhunt_cli_test(NAME world_shoot_infinite_yaw RC 2
+  ARGS world shoot ${CLI_TMP}/venice3 --pose 0,0,5,inf --out ${CLI_TMP}/shoot_inf
+  STDERR "--pose '0,0,5,inf': yaw = inf must be finite")
+set_tests_properties(cli.world_shoot_nan_pose cli.world_shoot_far_pose cli.world_shoot_infinite_yaw
+  PROPERTIES DEPENDS cli.world_generate)
+airhunt_cli_test(NAME run_altitude_1e20 RC 2
+  ARGS run --world venice --seed 3 --config ${CLI_DATA}/altitude_1e20.yaml
+  STDERR "max_altitude_m = 1e\\+20 must exceed .* and be at most 1000")

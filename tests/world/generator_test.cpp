@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -194,6 +195,23 @@ TEST(GeneratorTest, InvalidOptionsAreRejectedWithTheField) {
   o = GeneratorOptions{};
   o.max_altitude_m = 1.5;
   EXPECT_NE(o.Validate().find("max_altitude_m"), std::string::npos);
+}
+
+// Regression (issue 23): world.max_altitude_m: 1e20 passed Validate() and every ray the simulator
+// cast from that high ended in an Embree assertion (exit 134).
+TEST(GeneratorTest, AltitudesAreBounded) {
+  for (double bad : {1e20, 1001.0, std::numeric_limits<double>::infinity(), std::nan("")}) {
+    GeneratorOptions dut;
+    dut.max_altitude_m = bad;
+    EXPECT_NE(dut.Validate().find("max_altitude_m = "), std::string::npos) << bad;
+    EXPECT_NE(dut.Validate().find("at most 1000"), std::string::npos) << bad;
+  }
+  GeneratorOptions dut;
+  dut.min_altitude_m = 1e20;
+  EXPECT_NE(dut.Validate().find("min_altitude_m = 1e+20 must be in [0, 1000]"), std::string::npos) << dut.Validate();
+  dut = GeneratorOptions{};
+  dut.max_altitude_m = 1000.0;
+  EXPECT_EQ(dut.Validate(), "");
 }
 
 TEST(GeneratorTest, OptionsLoadFromYaml) {

@@ -29,10 +29,15 @@ std::string GeneratorOptions::Validate() const {
   if (!(tree_density >= 0.0 && tree_density <= 10.0)) {
     return fmt::format("tree_density = {} must be in [0, 10]", tree_density);
   }
-  if (!(min_altitude_m >= 0.0)) return fmt::format("min_altitude_m = {} must be >= 0", min_altitude_m);
-  if (!(max_altitude_m > min_altitude_m + 1.0)) {
-    return fmt::format("max_altitude_m = {} must exceed min_altitude_m + 1 = {}", max_altitude_m,
-                       min_altitude_m + 1.0);
+  // The ceiling bounds every ray the simulator casts; 1e20 reached an Embree assertion. 1000 m
+  // is far above any family's tallest building (~150 m).
+  constexpr double kMaxAltitudeM = 1000.0;
+  if (!(min_altitude_m >= 0.0 && min_altitude_m <= kMaxAltitudeM)) {
+    return fmt::format("min_altitude_m = {} must be in [0, {}]", min_altitude_m, kMaxAltitudeM);
+  }
+  if (!(max_altitude_m > min_altitude_m + 1.0 && max_altitude_m <= kMaxAltitudeM)) {
+    return fmt::format("max_altitude_m = {} must exceed min_altitude_m + 1 = {} and be at most {}", max_altitude_m,
+                       min_altitude_m + 1.0, kMaxAltitudeM);
   }
   if (!(border_m >= 0.0 && border_m <= 50.0)) return fmt::format("border_m = {} must be in [0, 50]", border_m);
   return "";
