@@ -157,3 +157,69 @@ if(TARGET airhunt::bench)
   airhunt_cli_test(NAME bench_suite_lists_episodes RC 0 JSON ARGS bench suite --suite ci
     STDOUT "\"suite\": *\"ci\"")
 endif()
+
+# Hardening (issue 23): the viewer warns when it listens beyond loopback (it has no
+# authentication); the warning comes before anything can fail.
+airhunt_cli_test(NAME view_public_host_warns RC 2
+  ARGS view ${CLI_DATA}/no_such.replay.gz --host 0.0.0.0
+  STDERR "--host 0\\.0\\.0\\.0: the viewer is reachable from other machines")
+
+# Hardening (issue 23): declared counts are checked against the file's size before anything is
+# allocated; a directory given as a file says so.
+airhunt_cli_test(NAME world_import_ply_count_beyond_file_size RC 2
+  ARGS world import --mesh ${CLI_DATA}/huge_count.ply --labels ${CLI_DATA}/all_grass_labels.json --out ${CLI_TMP}/huge_ply
+  STDERR "huge_count\\.ply' line 3: element 'vertex' declares 100000000000 entries")
+airhunt_cli_test(NAME world_import_header_only_ply RC 2
+  ARGS world import --mesh ${CLI_DATA}/header_only.ply --labels ${CLI_DATA}/all_grass_labels.json --out ${CLI_TMP}/header_ply
+  STDERR "header_only\\.ply' line 3: element 'vertex' declares 10000000 entries")
+airhunt_cli_test(NAME sop_solve_directory RC 2
+  ARGS sop solve ${CLI_DATA} STDERR "sop file '.*data' is a directory, not a file")
+airhunt_cli_test(NAME run_config_directory RC 2
+  ARGS run --world neighborhood --seed 3 --config ${CLI_DATA} STDERR "is a directory, not a file")
+airhunt_cli_test(NAME view_directory RC 2
+  ARGS view ${CLI_DATA} --check STDERR "replay '.*data' is a directory, not a file")
+
+# Hardening (issue 23): weights whose sum overflows are bad input, not a "feasible" tour of cost
+# null; `sop tours` never prints a gap of nan.
+airhunt_cli_test(NAME sop_solve_overflowing_weights RC 2
+  ARGS sop solve ${CLI_DATA}/overflow_weights.sop --json
+  STDERR "overflow_weights\\.sop': SOP problem: costs too large")
+airhunt_cli_test(NAME sop_tours_overflowing_costs RC 2
+  ARGS sop tours ${CLI_DATA}/overflow_tours.jsonl
+  STDERR "tour record 1: SOP problem: costs too large" NOT_STDOUT "nan")
+
+# Hardening (issue 23): a repeated config key is an error naming it and both lines; seed flags
+# outside [0, 2^64 - 1] (or not decimal) are refused instead of wrapped.
+airhunt_cli_test(NAME run_duplicate_config_key RC 2
+  ARGS run --world neighborhood --seed 3 --config ${CLI_DATA}/duplicate_key.yaml
+  STDERR "duplicate_key\\.yaml: key 'world\\.size_m' \\(line 4\\): duplicate key \\(first at line 3\\)")
+airhunt_cli_test(NAME world_generate_negative_seed RC 2
+  ARGS world generate --family venice --seed -1 --out ${CLI_TMP}/seed_neg STDERR "--seed: '-1' is not a seed")
+airhunt_cli_test(NAME world_generate_seed_past_2_64 RC 2
+  ARGS world generate --family venice --seed 18446744073709551616 --out ${CLI_TMP}/seed_big
+  STDERR "--seed: '18446744073709551616' is not a seed")
+airhunt_cli_test(NAME world_generate_octal_looking_seed RC 2
+  ARGS world generate --family venice --seed 0x10 --out ${CLI_TMP}/seed_hex STDERR "--seed: '0x10' is not a seed")
+airhunt_cli_test(NAME world_generate_leading_zero_seed_is_decimal RC 0 JSON
+  ARGS world generate --family venice --seed 010 --size 150 --out ${CLI_TMP}/seed_010 --json STDOUT "\"seed\": *10[,}]")
+airhunt_cli_test(NAME run_negative_run_seed RC 2
+  ARGS run --world neighborhood --seed 3 --run-seed -5 STDERR "--run-seed: '-5' is not a seed")
+airhunt_cli_test(NAME sop_solve_fractional_seed RC 2
+  ARGS sop solve ${CMAKE_SOURCE_DIR}/data/sop/ESC12.sop --seed 1.5 STDERR "--seed: '1\\.5' is not a seed")
+
+# Hardening (issue 23): poses and altitudes are bounded where they enter, not by an Embree
+# assertion (exit 134).
+airhunt_cli_test(NAME world_shoot_nan_pose RC 2
+  ARGS world shoot ${CLI_TMP}/venice3 --pose nan,0,5,0 --out ${CLI_TMP}/shoot_nan
+  STDERR "--pose 'nan,0,5,0': x = nan must be finite and within")
+airhunt_cli_test(NAME world_shoot_far_pose RC 2
+  ARGS world shoot ${CLI_TMP}/venice3 --pose 1e20,0,5,0 --out ${CLI_TMP}/shoot_far
+  STDERR "--pose '1e20,0,5,0': x = 1e\\+20 must be finite")
+airhunt_cli_test(NAME world_shoot_infinite_yaw RC 2
+  ARGS world shoot ${CLI_TMP}/venice3 --pose 0,0,5,inf --out ${CLI_TMP}/shoot_inf
+  STDERR "--pose '0,0,5,inf': yaw = inf must be finite")
+set_tests_properties(cli.world_shoot_nan_pose cli.world_shoot_far_pose cli.world_shoot_infinite_yaw
+  PROPERTIES DEPENDS cli.world_generate)
+airhunt_cli_test(NAME run_altitude_1e20 RC 2
+  ARGS run --world venice --seed 3 --config ${CLI_DATA}/altitude_1e20.yaml
+  STDERR "max_altitude_m = 1e\\+20 must exceed .* and be at most 1000")
