@@ -131,10 +131,20 @@ Result<Suite> BuildSuite(const std::string& name, std::optional<std::uint64_t> s
   const RngStreams streams(suite.seed);
   std::vector<int> used(static_cast<std::size_t>(world::CategoryCount()), 0);
 
+  // A world that cannot give its share of episodes (too few targets with a free start that hides
+  // them) passes the rest to the family's next world, and after the last one to extra worlds
+  // drawn the same way, at most kMaxExtraWorlds of them. Suites whose worlds all give their share
+  // are unchanged by this rule.
+  constexpr int kMaxExtraWorlds = 4;
   for (const auto& [family, count] : shape.episodes_per_family) {
     int made = 0;
-    for (int w = 0; w < shape.worlds_per_family; ++w) {
-      const int want = count / shape.worlds_per_family + (w < count % shape.worlds_per_family ? 1 : 0);
+    int carried = 0;
+    for (int w = 0; w < shape.worlds_per_family + kMaxExtraWorlds && made < count; ++w) {
+      const int share = w < shape.worlds_per_family
+                            ? count / shape.worlds_per_family + (w < count % shape.worlds_per_family ? 1 : 0)
+                            : 0;
+      const int want = share + carried;
+      carried = 0;
       world::GeneratorOptions g;
       g.family = family;
       g.seed = streams.Stream(fmt::format("world/{}/{}", family, w)).Next() % 1000000;
@@ -207,10 +217,15 @@ Result<Suite> BuildSuite(const std::string& name, std::optional<std::uint64_t> s
           placed = true;
         }
         if (!placed) {
-          return Infeasible(fmt::format("suite '{}': world {} seed {} has too few targets with a free start ({} of {})",
-                                        name, family, g.seed, e, want));
+          carried = want - e;  // the next world takes the rest
+          break;
         }
       }
+    }
+    if (made < count) {
+      return Infeasible(fmt::format("suite '{}': the {} worlds give only {} of {} episodes with a free start that hides "
+                                    "the target",
+                                    name, family, made, count));
     }
   }
   return suite;
