@@ -90,6 +90,25 @@ TEST(SuiteTest, QuickSuiteTargetsAreHiddenFromTheStart) {
   }
 }
 
+// Paper suite seed 2027: one downtown world hides only 9 of the 11 targets it should give; the
+// other world of the family takes the rest, so the suite still has its 85 episodes and 22 of them
+// in downtown.
+TEST(SuiteTest, AWorldShortOfHiddenStartsPassesItsShareOn) {
+  const auto dut = BuildSuite("paper", 2027);
+  ASSERT_TRUE(dut.ok()) << dut.status().ToString();
+  ASSERT_EQ(dut->episodes.size(), 85u);
+  std::map<std::string, std::map<std::uint64_t, int>> per_world;
+  for (const EpisodeSpec& e : dut->episodes) ++per_world[e.family][e.world_seed];
+  int downtown = 0;
+  bool uneven = false;
+  for (const auto& [seed, n] : per_world["downtown"]) {
+    downtown += n;
+    uneven = uneven || n != 11;
+  }
+  EXPECT_EQ(downtown, 22);
+  EXPECT_TRUE(uneven);
+}
+
 // `far` keeps the earlier suite: the same episodes as `paper` had for the same seed before the
 // paper regime (starts 60-180 m, 900 s), the target possibly in view.
 TEST(SuiteTest, FarSuiteStartsSixtyToHundredEightyMetresAway) {
