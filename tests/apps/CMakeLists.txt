@@ -223,3 +223,6 @@ set_tests_properties(cli.world_shoot_nan_pose cli.world_shoot_far_pose cli.world
 airhunt_cli_test(NAME run_altitude_1e20 RC 2
   ARGS run --world venice --seed 3 --config ${CLI_DATA}/altitude_1e20.yaml
   STDERR "max_altitude_m = 1e\\+20 must exceed .* and be at most 1000")
+airhunt_cli_test(NAME run_spawn_distance_1e20 RC 2
+  ARGS run --world venice --seed 3 --config ${CLI_DATA}/spawn_distance_1e20.yaml
+  STDERR "sim.spawn.max_distance_to_target_m = 1e\\+20 must be at most 10000")

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "airhunt/sim/detector.hpp"
 #include "airhunt/world/generator.hpp"
@@ -64,6 +65,13 @@ TEST(EpisodeTest, ImpossibleBandIsInfeasible) {
   o.max_distance_to_target_m = 1.0;
   EXPECT_FALSE(FindSpawnPose(scene, *caster, scene.objects[0], o, rng).ok());
   EXPECT_NE(o.Validate().find("distance band"), std::string::npos);
+  SpawnOptions far;
+  far.max_distance_to_target_m = 1e20;  // reached an Embree assertion (issue 23)
+  EXPECT_NE(far.Validate().find("max_distance_to_target_m = 1e+20 must be at most 10000"), std::string::npos)
+      << far.Validate();
+  SpawnOptions high;
+  high.altitude_m = std::numeric_limits<double>::infinity();
+  EXPECT_NE(high.Validate().find("altitude_m = inf"), std::string::npos) << high.Validate();
 }
 
 }  // namespace

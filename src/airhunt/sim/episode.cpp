@@ -14,12 +14,23 @@ double DistanceToObject(const Vec3d& p_W, const world::SceneObject& object) {
 }
 
 std::string SpawnOptions::Validate() const {
-  if (!(altitude_m > 0.0)) return fmt::format("altitude_m = {} must be > 0", altitude_m);
+  // Upper bounds keep every spawn candidate a finite point the ray caster accepts (1e20 m reached
+  // an Embree assertion, issue 23): no scene is 10 km across or 1 km high.
+  constexpr double kMaxDistanceM = 10000.0;
+  constexpr double kMaxHeightM = 1000.0;
+  if (!(altitude_m > 0.0 && altitude_m <= kMaxHeightM)) {
+    return fmt::format("altitude_m = {} must be > 0 and at most {}", altitude_m, kMaxHeightM);
+  }
   if (!(min_distance_to_target_m >= 0.0 && max_distance_to_target_m > min_distance_to_target_m)) {
     return fmt::format("distance band [{}, {}] m must be non-negative and increasing", min_distance_to_target_m,
                        max_distance_to_target_m);
   }
-  if (!(clearance_m >= 0.0)) return fmt::format("clearance_m = {} must be >= 0", clearance_m);
+  if (!(max_distance_to_target_m <= kMaxDistanceM)) {
+    return fmt::format("max_distance_to_target_m = {} must be at most {}", max_distance_to_target_m, kMaxDistanceM);
+  }
+  if (!(clearance_m >= 0.0 && clearance_m <= kMaxHeightM)) {
+    return fmt::format("clearance_m = {} must be >= 0 and at most {}", clearance_m, kMaxHeightM);
+  }
   if (max_attempts < 1) return fmt::format("max_attempts = {} must be >= 1", max_attempts);
   return "";
 }
