@@ -46,7 +46,9 @@ if(NOT AIRHUNT_GIT_SHA)
 endif()
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/airhunt/core/version.hpp @ONLY)
 
-set(AIRHUNT_SOURCE_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data")
+# Data the tests and benchmarks read (TSPLIB SOP instances with best-known costs) is in the
+# repository, so a clone outside this workplace builds and tests on its own.
+set(AIRHUNT_SOURCE_DATA_DIR "${CMAKE_SOURCE_DIR}/data")
 
 if(AIRHUNT_BUILD_TESTS)
   enable_testing()

@@ -3,7 +3,7 @@
 #   make demo    build and run the main job
 #   make test    build and run every test: unit tests under ASan+UBSan, integration and
 #                concurrency tests in Release, concurrency tests again under TSan
-#   make bench   build and run the benchmarks (SOP table over ../shared/data/sop, micro-benchmarks)
+#   make bench   build and run the benchmarks (SOP table over data/sop, micro-benchmarks)
 #   make build   configure and build (Release, warnings as errors)
 JOBS ?= $(shell nproc)
 MAKEFLAGS += --no-print-directory
@@ -66,7 +66,7 @@ test-release: deps
 test: test-release test-asan test-tsan
 
 bench: build
-	$(BUILD_DIR)/bin/airhunt sop bench ../shared/data/sop --time-limit 1 --large-time-limit 10
+	$(BUILD_DIR)/bin/airhunt sop bench data/sop --time-limit 1 --large-time-limit 10
 	@for b in $(BUILD_DIR)/benchmarks/*/bench_*; do [ -x "$$b" ] && "$$b" --benchmark_min_time=0.2 || true; done
 
 clean:
