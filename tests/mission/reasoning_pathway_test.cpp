@@ -367,6 +367,41 @@ TEST_F(ReasoningPathwayTest, Task1LeavesTheReserveToTask2) {
   EXPECT_EQ(script_->task1_asked, 1) << "10 - 1 (Task 0) - 8 reserved";
 }
 
+// task2_min_views: a detection seen in one frame only (the detector's one-off false positive)
+// never reaches Task 2; the same object in a second frame does.
+TEST_F(ReasoningPathwayTest, AnObjectSeenInOneFrameWaitsForASecondViewBeforeTask2) {
+  options_.task2_min_views = 2;
+  options_.task.timeout_s = 1.0;
+  ReasoningPathway dut(options_, KeyframePolicy::kCoverage, "the tent on the beach", &dispatcher_, &values_, &detector_);
+  dut.Start(0.0);
+  (void)dut.Poll(2.0, occupancy_, nullptr);
+  dut.OnFrame(Frame(2.0, 0.0), 2.0);
+  detector_.enabled = false;
+  for (int i = 1; i <= 20; ++i) {
+    dut.OnFrame(Frame(2.0 + 0.5 * i, 0.0), 2.0 + 0.5 * i);
+    (void)dut.Poll(2.0 + 0.5 * i, occupancy_, nullptr);
+  }
+  ASSERT_EQ(dut.objects().size(), 1u);
+  EXPECT_EQ(script_->task2_asked, 0) << "one frame saw it: not asked about";
+  EXPECT_FALSE(dut.verified());
+  detector_.enabled = true;
+  dut.OnFrame(Frame(13.0, 0.0), 13.0);
+  (void)dut.Poll(20.0, occupancy_, nullptr);
+  EXPECT_EQ(script_->task2_asked, 1) << "the second frame that saw it sends it";
+  EXPECT_TRUE(dut.verified());
+}
+
+TEST_F(ReasoningPathwayTest, OneViewIsEnoughWithTheDefault) {
+  ASSERT_EQ(ReasoningOptions{}.task2_min_views, 1);
+  options_.task.timeout_s = 1.0;
+  ReasoningPathway dut(options_, KeyframePolicy::kCoverage, "the tent on the beach", &dispatcher_, &values_, &detector_);
+  dut.Start(0.0);
+  (void)dut.Poll(2.0, occupancy_, nullptr);
+  dut.OnFrame(Frame(2.0, 0.0), 2.0);
+  (void)dut.Poll(10.0, occupancy_, nullptr);
+  EXPECT_EQ(script_->task2_asked, 1);
+}
+
 TEST(ReasoningOptions, ValidateNamesTheBadField) {
   ReasoningOptions o;
   o.value_d_max_m = -3.0;
@@ -374,6 +409,11 @@ TEST(ReasoningOptions, ValidateNamesTheBadField) {
   o = ReasoningOptions{};
   o.coverage.tau_cov = 7.0;
   EXPECT_EQ(o.Validate().rfind("coverage.", 0), 0u) << o.Validate();
+  o = ReasoningOptions{};
+  o.task2_min_views = 0;
+  EXPECT_NE(o.Validate().find("task2_min_views = 0"), std::string::npos) << o.Validate();
+  o.task2_min_views = o.objects.max_keyframes_per_object + 1;
+  EXPECT_NE(o.Validate().find("task2_min_views"), std::string::npos) << "an object keeps at most that many frame ids";
 }
 
 }  // namespace

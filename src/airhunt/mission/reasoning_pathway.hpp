@@ -80,6 +80,14 @@ struct ReasoningOptions {
   /// budget goes on answers already given (measured: 31 of 50 queries on one episode, all "none").
   /// 2: twice the pixels, about 0.7 times the distance.
   double rejudge_area_factor = 2.0;
+  /// An object goes to Task 2 only once this many distinct camera frames have detected it
+  /// (multi-view consistency, as object maps in the field require before acting on a detection).
+  /// The open-vocabulary detector's one-off false positives — a box of a requested category on
+  /// empty ground — are never seen again, and were most Task-2 queries of the failed episodes
+  /// (measured, paper suite downtown-06 with a 10 m exploration ceiling: 25 of 33, all "none").
+  /// A real object in view is detected in consecutive frames (2 Hz per camera), so waiting for a
+  /// second frame costs about half a second. 1 = every detection may go (the paper's pipeline).
+  int task2_min_views = 1;
   /// Task 1 never takes the last this-many queries of the budget: they stay for Task 2 and the
   /// confirmation (a search that found its target but cannot ask about it is lost). 8: two
   /// verifications with a confirmation each, twice over.
