@@ -80,6 +80,10 @@ maps:  # maps of the planning pathway
     rays_x: 64  # ray grid columns across the image
     rays_y: 43  # ray grid rows across the image
     max_range_m: 20  # ray length [m]
+  depth_cameras:  # the cameras' depth in the occupancy map besides the LiDAR
+    enabled: false  # integrate the cameras' depth into the occupancy map (false: LiDAR only, the paper)
+    range_m: 25  # farthest depth return that marks a hit; farther ones clear the ray up to it [m]
+    stride_px: 3  # every stride-th pixel in u and v becomes a ray
 exploration:  # where to search next
   planner:  # SGCP exploration planner (strategy set by the method)
     strategy: sgcp  # global tour strategy; one of: sgcp, value-greedy, scalarization, two-stage, geometric

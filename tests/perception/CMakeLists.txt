@@ -4,3 +4,4 @@ airhunt_test(NAME perception_object_position SOURCES object_position_test.cpp DE
 airhunt_test(NAME perception_object_map SOURCES object_map_test.cpp DEPS airhunt::perception)
 airhunt_test(NAME perception_keyframes SOURCES keyframes_test.cpp DEPS airhunt::perception)
 airhunt_test(NAME perception_vlm_requests SOURCES vlm_requests_test.cpp DEPS airhunt::perception)
+airhunt_test(NAME perception_depth_scan SOURCES depth_scan_test.cpp DEPS airhunt::perception)

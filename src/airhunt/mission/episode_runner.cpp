@@ -17,6 +17,7 @@
 #include "airhunt/mission/state_machine.hpp"
 #include "airhunt/planning/map_adapters.hpp"
 #include "airhunt/planning/path_search.hpp"
+#include "airhunt/perception/depth_scan.hpp"
 #include "airhunt/planning/replan_monitor.hpp"
 #include "airhunt/planning/trajectory_planner.hpp"
 #include "airhunt/reasoning/dispatcher.hpp"
@@ -658,6 +659,13 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
     {
       WallTimer timer(wall, &wall_s["cameras"]);
       images = sim::RenderRig(*caster, drone.Pose(), rig, now);
+    }
+    if (config.maps.depth_cameras.enabled) {
+      // The frontiers and the ESDF follow at the next LiDAR scan (the tracker reads the change log).
+      WallTimer timer(wall, &wall_s["integration"]);
+      for (const sim::CameraImage& img : images) {
+        (void)map::IntegrateScan(perception::DepthScan(sim::ToCameraFrame(img), config.maps.depth_cameras), &occupancy);
+      }
     }
     WallTimer timer(wall, &wall_s["reasoning"]);
     if (spec.method == Method::kRecTask2) {

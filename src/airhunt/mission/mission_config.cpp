@@ -78,6 +78,7 @@ std::string MapOptions::Validate() const {
   if (std::string w = esdf.Validate(); !w.empty()) return "esdf." + w;
   if (std::string w = value.Validate(); !w.empty()) return "value." + w;
   if (std::string w = visibility.Validate(); !w.empty()) return "visibility." + w;
+  if (std::string w = depth_cameras.Validate(); !w.empty()) return "depth_cameras." + w;
   return "";
 }
 
@@ -86,6 +87,7 @@ void VisitFields(FieldVisitor& v, MapOptions& o) {
   v.Section("esdf", &o.esdf, "local ESDF for trajectory safety");
   v.Section("value", &o.value, "semantic value map");
   v.Section("visibility", &o.visibility, "visible-voxel sets");
+  v.Section("depth_cameras", &o.depth_cameras, "the cameras' depth in the occupancy map besides the LiDAR");
 }
 
 std::string VlmOptions::Validate() const {

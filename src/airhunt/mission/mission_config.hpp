@@ -37,6 +37,7 @@
 #include "airhunt/world/generator.hpp"
 #include "airhunt/mission/exploration.hpp"
 #include "airhunt/mission/reasoning_pathway.hpp"
+#include "airhunt/perception/depth_scan.hpp"
 
 namespace airhunt::mission {
 
@@ -112,6 +113,8 @@ struct MapOptions {
   map::EsdfOptions esdf;
   map::ValueMapOptions value;
   map::VisibilityOptions visibility;
+  /// The cameras' depth in the occupancy map besides the LiDAR (the authors' release; off = the paper).
+  perception::DepthScanOptions depth_cameras;
   [[nodiscard]] std::string Validate() const;
 };
 void VisitFields(FieldVisitor& v, MapOptions& o);

@@ -2,6 +2,6 @@
 # Depends on core, map (visibility sets, pinhole camera) and reasoning (request types); never on
 # the simulator.
 airhunt_module(NAME perception
-  SOURCES camera_frame.cpp detection.cpp object_position.cpp object_map.cpp keyframes.cpp vlm_requests.cpp
+  SOURCES camera_frame.cpp depth_scan.cpp detection.cpp object_position.cpp object_map.cpp keyframes.cpp vlm_requests.cpp
   DEPS airhunt::core airhunt::map airhunt::reasoning
   PRIVATE_LIBS fmt::fmt)
