@@ -144,6 +144,7 @@ exploration:  # where to search next
   reached_distance_m: 1.5  # a goal this close is reached [m]
   min_goal_altitude_m: 3  # mission-made goals: lowest altitude [m]
   max_goal_altitude_m: 8  # mission-made goals: highest altitude [m]
+  nothing_to_explore_after_s: 5  # end the search when no viewpoint was left to visit for this long of planning ticks [s]
 trajectory:  # trajectory planning
   search:  # A* front end
     resolution_m: 0.5  # A* grid resolution [m]

@@ -87,6 +87,19 @@ TEST(MissionConfig, AKeyAnEpisodeOverwritesIsAnErrorNamingTheKeyToSet) {
   EXPECT_EQ(source_only.Validate(), "");
 }
 
+// "Nothing to explore" is a duration (it was 50 planning ticks, 5 s only at 10 Hz).
+TEST(MissionConfig, NothingToExploreIsADurationOfAtLeastOnePlanningTick) {
+  MissionConfig dut;
+  EXPECT_EQ(dut.exploration.nothing_to_explore_after_s, 5.0);
+  dut.exploration.nothing_to_explore_after_s = -1.0;
+  EXPECT_NE(dut.Validate().find("exploration.nothing_to_explore_after_s = -1"), std::string::npos) << dut.Validate();
+  dut.exploration.nothing_to_explore_after_s = 0.02;
+  dut.mission.planning_rate_hz = 10.0;
+  EXPECT_NE(dut.Validate().find("shorter than one planning tick"), std::string::npos) << dut.Validate();
+  dut.mission.planning_rate_hz = 50.0;
+  EXPECT_EQ(dut.Validate(), "");
+}
+
 TEST(MissionConfig, DumpedYamlLoadsBackToTheSameConfig) {
   MissionConfig a;
   a.mission.sim_time_limit_s = 123.0;

@@ -56,6 +56,21 @@ TEST(StepPhase, CollisionWinsOverEverything) {
   EXPECT_EQ(*StepPhase(Phase::kNavigate, in).ending, Ending::kCollision);
 }
 
+// A failed map update (WorldModel) is an ending, not a status dropped on the floor.
+TEST(StepPhase, AMapFailureEndsAnyPhaseAfterACollision) {
+  PhaseInputs in = Base();
+  in.map_failed = true;
+  for (const Phase p : {Phase::kInitialise, Phase::kSearch, Phase::kNavigate}) {
+    const PhaseStep s = StepPhase(p, in);
+    EXPECT_EQ(s.phase, Phase::kDone);
+    ASSERT_TRUE(s.ending.has_value());
+    EXPECT_EQ(*s.ending, Ending::kMapFailure);
+  }
+  in.collided = true;
+  EXPECT_EQ(*StepPhase(Phase::kSearch, in).ending, Ending::kCollision);
+  EXPECT_STREQ(EndingName(Ending::kMapFailure), "map_failure");
+}
+
 TEST(StepPhase, TimeLimitEndsAnyPhase) {
   PhaseInputs in = Base();
   in.t_s = 600.0;

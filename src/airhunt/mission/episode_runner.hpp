@@ -3,6 +3,12 @@
 /// One episode end to end (paper §III-B, DESIGN.md §3-§4): a world, a start pose, an instruction,
 /// a method; the two pathways run under an executor until the drone stops near an object, collides,
 /// runs out of VLM queries or of simulated time. The result carries the paper's metrics.
+///
+/// RunEpisode is the simulator harness (world, spawn, ground truth, physics, LiDAR, cameras,
+/// metrics) wired to the mission's parts, each with its own header and tests:
+/// method_profile (what a method changes), world_model (the maps), trajectory_follower (the flown
+/// trajectory and the replan policy), search_behaviour (exploration goal selection, naive-async),
+/// navigation_goal (the goal near a verified object), arrival_confirmation, event_sink, timings.
 
 #include <cstdint>
 #include <functional>
@@ -17,6 +23,8 @@
 #include "airhunt/core/clock.hpp"
 #include "airhunt/core/geometry.hpp"
 #include "airhunt/core/status.hpp"
+#include "airhunt/mission/event_sink.hpp"
+#include "airhunt/mission/method_profile.hpp"
 #include "airhunt/mission/mission_config.hpp"
 #include "airhunt/planning/exploration_planner.hpp"
 #include "airhunt/sim/metrics.hpp"
@@ -26,24 +34,6 @@
 namespace airhunt::mission {
 
 class EpisodeObserver;  // episode_observer.hpp
-
-/// The methods of the benchmark (DESIGN.md §7 names them).
-enum class Method {
-  kAirHunt,        ///< "airhunt": asynchronous dual pathway, SGCP tour
-  kRecTask1,       ///< "rec-task1": most recent frames instead of coverage keyframes for Task 1
-  kRecTask2,       ///< "rec-task2": raw frames asking "target visible within the success distance?"
-  kValueGreedy,    ///< "value-greedy": tour = highest-value cluster first
-  kScalarization,  ///< "scalarization": tour by value / cost
-  kTwoStage,       ///< "two-stage": value threshold, then shortest tour
-  kGeometric,      ///< "geometric": shortest tour, values ignored
-  kSequential,     ///< "sequential": stop-and-infer, hover while any query is in flight
-  kNaiveAsync,     ///< "naive-async": VLM answers become motions, executed late (stale frames)
-};
-[[nodiscard]] const char* MethodName(Method method);
-/// kInvalidArgument naming the bad name and listing the valid ones.
-[[nodiscard]] Result<Method> ParseMethod(std::string_view name);
-/// Every method, in the order above.
-[[nodiscard]] const std::vector<Method>& AllMethods();
 
 /// Why an episode ended (paper §VI failure analysis): the simulator's metric type, so the mission,
 /// the benchmark store and the report share one enum and one set of names. kMaxSteps also covers
@@ -135,13 +125,7 @@ struct EpisodeResult {
 /// Every field above (trajectory as [[t, x, y, z, yaw], ...]).
 [[nodiscard]] nlohmann::json ToJson(const EpisodeResult& result);
 
-/// Observers of a running episode. The replay writer (feature/replay) plugs into on_event.
-struct EpisodeEvent {
-  double t_s = 0.0;
-  std::string kind;        ///< "pose", "state", "vlm_query", "vlm_answer", "tour", "detection", ...
-  nlohmann::json payload;
-};
-
+/// Observers of a running episode (EpisodeEvent: event_sink.hpp). The replay writer plugs into on_event.
 struct RunHooks {
   /// Called for every event (in simulated-time order); may be empty.
   std::function<void(const EpisodeEvent&)> on_event;

@@ -13,6 +13,8 @@ std::string ExplorationSettings::Validate() const {
   else if (!(min_goal_altitude_m > 0.0 && max_goal_altitude_m >= min_goal_altitude_m))
     s << "min/max_goal_altitude_m = " << min_goal_altitude_m << ", " << max_goal_altitude_m
       << ": need 0 < min <= max";
+  else if (!(nothing_to_explore_after_s > 0.0 && nothing_to_explore_after_s < 1e9))
+    s << "nothing_to_explore_after_s = " << nothing_to_explore_after_s << ": must be in (0, 1e9)";
   return s.str();
 }
 
@@ -22,6 +24,8 @@ void VisitFields(FieldVisitor& v, ExplorationSettings& o) {
   v.Field("reached_distance_m", &o.reached_distance_m, "a goal this close is reached [m]");
   v.Field("min_goal_altitude_m", &o.min_goal_altitude_m, "mission-made goals: lowest altitude [m]");
   v.Field("max_goal_altitude_m", &o.max_goal_altitude_m, "mission-made goals: highest altitude [m]");
+  v.Field("nothing_to_explore_after_s", &o.nothing_to_explore_after_s,
+          "end the search when no viewpoint was left to visit for this long of planning ticks [s]");
 }
 
 Aabb ExplorationVolume(const Aabb& scene_volume, const planning::ViewpointOptions& viewpoints) {

@@ -24,6 +24,10 @@ struct ExplorationSettings {
   /// 10 m LiDAR on the ground and the cameras above cars and fences.
   double min_goal_altitude_m = 3.0;
   double max_goal_altitude_m = 8.0;
+  /// The search ends ("nothing to explore") when the planner's route offered no viewpoint left
+  /// to visit on every selecting planning tick for this long [s] (not a momentary gap between
+  /// clusters). Counted in planning ticks at mission.planning_rate_hz (SearchOptions).
+  double nothing_to_explore_after_s = 5.0;
   [[nodiscard]] std::string Validate() const;
 };
 void VisitFields(FieldVisitor& v, ExplorationSettings& o);

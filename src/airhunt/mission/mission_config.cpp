@@ -189,6 +189,11 @@ std::string MissionConfig::Validate() const {
                          d.source, d.source_value);
     }
   }
+  if (exploration.nothing_to_explore_after_s * mission.planning_rate_hz < 0.5) {
+    return fmt::format("exploration.nothing_to_explore_after_s = {} is shorter than one planning tick "
+                       "(1 / mission.planning_rate_hz = {} s)", exploration.nothing_to_explore_after_s,
+                       1.0 / mission.planning_rate_hz);
+  }
   if (mission.executor == ExecutorKind::kSim && vlm.backend == "openai")
     return "vlm.backend = 'openai' needs mission.executor = 'realtime' (its answers take real seconds)";
   return "";

@@ -19,6 +19,7 @@ const char* EndingName(Ending ending) {
     case Ending::kBudgetExhausted: return "budget_exhausted";
     case Ending::kNothingToExplore: return "nothing_to_explore";
     case Ending::kTimeLimit: return "time_limit";
+    case Ending::kMapFailure: return "map_failure";
   }
   return "unknown";
 }
@@ -27,6 +28,7 @@ PhaseStep StepPhase(Phase current, const PhaseInputs& in) {
   auto done = [](Ending e) { return PhaseStep{Phase::kDone, e}; };
   if (current == Phase::kDone) return {Phase::kDone, std::nullopt};
   if (in.collided) return done(Ending::kCollision);
+  if (in.map_failed) return done(Ending::kMapFailure);
   if (in.t_s >= in.time_limit_s) return done(Ending::kTimeLimit);
   if (in.stop_requested) return done(Ending::kArrived);
   if (current == Phase::kNavigate) {

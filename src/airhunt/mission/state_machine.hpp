@@ -20,6 +20,7 @@ enum class Ending {
   kBudgetExhausted,  ///< no query left, none in flight, no target verified
   kNothingToExplore, ///< no frontier left (or the planner gave up) and no target verified
   kTimeLimit,
+  kMapFailure,       ///< a map update failed (WorldModel): the maps can no longer be trusted
 };
 [[nodiscard]] const char* EndingName(Ending ending);
 
@@ -29,6 +30,7 @@ struct PhaseInputs {
   double rotated_rad = 0.0;          ///< accumulated |yaw change| since the start
   double initial_rotation_rad = 0.0; ///< rotation required to leave kInitialise
   bool collided = false;
+  bool map_failed = false;           ///< a map update failed (the world model's status)
   bool target_verified = false;
   bool stop_requested = false;       ///< rec-task2: the VLM said the target is close
   bool at_goal_and_stopped = false;  ///< navigate: within reach of the goal and slower than the stop speed
@@ -41,7 +43,7 @@ struct PhaseStep {
   std::optional<Ending> ending;  ///< set exactly when phase == kDone
 };
 
-/// One transition. Order of checks: collision, time limit, stop request; in navigate: target no
+/// One transition. Order of checks: collision, map failure, time limit, stop request; in navigate: target no
 /// longer verified (rejected on arrival → search), arrival; target verified (search →
 /// navigate), initialisation done, budget, nothing to explore.
 [[nodiscard]] PhaseStep StepPhase(Phase current, const PhaseInputs& in);
