@@ -326,7 +326,10 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
 
   const auto rig = sim::ThreeCameraRig(config.sim.camera);
   const sim::DroneOptions& drone_options = config.sim.drone;
-  const planning::OccupancyMapView occupancy_view(world_model.occupancy(), drone_options.radius_m, volume);
+  // Trajectories and goals may use the scene's whole flight volume: the exploration box bounds
+  // where the search looks from (frontiers, viewpoints), not where the drone may fly — a height
+  // band must not make a roof-top target or the way over a building unreachable.
+  const planning::OccupancyMapView occupancy_view(world_model.occupancy(), drone_options.radius_m, scene_volume);
   const planning::EsdfDistanceField distance_field(world_model.esdf());
 
   // --- mission state ---------------------------------------------------------------------------
