@@ -123,8 +123,8 @@ TEST(SearchOptions, ValidateNamesTheBadField) {
   EXPECT_EQ(SearchOptions{}.NothingToExploreTicks(), 50);  // the old constant at 10 Hz
 }
 
-ReasoningPathway::ValuedKeyframe Keyframe(const Vec3d& from, double yaw_rad, double value) {
-  ReasoningPathway::ValuedKeyframe k;
+ValuedKeyframe Keyframe(const Vec3d& from, double yaw_rad, double value) {
+  ValuedKeyframe k;
   // Camera frame: z forward (the viewing direction), here horizontal at yaw_rad.
   Eigen::Matrix3d R;
   const Vec3d forward(std::cos(yaw_rad), std::sin(yaw_rad), 0.0);
@@ -145,7 +145,7 @@ TEST(NaiveAsyncSearch, MovesAlongTheBestKeyframesViewFromWhereItWasTaken) {
   NaiveAsyncOptions o;
   o.step_m = 12.0;
   NaiveAsyncSearch dut(o, Aabb{Vec3d(-100, -100, 0), Vec3d(100, 100, 30)});
-  const std::vector<ReasoningPathway::ValuedKeyframe> fresh{Keyframe(Vec3d(0, 0, 5), 0.0, 0.2),
+  const std::vector<ValuedKeyframe> fresh{Keyframe(Vec3d(0, 0, 5), 0.0, 0.2),
                                                             Keyframe(Vec3d(10, 0, 5), M_PI / 2, 0.9)};
   ASSERT_TRUE(dut.Update(fresh));
   EXPECT_NEAR((dut.goal()->p_W - Vec3d(10, 12, 5)).norm(), 0.0, 1e-9);
@@ -159,7 +159,7 @@ TEST(NaiveAsyncSearch, MovesStayInsideTheVolumeAndTheAltitudeBand) {
   o.min_altitude_m = 3.0;
   o.max_altitude_m = 8.0;
   NaiveAsyncSearch dut(o, Aabb{Vec3d(-20, -20, 0), Vec3d(20, 20, 30)});
-  ASSERT_TRUE(dut.Update(std::vector<ReasoningPathway::ValuedKeyframe>{Keyframe(Vec3d(15, 0, 12), 0.0, 0.5)}));
+  ASSERT_TRUE(dut.Update(std::vector<ValuedKeyframe>{Keyframe(Vec3d(15, 0, 12), 0.0, 0.5)}));
   EXPECT_DOUBLE_EQ(dut.goal()->p_W.x(), 19.0);  // 1 m inside the volume
   EXPECT_DOUBLE_EQ(dut.goal()->p_W.z(), 8.0);
 }

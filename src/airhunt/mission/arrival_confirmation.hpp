@@ -18,7 +18,7 @@
 #include <string>
 
 #include "airhunt/core/geometry.hpp"
-#include "airhunt/mission/reasoning_pathway.hpp"
+#include "airhunt/mission/pathway_outputs.hpp"
 
 namespace airhunt::mission {
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "airhunt/core/status.hpp"
-#include "airhunt/mission/reasoning_pathway.hpp"
+#include "airhunt/mission/pathway_outputs.hpp"
 #include "airhunt/planning/tour_strategies.hpp"
 
 namespace airhunt::mission {

@@ -19,6 +19,7 @@
 #include "airhunt/core/options.hpp"
 #include "airhunt/map/occupancy_map.hpp"
 #include "airhunt/map/value_map.hpp"
+#include "airhunt/mission/pathway_outputs.hpp"
 #include "airhunt/perception/detection.hpp"
 #include "airhunt/perception/keyframes.hpp"
 #include "airhunt/perception/object_map.hpp"
@@ -100,21 +101,6 @@ struct VerifiedTarget {
   double t_s = 0.0;
 };
 
-/// Where the confirmation of the verified target stands (RequestConfirmation).
-enum class Confirmation {
-  kNone,       ///< not asked for (or reset by a new verified target)
-  kWaiting,    ///< waiting for a close frame that shows the object
-  kInFlight,   ///< the confirmation Task 2 is out
-  kConfirmed,  ///< the close view agreed (or no query was left to ask: accepted as verified)
-};
-[[nodiscard]] const char* ConfirmationName(Confirmation c);
-
-/// Which frames go to Task 1.
-enum class KeyframePolicy {
-  kCoverage,    ///< airhunt: coverage-aware keyframes (§IV-A)
-  kMostRecent,  ///< rec-task1: the most recent frames, as many as the coverage capacity
-};
-
 class ReasoningPathway {
  public:
   /// `dispatcher`, `values` and `detector` must outlive the pathway.
@@ -157,11 +143,7 @@ class ReasoningPathway {
   [[nodiscard]] const std::vector<double>& value_map_ms() const { return value_map_ms_; }
 
   /// Task-1 results not yet taken (naive-async turns them into motions).
-  struct ValuedKeyframe {
-    Iso3d X_WC = Iso3d::Identity();
-    double value = 0.0;
-    double t_s = 0.0;
-  };
+  using ValuedKeyframe = mission::ValuedKeyframe;
   [[nodiscard]] std::vector<ValuedKeyframe> TakeNewValues() { return std::exchange(new_values_, {}); }
 
  private:

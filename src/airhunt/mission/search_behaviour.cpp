@@ -103,7 +103,7 @@ NaiveAsyncSearch::NaiveAsyncSearch(const NaiveAsyncOptions& options, const Aabb&
   if (volume_W_.IsEmpty()) throw std::invalid_argument("NaiveAsyncSearch: empty exploration volume");
 }
 
-bool NaiveAsyncSearch::Update(std::span<const ReasoningPathway::ValuedKeyframe> fresh) {
+bool NaiveAsyncSearch::Update(std::span<const ValuedKeyframe> fresh) {
   if (fresh.empty()) return false;
   const auto best = std::max_element(fresh.begin(), fresh.end(), [](const auto& a, const auto& b) { return a.value < b.value; });
   Vec3d forward = best->X_WC.linear().col(2);

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "airhunt/core/geometry.hpp"
-#include "airhunt/mission/reasoning_pathway.hpp"
+#include "airhunt/mission/pathway_outputs.hpp"
 #include "airhunt/planning/frontier_clusters.hpp"
 
 namespace airhunt::mission {
@@ -105,7 +105,7 @@ class NaiveAsyncSearch {
   NaiveAsyncSearch(const NaiveAsyncOptions& options, const Aabb& volume_W);
   /// Task-1 results since the last call: the best-valued one with a horizontal view direction
   /// becomes the goal. Returns whether the goal changed.
-  bool Update(std::span<const ReasoningPathway::ValuedKeyframe> fresh);
+  bool Update(std::span<const ValuedKeyframe> fresh);
   void OnGoalUnreachable() { goal_.reset(); }
   void Resume() { goal_.reset(); }
   [[nodiscard]] const std::optional<PoseYaw>& goal() const { return goal_; }
