@@ -125,6 +125,17 @@ TEST(CameraTest, ShadedImageHasSkyGroundAndShadows) {
   EXPECT_NE(img.rgb, no_shadow.rgb) << "the box casts a shadow somewhere in view";
 }
 
+// Regression (issue 23): sim.camera.rate_hz: 1e9 hung the episode.
+TEST(CameraTest, RateIsBounded) {
+  CameraOptions o;
+  o.rate_hz = 1e9;
+  EXPECT_NE(o.Validate().find("rate_hz = 1000000000 must be in (0, 60]"), std::string::npos) << o.Validate();
+  o.rate_hz = 60.0;
+  o.width_px = 4096;
+  o.height_px = 4096;
+  EXPECT_NE(o.Validate().find("pixels per second"), std::string::npos) << o.Validate();
+}
+
 TEST(CameraTest, OptionsValidateNamesTheField) {
   CameraOptions o;
   EXPECT_EQ(o.Validate(), "");

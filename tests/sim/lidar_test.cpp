@@ -1,5 +1,6 @@
 #include "airhunt/sim/lidar.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -124,6 +125,19 @@ TEST(LidarTest, NoiseNeedsAnRngAndKeepsPointsInRange) {
   for (const Vec3f& p : scan.points_W) EXPECT_LE((p.cast<double>() - Vec3d(0, 0, 2)).norm(), o.range_m + 1e-4);
   o.range_m = -1;
   EXPECT_NE(o.Validate().find("range_m = -1"), std::string::npos);
+}
+
+// Regression (issue 23): sim.lidar.rate_hz: 1e9 never finished (work per simulated second is
+// rate x rays); rates and rays per second are bounded.
+TEST(LidarTest, RateIsBounded) {
+  LidarOptions o;
+  o.rate_hz = 1e9;
+  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("rate_hz = 1000000000 must be in (0, 100]"));
+  o.rate_hz = 100.0;
+  o.rays_per_scan = 2000000;
+  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("rate_hz x rays_per_scan = 100 x 2000000 must be at most"));
+  o.rays_per_scan = 40000;
+  EXPECT_EQ(o.Validate(), "");
 }
 
 TEST(LidarTest, OptionsLoadFromYaml) {

@@ -13,7 +13,10 @@ namespace airhunt::replay {
 
 std::string RecorderOptions::Validate() const {
   if (!(pose_rate_hz > 0.0 && pose_rate_hz <= 1000.0)) return fmt::format("pose_rate_hz = {} must be in (0, 1000]", pose_rate_hz);
-  if (!(full_values_period_s > 0.0)) return fmt::format("full_values_period_s = {} must be > 0", full_values_period_s);
+  // A whole value map per snapshot: more often than once a second would grow the replay without bound.
+  if (!(full_values_period_s >= 1.0)) {
+    return fmt::format("full_values_period_s = {} must be >= 1", full_values_period_s);
+  }
   if (!(clusters_period_s >= 0.0)) return fmt::format("clusters_period_s = {} must be >= 0", clusters_period_s);
   if (!(detection_period_s >= 0.0)) return fmt::format("detection_period_s = {} must be >= 0", detection_period_s);
   if (!(object_period_s >= 0.0)) return fmt::format("object_period_s = {} must be >= 0", object_period_s);

@@ -12,7 +12,14 @@ std::string CameraOptions::Validate() const {
   if (height_px < 2 || height_px > 4096) return fmt::format("height_px = {} must be in [2, 4096]", height_px);
   if (!(hfov_deg > 1.0 && hfov_deg < 179.0)) return fmt::format("hfov_deg = {} must be in (1, 179)", hfov_deg);
   if (!(vfov_deg > 1.0 && vfov_deg < 179.0)) return fmt::format("vfov_deg = {} must be in (1, 179)", vfov_deg);
-  if (!(rate_hz > 0.0)) return fmt::format("rate_hz = {} must be > 0", rate_hz);
+  // Upper bounds because work per simulated second is rate x pixels (issue 23: rate_hz 1e9 hung).
+  if (!(rate_hz > 0.0 && rate_hz <= kMaxRateHz)) {
+    return fmt::format("rate_hz = {} must be in (0, {}]", rate_hz, kMaxRateHz);
+  }
+  if (!(rate_hz * width_px * height_px <= kMaxPixelsPerSecond)) {
+    return fmt::format("rate_hz x width_px x height_px = {} x {} x {} must be at most {} pixels per second", rate_hz,
+                       width_px, height_px, kMaxPixelsPerSecond);
+  }
   if (!(max_depth_m > 0.0)) return fmt::format("max_depth_m = {} must be > 0", max_depth_m);
   return "";
 }

@@ -21,6 +21,9 @@
 namespace airhunt::sim {
 
 struct CameraOptions {
+  static constexpr double kMaxRateHz = 60.0;
+  /// Per camera: 1920 x 1080 at 24 Hz.
+  static constexpr double kMaxPixelsPerSecond = 5e7;
   int width_px = 160;
   /// 92 px with 90°×60° gives square pixels (fx ≈ fy ≈ 80 px); any size keeps the FoV exact
   /// because fx and fy are derived from the two FoVs separately.

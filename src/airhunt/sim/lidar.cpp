@@ -15,7 +15,15 @@ std::string LidarOptions::Validate() const {
   if (rays_per_scan < 1 || rays_per_scan > 2000000) {
     return fmt::format("rays_per_scan = {} must be in [1, 2000000]", rays_per_scan);
   }
-  if (!(rate_hz > 0.0)) return fmt::format("rate_hz = {} must be > 0", rate_hz);
+  // Upper bounds because work per simulated second is rate x rays (issue 23: rate_hz 1e9 never
+  // finished). Real scanners spin at 5-20 Hz; 4 M rays/s is twice a 128-beam automotive LiDAR.
+  if (!(rate_hz > 0.0 && rate_hz <= kMaxRateHz)) {
+    return fmt::format("rate_hz = {} must be in (0, {}]", rate_hz, kMaxRateHz);
+  }
+  if (!(rate_hz * rays_per_scan <= kMaxRaysPerSecond)) {
+    return fmt::format("rate_hz x rays_per_scan = {} x {} must be at most {} rays per second", rate_hz, rays_per_scan,
+                       kMaxRaysPerSecond);
+  }
   if (!(min_elevation_deg >= -90.0 && max_elevation_deg <= 90.0 && min_elevation_deg < max_elevation_deg)) {
     return fmt::format("elevation band [{}, {}] deg must be increasing within [-90, 90]", min_elevation_deg,
                        max_elevation_deg);

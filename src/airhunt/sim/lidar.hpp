@@ -19,11 +19,13 @@ namespace airhunt::sim {
 enum class LidarPattern { kNonRepetitive, kSpinning };
 
 struct LidarOptions {
+  static constexpr double kMaxRateHz = 100.0;
+  static constexpr double kMaxRaysPerSecond = 4e6;
   LidarPattern pattern = LidarPattern::kNonRepetitive;
   double range_m = 10.0;       ///< paper §VI-A
   double min_range_m = 0.1;    ///< returns closer than this are dropped (the drone's own frame)
   int rays_per_scan = 20000;   ///< Mid-360 gives 200 000 points/s; 10 Hz × 20 000
-  double rate_hz = 10.0;
+  double rate_hz = 10.0;        ///< scans per second, (0, kMaxRateHz]
   double min_elevation_deg = -7.0;  ///< Mid-360 vertical FoV, mounted level (the mission config tilts it down)
   double max_elevation_deg = 52.0;
   int beams = 16;              ///< spinning pattern only: rays_per_scan / beams columns
