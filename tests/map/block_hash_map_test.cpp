@@ -128,13 +128,41 @@ TEST(VoxelLabels, CursorReadsAndWritesAgreeWithAStdMap) {
       }
     }
   }
-  // One block per 8^3 region that was ever set (reads create none).
+  // One block per 8^3 region that holds a label now (reads create none; a block whose labels
+  // all returned to 0 was freed, issue 23).
   std::map<BlockKey, int> blocks_set;
-  for (const auto& [k, v] : reference) ++blocks_set[BlockOf(k)];
+  for (const auto& [k, v] : reference) {
+    if (v != 0) ++blocks_set[BlockOf(k)];
+  }
   EXPECT_EQ(dut.NumBlocks(), blocks_set.size());
   dut.Clear();
   EXPECT_EQ(dut.NumBlocks(), 0u);
   EXPECT_EQ(dut.Get(VoxelKey{1, 2, 3}), 0u);
+}
+
+// Regression (issue 23): the frontier clusterer's ownership labels never freed a block, so their
+// memory grew over a long episode as clusters came and went.
+TEST(VoxelLabels, BlocksAreFreedWhenTheirLabelsReturnToZero) {
+  VoxelLabels<std::uint32_t> dut;
+  VoxelLabels<std::uint32_t>::Cursor cursor(&dut);
+  for (int round = 0; round < 50; ++round) {
+    // A "cluster" of 400 voxels in a new place each round, removed before the next one.
+    for (int i = 0; i < 400; ++i) cursor.Set(VoxelKey{round * 40 + i % 20, i / 20, 0}, 7u);
+    EXPECT_GT(dut.NumBlocks(), 0u);
+    for (int i = 0; i < 400; ++i) cursor.Set(VoxelKey{round * 40 + i % 20, i / 20, 0}, 0u);
+    ASSERT_EQ(dut.NumBlocks(), 0u) << "round " << round;
+  }
+  cursor.Set(VoxelKey{1, 1, 1}, 0u);  // clearing an absent label creates no block
+  EXPECT_EQ(dut.NumBlocks(), 0u);
+  // Freeing one block keeps the others' labels (the last block takes the freed index).
+  cursor.Set(VoxelKey{0, 0, 0}, 1u);
+  cursor.Set(VoxelKey{8, 0, 0}, 2u);
+  cursor.Set(VoxelKey{16, 0, 0}, 3u);
+  cursor.Set(VoxelKey{0, 0, 0}, 0u);
+  EXPECT_EQ(dut.NumBlocks(), 2u);
+  EXPECT_EQ(cursor.Get(VoxelKey{8, 0, 0}), 2u);
+  EXPECT_EQ(cursor.Get(VoxelKey{16, 0, 0}), 3u);
+  EXPECT_EQ(dut.Get(VoxelKey{0, 0, 0}), 0u);
 }
 
 // A cursor that cached a missing block sees a later Set of that block through the same cursor.

@@ -5,7 +5,9 @@
 /// with linear probing over packed keys): a lookup is one mix, one or two probes of a 16-byte
 /// slot array, no node chasing — the ray casters look up a block every few voxel steps, so
 /// std::unordered_map was too slow there.
-/// Blocks never move once created (pointers stay valid until Clear()); blocks are never erased.
+/// Blocks never move once created (pointers stay valid until Clear() or their own Erase()). Only
+/// VoxelLabels erases blocks (its labels' blocks are freed when they empty again); the map
+/// layers never do, so their KeyAt() order stays the creation order.
 
 #include <cstddef>
 #include <cstdint>
@@ -81,6 +83,27 @@ class BlockHashMap {
   [[nodiscard]] std::size_t MemoryBytes() const {
     return blocks_.size() * sizeof(T) + index_.MemoryBytes() + blocks_.capacity() * sizeof(std::unique_ptr<T>) +
            keys_.capacity() * sizeof(BlockKey);
+  }
+
+  /// Frees the block at `k`; returns whether it existed. The last block takes its index
+  /// (KeyAt/BlockAt indices change; other blocks' pointers stay valid); cursors that cached `k`
+  /// must Forget().
+  bool Erase(const BlockKey& k) {
+    if (!IsPackable(k)) return false;
+    const std::uint64_t packed = PackIndex(k);
+    const std::uint64_t* found = index_.Find(packed);
+    if (found == nullptr) return false;
+    const std::size_t i = static_cast<std::size_t>(*found);
+    const std::size_t last = blocks_.size() - 1;
+    if (i != last) {
+      blocks_[i] = std::move(blocks_[last]);
+      keys_[i] = keys_[last];
+      index_.Set(PackIndex(keys_[i]), i);
+    }
+    blocks_.pop_back();
+    keys_.pop_back();
+    index_.Erase(packed);
+    return true;
   }
 
   void Clear() {

@@ -6,8 +6,9 @@
 /// marks, read for the 26 neighbours of every grown voxel. A hash table keyed by voxel scatters
 /// those neighbours over memory (its lookups were a quarter of the clusterer's time, mostly cache
 /// misses); here 26 neighbours fall in one or a few blocks, found once per block by the cursor.
-/// Memory: one block of kBlockVoxels labels per 8^3 region that ever held a label (blocks are not
-/// freed when their labels return to 0; Clear() frees all).
+/// Memory: one block of kBlockVoxels labels per 8^3 region that holds a label now: a block is
+/// freed when its last label returns to 0 (issue 23: the frontier clusterer's ownership blocks
+/// piled up over a long episode), and setting 0 where no block exists creates none.
 
 #include <array>
 #include <cstddef>
@@ -25,6 +26,7 @@ class VoxelLabels {
  public:
   struct Block {
     std::array<T, kBlockVoxels> labels{};
+    std::size_t nonzero = 0;  // labels != T{}: the block is freed when this returns to 0
   };
 
   /// Reads and writes through a one-block cache. Valid while the VoxelLabels lives and is not
@@ -38,12 +40,21 @@ class VoxelLabels {
     /// Sets the label of `k`. Requires IsPackable(k).
     void Set(const VoxelKey& k, T label) {
       const BlockKey b = BlockOf(k);
+      const bool clearing = label == T{};
       Block* block = blocks_.Find(b);
       if (block == nullptr) {
+        if (clearing) return;  // already 0
         block = labels_->blocks_.FindOrCreate(b);
         blocks_.Forget();  // it cached the block as missing
       }
-      block->labels[static_cast<std::size_t>(LocalIndex(k))] = label;
+      T& slot = block->labels[static_cast<std::size_t>(LocalIndex(k))];
+      const bool was_set = slot != T{};
+      slot = label;
+      if (!was_set && !clearing) ++block->nonzero;
+      if (was_set && clearing && --block->nonzero == 0) {
+        labels_->blocks_.Erase(b);
+        blocks_.Forget();  // it cached the freed block
+      }
     }
 
    private:
