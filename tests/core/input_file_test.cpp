@@ -32,5 +32,17 @@ TEST(CheckInputFile, DirectoryIsNamedAsADirectory) {
   EXPECT_EQ(s.message(), "sop file '/tmp' is a directory, not a file");
 }
 
+// Regression (issue 23): config YAML, scene.json and OBJ files had no size cap.
+TEST(CheckInputFile, FileBeyondTheCapIsRefusedBeforeReading) {
+  const std::string path = ::testing::TempDir() + "/airhunt_input_file_cap.txt";
+  std::ofstream(path) << "0123456789";
+  EXPECT_TRUE(CheckInputFile(path, "config", 10).ok());
+  const Status s = CheckInputFile(path, "config", 9);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(s.message(), HasSubstr("is 10 bytes, more than the 9 this reader accepts"));
+  EXPECT_TRUE(CheckInputFile("/dev/zero", "config", 9).ok());  // devices and pipes are not measured
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace airhunt

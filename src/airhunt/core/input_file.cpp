@@ -19,4 +19,17 @@ Status CheckInputFile(const std::string& path, std::string_view what) {
   return Status::Ok();
 }
 
+Status CheckInputFile(const std::string& path, std::string_view what, std::uint64_t max_bytes) {
+  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(path, what));
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return Status::Ok();
+  const std::uint64_t size = fs::file_size(path, ec);
+  if (!ec && size > max_bytes) {
+    return InvalidArgument(fmt::format("{} '{}' is {} bytes, more than the {} this reader accepts", what, path, size,
+                                       max_bytes));
+  }
+  return Status::Ok();
+}
+
 }  // namespace airhunt

@@ -321,7 +321,7 @@ class Hasher final : public FieldVisitor {
 }  // namespace
 
 Status ReadTextFile(const std::string& path, std::string* text) {
-  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(path, "file"));
+  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(path, "file", kMaxTextFileBytes));
   std::ifstream in(path, std::ios::binary);
   if (!in) return NotFound("cannot open file '" + path + "'");
   std::ostringstream ss;

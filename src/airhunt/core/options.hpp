@@ -102,7 +102,8 @@ Status LoadOptionsFromYaml(const std::string& yaml_text, const std::string& sour
                                     [](FieldVisitor& v, void* o) { VisitFields(v, *static_cast<T*>(o)); });
 }
 
-/// As LoadOptionsFromYaml, reading the file at `path`.
+/// As LoadOptionsFromYaml, reading the file at `path`. ReadTextFile refuses a directory and a file
+/// past kMaxTextFileBytes (core/input_file.hpp) before reading.
 Status ReadTextFile(const std::string& path, std::string* text);
 template <class T>
 Status LoadOptionsFromYamlFile(const std::string& path, T* opts, const std::string& section = "") {
