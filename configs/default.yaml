@@ -250,6 +250,8 @@ vlm:  # vision-language model
   dispatcher:  # VLM request dispatcher
     query_budget: 50  # VLM queries accepted per episode (paper: 50)
     worker_threads: 2  # threads running a blocking (HTTP) back end
+    failure_backoff_s: 2  # after a failed query the next is sent this much later, doubling per failure in a row [s]
+    max_failure_backoff_s: 60  # cap on that wait [s]
   simulated:  # in-process simulated VLM
     task0_latency:  # Task 0 latency model
       median_s: 1.5  # median latency of the log-normal body [s]

@@ -15,3 +15,7 @@ airhunt_test(NAME reasoning_dispatcher_concurrency SOURCES dispatcher_concurrenc
   LABELS unit concurrency)
 airhunt_test(NAME reasoning_dispatcher_http SOURCES dispatcher_http_test.cpp tsan_suppressions.cpp DEPS airhunt::reasoning PkgConfig::CPPHTTPLIB
   LABELS concurrency)
+# Hostile loopback endpoints (issue 23): every fault comes back as an answer of its kind, and
+# failed queries back off. Labelled concurrency: `make test-tsan` runs it under ThreadSanitizer.
+airhunt_test(NAME reasoning_hostile_endpoint SOURCES hostile_endpoint_test.cpp tsan_suppressions.cpp
+  DEPS airhunt::reasoning PkgConfig::CPPHTTPLIB LABELS concurrency)

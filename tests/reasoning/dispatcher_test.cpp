@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <stdexcept>
 
 #include "fake_backends.hpp"
 #include "test_requests.hpp"
@@ -185,6 +186,151 @@ TEST(DispatcherTest, CloseUnansweredLogsTheQueriesInFlightAndDropsTheirLateAnswe
   EXPECT_TRUE(dut.Poll(20.0).empty());  // its answer, due at 15 s, is not delivered
   EXPECT_EQ(dut.log().size(), 2u);
   EXPECT_EQ(dut.CloseUnanswered(21.0), 0);
+}
+
+// Regression (issue 23): a back end failing every query had Task 0 re-sent every 0.5 s, and the
+// 50-query budget was gone in 24 s. Now each failure in a row doubles the wait before the next
+// request is sent (2, 4, 8, ... s, capped at 60 s); a good answer resets it.
+TEST(DispatcherTest, FailuresInARowBackOffDoublingUpToTheCap) {
+  SimClock clock;
+  auto backend = std::make_unique<ScriptedSimBackend>();
+  backend->latency_s = [](int) { return 0.5; };
+  backend->reply = [](const VlmRequest& r, int i) {
+    BackendReply b;
+    if (i < 8) b.status = Unavailable("POST x: HTTP 500; giving up after 3 attempts");
+    else b.raw_text = testing::CannedReply(r);
+    b.usage.http_status = i < 8 ? 500 : 200;
+    return b;
+  };
+  DispatcherOptions o;
+  o.failure_backoff_s = 2.0;
+  o.max_failure_backoff_s = 16.0;
+  VlmDispatcher dut(std::move(backend), clock, o);
+  // The pathway's loop: ask again at once whenever the answer failed.
+  double now = 0.0;
+  std::vector<double> receive;
+  while (receive.size() < 10) {
+    dut.Submit(testing::MakeTask0(), now);
+    const std::optional<double> t = dut.NextDeliveryTime();
+    ASSERT_TRUE(t.has_value());
+    now = *t;
+    const std::vector<VlmAnswer> a = dut.Poll(now);
+    ASSERT_EQ(a.size(), 1u);
+    receive.push_back(a[0].receive_time_s);
+    EXPECT_EQ(a[0].ok(), receive.size() > 8);
+  }
+  // Gaps: latency 0.5 s plus the back-off after 1..7 failures: 2, 4, 8, 16, 16, 16, 16.
+  const std::vector<double> expected_wait = {2, 4, 8, 16, 16, 16, 16, 16};
+  for (std::size_t k = 0; k < expected_wait.size(); ++k) {
+    EXPECT_DOUBLE_EQ(receive[k + 1] - receive[k], expected_wait[k] + 0.5) << "after failure " << k + 1;
+  }
+  // After the good answer (the 9th) the next request goes out at once.
+  EXPECT_DOUBLE_EQ(receive[9] - receive[8], 0.5);
+  EXPECT_EQ(dut.consecutive_failures(), 0);
+  EXPECT_EQ(dut.queries_used(), 10);  // failed queries count against the budget, as the paper counts queries
+  EXPECT_EQ(dut.error_counts()[VlmErrorKind::kServerError], 8);
+  EXPECT_EQ(dut.error_counts().total(), 8);
+}
+
+TEST(DispatcherTest, ErrorsAreCountedByKind) {
+  SimClock clock;
+  auto backend = std::make_unique<ScriptedSimBackend>();
+  backend->reply = [](const VlmRequest& r, int i) {
+    BackendReply b;
+    switch (i) {
+      case 0: b.status = Timeout("no reply within 30 s"); break;
+      case 1: b.status = Unavailable("connection refused"); break;
+      case 2: b.status = Unavailable("HTTP 429"); b.usage.http_status = 429; break;
+      case 3: b.status = Unavailable("HTTP 502"); b.usage.http_status = 502; break;
+      case 4: b.status = InvalidArgument("HTTP 401"); b.usage.http_status = 401; break;
+      case 5: b.status = ParseError("response body is not a JSON object"); b.usage.http_status = 200; break;
+      case 6: b.raw_text = R"({"value": 0.5})"; break;
+      default: b.raw_text = testing::CannedReply(r); break;
+    }
+    return b;
+  };
+  DispatcherOptions o;
+  o.failure_backoff_s = 0.0;
+  o.max_failure_backoff_s = 0.0;
+  VlmDispatcher dut(std::move(backend), clock, o);
+  for (int i = 0; i < 8; ++i) dut.Submit(testing::MakeTask0(), 0.0);
+  EXPECT_EQ(dut.Poll(10.0).size(), 8u);
+  const VlmErrorCounts& c = dut.error_counts();
+  EXPECT_EQ(c[VlmErrorKind::kTimeout], 1);
+  EXPECT_EQ(c[VlmErrorKind::kConnection], 1);
+  EXPECT_EQ(c[VlmErrorKind::kRateLimited], 1);
+  EXPECT_EQ(c[VlmErrorKind::kServerError], 1);
+  EXPECT_EQ(c[VlmErrorKind::kClientError], 1);
+  EXPECT_EQ(c[VlmErrorKind::kBadResponse], 1);
+  EXPECT_EQ(c[VlmErrorKind::kInvalidAnswer], 1);
+  EXPECT_EQ(c.total(), 7);
+  const nlohmann::json j = ToJson(c);
+  EXPECT_EQ(j["rate_limited"], 1);
+  EXPECT_EQ(j["total"], 7);
+  EXPECT_EQ(j["unanswered"], 0);
+}
+
+// Regression (issue 23): an exception from a back end on a worker thread ended in
+// std::terminate. It is a failed query now, on worker threads and inline alike.
+class ThrowingBackend final : public VlmBackend {
+ public:
+  explicit ThrowingBackend(bool blocking) : blocking_(blocking) {}
+  [[nodiscard]] std::string Name() const override { return "throwing"; }
+  [[nodiscard]] bool IsBlocking() const override { return blocking_; }
+  BackendReply Answer(const VlmRequest&, double, std::stop_token) override {
+    throw std::runtime_error("[json.exception.type_error.316] invalid UTF-8 byte at index 4: 0xFF");
+  }
+
+ private:
+  bool blocking_;
+};
+
+TEST(DispatcherTest, AnExceptionInTheBackEndIsAFailedQuery) {
+  for (const bool blocking : {false, true}) {
+    SCOPED_TRACE(blocking ? "blocking" : "simulated");
+    SteadyClock clock;
+    VlmDispatcher dut(std::make_unique<ThrowingBackend>(blocking), clock, DispatcherOptions{});
+    dut.Submit(testing::MakeTask0(), clock.NowSeconds());
+    std::vector<VlmAnswer> a;
+    for (int i = 0; i < 200 && a.empty(); ++i) {
+      dut.WaitForReady(0.05);
+      a = dut.Poll(clock.NowSeconds() + 1.0);
+    }
+    ASSERT_EQ(a.size(), 1u);
+    EXPECT_EQ(a[0].status, QueryStatus::kFailed);
+    EXPECT_THAT(a[0].error.message(), HasSubstr("VLM back end failed"));
+    EXPECT_EQ(dut.error_counts()[VlmErrorKind::kOther], 1);
+  }
+}
+
+// Regression (issue 23): a reply with invalid UTF-8 went into the query log unchanged, and the
+// replay's and --events' JSON writers threw on it. It is repaired where it enters.
+TEST(DispatcherTest, InvalidUtf8InAReplyIsRepaired) {
+  SimClock clock;
+  auto backend = std::make_unique<ScriptedSimBackend>();
+  backend->reply = [](const VlmRequest&, int) {
+    BackendReply b;
+    b.raw_text = "{\"categories\": [\"car \xff\"]}";
+    return b;
+  };
+  VlmDispatcher dut(std::move(backend), clock, DispatcherOptions{});
+  dut.Submit(testing::MakeTask0(), 0.0);
+  const std::vector<VlmAnswer> a = dut.Poll(10.0);
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_EQ(a[0].raw_text, "{\"categories\": [\"car \xEF\xBF\xBD\"]}");
+  EXPECT_NO_THROW((void)ToJson(dut.log().front()).dump());
+}
+
+TEST(DispatcherOptionsTest, BackOffBounds) {
+  DispatcherOptions o;
+  o.failure_backoff_s = -1.0;
+  EXPECT_THAT(o.Validate(), HasSubstr("failure_backoff_s = -1"));
+  o = {};
+  o.max_failure_backoff_s = 1.0;  // below failure_backoff_s = 2
+  EXPECT_THAT(o.Validate(), HasSubstr("max_failure_backoff_s = 1"));
+  o = {};
+  o.max_failure_backoff_s = 1e9;
+  EXPECT_THAT(o.Validate(), HasSubstr("must be in [failure_backoff_s, 3600]"));
 }
 
 }  // namespace

@@ -95,6 +95,25 @@ TEST_F(PromptDirTest, BadPlaceholderInSetIsNamed) {
   EXPECT_THAT(set.status().message(), HasSubstr("task0.txt' line 2: unknown placeholder {count}"));
 }
 
+// Regression (issue 23): a prompt file with a \xff byte ended in std::terminate from a worker
+// thread (the request's JSON could not be written). It is refused when the set is loaded.
+TEST_F(PromptDirTest, InvalidUtf8IsRefusedNamingFileAndLine) {
+  std::ofstream(dir_ / "task1.txt") << "Instruction: {instruction}\nRate \xff these images.\n";
+  Result<PromptSet> set = LoadPromptSet(dir_.string());
+  ASSERT_FALSE(set.ok());
+  EXPECT_EQ(set.status().code(), StatusCode::kParseError);
+  EXPECT_THAT(set.status().message(), HasSubstr("task1.txt': invalid UTF-8 at byte 32 (line 2)"));
+}
+
+TEST_F(PromptDirTest, DirectoryInPlaceOfAFileIsNamed) {
+  fs::remove(dir_ / "task0.txt");
+  fs::create_directories(dir_ / "task0.txt");
+  Result<PromptSet> set = LoadPromptSet(dir_.string());
+  ASSERT_FALSE(set.ok());
+  EXPECT_EQ(set.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(set.status().message(), HasSubstr("task0.txt' is a directory, not a file"));
+}
+
 TEST_F(PromptDirTest, SystemPromptTakesNoPlaceholders) {
   std::ofstream(dir_ / "system.txt") << "You help with {instruction}.";
   Result<PromptSet> set = LoadPromptSet(dir_.string());

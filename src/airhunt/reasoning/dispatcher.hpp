@@ -12,6 +12,7 @@
 /// Submit, and its answer is held until Poll() is called with now_s >= its receive time, so a
 /// sim-time executor stays deterministic.
 
+#include <array>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -82,12 +83,51 @@ struct QueryLogRecord {
 /// text, parsed answer, request summary).
 [[nodiscard]] nlohmann::json ToJson(const QueryLogRecord& record);
 
+/// What went wrong with one failed query, counted per episode (result.json's VLM errors).
+enum class VlmErrorKind {
+  kTimeout,        ///< no complete reply in time (kTimeout)
+  kConnection,     ///< refused, dropped or cancelled before any HTTP status
+  kRateLimited,    ///< HTTP 429
+  kServerError,    ///< HTTP 5xx
+  kClientError,    ///< HTTP 4xx other than 429 (key, URL, model)
+  kBadResponse,    ///< HTTP 2xx whose body was not a chat completion (non-JSON, no choices, too large)
+  kInvalidAnswer,  ///< a chat completion whose text is not a valid answer (wrong shape, bad ids)
+  kUnanswered,     ///< the episode ended with the query in flight (CloseUnanswered)
+  kOther,          ///< anything else, e.g. an exception in the back end
+};
+inline constexpr int kVlmErrorKindCount = 9;
+
+/// "timeout", "connection", "rate_limited", "server_error", "client_error", "bad_response",
+/// "invalid_answer", "unanswered", "other".
+[[nodiscard]] const char* VlmErrorKindName(VlmErrorKind kind);
+/// The kind of a failed answer (answer.ok() must be false and not kBudgetExhausted).
+[[nodiscard]] VlmErrorKind ErrorKindOf(const VlmAnswer& answer);
+
+/// Failed queries of an episode by kind.
+struct VlmErrorCounts {
+  std::array<int, kVlmErrorKindCount> by_kind{};
+  [[nodiscard]] int total() const;
+  [[nodiscard]] int operator[](VlmErrorKind kind) const { return by_kind[static_cast<std::size_t>(kind)]; }
+};
+/// {"timeout": n, ...} with every kind, plus "total".
+[[nodiscard]] nlohmann::json ToJson(const VlmErrorCounts& counts);
+
 /// Dispatcher settings. The paper fixes the budget at 50 queries per task episode; the worker
 /// count is ours: two requests in flight let Task 1 and Task 2 overlap without flooding a rate-
 /// limited API.
+///
+/// Back-off (ours; issue 23): after a query fails (the back end gave up after its own retries,
+/// or the model's reply was not a valid answer), the next request is sent only after a wait that
+/// doubles with every further failure in a row, from failure_backoff_s up to
+/// max_failure_backoff_s; one good answer resets it. Without it a server answering every
+/// request in the wrong shape used the 50-query budget in 24 s. Every accepted request still
+/// counts against the budget (as the paper counts queries), so a dead server costs at most
+/// ~5 + (episode time / max_failure_backoff_s) queries.
 struct DispatcherOptions {
   int query_budget = 50;   ///< accepted requests per episode; >= 0
   int worker_threads = 2;  ///< threads for blocking back ends, [1, 64]
+  double failure_backoff_s = 2.0;       ///< wait after the first failure in a row, [0, 600]
+  double max_failure_backoff_s = 60.0;  ///< cap on that wait, [failure_backoff_s, 3600]
 
   [[nodiscard]] std::string Validate() const;
 };
@@ -124,6 +164,11 @@ class VlmDispatcher {
   bool WaitForReady(double max_wait_s);
 
   [[nodiscard]] int queries_used() const { return queries_used_; }
+  /// Failed queries delivered so far, by kind (CloseUnanswered's included).
+  [[nodiscard]] const VlmErrorCounts& error_counts() const { return error_counts_; }
+  /// Failures in a row (reset by a good answer) and the earliest time the next request is sent.
+  [[nodiscard]] int consecutive_failures() const { return consecutive_failures_; }
+  [[nodiscard]] double backoff_until_s() const { return backoff_until_s_; }
   [[nodiscard]] int queries_remaining() const { return options_.query_budget - queries_used_; }
   /// Submitted requests whose answers have not been delivered by Poll() yet.
   [[nodiscard]] int pending() const { return static_cast<int>(summaries_.size()); }
@@ -144,9 +189,16 @@ class VlmDispatcher {
     Ticket ticket;
     VlmRequest request;
     double send_time_s = 0.0;
+    double not_before_s = 0.0;  // back-off: the worker waits until then (clock time)
   };
   void WorkerLoop(const std::stop_token& stop);
   VlmAnswer Complete(const Job& job, BackendReply reply, double receive_time_s) const;
+  // The two above with every exception turned into a failed answer (none may leave a worker).
+  static BackendReply AnswerCatching(VlmBackend& backend, const VlmRequest& request, double send_time_s,
+                                     std::stop_token stop);
+  VlmAnswer CompleteCatching(const Job& job, BackendReply reply, double receive_time_s) const;
+  // Counts a delivered answer's outcome and moves the back-off.
+  void RecordOutcome(const VlmAnswer& answer);
 
   std::unique_ptr<VlmBackend> backend_;
   const Clock* clock_;
@@ -163,6 +215,9 @@ class VlmDispatcher {
   };
   std::map<std::uint64_t, Pending> summaries_;           // pending tickets -> what was asked
   std::vector<QueryLogRecord> log_;
+  VlmErrorCounts error_counts_;
+  int consecutive_failures_ = 0;
+  double backoff_until_s_ = 0.0;
 
   // Shared with the workers, guarded by mutex_.
   std::mutex mutex_;

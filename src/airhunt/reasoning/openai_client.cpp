@@ -12,6 +12,7 @@
 
 #include "airhunt/core/options.hpp"
 #include "airhunt/core/logging.hpp"
+#include "airhunt/core/text.hpp"
 
 namespace airhunt::reasoning {
 namespace {
@@ -31,7 +32,8 @@ std::string Excerpt(const std::string& s) {
   for (char& c : e) {
     if (c == '\n' || c == '\r') c = ' ';
   }
-  return s.size() > kMax ? e + "..." : e;
+  // A reply is outside text: repaired here so no error message or log carries invalid UTF-8.
+  return RepairUtf8(s.size() > kMax ? e + "..." : e);
 }
 
 // Sleeps unless `stop` is requested first; returns false when stopped.
@@ -246,7 +248,7 @@ BackendReply OpenAiCompatibleVlm::Answer(const VlmRequest& request, double /*sen
     reply.status = body.status();
     return reply;
   }
-  const std::string payload = body->dump();
+  const std::string payload = body->dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   reply.usage.request_bytes = payload.size();
   const std::string url = Endpoint();
   const std::string where = "POST " + url;
@@ -346,7 +348,7 @@ BackendReply OpenAiCompatibleVlm::Answer(const VlmRequest& request, double /*sen
       } else {
         last.verdict = Verdict::kFail;
         last.status = content.status().WithContext(where);
-        reply.raw_text = last.body;
+        reply.raw_text = RepairUtf8(last.body);
       }
     } else if (http == 429 || http == 408 || http >= 500) {
       last.verdict = Verdict::kRetry;

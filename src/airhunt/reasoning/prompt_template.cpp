@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "airhunt/core/options.hpp"
+#include "airhunt/core/text.hpp"
 
 namespace airhunt::reasoning {
 namespace {
@@ -36,6 +37,10 @@ std::string FormatPixels(double x) {
 Result<PromptTemplate> PromptTemplate::Parse(const std::string& text, const std::string& source_name,
                                              const std::vector<std::string>& allowed,
                                              const std::vector<std::string>& required) {
+  // The prompt travels as JSON text: a byte that is not UTF-8 would make every request fail.
+  if (const std::string why = Utf8Error(text); !why.empty()) {
+    return ParseError("prompt file '" + source_name + "': " + why);
+  }
   PromptTemplate t;
   t.source_name_ = source_name;
   std::string literal;
