@@ -24,6 +24,7 @@
 #include "airhunt/core/version.hpp"
 #include "airhunt/mission/mission_config.hpp"
 #include "airhunt/world/scene.hpp"
+#include "airhunt/core/output_file.hpp"
 #include "command.hpp"
 
 namespace airhunt::app {
@@ -99,7 +100,6 @@ int RunBench(const BenchArgs& a) {
     Logger().info("removed {} unfinished replay(s) of an interrupted sweep (their runs are redone)", stale);
   }
   {
-    std::ofstream episodes(a.out + "/episodes.json");  // what was run, next to the results
     json list = json::array();
     for (const auto& e : suite->episodes) {
       list.push_back({{"id", e.id}, {"family", e.family}, {"world_seed", e.world_seed}, {"world_size_m", e.world_size_m},
@@ -107,9 +107,15 @@ int RunBench(const BenchArgs& a) {
                       {"start", {e.start.p_W.x(), e.start.p_W.y(), e.start.p_W.z(), e.start.yaw_rad}},
                       {"instruction", e.instruction}, {"time_limit_s", e.time_limit_s}});
     }
-    episodes << list.dump(2) << "\n";
-    std::ofstream effective(a.out + "/config.yaml");  // the effective config next to the results
-    effective << DumpOptionsToYaml(config);
+    // What was run and the effective config, next to the results.
+    if (Status s = WriteFileAtomically(a.out + "/episodes.json",
+                                       JsonText(list, 2) + "\n");
+        !s.ok()) {
+      return ReportError(s);
+    }
+    if (Status s = WriteFileAtomically(a.out + "/config.yaml", DumpOptionsToYaml(config)); !s.ok()) {
+      return ReportError(s);
+    }
   }
 
   const bool tty = isatty(STDERR_FILENO) != 0;
@@ -140,7 +146,7 @@ int RunBench(const BenchArgs& a) {
                       {"planned", summary->planned},  {"skipped", summary->skipped}, {"completed", summary->completed},
                       {"failed", summary->failed},    {"interrupted", g_stop.load()}, {"wall_s", wall},
                       {"replays", summary->replays},  {"out", a.out}}
-                     .dump()
+                     .dump(-1, ' ', false, kReplaceInvalidUtf8)
               << "\n";
   } else {
     std::cout << fmt::format("{} runs planned in this shard: {} done now, {} already stored, {} failed; {:.1f} s; "
@@ -207,7 +213,7 @@ void AddBenchCommand(CLI::App& app, Action* action) {
       const auto summary = bench::WriteReport(*report_dir);
       if (!summary.ok()) return ReportError(summary.status());
       if (*report_json) {
-        std::cout << bench::SummaryToJson(*summary).dump() << "\n";
+        std::cout << JsonText(bench::SummaryToJson(*summary)) << "\n";
       } else {
         std::cout << fmt::format("wrote {0}/report.md, {0}/summary.json, {0}/failure_breakdown.png{1}\n", *report_dir,
                                  std::filesystem::is_directory(std::filesystem::path(*report_dir) / bench::kFigureDirName)
@@ -229,7 +235,7 @@ void AddBenchCommand(CLI::App& app, Action* action) {
       }
       std::cout << json{{"suite", suite->name}, {"seed", suite->seed}, {"hash", world::HashToHex(suite->Hash())},
                         {"categories", suite->CategoryCount()}, {"episodes", episodes}}
-                       .dump(1)
+                       .dump(1, ' ', false, kReplaceInvalidUtf8)
                 << "\n";
       return kExitOk;
     };

@@ -6,6 +6,7 @@
 /// Commands are thin: flags and files in, library call, results out (stdout), logs to stderr.
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <functional>
 #include <string>
@@ -26,6 +27,18 @@ inline constexpr int kExitBadInput = 2;
 /// which wraps "-1" to 2^64 - 1, saturates values past 2^64 and reads "0x10" as hex and "010" as
 /// octal; the bad ones are refused (exit 2) naming the flag and the value.
 const CLI::Validator& SeedCheck();
+
+/// The check of every free-text flag (an instruction), added with `->check(TextCheck())`: the
+/// text must be valid UTF-8, since it goes into prompts, JSON results and replays (issue 23:
+/// `--instruction $'car \xff'` ended in "unexpected error"). Refused with exit 2 naming the flag.
+const CLI::Validator& TextCheck();
+
+/// How every JSON output of the CLI is written: a string that is not valid UTF-8 (it should not
+/// reach here, see TextCheck) is written with U+FFFD instead of throwing mid-output.
+inline constexpr nlohmann::json::error_handler_t kReplaceInvalidUtf8 = nlohmann::json::error_handler_t::replace;
+inline std::string JsonText(const nlohmann::json& j, int indent = -1) {
+  return j.dump(indent, ' ', false, kReplaceInvalidUtf8);
+}
 
 /// 2 for errors in what the user gave (bad file, bad key, missing file), 1 otherwise.
 int ExitCodeFor(const Status& status);

@@ -14,6 +14,7 @@
 #include "airhunt/bench/runner.hpp"
 #include "airhunt/bench/suite.hpp"
 #include "airhunt/core/logging.hpp"
+#include "airhunt/core/output_file.hpp"
 #include "airhunt/mission/episode_runner.hpp"
 #include "airhunt/replay/episode_recorder.hpp"
 #include "airhunt/replay/figure.hpp"
@@ -64,7 +65,9 @@ int RunDemo(const DemoFlags& flags) {
   Result<std::unique_ptr<world::RayCaster>> caster = world::RayCaster::Create(*scene);
   if (!caster.ok()) return ReportError(caster.status());
 
-  replay::EpisodeRecorder recorder(replay_path, replay::RecorderOptions{}, nlohmann::json{{"command", "demo"}});
+  // Under a temporary name until complete (core/output_file.hpp), as `run --out` does.
+  replay::EpisodeRecorder recorder(TemporaryPathFor(replay_path), replay::RecorderOptions{},
+                                   nlohmann::json{{"command", "demo"}});
   mission::RunHooks hooks;
   hooks.cached_scene = &*scene;
   hooks.cached_caster = caster->get();
@@ -96,6 +99,8 @@ int RunDemo(const DemoFlags& flags) {
               r.timing_ms.at("value_map"), r.timing_ms.at("frontier_viewpoint"), r.timing_ms.at("global_tour"),
               r.timing_ms.at("trajectory"));
   if (!recorder.status().ok()) return ReportError(recorder.status());
+  if (!recorder.finished()) return ReportError(Internal("the replay '" + recorder.path() + "' did not finish"));
+  if (Status s = CommitTemporaryFile(recorder.path(), replay_path); !s.ok()) return ReportError(s);
 
   // The figure is drawn from the replay, as `airhunt figure` would: what the file holds is what
   // the picture shows.

@@ -62,7 +62,7 @@ void AddFigureCommand(CLI::App& app, Action* action) {
       if (a->json) {
         std::cout << nlohmann::json{{"replay", a->replay}, {"out", a->out}, {"poses", log->poses.size()},
                                     {"complete", log->complete}}
-                         .dump()
+                         .dump(-1, ' ', false, kReplaceInvalidUtf8)
                   << "\n";
       } else {
         std::cout << a->out << "\n";

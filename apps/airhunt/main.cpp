@@ -1,11 +1,16 @@
 // The `airhunt` command line. Sub-commands live one per file (see command.hpp).
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <iostream>
 
+#include "airhunt/core/data_path.hpp"
 #include "airhunt/core/logging.hpp"
+#include "airhunt/core/text.hpp"
 #include "command.hpp"
 
 namespace airhunt::app {
@@ -38,6 +43,31 @@ const CLI::Validator& SeedCheck() {
   return check;
 }
 
+const CLI::Validator& TextCheck() {
+  static const CLI::Validator check(
+      [](const std::string& text) -> std::string {
+        const std::string why = airhunt::Utf8Error(text);
+        return why.empty() ? "" : "'" + airhunt::RepairUtf8(text) + "' is not UTF-8 text: " + why;
+      },
+      "TEXT");
+  return check;
+}
+
+namespace {
+
+// Flushes stdout (C and C++ streams): kIoError when a write behind it failed.
+Status FlushStandardOutput() {
+  errno = 0;
+  std::cout.flush();
+  const bool cpp_ok = static_cast<bool>(std::cout);
+  const bool c_ok = std::fflush(stdout) == 0 && std::ferror(stdout) == 0;
+  if (cpp_ok && c_ok) return Status::Ok();
+  const char* why = errno != 0 ? std::strerror(errno) : "write failed";
+  return IoError(std::string("cannot write to standard output: ") + why);
+}
+
+}  // namespace
+
 int ReportError(const Status& status) {
   std::fprintf(stderr, "airhunt: %s\n", status.ToString().c_str());
   return ExitCodeFor(status);
@@ -54,6 +84,10 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off (logs go to stderr)")
       ->capture_default_str();
+  std::string data_dir;
+  app.add_option("--data-dir", data_dir,
+                 "folder holding prompts/ and affinity/ (default: $AIRHUNT_DATA, else PREFIX/share/airhunt beside "
+                 "the binary, else the source tree's data/)");
 
   Action action;
   CLI::App* help = app.add_subcommand("help", "Print the list of commands");
@@ -83,14 +117,26 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
   if (const airhunt::Status s = airhunt::SetupLogging(log_level); !s.ok()) return ReportError(s);
+  if (data_dir.empty()) {
+    if (const char* env = std::getenv("AIRHUNT_DATA"); env != nullptr) data_dir = env;
+  }
+  if (!data_dir.empty()) airhunt::SetDataDirectory(data_dir);
+  int code = kExitOk;
   if (!action) {
     std::cout << app.help();
-    return kExitOk;
+  } else {
+    try {
+      code = action();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "airhunt: unexpected error: %s\n", e.what());
+      code = kExitFailure;
+    }
   }
-  try {
-    return action();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "airhunt: unexpected error: %s\n", e.what());
-    return kExitFailure;
+  // Results go to stdout: a full disk or a closed pipe behind `> file` is a failed run (exit 1),
+  // not a silent success.
+  if (const airhunt::Status s = FlushStandardOutput(); !s.ok()) {
+    ReportError(s);
+    return code == kExitOk ? kExitFailure : code;
   }
+  return code;
 }

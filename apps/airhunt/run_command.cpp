@@ -13,7 +13,10 @@
 #include "airhunt/bench/runner.hpp"
 #include "airhunt/bench/suite.hpp"
 #include "airhunt/core/clock.hpp"
+#include "airhunt/core/data_path.hpp"
+#include "airhunt/core/input_file.hpp"
 #include "airhunt/core/logging.hpp"
+#include "airhunt/core/output_file.hpp"
 #include "airhunt/mission/episode_runner.hpp"
 #include "airhunt/planning/tour_record.hpp"
 #include "airhunt/reasoning/openai_client.hpp"
@@ -39,7 +42,7 @@ struct RunFlags {
   std::string vlm;
   std::string vlm_url;
   std::string vlm_model;
-  std::string prompts_dir = std::string(AIRHUNT_SOURCE_DIR) + "/data/prompts";
+  std::string prompts_dir;  // "" = DataFilePath("prompts")
   // A benchmark episode instead of --world/--seed (the same world, target, start, limits and run
   // seed as `airhunt bench` uses, so one run of a sweep can be replayed with --out).
   std::string suite;
@@ -82,7 +85,13 @@ Status SetUpOpenAi(const RunFlags& flags, const std::string& instruction, missio
                    mission::RunHooks* hooks, const Clock& clock) {
   namespace rs = reasoning;
   config->vlm.backend = "openai";
-  config->mission.executor = mission::ExecutorKind::kRealTime;
+  // A real model answers in real seconds, so the episode runs on the wall clock whatever
+  // mission.executor said; said here and recorded in result.json ("executor"), not silent.
+  if (config->mission.executor != mission::ExecutorKind::kRealTime) {
+    Logger().warn("--vlm openai: the episode runs in real time (mission.executor = realtime, not sim); "
+                  "result.json says \"executor\": \"realtime\"");
+    config->mission.executor = mission::ExecutorKind::kRealTime;
+  }
   if (!flags.vlm_url.empty()) config->vlm.openai.base_url = flags.vlm_url;
   if (!flags.vlm_model.empty()) config->vlm.openai.model = flags.vlm_model;
   const rs::OpenAiClientOptions options = config->vlm.openai;
@@ -95,7 +104,8 @@ Status SetUpOpenAi(const RunFlags& flags, const std::string& instruction, missio
       Logger().warn("environment variable '{}' is not set; sending no API key", options.api_key_env);
     }
   }
-  Result<rs::PromptSet> prompts = rs::LoadPromptSet(flags.prompts_dir);
+  const std::string prompts_dir = flags.prompts_dir.empty() ? DataFilePath("prompts") : flags.prompts_dir;
+  Result<rs::PromptSet> prompts = rs::LoadPromptSet(prompts_dir);
   if (!prompts.ok()) return prompts.status();
   rs::OpenAiCompatibleVlm probe(options, *prompts, api_key, clock);
   Logger().info("checking the VLM server at {}", probe.Endpoint());
@@ -113,10 +123,7 @@ Status SetUpOpenAi(const RunFlags& flags, const std::string& instruction, missio
 }
 
 Status WriteText(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream f(path);
-  f << text;
-  if (!f) return IoError("cannot write '" + path.string() + "'");
-  return Status::Ok();
+  return WriteFileAtomically(path.string(), text);
 }
 
 int RunRun(const RunFlags& flags) {
@@ -162,6 +169,7 @@ int RunRun(const RunFlags& flags) {
   }
 
   std::unique_ptr<replay::EpisodeRecorder> recorder;
+  std::string replay_path;
   mission::RunHooks hooks;
   SteadyClock vlm_clock;  // outlives the episode's back ends
   if (config.vlm.backend == "openai") {
@@ -176,28 +184,31 @@ int RunRun(const RunFlags& flags) {
     if (Status s = WriteText(std::filesystem::path(flags.out_dir) / "config.yaml", DumpOptionsToYaml(config)); !s.ok()) {
       return ReportError(s);
     }
-    // The replay (src/airhunt/replay/README.md): `airhunt view|figure DIR/episode.replay.gz`.
-    recorder = std::make_unique<replay::EpisodeRecorder>(
-        (std::filesystem::path(flags.out_dir) / "episode.replay.gz").string(), replay::RecorderOptions{},
-        nlohmann::json{{"command", "run"}});
+    // The replay (src/airhunt/replay/README.md): `airhunt view|figure DIR/episode.replay.gz`,
+    // written under a temporary name and renamed once complete (core/output_file.hpp).
+    replay_path = (std::filesystem::path(flags.out_dir) / "episode.replay.gz").string();
+    recorder = std::make_unique<replay::EpisodeRecorder>(TemporaryPathFor(replay_path), replay::RecorderOptions{},
+                                                         nlohmann::json{{"command", "run"}});
     hooks.observer = recorder.get();
   }
-  std::ofstream events;
+  std::unique_ptr<OutputFile> events;
   if (!flags.events_file.empty()) {
-    events.open(flags.events_file);
-    if (!events) return ReportError(IoError("--events '" + flags.events_file + "': cannot open for writing"));
-    hooks.on_event = [&events](const mission::EpisodeEvent& e) {
-      events << nlohmann::json{{"t", e.t_s}, {"kind", e.kind}, {"data", e.payload}}.dump() << "\n";
+    Result<std::unique_ptr<OutputFile>> opened = OutputFile::Open(flags.events_file);
+    if (!opened.ok()) return ReportError(opened.status().WithContext("--events"));
+    events = std::move(*opened);
+    hooks.on_event = [out = events.get()](const mission::EpisodeEvent& e) {
+      out->Write(JsonText(nlohmann::json{{"t", e.t_s}, {"kind", e.kind}, {"data", e.payload}}) + "\n");
     };
   }
-  std::ofstream tours;
+  std::unique_ptr<OutputFile> tours;
   if (!flags.record_tours_file.empty()) {
-    tours.open(flags.record_tours_file);
-    if (!tours) return ReportError(IoError("--record-tours '" + flags.record_tours_file + "': cannot open for writing"));
+    Result<std::unique_ptr<OutputFile>> opened = OutputFile::Open(flags.record_tours_file);
+    if (!opened.ok()) return ReportError(opened.status().WithContext("--record-tours"));
+    tours = std::move(*opened);
     const double threshold = config.exploration.planner.two_stage_value_threshold;
-    hooks.on_plan = [&tours, threshold](double t, const planning::ExplorationPlan& plan) {
+    hooks.on_plan = [out = tours.get(), threshold](double t, const planning::ExplorationPlan& plan) {
       if (plan.tour_problem.values.empty()) return;
-      tours << planning::FormatTourRecord({t, plan.strategy, threshold, plan.tour_problem}) << "\n";
+      out->Write(planning::FormatTourRecord({t, plan.strategy, threshold, plan.tour_problem}) + "\n");
     };
   }
   hooks.progress = [](double t, double limit) {
@@ -205,25 +216,50 @@ int RunRun(const RunFlags& flags) {
   };
   Logger().info("run: {} seed {} method {}", spec.family, spec.world_seed, flags.method);
   Result<mission::EpisodeResult> result = mission::RunEpisode(spec, config, hooks);
-  if (!result.ok()) return ReportError(result.status());
-  const nlohmann::json j = mission::ToJson(*result);
+  if (!result.ok()) {
+    if (recorder) {
+      std::error_code ec;
+      std::filesystem::remove(recorder->path(), ec);  // no half replay left behind
+    }
+    return ReportError(result.status());
+  }
+  nlohmann::json j = mission::ToJson(*result);
+  // --vlm openai runs in real time whatever the config said: the result says so (issue 23).
+  j["executor"] = config.mission.executor == mission::ExecutorKind::kRealTime ? "realtime" : "sim";
+  // Streams written during the episode: a failed write (disk full, /dev/full) fails the run.
+  bool write_failed = false;
+  for (const auto& [flag, file] : {std::pair{"--events", events.get()}, std::pair{"--record-tours", tours.get()}}) {
+    if (file == nullptr) continue;
+    if (Status s = file->Commit(); !s.ok()) {
+      ReportError(s.WithContext(flag));
+      write_failed = true;
+    }
+  }
   if (!flags.out_dir.empty()) {
-    if (Status s = WriteText(std::filesystem::path(flags.out_dir) / "result.json", j.dump(2) + "\n"); !s.ok()) {
+    if (Status s = WriteText(std::filesystem::path(flags.out_dir) / "result.json", JsonText(j, 2) + "\n"); !s.ok()) {
       return ReportError(s);
     }
   }
   // A recording that failed (disk full, ...) loses the replay's tail only: the result above is
-  // written and printed, and the exit code says that something went wrong.
-  const bool replay_failed = recorder && !recorder->status().ok();
-  if (replay_failed) {
-    Logger().error("{} (the records before the error are readable with --allow-truncated; result.json is complete)",
-                   recorder->status().ToString());
-  } else if (recorder) {
-    Logger().info("replay: {} ({} records); open it with `airhunt view {}`", recorder->path(),
-                  recorder->records_written(), recorder->path());
+  // written and printed, and the exit code says that something went wrong. The partial replay
+  // keeps its temporary name; a complete one is renamed to episode.replay.gz.
+  bool replay_failed = recorder && (!recorder->status().ok() || !recorder->finished());
+  if (recorder && !replay_failed) {
+    if (Status s = CommitTemporaryFile(recorder->path(), replay_path); !s.ok()) {
+      Logger().error("{}", s.ToString());
+      replay_failed = true;
+    } else {
+      Logger().info("replay: {} ({} records); open it with `airhunt view {}`", replay_path,
+                    recorder->records_written(), replay_path);
+    }
+  } else if (replay_failed) {
+    Logger().error("{} (the records before the error are in '{}', readable with --allow-truncated; result.json is "
+                   "complete)",
+                   recorder->status().ok() ? "the replay did not finish" : recorder->status().ToString(),
+                   recorder->path());
   }
   if (flags.json) {
-    std::cout << j.dump() << "\n";
+    std::cout << JsonText(j) << "\n";
   } else {
     const mission::EpisodeResult& r = *result;
     std::printf("episode   %s seed %llu, method %s\n", r.family.c_str(), static_cast<unsigned long long>(r.world_seed),
@@ -233,9 +269,9 @@ int RunRun(const RunFlags& flags) {
     std::printf("metrics   SPL %.3f, DTG %.1f m, FT %.1f s, path %.1f m (shortest %.1f m), %d VLM queries\n", r.spl,
                 r.dtg_m, r.flight_time_s, r.path_length_m, r.shortest_path_m, r.vlm_queries);
     std::printf("speed     %.1fx real time (%.1f s wall)\n", r.sim_speed, r.wall_time_s);
-    if (recorder && !replay_failed) std::printf("replay    %s\n", recorder->path().c_str());
+    if (recorder && !replay_failed) std::printf("replay    %s\n", replay_path.c_str());
   }
-  return replay_failed ? kExitFailure : kExitOk;
+  return replay_failed || write_failed ? kExitFailure : kExitOk;
 }
 
 }  // namespace
@@ -248,7 +284,8 @@ void AddRunCommand(CLI::App& app, Action* action) {
       ->transform(SeedCheck());
   cmd->add_option("--run-seed", flags->run_seed, "seed of the VLM, detector, spawn and target pick")
       ->transform(SeedCheck());
-  cmd->add_option("--instruction", flags->instruction, "what to find; default: generated for a target picked by the seed");
+  cmd->add_option("--instruction", flags->instruction, "what to find; default: generated for a target picked by the seed")
+      ->check(TextCheck());
   cmd->add_option("--target-id", flags->target_id, "target object instance id");
   cmd->add_option("--method", flags->method,
                   "airhunt, rec-task1, rec-task2, value-greedy, scalarization, two-stage, geometric, sequential, naive-async")
@@ -270,7 +307,8 @@ void AddRunCommand(CLI::App& app, Action* action) {
                   "API key from the variable named by vlm.openai.api_key_env)");
   cmd->add_option("--vlm-url", flags->vlm_url, "--vlm openai: server base URL (without /chat/completions)");
   cmd->add_option("--vlm-model", flags->vlm_model, "--vlm openai: model name");
-  cmd->add_option("--prompts", flags->prompts_dir, "--vlm openai: prompt directory")->capture_default_str();
+  cmd->add_option("--prompts", flags->prompts_dir,
+                  "--vlm openai: prompt directory (default: DATA/prompts, see --data-dir)");
   cmd->callback([action, flags] { *action = [flags] { return RunRun(*flags); }; });
 }
 

@@ -20,6 +20,7 @@
 #include "airhunt/sop/best_known.hpp"
 #include "airhunt/sop/solver.hpp"
 #include "airhunt/sop/tsplib.hpp"
+#include "airhunt/core/input_file.hpp"
 #include "command.hpp"
 
 namespace airhunt::app {
@@ -98,7 +99,7 @@ int RunSolve(const SolveFlags& flags) {
     out["iterations"] = r.iterations;
     out["message"] = r.message;
     out["file"] = flags.file;
-    std::cout << out.dump() << "\n";
+    std::cout << JsonText(out) << "\n";
   } else {
     std::cout << "file:      " << flags.file << " (n = " << problem->size() << ")\n";
     std::cout << "status:    " << sop::SopStatusName(r.status) << (r.proven_optimal ? " (proven)" : "") << "\n";
@@ -207,7 +208,7 @@ int RunBench(const BenchFlags& flags) {
                       {"large_meeting_target", large_ok}, {"large_total", large_total},
                       {"proven_optimal", proven}, {"time_limit_s", flags.time_limit_s},
                       {"large_time_limit_s", flags.large_time_limit_s}};
-    std::cout << out.dump() << "\n";
+    std::cout << JsonText(out) << "\n";
   } else {
     std::printf("summary: %d/%d meet the target (n <= 100: %d/%d within 0.5%% in %gs; n > 100: %d/%d within 3%% in %gs); "
                 "%d proven optimal\n",
@@ -256,6 +257,8 @@ int RunTours(const ToursFlags& flags) {
   }
   std::vector<planning::TourRecord> records;
   for (const std::string& file : flags.files) {
+    // A directory opens as an empty stream: "no tour records" would hide the mistake.
+    if (Status s = CheckInputFile(file, "tour records file"); !s.ok()) return ReportError(s);
     Result<std::vector<planning::TourRecord>> r = planning::ReadTourRecords(file);
     if (!r.ok()) return ReportError(r.status());
     records.insert(records.end(), r->begin(), r->end());
@@ -310,7 +313,7 @@ int RunTours(const ToursFlags& flags) {
                                 {"gap_percent_p90", or_null(Quantile(gap_percent, 0.9))},
                                 {"gap_percent_max", or_null(Quantile(gap_percent, 1.0))},
                                 {"same_first_cluster_percent", or_null(same_first_percent)}}
-                     .dump()
+                     .dump(-1, ' ', false, kReplaceInvalidUtf8)
               << "\n";
   } else {
     std::printf("%zu tours, %lld iterations, chains %g arcs: solve median %.3f ms, p90 %.3f ms\n", records.size(),

@@ -61,7 +61,7 @@ void AddViewCommand(CLI::App& app, Action* action) {
                                   {"format_version", log->header.format_version},
                                   {"world_primitives", log->world ? static_cast<long>(log->world->primitives.size()) : -1},
                                   {"outcome", log->end ? log->end->outcome : ""}};
-        std::cout << (a->json ? j.dump() : j.dump(2)) << "\n";
+        std::cout << (a->json ? JsonText(j) : JsonText(j, 2)) << "\n";
         return kExitOk;
       }
       if (a->viewer.web_dir.empty()) {
@@ -72,7 +72,7 @@ void AddViewCommand(CLI::App& app, Action* action) {
       if (!server.ok()) return ReportError(server.status());
       const std::string url = fmt::format("http://{}:{}/", a->viewer.host, (*server)->port());
       if (a->json) {
-        std::cout << nlohmann::json{{"url", url}, {"port", (*server)->port()}}.dump() << std::endl;
+        std::cout << JsonText(nlohmann::json{{"url", url}, {"port", (*server)->port()}}) << std::endl;
       } else {
         std::cout << url << std::endl;
       }

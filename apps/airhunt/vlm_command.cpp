@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "airhunt/core/clock.hpp"
+#include "airhunt/core/data_path.hpp"
 #include "airhunt/core/logging.hpp"
 #include "airhunt/core/options.hpp"
 #include "airhunt/reasoning/answer_parser.hpp"
@@ -33,7 +34,7 @@ struct VlmAskFlags {
   std::string base_url;
   std::string model;
   std::string api_key_env;
-  std::string prompts_dir = std::string(AIRHUNT_SOURCE_DIR) + "/data/prompts";
+  std::string prompts_dir;  // "" = DataFilePath("prompts")
   int task = 1;
   std::string instruction;
   int k = 5;
@@ -101,7 +102,8 @@ int RunVlmAsk(const VlmAskFlags& flags) {
     }
   }
 
-  Result<rs::PromptSet> prompts = rs::LoadPromptSet(flags.prompts_dir);
+  const std::string prompts_dir = flags.prompts_dir.empty() ? DataFilePath("prompts") : flags.prompts_dir;
+  Result<rs::PromptSet> prompts = rs::LoadPromptSet(prompts_dir);
   if (!prompts.ok()) return ReportError(prompts.status());
 
   std::vector<rs::Keyframe> keyframes;
@@ -156,13 +158,13 @@ int RunVlmAsk(const VlmAskFlags& flags) {
                     {"total_tokens", reply.usage.total_tokens}};
     out["raw_text"] = reply.raw_text;
     out["answer"] = answer ? rs::AnswerValueToJson(*answer) : json(nullptr);
-    std::cout << out.dump(2) << "\n";
+    std::cout << JsonText(out, 2) << "\n";
   } else {
     std::cout << "status: " << (outcome.ok() ? "ok" : outcome.ToString()) << "\n"
               << "latency: " << reply.usage.latency_s << " s, attempts: " << reply.usage.attempts
               << ", tokens: " << reply.usage.total_tokens << "\n";
     if (!reply.raw_text.empty()) std::cout << "reply: " << reply.raw_text << "\n";
-    if (answer) std::cout << "answer: " << rs::AnswerValueToJson(*answer).dump() << "\n";
+    if (answer) std::cout << "answer: " << JsonText(rs::AnswerValueToJson(*answer)) << "\n";
   }
   if (outcome.ok()) return kExitOk;
   return reply.status.ok() ? kExitFailure : ExitCodeFor(outcome);
@@ -180,11 +182,14 @@ void AddVlmCommand(CLI::App& app, Action* action) {
                   "API root, e.g. https://dashscope.aliyuncs.com/compatible-mode/v1, http://localhost:11434/v1");
   ask->add_option("--model", flags->model, "model name, e.g. qwen-vl-max");
   ask->add_option("--api-key-env", flags->api_key_env, "name of the environment variable holding the API key");
-  ask->add_option("--prompts", flags->prompts_dir, "directory with system.txt and task0/1/2.txt")->capture_default_str();
+  ask->add_option("--prompts", flags->prompts_dir,
+                  "directory with system.txt and task0/1/2.txt (default: DATA/prompts, see --data-dir)");
   ask->add_option("--task", flags->task, "0: top-K categories, 1: value per image, 2: pick the target candidate")
       ->check(CLI::Range(0, 2))
       ->capture_default_str();
-  ask->add_option("--instruction", flags->instruction, "what to find, e.g. \"the tent on the beach\"")->required();
+  ask->add_option("--instruction", flags->instruction, "what to find, e.g. \"the tent on the beach\"")
+      ->required()
+      ->check(TextCheck());
   ask->add_option("--k", flags->k, "task 0: number of categories")->check(CLI::PositiveNumber)->capture_default_str();
   ask->add_option("--image", flags->images, "PNG or JPEG keyframe (repeat for several)");
   ask->add_option("--candidates", flags->candidates_path,

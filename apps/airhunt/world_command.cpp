@@ -13,6 +13,7 @@
 
 #include "airhunt/core/clock.hpp"
 #include "airhunt/core/logging.hpp"
+#include "airhunt/core/output_file.hpp"
 #include "airhunt/sim/camera.hpp"
 #include "airhunt/world/catalog.hpp"
 #include "airhunt/world/generator.hpp"
@@ -27,11 +28,18 @@ namespace {
 
 using nlohmann::json;
 
+void AppendPngBytes(void* context, void* data, int size) {
+  static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<std::size_t>(size));
+}
+
+// Encoded in memory and written with a checked write and a rename: stbi_write_png's own file
+// output ignores write errors (a 0-byte PNG on /dev/full, reported as written).
 Status WritePng(const std::string& path, int width, int height, const std::uint8_t* rgb) {
-  if (stbi_write_png(path.c_str(), width, height, 3, rgb, width * 3) == 0) {
-    return IoError(fmt::format("cannot write PNG '{}'", path));
+  std::string png;
+  if (stbi_write_png_to_func(AppendPngBytes, &png, width, height, 3, rgb, width * 3) == 0) {
+    return Internal(fmt::format("cannot encode PNG '{}'", path));
   }
-  return Status::Ok();
+  return WriteFileAtomically(path, png);
 }
 
 json InfoJson(const world::Scene& scene) {
@@ -162,7 +170,7 @@ void AddWorldCommand(CLI::App& app, Action* action) {
       j["generation_s"] = gen_s;
       j["out"] = *gen_out;
       if (*gen_json) {
-        std::cout << j.dump() << "\n";
+        std::cout << JsonText(j) << "\n";
       } else {
         PrintInfo(j);
       }
@@ -182,7 +190,7 @@ void AddWorldCommand(CLI::App& app, Action* action) {
       if (!scene.ok()) return ReportError(scene.status());
       const json j = InfoJson(*scene);
       if (*info_json) {
-        std::cout << j.dump() << "\n";
+        std::cout << JsonText(j) << "\n";
       } else {
         PrintInfo(j);
       }

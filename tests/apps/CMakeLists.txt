@@ -6,13 +6,20 @@ set(CLI_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(CLI_TMP ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 file(MAKE_DIRECTORY ${CLI_TMP})
 
-# airhunt_cli_test(NAME n RC code ARGS a b c [STDOUT re] [STDERR re] [NOT_STDOUT re] [JSON])
+# airhunt_cli_test(NAME n RC code ARGS a b c [STDOUT re] [STDERR re] [NOT_STDOUT re] [JSON]
+#                  [STDOUT_FILE f] [SHELL "sh snippet using $AIRHUNT"])
 function(airhunt_cli_test)
-  cmake_parse_arguments(C "JSON" "NAME;RC;STDOUT;STDERR;NOT_STDOUT" "ARGS" ${ARGN})
+  cmake_parse_arguments(C "JSON" "NAME;RC;STDOUT;STDERR;NOT_STDOUT;STDOUT_FILE;SHELL" "ARGS" ${ARGN})
   # The command travels as one -D argument; its own list separators are escaped.
   set(cmd $<TARGET_FILE:airhunt> ${C_ARGS})
   string(REPLACE ";" "\\;" cmd_escaped "${cmd}")
   set(defs "-DCMD=${cmd_escaped}" -DEXPECT_RC=${C_RC})
+  if(DEFINED C_STDOUT_FILE)
+    list(APPEND defs "-DSTDOUT_FILE=${C_STDOUT_FILE}")
+  endif()
+  if(DEFINED C_SHELL)
+    list(APPEND defs "-DSHELL_SNIPPET=${C_SHELL}" "-DAIRHUNT=$<TARGET_FILE:airhunt>")
+  endif()
   if(DEFINED C_STDOUT)
     list(APPEND defs "-DSTDOUT_MATCH=${C_STDOUT}")
   endif()
@@ -226,3 +233,60 @@ airhunt_cli_test(NAME run_altitude_1e20 RC 2
 airhunt_cli_test(NAME run_spawn_distance_1e20 RC 2
   ARGS run --world venice --seed 3 --config ${CLI_DATA}/spawn_distance_1e20.yaml
   STDERR "sim.spawn.max_distance_to_target_m = 1e\\+20 must be at most 10000")
+
+# Hardening (issue 23): rates that multiply work are bounded (1e9 Hz hung the episode).
+airhunt_cli_test(NAME run_lidar_rate_1e9 RC 2
+  ARGS run --world venice --seed 3 --config ${CLI_DATA}/lidar_rate_1e9.yaml
+  STDERR "lidar_rate_1e9\\.yaml': sim\\.lidar\\.rate_hz = 1000000000 must be in \\(0, 100\\]")
+airhunt_cli_test(NAME run_camera_rate_1e9 RC 2
+  ARGS run --world venice --seed 3 --config ${CLI_DATA}/camera_rate_1e9.yaml
+  STDERR "camera_rate_1e9\\.yaml': sim\\.camera\\.rate_hz = 1000000000 must be in \\(0, 60\\]")
+
+# Hardening (issue 23): every write is checked. A failed write is exit 1 naming the file; stdout
+# included (`--json > full disk`).
+airhunt_cli_test(NAME run_events_to_full_device RC 1
+  ARGS run --world neighborhood --seed 3 --config ${CLI_DATA}/mission_small.yaml --events /dev/full
+  STDERR "--events: cannot write '/dev/full'")
+airhunt_cli_test(NAME run_record_tours_to_full_device RC 1
+  ARGS run --world neighborhood --seed 3 --config ${CLI_DATA}/mission_small.yaml --record-tours /dev/full
+  STDERR "--record-tours: cannot write '/dev/full'")
+airhunt_cli_test(NAME run_record_tours_to_a_directory RC 2
+  ARGS run --world neighborhood --seed 3 --config ${CLI_DATA}/mission_small.yaml --record-tours ${CLI_DATA}
+  STDERR "--record-tours: '.*data' is a directory, not a file")
+airhunt_cli_test(NAME world_render_to_full_device RC 1
+  ARGS world render ${CLI_TMP}/venice3 --out /dev/full STDERR "cannot write '/dev/full'")
+set_tests_properties(cli.world_render_to_full_device PROPERTIES DEPENDS cli.world_generate)
+airhunt_cli_test(NAME json_to_full_stdout RC 1 STDOUT_FILE /dev/full
+  ARGS sop solve ${CMAKE_SOURCE_DIR}/data/sop/ESC12.sop --json STDERR "cannot write to standard output")
+airhunt_cli_test(NAME run_out_leaves_no_temporaries RC 0
+  SHELL "$AIRHUNT run --world neighborhood --seed 3 --config ${CLI_DATA}/mission_small.yaml --out ${CLI_TMP}/run_tmp_check >/dev/null && ls ${CLI_TMP}/run_tmp_check"
+  STDOUT "config.yaml\nepisode.replay.gz\nresult.json\n$")
+
+# Hardening (issue 23): text from outside is valid UTF-8 where it enters.
+airhunt_cli_test(NAME run_instruction_invalid_utf8 RC 2
+  SHELL "$AIRHUNT run --world neighborhood --seed 3 --instruction \"$(printf 'car \\377')\""
+  STDERR "--instruction: .* is not UTF-8 text: invalid UTF-8 at byte 4")
+airhunt_cli_test(NAME run_prompt_file_invalid_utf8 RC 2
+  SHELL "rm -rf ${CLI_TMP}/bad_prompts && cp -r ${CMAKE_SOURCE_DIR}/data/prompts ${CLI_TMP}/bad_prompts && printf 'rate \\377\\n' >> ${CLI_TMP}/bad_prompts/task1.txt && $AIRHUNT run --world downtown --seed 3 --vlm openai --vlm-url http://127.0.0.1:9/v1 --vlm-model test --prompts ${CLI_TMP}/bad_prompts"
+  STDERR "bad_prompts/task1\\.txt': invalid UTF-8 at byte [0-9]+ \\(line [0-9]+\\)")
+
+# Hardening (issue 23): no silent wrong answers.
+airhunt_cli_test(NAME run_vlm_openai_says_it_runs_in_real_time RC 1
+  ARGS run --world downtown --seed 3 --vlm openai --vlm-url http://127.0.0.1:9/v1 --vlm-model test
+  STDERR "--vlm openai: the episode runs in real time")
+airhunt_cli_test(NAME run_openai_section_validated_unused RC 2
+  ARGS run --world neighborhood --seed 3 --config ${CLI_DATA}/openai_bad_section.yaml
+  STDERR "vlm\\.openai\\.max_attempts = 0: must be in \\[1, 20\\]")
+airhunt_cli_test(NAME sop_tours_directory RC 2
+  ARGS sop tours ${CLI_DATA} STDERR "tour records file '.*data' is a directory, not a file")
+airhunt_cli_test(NAME run_config_too_large RC 2
+  SHELL "head -c 17000000 /dev/zero | tr '\\000' '#' > ${CLI_TMP}/huge_config.yaml && $AIRHUNT run --world neighborhood --seed 3 --config ${CLI_TMP}/huge_config.yaml"
+  STDERR "huge_config\\.yaml' is 17000000 bytes, more than the 16777216 this reader accepts")
+
+# Hardening (issue 23): an installed airhunt finds its data beside itself (PREFIX/share/airhunt),
+# not in the source tree: `demo` runs from the prefix, and with the prefix's affinity table gone
+# it names the prefix's path (the source tree's copy is not used).
+airhunt_cli_test(NAME installed_demo_uses_prefix_data RC 2
+  SHELL "rm -rf ${CLI_TMP}/prefix && ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${CLI_TMP}/prefix >/dev/null && cd ${CLI_TMP} && ${CLI_TMP}/prefix/bin/airhunt demo --out ${CLI_TMP}/demo_installed >/dev/null && echo demo-ok >&2 && rm ${CLI_TMP}/prefix/share/airhunt/affinity/affinity.yaml && ${CLI_TMP}/prefix/bin/airhunt demo --out ${CLI_TMP}/demo_installed"
+  STDERR "demo-ok.*prefix/share/airhunt/affinity/affinity\\.yaml")
+set_tests_properties(cli.installed_demo_uses_prefix_data PROPERTIES TIMEOUT 300)

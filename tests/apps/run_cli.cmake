@@ -3,7 +3,18 @@
 #         [-DSTDOUT_NOT_MATCH=regex] [-DSTDOUT_IS_ONE_JSON_OBJECT=ON] -P run_cli.cmake
 # Used by tests/apps/CMakeLists.txt: the command-line contract (DESIGN.md §7) is tested on the
 # real binary, exit codes included.
-execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+#   [-DSTDOUT_FILE=/dev/full]: stdout goes to that file instead (write errors on stdout).
+#   [-DSHELL_SNIPPET=text -DAIRHUNT=path]: run `sh -c text` with $AIRHUNT the binary instead of CMD
+#   (bytes CMake cannot pass, such as invalid UTF-8, written with printf).
+if(DEFINED SHELL_SNIPPET)
+  set(CMD ${CMAKE_COMMAND} -E env AIRHUNT=${AIRHUNT} sh -c "${SHELL_SNIPPET}")
+endif()
+if(DEFINED STDOUT_FILE)
+  execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_FILE ${STDOUT_FILE} ERROR_VARIABLE err)
+  set(out "")
+else()
+  execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+endif()
 set(shown "command: ${CMD}\nexit code: ${rc}\n--- stdout ---\n${out}\n--- stderr ---\n${err}")
 if(NOT rc STREQUAL EXPECT_RC)
   message(FATAL_ERROR "expected exit code ${EXPECT_RC}\n${shown}")

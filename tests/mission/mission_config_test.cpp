@@ -70,6 +70,14 @@ TEST(MissionConfig, ValidateNamesSectionAndField) {
   EXPECT_NE(real.Validate().find("realtime"), std::string::npos);
 }
 
+// Regression (issue 23): vlm.openai.* was validated only when --vlm openai was given.
+TEST(MissionConfig, OpenAiSectionIsValidatedWithTheSimulatedBackEndToo) {
+  MissionConfig dut;
+  ASSERT_EQ(dut.vlm.backend, "simulated");
+  dut.vlm.openai.max_attempts = 0;
+  EXPECT_NE(dut.Validate().find("vlm.openai.max_attempts = 0"), std::string::npos) << dut.Validate();
+}
+
 TEST(MissionConfig, AKeyAnEpisodeOverwritesIsAnErrorNamingTheKeyToSet) {
   MissionConfig dut;
   dut.exploration.planner.viewpoints.drone_radius_m = 0.5;

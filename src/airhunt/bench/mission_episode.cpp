@@ -72,13 +72,8 @@ EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const mission::Mis
     if (recorder) {
       std::error_code ec;
       if (recorder->finished() && recorder->status().ok()) {
-        std::filesystem::rename(recorder->path(), replay_path, ec);
-        if (ec) {
-          out.replay_status =
-              IoError(fmt::format("cannot rename '{}' to '{}': {}", recorder->path(), replay_path, ec.message()));
-        } else {
-          out.replay_path = replay_path;
-        }
+        out.replay_status = CommitTemporaryFile(recorder->path(), replay_path);
+        if (out.replay_status.ok()) out.replay_path = replay_path;
       } else {
         out.replay_status = recorder->status().ok() ? Internal("replay recording did not finish") : recorder->status();
         std::filesystem::remove(recorder->path(), ec);

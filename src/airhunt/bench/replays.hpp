@@ -15,6 +15,7 @@
 
 #include "airhunt/bench/store.hpp"
 #include "airhunt/core/options.hpp"
+#include "airhunt/core/output_file.hpp"
 #include "airhunt/core/status.hpp"
 #include "airhunt/replay/episode_recorder.hpp"
 #include "airhunt/replay/figure.hpp"
@@ -23,8 +24,8 @@ namespace airhunt::bench {
 
 inline constexpr const char* kReplayDirName = "replays";
 inline constexpr const char* kFigureDirName = "figures";
-/// Suffix of a replay being written (renamed away when complete).
-inline constexpr const char* kReplayTempSuffix = ".tmp";
+/// Suffix of a replay being written (renamed away when complete): the one of core/output_file.hpp.
+inline constexpr const char* kReplayTempSuffix = kTemporarySuffix;
 
 struct SweepReplayOptions {
   bool enabled = false;  ///< record replays (off by default: a few MB per run)

@@ -13,6 +13,7 @@
 #include <set>
 
 #include "airhunt/bench/replays.hpp"
+#include "airhunt/core/output_file.hpp"
 #include "airhunt/bench/runner.hpp"
 
 namespace airhunt::bench {
@@ -414,12 +415,8 @@ Result<BenchSummary> WriteReport(const std::string& dir, const std::string& out_
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) return IoError(fmt::format("cannot create '{}': {}", out.string(), ec.message()));
-  auto write = [](const std::filesystem::path& p, const std::string& text) -> Status {
-    std::ofstream f(p);
-    f << text;
-    f.close();
-    if (!f) return IoError(fmt::format("cannot write '{}'", p.string()));
-    return Status::Ok();
+  auto write = [](const std::filesystem::path& p, const std::string& text) {
+    return WriteFileAtomically(p.string(), text);
   };
   // Trajectory figures from the sweep's replays (--replays), when it recorded any.
   std::error_code replay_ec;
@@ -432,12 +429,20 @@ Result<BenchSummary> WriteReport(const std::string& dir, const std::string& out_
     AIRHUNT_RETURN_IF_ERROR(WriteReplayFigures(&figures, (out / kFigureDirName).string()));
   }
   AIRHUNT_RETURN_IF_ERROR(write(out / "report.md", ReportMarkdown(summary) + FiguresMarkdown(figures, have_replays)));
-  AIRHUNT_RETURN_IF_ERROR(write(out / "summary.json", SummaryToJson(summary).dump(2) + "\n"));
+  const std::string summary_json = SummaryToJson(summary).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  AIRHUNT_RETURN_IF_ERROR(write(out / "summary.json", summary_json + "\n"));
   const Image chart = FailureChart(summary);
   const std::string png = (out / "failure_breakdown.png").string();
-  if (stbi_write_png(png.c_str(), chart.width, chart.height, 3, chart.rgb.data(), chart.width * 3) == 0) {
-    return IoError(fmt::format("cannot write PNG '{}'", png));
+  // Encoded in memory: stbi_write_png's own file output ignores write errors.
+  std::string png_bytes;
+  const auto append = [](void* context, void* data, int size) {
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<std::size_t>(size));
+  };
+  if (stbi_write_png_to_func(append, &png_bytes, chart.width, chart.height, 3, chart.rgb.data(), chart.width * 3) ==
+      0) {
+    return Internal(fmt::format("cannot encode PNG '{}'", png));
   }
+  AIRHUNT_RETURN_IF_ERROR(WriteFileAtomically(png, png_bytes));
   return summary;
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <mutex>
 #include <thread>
 
@@ -156,7 +157,14 @@ Result<RunnerSummary> RunSweep(const Suite& suite, const RunnerOptions& o, const
       const EpisodeSpec& episode = *by_id.at(key.episode_id);
       const std::uint64_t seed = RunSeed(suite, key);
       const double started = clock.NowSeconds();
-      Result<EpisodeRunOutput> out = episode_fn(episode, key, seed);
+      // No exception may leave a pool thread (std::terminate): one from an episode is a failed run.
+      Result<EpisodeRunOutput> out = [&]() -> Result<EpisodeRunOutput> {
+        try {
+          return episode_fn(episode, key, seed);
+        } catch (const std::exception& e) {
+          return Internal(std::string("unexpected error: ") + e.what());
+        }
+      }();
       const double wall = clock.NowSeconds() - started;
       Status insert_status;
       if (out.ok()) {

@@ -10,6 +10,3 @@ airhunt_module(NAME mission
   DEPS airhunt::core airhunt::world airhunt::sim airhunt::map airhunt::perception airhunt::planning
        airhunt::reasoning nlohmann_json::nlohmann_json
   PRIVATE_LIBS fmt::fmt)
-# The simulated VLM's affinity table shipped with the project (vlm.affinity_file overrides it).
-target_compile_definitions(airhunt_mission PRIVATE
-  AIRHUNT_MISSION_AFFINITY_FILE="${CMAKE_SOURCE_DIR}/data/affinity/affinity.yaml")

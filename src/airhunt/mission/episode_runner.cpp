@@ -6,6 +6,7 @@
 #include <memory>
 #include <sstream>
 
+#include "airhunt/core/data_path.hpp"
 #include "airhunt/map/esdf.hpp"
 #include "airhunt/map/frontier.hpp"
 #include "airhunt/map/occupancy_map.hpp"
@@ -314,7 +315,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   if (hooks.make_backend) backend = hooks.make_backend();
   else {
     const std::string affinity_file =
-        config.vlm.affinity_file.empty() ? std::string(AIRHUNT_MISSION_AFFINITY_FILE) : config.vlm.affinity_file;
+        config.vlm.affinity_file.empty() ? DataFilePath("affinity/affinity.yaml") : config.vlm.affinity_file;
     Result<sim::AffinityTable> affinity = sim::LoadAffinityTableFile(affinity_file);
     if (!affinity.ok()) return affinity.status();
     backend = std::make_unique<sim::SimulatedVlm>(config.vlm.simulated, streams.Stream("vlm").Next(),

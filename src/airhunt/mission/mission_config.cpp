@@ -93,6 +93,9 @@ std::string VlmOptions::Validate() const {
     return "backend = '" + backend + "': must be 'simulated' or 'openai'";
   if (std::string w = dispatcher.Validate(); !w.empty()) return "dispatcher." + w;
   if (std::string w = simulated.Validate(); !w.empty()) return "simulated." + w;
+  // Checked whichever back end is chosen: a bad key waiting for the day `--vlm openai` is
+  // given is still a bad config (issue 23).
+  if (std::string w = openai.Validate(); !w.empty()) return "openai." + w;
   return "";
 }
 

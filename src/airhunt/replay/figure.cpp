@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 
+#include "airhunt/core/output_file.hpp"
 #include "airhunt/reasoning/image_codec.hpp"
 #include "airhunt/replay/value_delta.hpp"
 #include "airhunt/world/generator.hpp"
@@ -273,11 +274,7 @@ Status WriteTopDownFigure(const ReplayLog& log, const FigureOptions& options, co
   out.rgb = std::move(img->pixels);
   auto png = reasoning::EncodePng(out);
   if (!png.ok()) return png.status();
-  std::ofstream f(png_path, std::ios::binary);
-  f.write(reinterpret_cast<const char*>(png->data()), static_cast<std::streamsize>(png->size()));
-  f.close();
-  if (!f) return IoError(fmt::format("cannot write figure '{}'", png_path));
-  return Status::Ok();
+  return WriteFileAtomically(png_path, std::string_view(reinterpret_cast<const char*>(png->data()), png->size()));
 }
 
 }  // namespace airhunt::replay

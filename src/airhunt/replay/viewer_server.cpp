@@ -169,7 +169,7 @@ Result<std::unique_ptr<ViewerServer>> ViewerServer::Create(const std::string& re
   });
   p->server.set_mount_point("/", options.web_dir);
   p->server.Get("/api/info", [p](const httplib::Request&, httplib::Response& res) {
-    res.set_content(p->info.dump(), "application/json");
+    res.set_content(p->info.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), "application/json");
   });
   p->server.Get("/api/world", [p](const httplib::Request&, httplib::Response& res) {
     if (p->world_json.empty()) {

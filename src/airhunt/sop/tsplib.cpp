@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "airhunt/core/input_file.hpp"
+#include "airhunt/core/output_file.hpp"
 
 namespace airhunt::sop {
 namespace {
@@ -272,12 +273,7 @@ std::string WriteSop(const SopProblem& problem) {
 
 Status WriteSopFile(const SopProblem& problem, const std::string& path) {
   if (!problem.IsFeasible()) return InvalidArgument("cannot write an infeasible problem: " + problem.InfeasibilityReason());
-  std::ofstream out(path, std::ios::binary);
-  if (!out) return IoError("cannot open '" + path + "' for writing");
-  out << WriteSop(problem);
-  out.close();
-  if (!out) return IoError("error writing '" + path + "'");
-  return Status::Ok();
+  return WriteFileAtomically(path, WriteSop(problem));
 }
 
 }  // namespace airhunt::sop

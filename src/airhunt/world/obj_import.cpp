@@ -93,7 +93,7 @@ Result<GroupLabel> ParseLabel(const std::string& file, const std::string& where,
 }
 
 Result<LabelTable> ReadLabels(const std::string& path) {
-  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(path, "label file"));
+  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(path, "label file", kMaxTextFileBytes));
   std::ifstream in(path);
   if (!in) return NotFound(fmt::format("label file '{}' does not exist or cannot be read", path));
   json j;
@@ -386,7 +386,7 @@ Result<Scene> ImportObjScene(const std::string& obj_path, const std::string& lab
   if (const std::string why = options.Validate(); !why.empty()) return InvalidArgument("obj import options: " + why);
   auto labels = ReadLabels(labels_path);
   if (!labels.ok()) return labels.status();
-  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(obj_path, "OBJ file"));
+  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(obj_path, "OBJ file", kMaxMeshFileBytes));
   std::ifstream in(obj_path);
   if (!in) return NotFound(fmt::format("OBJ file '{}' does not exist or cannot be read", obj_path));
 
@@ -444,7 +444,7 @@ Result<Scene> ImportMeshScene(const std::string& mesh_path, const std::string& l
   if (const std::string why = options.Validate(); !why.empty()) return InvalidArgument("mesh import options: " + why);
   auto labels = ReadLabels(labels_path);
   if (!labels.ok()) return labels.status();
-  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(mesh_path, "mesh file"));
+  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(mesh_path, "mesh file", kMaxMeshFileBytes));
   // Assimp reserves what a PLY header declares before reading the body: 1e11 vertices in a
   // 100-byte file grew past 3.9 GB. The counts are checked against the file's size first.
   AIRHUNT_RETURN_IF_ERROR(CheckPlyHeader(mesh_path));

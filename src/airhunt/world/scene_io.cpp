@@ -5,9 +5,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "airhunt/core/input_file.hpp"
+#include "airhunt/core/output_file.hpp"
 
 namespace airhunt::world {
 namespace {
@@ -18,7 +20,7 @@ using nlohmann::json;
 constexpr char kMagic[8] = {'A', 'H', 'M', 'E', 'S', 'H', '0', '1'};
 
 template <class T>
-void WritePod(std::ofstream& out, const T& v) {
+void WritePod(std::ostream& out, const T& v) {
   out.write(reinterpret_cast<const char*>(&v), sizeof(T));
 }
 
@@ -130,15 +132,10 @@ Status SaveScene(const Scene& scene, const std::string& dir) {
   j["hash"] = HashToHex(scene.Hash());
 
   const std::string json_path = (fs::path(dir) / kSceneJsonName).string();
-  {
-    std::ofstream out(json_path);
-    if (!out) return IoError(fmt::format("cannot write '{}'", json_path));
-    out << j.dump(1) << "\n";
-    if (!out) return IoError(fmt::format("write to '{}' failed", json_path));
-  }
+  AIRHUNT_RETURN_IF_ERROR(
+      WriteFileAtomically(json_path, j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n"));
   const std::string mesh_path = (fs::path(dir) / kSceneMeshName).string();
-  std::ofstream out(mesh_path, std::ios::binary);
-  if (!out) return IoError(fmt::format("cannot write '{}'", mesh_path));
+  std::ostringstream out(std::ios::binary);
   out.write(kMagic, 8);
   WritePod(out, static_cast<std::uint32_t>(kSceneFormatVersion));
   WritePod(out, static_cast<std::uint32_t>(0));
@@ -153,8 +150,7 @@ Status SaveScene(const Scene& scene, const std::string& dir) {
             static_cast<std::streamsize>(scene.mesh.instances.size() * sizeof(std::uint32_t)));
   out.write(reinterpret_cast<const char*>(scene.mesh.colours.data()),
             static_cast<std::streamsize>(scene.mesh.colours.size() * sizeof(Rgb)));
-  if (!out) return IoError(fmt::format("write to '{}' failed", mesh_path));
-  return Status::Ok();
+  return WriteFileAtomically(mesh_path, std::move(out).str());
 }
 
 namespace {
@@ -227,7 +223,7 @@ Status ReadMesh(const std::string& path, std::uint64_t nv, std::uint64_t nt, Mes
 Result<Scene> LoadScene(const std::string& dir) {
   if (!fs::is_directory(dir)) return NotFound(fmt::format("scene directory '{}' does not exist", dir));
   const std::string json_path = (fs::path(dir) / kSceneJsonName).string();
-  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(json_path, "scene file"));
+  AIRHUNT_RETURN_IF_ERROR(CheckInputFile(json_path, "scene file", kMaxSceneJsonBytes));
   std::ifstream in(json_path);
   if (!in) return NotFound(fmt::format("scene file '{}' does not exist or cannot be read", json_path));
   json j;
