@@ -13,6 +13,15 @@ option(AIRHUNT_WERROR "Treat warnings as errors" OFF)
 option(AIRHUNT_BUILD_TESTS "Build the unit tests" ON)
 option(AIRHUNT_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 set(AIRHUNT_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined or thread")
+# libFuzzer targets (fuzz/README.md, `make fuzz`): needs clang; instruments every target for
+# coverage. Off: the fuzz targets only replay their seed corpora as unit tests.
+option(AIRHUNT_FUZZ "Build the libFuzzer targets under fuzz/ (clang)" OFF)
+if(AIRHUNT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "AIRHUNT_FUZZ needs clang (cmake -DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 option(AIRHUNT_PCH "Precompiled headers for the third-party and standard headers (compile time)" ON)
 # Unity build: CMake compiles each target's sources in batches of 8 as one translation unit, so
 # the headers and the templates they instantiate (Eigen, nlohmann/json, fmt, CLI11) are compiled
@@ -87,6 +96,7 @@ endforeach()
 if(AIRHUNT_BUILD_TESTS AND EXISTS ${CMAKE_SOURCE_DIR}/tests/apps/CMakeLists.txt)
   add_subdirectory(tests/apps)
 endif()
+add_subdirectory(fuzz)
 if(AIRHUNT_BUILD_TESTS)
   airhunt_add_test_group_targets()
 endif()

@@ -5,11 +5,14 @@
 #                concurrency tests in Release, concurrency tests again under TSan
 #   make bench   build and run the benchmarks (SOP table over data/sop, micro-benchmarks)
 #   make build   configure and build (Release, warnings as errors)
+#   make fuzz    build the libFuzzer targets with clang and run each FUZZ_SECONDS (fuzz/README.md)
 JOBS ?= $(shell nproc)
 MAKEFLAGS += --no-print-directory
 BUILD_DIR ?= build
 ASAN_DIR ?= build-asan
 TSAN_DIR ?= build-tsan
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 60
 CMAKE_FLAGS ?=
 # Ninja (scripts/install-deps) when present: unlike the Makefile generator it starts a library's
 # compiles before the libraries it depends on are linked, so both CI cores stay busy at module
@@ -17,7 +20,7 @@ CMAKE_FLAGS ?=
 GENERATOR ?= $(if $(shell command -v ninja 2>/dev/null),Ninja)
 gen = $(if $(GENERATOR),$(if $(wildcard $(1)/CMakeCache.txt),,-G "$(GENERATOR)"))
 
-.PHONY: all deps build demo test test-fast test-release test-asan test-tsan bench clean
+.PHONY: all deps build demo test test-fast test-release test-asan test-tsan bench fuzz clean
 
 all: build
 
@@ -65,9 +68,19 @@ test-release: deps
 
 test: test-release test-asan test-tsan
 
+# libFuzzer targets (fuzz/): clang with -fsanitize=fuzzer,address,undefined, each target run
+# FUZZ_SECONDS seconds from its seed corpus (a working copy in FUZZ_DIR/corpus; the seeds in the
+# repository are not changed). Prints executions and findings per target; exits 1 on a finding.
+fuzz: deps
+	@cmake -S . -B $(FUZZ_DIR) $(call gen,$(FUZZ_DIR)) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=clang++ \
+	  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DAIRHUNT_FUZZ=ON -DAIRHUNT_SANITIZE=address,undefined \
+	  -DAIRHUNT_BUILD_TESTS=OFF -DAIRHUNT_BUILD_BENCHMARKS=OFF -DAIRHUNT_PCH=OFF $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzzers
+	scripts/run-fuzzers $(FUZZ_DIR) $(FUZZ_SECONDS)
+
 bench: build
 	$(BUILD_DIR)/bin/airhunt sop bench data/sop --time-limit 1 --large-time-limit 10
 	@for b in $(BUILD_DIR)/benchmarks/*/bench_*; do [ -x "$$b" ] && "$$b" --benchmark_min_time=0.2 || true; done
 
 clean:
-	rm -rf $(BUILD_DIR) $(ASAN_DIR) $(TSAN_DIR)
+	rm -rf $(BUILD_DIR) $(ASAN_DIR) $(TSAN_DIR) $(FUZZ_DIR)

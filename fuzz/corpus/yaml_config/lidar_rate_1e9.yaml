@@ -1,0 +1,3 @@
+sim:
+  lidar:
+    rate_hz: 1e9

@@ -1,0 +1,3 @@
+vlm:
+  openai:
+    max_attempts: 0

@@ -1,0 +1,3 @@
+time_limit_s: 1
+heuristic:
+  greedy_startz: 4
