@@ -3,8 +3,10 @@
 #include "fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const airhunt::Result<airhunt::sop::SopProblem> p = airhunt::sop::ParseSop(airhunt::fuzz::AsString(data, size), "fuzz.sop");
-  // A parsed problem writes back and parses again.
-  if (p.ok()) (void)airhunt::sop::ParseSop(airhunt::sop::WriteSop(*p), "fuzz-rewritten.sop");
+  namespace sop = airhunt::sop;
+  const airhunt::Result<sop::SopProblem> p = sop::ParseSop(airhunt::fuzz::AsString(data, size), "fuzz.sop");
+  // A parsed problem writes back and parses again; WriteSop requires a feasible one (a cyclic
+  // precedence has no closure: it throws by contract).
+  if (p.ok() && p->IsFeasible()) (void)sop::ParseSop(sop::WriteSop(*p), "fuzz-rewritten.sop");
   return 0;
 }

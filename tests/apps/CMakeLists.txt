@@ -259,7 +259,7 @@ set_tests_properties(cli.world_render_to_full_device PROPERTIES DEPENDS cli.worl
 airhunt_cli_test(NAME json_to_full_stdout RC 1 STDOUT_FILE /dev/full
   ARGS sop solve ${CMAKE_SOURCE_DIR}/data/sop/ESC12.sop --json STDERR "cannot write to standard output")
 airhunt_cli_test(NAME run_out_leaves_no_temporaries RC 0
-  SHELL "$AIRHUNT run --world neighborhood --seed 3 --config ${CLI_DATA}/mission_small.yaml --out ${CLI_TMP}/run_tmp_check >/dev/null && ls ${CLI_TMP}/run_tmp_check"
+  SHELL "rm -rf ${CLI_TMP}/run_tmp_check && $AIRHUNT run --world neighborhood --seed 3 --config ${CLI_DATA}/mission_small.yaml --out ${CLI_TMP}/run_tmp_check >/dev/null && ls ${CLI_TMP}/run_tmp_check"
   STDOUT "config.yaml\nepisode.replay.gz\nresult.json\n$")
 
 # Hardening (issue 23): text from outside is valid UTF-8 where it enters.
