@@ -290,3 +290,9 @@ airhunt_cli_test(NAME installed_demo_uses_prefix_data RC 2
   SHELL "rm -rf ${CLI_TMP}/prefix && ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${CLI_TMP}/prefix >/dev/null && cd ${CLI_TMP} && ${CLI_TMP}/prefix/bin/airhunt demo --out ${CLI_TMP}/demo_installed >/dev/null && echo demo-ok >&2 && rm ${CLI_TMP}/prefix/share/airhunt/affinity/affinity.yaml && ${CLI_TMP}/prefix/bin/airhunt demo --out ${CLI_TMP}/demo_installed"
   STDERR "demo-ok.*prefix/share/airhunt/affinity/affinity\\.yaml")
 set_tests_properties(cli.installed_demo_uses_prefix_data PROPERTIES TIMEOUT 300)
+
+# Found by fuzzing (issue 23): a PLY header with a garbled line made Assimp abort in an internal
+# assertion (exit 134); the header check refuses it naming the line.
+airhunt_cli_test(NAME world_import_garbled_ply_header RC 2
+  ARGS world import --mesh ${CLI_DATA}/garbled_header.ply --labels ${CLI_DATA}/all_grass_labels.json --out ${CLI_TMP}/garbled_ply
+  STDERR "garbled_header\\.ply' line 5: unknown header keyword 'proper'")

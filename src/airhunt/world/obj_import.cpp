@@ -364,6 +364,12 @@ Status CheckPlyHeader(const std::string& path) {
       elements.back().min_bytes += ascii ? 2 : bytes;
     } else if (word == "end_header") {
       ended = true;
+    } else if (word != "comment" && word != "obj_info" && !word.empty()) {
+      // Found by fuzzing (issue 23): Assimp mis-reads a header with a garbled line and then
+      // aborts in an internal assertion (exit 134). The PLY header has no other keywords.
+      return error(fmt::format("unknown header keyword '{}' (expected format, element, property, comment, "
+                               "obj_info or end_header)",
+                               word));
     }
   }
   const std::uint64_t body = file_size > header_bytes ? file_size - header_bytes : 0;
@@ -449,9 +455,10 @@ Result<Scene> ImportMeshScene(const std::string& mesh_path, const std::string& l
   // 100-byte file grew past 3.9 GB. The counts are checked against the file's size first.
   AIRHUNT_RETURN_IF_ERROR(CheckPlyHeader(mesh_path));
   Assimp::Importer importer;
-  // Triangulate polygons and join identical vertices; no other post-processing, so the geometry
-  // stays as authored.
-  const aiScene* ai = importer.ReadFile(mesh_path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  // Join identical vertices; no other post-processing, so the geometry stays as authored.
+  // Polygons are split by SceneAssembler::AddFace as OBJ faces are: Assimp's own triangulation
+  // aborted in an assertion on a malformed face list (found by fuzzing, issue 23).
+  const aiScene* ai = importer.ReadFile(mesh_path, aiProcess_JoinIdenticalVertices);
   if (ai == nullptr || ai->mRootNode == nullptr || (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
     return ParseError(fmt::format("mesh file '{}' could not be read: {}", mesh_path, importer.GetErrorString()));
   }
