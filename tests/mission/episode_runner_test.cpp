@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "airhunt/reasoning/vlm_backend.hpp"
 #include "airhunt/world/generator.hpp"
 
 namespace airhunt::mission {
@@ -166,6 +167,36 @@ TEST(Methods, NamesRoundTripAndUnknownNamesListTheValidOnes) {
   EXPECT_NE(bad.status().message().find("naive-async"), std::string::npos);
   EXPECT_STREQ(FailureReasonName(FailureReason::kMaxSteps), "max_steps");
   EXPECT_STREQ(FailureReasonName(FailureReason::kWrongObject), "wrong_object");
+}
+
+// A back end whose every reply is a server error: the episode still ends, and result.json says
+// why the VLM gave nothing (issue 23: errors by kind).
+class FailingVlm final : public reasoning::VlmBackend {
+ public:
+  [[nodiscard]] std::string Name() const override { return "failing"; }
+  [[nodiscard]] bool IsBlocking() const override { return false; }
+  reasoning::BackendReply Answer(const reasoning::VlmRequest&, double send_time_s, std::stop_token) override {
+    reasoning::BackendReply r;
+    r.status = Unavailable("HTTP 500 from the test server");
+    r.usage.attempts = 1;
+    r.receive_time_s = send_time_s + 1.0;
+    return r;
+  }
+};
+
+TEST_F(EpisodeRunnerTest, VlmFailuresAreCountedByKindInTheResult) {
+  RunHooks hooks;
+  hooks.cached_scene = scene_.get();
+  hooks.cached_caster = caster_.get();
+  hooks.make_backend = [] { return std::make_unique<FailingVlm>(); };
+  Result<EpisodeResult> r = RunEpisode(Spec(Method::kAirHunt), *config_, hooks);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_FALSE(r->success);
+  EXPECT_GT(r->vlm_errors.total(), 0);
+  EXPECT_EQ(r->vlm_errors.total(), r->vlm_queries) << "every query sent failed, and each counts against the budget";
+  const nlohmann::json j = ToJson(*r);
+  ASSERT_TRUE(j.contains("vlm_errors"));
+  EXPECT_EQ(j["vlm_errors"]["total"], r->vlm_errors.total());
 }
 
 TEST(EpisodeResult, JsonHasTheContractKeys) {

@@ -121,6 +121,7 @@ nlohmann::json ToJson(const EpisodeResult& r) {
   j["shortest_path_m"] = r.shortest_path_m;
   j["shortest_path_source"] = r.shortest_path_source;
   j["vlm_queries"] = r.vlm_queries;
+  j["vlm_errors"] = reasoning::ToJson(r.vlm_errors);
   j["failure"] = FailureReasonName(r.failure);
   j["sim_time_s"] = r.sim_time_s;
   j["sim_speed"] = r.sim_speed;
@@ -769,6 +770,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   result.message = msg.str();
   // Queries still in flight are counted in vlm_queries: the replay logs them too, as unanswered.
   if (dispatcher.CloseUnanswered(result.sim_time_s) > 0) events.ShowNewQueries(dispatcher.log());
+  result.vlm_errors = dispatcher.error_counts();
   events.Emit(result.sim_time_s, "end", {{"ending", EndingName(*ending)}, {"failure", FailureReasonName(result.failure)}});
   if (observer) observer->OnEnd(result);
   return result;

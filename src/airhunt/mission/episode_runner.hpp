@@ -22,6 +22,7 @@
 
 #include "airhunt/core/clock.hpp"
 #include "airhunt/core/geometry.hpp"
+#include "airhunt/reasoning/dispatcher.hpp"
 #include "airhunt/core/status.hpp"
 #include "airhunt/mission/event_sink.hpp"
 #include "airhunt/mission/method_profile.hpp"
@@ -98,6 +99,8 @@ struct EpisodeResult {
   /// "straight_line" (a lower bound: the straight distance minus the success radius).
   std::string shortest_path_source = "straight_line";
   int vlm_queries = 0;
+  /// The dispatcher's failed queries by kind (each also counted in vlm_queries).
+  reasoning::VlmErrorCounts vlm_errors;
   FailureReason failure = FailureReason::kTimeout;
   double sim_time_s = 0.0;
   double sim_speed = 0.0;        ///< simulated seconds per wall second
