@@ -249,6 +249,7 @@ perception:  # keyframes and detection
   clear_view_max_distance_m: 20  # a view of the verified object's estimate counts as clear only this close [m]
   rejudge_area_factor: 2  # Task 2 asks about an object again only with a box this many times larger than before
   task2_min_views: 1  # Task 2 asks about an object only once this many camera frames have detected it (1 = at once)
+  task2_single_view_score: 1  # an object with a detection scoring above this goes to Task 2 after one view (1 = never)
   task2_reserve_queries: 8  # Task 1 leaves the last this-many queries to Task 2
   pace_task1_to_horizon: true  # spread Task-1 queries over the time left before the episode's limit
 vlm:  # vision-language model

@@ -62,6 +62,7 @@ class CentreDetector final : public perception::Detector {
   bool enabled = true;
   std::string category = "tent";  // what it reports (when the categories asked for include it)
   int u_offset_px = 0;            // shifts the detection sideways (0 = the image centre)
+  double score = 0.9;             // the detection's confidence
   Result<std::vector<perception::Detection>> Detect(const perception::CameraFrame& frame,
                                                     std::span<const std::string> categories) override {
     std::vector<perception::Detection> out;
@@ -69,7 +70,7 @@ class CentreDetector final : public perception::Detector {
     if (std::find(categories.begin(), categories.end(), category) == categories.end()) return out;
     perception::Detection d;
     d.category = category;
-    d.score = 0.9;
+    d.score = score;
     d.camera = frame.camera;
     d.stamp_s = frame.t_s;
     for (int v = 8; v < 12; ++v)
@@ -391,6 +392,34 @@ TEST_F(ReasoningPathwayTest, AnObjectSeenInOneFrameWaitsForASecondViewBeforeTask
   EXPECT_TRUE(dut.verified());
 }
 
+// task2_single_view_score: with two views required, a confident detection (0.9 > 0.6) is asked
+// about after its first frame; an unsure one (0.5) is not.
+class SingleViewScoreTest : public ReasoningPathwayTest {
+ protected:
+  // Shows the object in one frame only; returns the Task-2 queries sent.
+  int AskedAfterOneView(double score) {
+    options_.task2_min_views = 2;
+    options_.task2_single_view_score = 0.6;
+    options_.task.timeout_s = 1.0;
+    detector_.score = score;
+    ReasoningPathway dut(options_, KeyframePolicy::kCoverage, "the tent on the beach", &dispatcher_, &values_, &detector_);
+    dut.Start(0.0);
+    (void)dut.Poll(2.0, occupancy_, nullptr);
+    dut.OnFrame(Frame(2.0, 0.0), 2.0);
+    detector_.enabled = false;
+    for (int i = 1; i <= 20; ++i) {
+      dut.OnFrame(Frame(2.0 + 0.5 * i, 0.0), 2.0 + 0.5 * i);
+      (void)dut.Poll(2.0 + 0.5 * i, occupancy_, nullptr);
+    }
+    EXPECT_EQ(dut.objects().size(), 1u);
+    return script_->task2_asked;
+  }
+};
+
+TEST_F(SingleViewScoreTest, AConfidentDetectionNeedsNoSecondView) { EXPECT_EQ(AskedAfterOneView(0.9), 1); }
+
+TEST_F(SingleViewScoreTest, AnUnsureDetectionStillWaitsForASecondView) { EXPECT_EQ(AskedAfterOneView(0.5), 0); }
+
 TEST_F(ReasoningPathwayTest, OneViewIsEnoughWithTheDefault) {
   ASSERT_EQ(ReasoningOptions{}.task2_min_views, 1);
   options_.task.timeout_s = 1.0;
@@ -414,6 +443,9 @@ TEST(ReasoningOptions, ValidateNamesTheBadField) {
   EXPECT_NE(o.Validate().find("task2_min_views = 0"), std::string::npos) << o.Validate();
   o.task2_min_views = o.objects.max_keyframes_per_object + 1;
   EXPECT_NE(o.Validate().find("task2_min_views"), std::string::npos) << "an object keeps at most that many frame ids";
+  o = ReasoningOptions{};
+  o.task2_single_view_score = 1.5;
+  EXPECT_NE(o.Validate().find("task2_single_view_score = 1.5"), std::string::npos) << o.Validate();
 }
 
 }  // namespace

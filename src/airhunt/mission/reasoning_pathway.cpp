@@ -39,6 +39,8 @@ std::string ReasoningOptions::Validate() const {
   else if (task2_min_views < 1 || task2_min_views > objects.max_keyframes_per_object)
     s << "task2_min_views = " << task2_min_views << ": must be in [1, objects.max_keyframes_per_object = "
       << objects.max_keyframes_per_object << "]";
+  else if (!(task2_single_view_score >= 0.0 && task2_single_view_score <= 1.0))
+    s << "task2_single_view_score = " << task2_single_view_score << ": must be in [0, 1]";
   else if (task2_reserve_queries < 0) s << "task2_reserve_queries = " << task2_reserve_queries << ": must be >= 0";
   return s.str();
 }
@@ -66,6 +68,8 @@ void VisitFields(FieldVisitor& v, ReasoningOptions& o) {
           "Task 2 asks about an object again only with a box this many times larger than before");
   v.Field("task2_min_views", &o.task2_min_views,
           "Task 2 asks about an object only once this many camera frames have detected it (1 = at once)");
+  v.Field("task2_single_view_score", &o.task2_single_view_score,
+          "an object with a detection scoring above this goes to Task 2 after one view (1 = never)");
   v.Field("task2_reserve_queries", &o.task2_reserve_queries, "Task 1 leaves the last this-many queries to Task 2");
   v.Field("pace_task1_to_horizon", &o.pace_task1_to_horizon,
           "spread Task-1 queries over the time left before the episode's limit");
@@ -304,11 +308,15 @@ void ReasoningPathway::OnFrame(const sim::CameraImage& image, double now_s) {
       CountClearMiss(frame, *detections, ir.object_ids, now_s);
       OfferConfirmationFrame(id, frame, *detections, ir.object_ids, now_s);
       if (!verified_) {
-        // Objects seen in fewer than task2_min_views frames are left out of the offer (id 0).
+        // Objects seen in fewer than task2_min_views frames are left out of the offer (id 0),
+        // unless a detection of theirs scored above task2_single_view_score.
         std::vector<std::int64_t> offered_ids = ir.object_ids;
         for (std::int64_t& object_id : offered_ids) {
           const perception::MapObject* o = object_id != 0 ? objects_.Find(object_id) : nullptr;
-          if (o != nullptr && static_cast<int>(o->keyframe_ids.size()) < options_.task2_min_views) object_id = 0;
+          if (o != nullptr && static_cast<int>(o->keyframe_ids.size()) < options_.task2_min_views &&
+              !(o->max_score > options_.task2_single_view_score)) {
+            object_id = 0;
+          }
         }
         perception::TaskOffer offer = task_.Offer(id, frame, *detections, offered_ids);
         if (!offer.batch.empty()) SubmitTask2(std::move(offer.batch), now_s);

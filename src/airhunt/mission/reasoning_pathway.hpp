@@ -89,6 +89,12 @@ struct ReasoningOptions {
   /// A real object in view is detected in consecutive frames (2 Hz per camera), so waiting for a
   /// second frame costs about half a second. 1 = every detection may go (the paper's pipeline).
   int task2_min_views = 1;
+  /// An object one of whose detections scored above this goes to Task 2 after its first view,
+  /// whatever task2_min_views says: a confident detection is worth a query at once (a far single
+  /// sighting of the target is not lost), an unsure one waits for a second frame. An
+  /// open-vocabulary detector's false positives score low (Grounding DINO's box threshold is
+  /// 0.35); 1 = never (scores are at most 1), so task2_min_views holds for every object.
+  double task2_single_view_score = 1.0;
   /// Task 1 never takes the last this-many queries of the budget: they stay for Task 2 and the
   /// confirmation (a search that found its target but cannot ask about it is lost). 8: two
   /// verifications with a confirmation each, twice over.
