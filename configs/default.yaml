@@ -149,6 +149,7 @@ exploration:  # where to search next
   min_goal_altitude_m: 3  # mission-made goals: lowest altitude [m]
   max_goal_altitude_m: 8  # mission-made goals: highest altitude [m]
   nothing_to_explore_after_s: 5  # end the search when no viewpoint was left to visit for this long of planning ticks [s]
+  search_half_width_m: 0  # frontiers and viewpoints within this distance of the start in x and y [m] (0 = no search box)
 trajectory:  # trajectory planning
   search:  # A* front end
     resolution_m: 0.5  # A* grid resolution [m]

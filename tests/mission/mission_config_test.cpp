@@ -36,6 +36,23 @@ TEST(ExplorationVolume, IsTheSceneVolumeCutByTheConfiguredViewpointBox) {
   EXPECT_TRUE(ExplorationVolume(scene, vp).IsEmpty());
 }
 
+TEST(ExplorationVolume, ASearchHalfWidthCutsASquareAroundTheStartInXYOnly) {
+  const Aabb scene(Vec3d(-100, -80, 1), Vec3d(100, 80, 60));
+  const planning::ViewpointOptions vp;
+  Aabb v = ExplorationVolume(scene, vp, Vec3d(10, -60, 3), 30.0);
+  EXPECT_EQ(v.min, Vec3d(-20, -80, 1)) << "clipped by the scene at y = -80";
+  EXPECT_EQ(v.max, Vec3d(40, -30, 60)) << "heights stay the scene's";
+  v = ExplorationVolume(scene, vp, Vec3d(10, -60, 3), 0.0);
+  EXPECT_EQ(v.min, scene.min) << "0 = no box";
+  EXPECT_EQ(v.max, scene.max);
+}
+
+TEST(ExplorationSettings, ValidateRejectsANegativeSearchHalfWidth) {
+  ExplorationSettings o;
+  o.search_half_width_m = -1.0;
+  EXPECT_NE(o.Validate().find("search_half_width_m = -1"), std::string::npos) << o.Validate();
+}
+
 TEST(MissionConfig, LoadsNestedKeys) {
   MissionConfig dut;
   ASSERT_TRUE(LoadOptionsFromYaml("mission:\n  success_radius_m: 4.0\n  executor: realtime\n"

@@ -268,10 +268,12 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& c
   // Exploration (frontiers and viewpoints) stays inside the scene's flight volume and the
   // configured viewpoint box (exploration.planner.viewpoints.flight_volume_*: e.g. a height band).
   const Aabb scene_volume = scene->flight_volume.AsAabb();
-  const Aabb volume = ExplorationVolume(scene_volume, config.exploration.planner.viewpoints);
+  const Aabb volume = ExplorationVolume(scene_volume, config.exploration.planner.viewpoints, start.p_W,
+                                       config.exploration.search_half_width_m);
   if (volume.IsEmpty()) {
     return InvalidArgument(fmt::format(
-        "exploration.planner.viewpoints.flight_volume_min_m/max_m: no overlap with the scene's flight volume "
+        "exploration.planner.viewpoints.flight_volume_min_m/max_m and exploration.search_half_width_m: no overlap "
+        "with the scene's flight volume "
         "[{} {} {}] .. [{} {} {}]", scene_volume.min.x(), scene_volume.min.y(), scene_volume.min.z(),
         scene_volume.max.x(), scene_volume.max.y(), scene_volume.max.z()));
   }

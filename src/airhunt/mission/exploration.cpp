@@ -15,6 +15,8 @@ std::string ExplorationSettings::Validate() const {
       << ": need 0 < min <= max";
   else if (!(nothing_to_explore_after_s > 0.0 && nothing_to_explore_after_s < 1e9))
     s << "nothing_to_explore_after_s = " << nothing_to_explore_after_s << ": must be in (0, 1e9)";
+  else if (!(search_half_width_m >= 0.0 && search_half_width_m <= 1e6))
+    s << "search_half_width_m = " << search_half_width_m << ": must be in [0, 1e6] (0 = no search box)";
   return s.str();
 }
 
@@ -26,13 +28,22 @@ void VisitFields(FieldVisitor& v, ExplorationSettings& o) {
   v.Field("max_goal_altitude_m", &o.max_goal_altitude_m, "mission-made goals: highest altitude [m]");
   v.Field("nothing_to_explore_after_s", &o.nothing_to_explore_after_s,
           "end the search when no viewpoint was left to visit for this long of planning ticks [s]");
+  v.Field("search_half_width_m", &o.search_half_width_m,
+          "frontiers and viewpoints within this distance of the start in x and y [m] (0 = no search box)");
 }
 
-Aabb ExplorationVolume(const Aabb& scene_volume, const planning::ViewpointOptions& viewpoints) {
+Aabb ExplorationVolume(const Aabb& scene_volume, const planning::ViewpointOptions& viewpoints,
+                       const Vec3d& start_W, double search_half_width_m) {
   Aabb out;
   for (int i = 0; i < 3; ++i) {
     out.min[i] = std::max(scene_volume.min[i], viewpoints.flight_volume_min_m[static_cast<std::size_t>(i)]);
     out.max[i] = std::min(scene_volume.max[i], viewpoints.flight_volume_max_m[static_cast<std::size_t>(i)]);
+  }
+  if (search_half_width_m > 0.0) {
+    for (int i = 0; i < 2; ++i) {
+      out.min[i] = std::max(out.min[i], start_W[i] - search_half_width_m);
+      out.max[i] = std::min(out.max[i], start_W[i] + search_half_width_m);
+    }
   }
   return out;
 }

@@ -28,13 +28,21 @@ struct ExplorationSettings {
   /// to visit on every selecting planning tick for this long [s] (not a momentary gap between
   /// clusters). Counted in planning ticks at mission.planning_rate_hz (SearchOptions).
   double nothing_to_explore_after_s = 5.0;
+  /// Frontiers and viewpoints lie within this distance of the start along x and y [m]; 0 = the
+  /// whole flight volume. The authors' release searches a box of +-70 m around the start (and
+  /// the paper regime's targets lie 7-61 m from it, docs/bench.md); without a box, frontier
+  /// exploration of a 750 m scene leads the drone away from the start for good. Trajectories
+  /// and the verified target's goal are not bound by it.
+  double search_half_width_m = 0.0;
   [[nodiscard]] std::string Validate() const;
 };
 void VisitFields(FieldVisitor& v, ExplorationSettings& o);
 
 /// Where frontiers are tracked and viewpoints may lie: the scene's flight volume intersected
-/// with the configured viewpoint box (`viewpoints.flight_volume_min_m/max_m`, e.g. a height band).
+/// with the configured viewpoint box (`viewpoints.flight_volume_min_m/max_m`, e.g. a height band)
+/// and, when search_half_width_m > 0, with the square of that half width around start_W in x/y.
 /// Empty when they do not overlap.
-[[nodiscard]] Aabb ExplorationVolume(const Aabb& scene_volume, const planning::ViewpointOptions& viewpoints);
+[[nodiscard]] Aabb ExplorationVolume(const Aabb& scene_volume, const planning::ViewpointOptions& viewpoints,
+                                     const Vec3d& start_W = Vec3d::Zero(), double search_half_width_m = 0.0);
 
 }  // namespace airhunt::mission
