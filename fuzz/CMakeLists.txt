@@ -8,7 +8,7 @@
 set(AIRHUNT_FUZZ_TARGETS tsplib yaml_config scene obj_import ply_import replay answer_parser prompt_template
   viewer_request tour_record)
 set(fuzz_deps_tsplib airhunt::sop)
-set(fuzz_deps_yaml_config airhunt::mission)
+set(fuzz_deps_yaml_config airhunt::harness)
 set(fuzz_deps_scene airhunt::world)
 set(fuzz_deps_obj_import airhunt::world)
 set(fuzz_deps_ply_import airhunt::world)

@@ -22,7 +22,7 @@
 #include "airhunt/core/logging.hpp"
 #include "airhunt/core/options.hpp"
 #include "airhunt/core/version.hpp"
-#include "airhunt/mission/mission_config.hpp"
+#include "airhunt/harness/episode_config.hpp"
 #include "airhunt/world/scene.hpp"
 #include "airhunt/core/output_file.hpp"
 #include "command.hpp"
@@ -73,9 +73,9 @@ int RunBench(const BenchArgs& a) {
   if (std::find(bench::SuiteNames().begin(), bench::SuiteNames().end(), a.suite) == bench::SuiteNames().end()) {
     return ReportError(bench::BuildSuite(a.suite, a.suite_seed).status());
   }
-  mission::MissionConfig config;
+  harness::EpisodeConfig config;
   if (!a.config.empty()) {
-    auto loaded = mission::LoadMissionConfig(a.config);
+    auto loaded = harness::LoadEpisodeConfig(a.config);
     if (!loaded.ok()) return ReportError(loaded.status());
     config = std::move(loaded).value();
   }

@@ -15,7 +15,7 @@
 #include "airhunt/bench/suite.hpp"
 #include "airhunt/core/logging.hpp"
 #include "airhunt/core/output_file.hpp"
-#include "airhunt/mission/episode_runner.hpp"
+#include "airhunt/harness/episode_runner.hpp"
 #include "airhunt/replay/episode_recorder.hpp"
 #include "airhunt/replay/figure.hpp"
 #include "airhunt/replay/reader.hpp"
@@ -56,8 +56,8 @@ int RunDemo(const DemoFlags& flags) {
   const std::string replay_path = (fs::path(flags.out_dir) / "episode.replay.gz").string();
   const std::string figure_path = flags.figure.empty() ? (fs::path(flags.out_dir) / "airhunt_demo.png").string() : flags.figure;
 
-  mission::MissionConfig config;
-  mission::EpisodeSpec spec;
+  harness::EpisodeConfig config;
+  harness::EpisodeSpec spec;
   bench::ToMission(*episode, *method, bench::RunSeed(*suite, bench::RunKey{episode->id, flags.method, 0}), &spec,
                    &config);
   Result<world::Scene> scene = world::GenerateScene(bench::WorldOptionsOf(*episode));
@@ -68,13 +68,13 @@ int RunDemo(const DemoFlags& flags) {
   // Under a temporary name until complete (core/output_file.hpp), as `run --out` does.
   replay::EpisodeRecorder recorder(TemporaryPathFor(replay_path), replay::RecorderOptions{},
                                    nlohmann::json{{"command", "demo"}});
-  mission::RunHooks hooks;
+  harness::RunHooks hooks;
   hooks.cached_scene = &*scene;
   hooks.cached_caster = caster->get();
   hooks.observer = &recorder;
-  Result<mission::EpisodeResult> run = mission::RunEpisode(spec, config, hooks);
+  Result<harness::EpisodeResult> run = harness::RunEpisode(spec, config, hooks);
   if (!run.ok()) return ReportError(run.status());
-  const mission::EpisodeResult& r = *run;
+  const harness::EpisodeResult& r = *run;
 
   std::printf("AirHunt demo: episode %s of the %s suite (the paper regime: target hidden from the start), a %s "
               "world (seed %llu, %.0f m x %.0f m), method %s\n",
@@ -83,11 +83,11 @@ int RunDemo(const DemoFlags& flags) {
   std::printf("  instruction   \"%s\"\n", r.instruction.c_str());
   std::printf("  target        object %u, %s\n", r.target_id, r.target_description.c_str());
   std::printf("  outcome       %s (%s)\n", r.success ? "SUCCESS: stopped within 5 m of the target" : "failure",
-              mission::FailureReasonName(r.failure));
+              harness::FailureReasonName(r.failure));
   std::printf("  flight        %.1f s, %.1f m flown (straight-line bound %.1f m), SPL %.3f, DTG %.1f m\n",
               r.flight_time_s, r.path_length_m, r.shortest_path_m, r.spl, r.dtg_m);
   std::printf("  VLM           %d queries (simulated, answered while the drone kept flying)\n", r.vlm_queries);
-  const mission::ValueSignal& v = r.value_signal;
+  const harness::ValueSignal& v = r.value_signal;
   const auto auroc = [](const std::optional<double>& a) { return a ? fmt::format("{:.3f}", *a) : std::string("n/a"); };
   std::printf("  value signal  AUROC at the target's surroundings %s after the first answer (t = %.1f s), %s at the "
               "end (0.5 = none); SGCP precedence in %.0f %% of %d plans; cluster values spread %.2f\n",

@@ -17,7 +17,7 @@
 #include "airhunt/core/input_file.hpp"
 #include "airhunt/core/logging.hpp"
 #include "airhunt/core/output_file.hpp"
-#include "airhunt/mission/episode_runner.hpp"
+#include "airhunt/harness/episode_runner.hpp"
 #include "airhunt/planning/tour_record.hpp"
 #include "airhunt/reasoning/openai_client.hpp"
 #include "airhunt/reasoning/prompt_template.hpp"
@@ -54,35 +54,16 @@ struct RunFlags {
 };
 
 // --suite S --episode ID [--suite-seed N] [--run R]: the spec `airhunt bench` runs for that key.
-Status SpecFromSuite(const RunFlags& flags, mission::EpisodeSpec* spec, mission::MissionConfig* config) {
-  if (flags.episode.empty()) return InvalidArgument("--suite needs --episode ID (see `airhunt bench suite`)");
-  if (flags.run < 0) return InvalidArgument("--run " + std::to_string(flags.run) + ": must be >= 0");
-  Result<bench::Suite> suite = bench::BuildSuite(flags.suite, flags.suite_seed);
-  if (!suite.ok()) return suite.status().WithContext("--suite");
-  const auto it = std::find_if(suite->episodes.begin(), suite->episodes.end(),
-                               [&](const bench::EpisodeSpec& e) { return e.id == flags.episode; });
-  if (it == suite->episodes.end()) {
-    return InvalidArgument("--episode '" + flags.episode + "': not in suite '" + flags.suite +
-                           "' (list them with `airhunt bench suite --suite " + flags.suite + "`)");
-  }
-  if (it->world_size_m > 0.0) config->world.size_m = it->world_size_m;
-  spec->family = it->family;
-  spec->world_seed = it->world_seed;
-  spec->instruction = it->instruction;
-  spec->target_id = it->target_instance;
-  spec->start_W = it->start;
-  spec->run_seed = bench::RunSeed(*suite, bench::RunKey{it->id, flags.method, flags.run});
-  config->mission.sim_time_limit_s = it->time_limit_s;
-  config->mission.max_vlm_queries = it->max_vlm_queries;
-  return Status::Ok();
+Status SpecFromSuite(const RunFlags& flags, harness::EpisodeSpec* spec, harness::EpisodeConfig* config) {
+  return bench::SpecFromSuite(flags.suite, flags.suite_seed, flags.episode, flags.method, flags.run, spec, config);
 }
 
 // --vlm openai: the real back end under the real-time executor. The CLI reads the API key from
 // the environment (the library never does) and asks one Task-0 question before the episode, so a
 // server that is down or rejects the key fails here, at once and naming the URL, instead of
 // after minutes of an episode whose every query fails.
-Status SetUpOpenAi(const RunFlags& flags, const std::string& instruction, mission::MissionConfig* config,
-                   mission::RunHooks* hooks, const Clock& clock) {
+Status SetUpOpenAi(const RunFlags& flags, const std::string& instruction, harness::EpisodeConfig* config,
+                   harness::RunHooks* hooks, const Clock& clock) {
   namespace rs = reasoning;
   config->vlm.backend = "openai";
   // A real model answers in real seconds, so the episode runs on the wall clock whatever
@@ -129,9 +110,9 @@ Status WriteText(const std::filesystem::path& path, const std::string& text) {
 int RunRun(const RunFlags& flags) {
   Result<mission::Method> method = mission::ParseMethod(flags.method);
   if (!method.ok()) return ReportError(method.status().WithContext("--method"));
-  mission::MissionConfig config;
+  harness::EpisodeConfig config;
   if (!flags.config_file.empty()) {
-    Result<mission::MissionConfig> loaded = mission::LoadMissionConfig(flags.config_file);
+    Result<harness::EpisodeConfig> loaded = harness::LoadEpisodeConfig(flags.config_file);
     if (!loaded.ok()) return ReportError(loaded.status());
     config = std::move(*loaded);
   }
@@ -150,7 +131,7 @@ int RunRun(const RunFlags& flags) {
     std::cout << DumpOptionsToYaml(config);
     return kExitOk;
   }
-  mission::EpisodeSpec spec;
+  harness::EpisodeSpec spec;
   spec.method = *method;
   if (!flags.suite.empty()) {
     if (!flags.family.empty() || flags.seed.has_value() || !flags.instruction.empty() || flags.target_id) {
@@ -170,7 +151,7 @@ int RunRun(const RunFlags& flags) {
 
   std::unique_ptr<replay::EpisodeRecorder> recorder;
   std::string replay_path;
-  mission::RunHooks hooks;
+  harness::RunHooks hooks;
   SteadyClock vlm_clock;  // outlives the episode's back ends
   if (config.vlm.backend == "openai") {
     if (Status s = SetUpOpenAi(flags, spec.instruction, &config, &hooks, vlm_clock); !s.ok()) return ReportError(s);
@@ -215,7 +196,7 @@ int RunRun(const RunFlags& flags) {
     if (static_cast<int>(t) % 30 == 0) Logger().debug("episode: t = {:.0f} / {:.0f} s", t, limit);
   };
   Logger().info("run: {} seed {} method {}", spec.family, spec.world_seed, flags.method);
-  Result<mission::EpisodeResult> result = mission::RunEpisode(spec, config, hooks);
+  Result<harness::EpisodeResult> result = harness::RunEpisode(spec, config, hooks);
   if (!result.ok()) {
     if (recorder) {
       std::error_code ec;
@@ -223,7 +204,7 @@ int RunRun(const RunFlags& flags) {
     }
     return ReportError(result.status());
   }
-  nlohmann::json j = mission::ToJson(*result);
+  nlohmann::json j = harness::ToJson(*result);
   // --vlm openai runs in real time whatever the config said: the result says so (issue 23).
   j["executor"] = config.mission.executor == mission::ExecutorKind::kRealTime ? "realtime" : "sim";
   // Streams written during the episode: a failed write (disk full, /dev/full) fails the run.
@@ -261,11 +242,11 @@ int RunRun(const RunFlags& flags) {
   if (flags.json) {
     std::cout << JsonText(j) << "\n";
   } else {
-    const mission::EpisodeResult& r = *result;
+    const harness::EpisodeResult& r = *result;
     std::printf("episode   %s seed %llu, method %s\n", r.family.c_str(), static_cast<unsigned long long>(r.world_seed),
                 r.method.c_str());
     std::printf("task      \"%s\" (target %u: %s)\n", r.instruction.c_str(), r.target_id, r.target_description.c_str());
-    std::printf("outcome   %s (%s)\n", r.success ? "SUCCESS" : "failure", mission::FailureReasonName(r.failure));
+    std::printf("outcome   %s (%s)\n", r.success ? "SUCCESS" : "failure", harness::FailureReasonName(r.failure));
     std::printf("metrics   SPL %.3f, DTG %.1f m, FT %.1f s, path %.1f m (shortest %.1f m), %d VLM queries\n", r.spl,
                 r.dtg_m, r.flight_time_s, r.path_length_m, r.shortest_path_m, r.vlm_queries);
     std::printf("speed     %.1fx real time (%.1f s wall)\n", r.sim_speed, r.wall_time_s);

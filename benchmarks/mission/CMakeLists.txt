@@ -1,1 +1,1 @@
-airhunt_benchmark(NAME mission_episode SOURCES episode_benchmark.cpp DEPS airhunt::mission)
+airhunt_benchmark(NAME mission_episode SOURCES episode_benchmark.cpp DEPS airhunt::harness)

@@ -4,7 +4,7 @@
 
 #include <memory>
 
-#include "airhunt/mission/episode_runner.hpp"
+#include "airhunt/harness/episode_runner.hpp"
 #include "airhunt/world/generator.hpp"
 
 namespace airhunt::mission {

@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "airhunt/map/occupancy_map.hpp"
-#include "airhunt/mission/episode_runner.hpp"
+#include "airhunt/harness/episode_runner.hpp"
 #include "airhunt/replay/codec.hpp"
 #include "airhunt/replay/value_delta.hpp"
 #include "airhunt/replay/episode_recorder.hpp"
@@ -20,12 +20,12 @@ void BM_RecorderPoses300s(benchmark::State& state) {
   const std::string path = (std::filesystem::temp_directory_path() / "bench_recorder_poses.replay.gz").string();
   for (auto _ : state) {
     EpisodeRecorder dut(path);
-    dut.OnStart(mission::EpisodeStartInfo{});
+    dut.OnStart(harness::EpisodeStartInfo{});
     for (int i = 1; i <= 30000; ++i) {
       const double t = 0.01 * i;
       dut.OnPose(t, PoseYaw{Vec3d(0.02 * i, 1.0, 5.0), 0.001 * i}, Vec3d(2.0, 0.0, 0.0));
     }
-    dut.OnEnd(mission::EpisodeResult{});
+    dut.OnEnd(harness::EpisodeResult{});
     benchmark::DoNotOptimize(dut.records_written());
   }
   std::filesystem::remove(path);

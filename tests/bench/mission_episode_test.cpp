@@ -14,7 +14,7 @@ TEST(MissionEpisodeTest, UnknownMethodIsRejectedAndOracleIsRouted) {
   const auto suite = BuildSuite("ci", std::nullopt);
   ASSERT_TRUE(suite.ok());
   WorldCache cache;
-  const EpisodeFunction dut = MakeMissionEpisodeFunction(&cache, mission::MissionConfig{});
+  const EpisodeFunction dut = MakeMissionEpisodeFunction(&cache, harness::EpisodeConfig{});
   const auto bad = dut(suite->episodes[0], RunKey{suite->episodes[0].id, "teleport", 0}, 1);
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.status().code(), StatusCode::kInvalidArgument);
@@ -29,7 +29,7 @@ TEST(MissionEpisodeTest, ShortAirHuntEpisodeRunsOnTheSuitesWorldWithItsLimits) {
   ASSERT_TRUE(suite.ok());
   EpisodeSpec e = suite->episodes[0];
   e.time_limit_s = 20.0;  // a short flight keeps the test quick; the limit must be applied
-  const mission::MissionConfig config;
+  const harness::EpisodeConfig config;
   WorldCache cache(world::GenerateScene, 2, GroundTruthOptionsOf(config));
   const EpisodeFunction dut = MakeMissionEpisodeFunction(&cache, config);
   const auto out = dut(e, RunKey{e.id, "airhunt", 0}, 7);
@@ -52,7 +52,7 @@ TEST(MissionEpisodeTest, RunZeroIsRecordedIntoTheReplaysDirectoryAndOtherRunsAre
   ASSERT_TRUE(suite.ok());
   EpisodeSpec e = suite->episodes[0];
   e.time_limit_s = 15.0;
-  const mission::MissionConfig config;
+  const harness::EpisodeConfig config;
   WorldCache cache(world::GenerateScene, 2, GroundTruthOptionsOf(config));
   const std::string dir = testing::FreshDir("out");
   SweepReplayOptions replays;

@@ -4,7 +4,7 @@
 
 #include <map>
 
-#include "airhunt/mission/mission_config.hpp"
+#include "airhunt/harness/episode_config.hpp"
 #include "airhunt/sim/detector.hpp"
 #include "airhunt/sim/episode.hpp"
 #include "airhunt/sim/instruction.hpp"
@@ -77,13 +77,13 @@ TEST(SuiteTest, QuickSuiteHasTwoEpisodesPerFamilyWithDistinctTargetsNamedInTheWo
 TEST(SuiteTest, QuickSuiteTargetsAreHiddenFromTheStart) {
   const auto dut = BuildSuite("quick", 5, SmallWorld);
   ASSERT_TRUE(dut.ok()) << dut.status().ToString();
-  const mission::MissionConfig sensors;
+  const harness::EpisodeConfig sensors;
   for (const EpisodeSpec& e : dut->episodes) {
     const auto scene = SmallWorld(WorldOptionsOf(e));
     ASSERT_TRUE(scene.ok());
     auto caster = world::RayCaster::Create(*scene);
     ASSERT_TRUE(caster.ok());
-    const sim::SimulatedDetector detector(*scene, sensors.perception.detector, 0);
+    const sim::SimulatedDetector detector(*scene, sensors.detector, 0);
     const double p = sim::MaxDetectionProbabilityDuringRotation(
         **caster, e.start, sim::ThreeCameraRig(sensors.sim.camera), detector, *scene->FindObject(e.target_instance));
     EXPECT_LT(p, 0.01) << e.id;

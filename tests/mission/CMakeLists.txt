@@ -1,7 +1,6 @@
 airhunt_test(NAME mission_executor SOURCES executor_test.cpp DEPS airhunt::mission)
 airhunt_test(NAME mission_state_machine SOURCES state_machine_test.cpp DEPS airhunt::mission)
 airhunt_test(NAME mission_reasoning_pathway SOURCES reasoning_pathway_test.cpp DEPS airhunt::mission)
-airhunt_test(NAME mission_config SOURCES mission_config_test.cpp DEPS airhunt::mission)
 airhunt_test(NAME mission_method_profile SOURCES method_profile_test.cpp DEPS airhunt::mission)
 airhunt_test(NAME mission_world_model SOURCES world_model_test.cpp DEPS airhunt::mission)
 airhunt_test(NAME mission_trajectory_follower SOURCES trajectory_follower_test.cpp DEPS airhunt::mission)
@@ -10,7 +9,5 @@ airhunt_test(NAME mission_navigation_goal SOURCES navigation_goal_test.cpp DEPS 
 airhunt_test(NAME mission_arrival_confirmation SOURCES arrival_confirmation_test.cpp DEPS airhunt::mission)
 airhunt_test(NAME mission_event_sink SOURCES event_sink_test.cpp DEPS airhunt::mission)
 airhunt_test(NAME mission_timings SOURCES timings_test.cpp DEPS airhunt::mission)
-# Whole episodes: seconds each in Release, too slow for the sanitizer pass.
-airhunt_test(NAME mission_episode_runner SOURCES episode_runner_test.cpp DEPS airhunt::mission LABELS integration)
-# Real time with a fake VLM that takes 5 s per answer (about 6 s of wall time).
-airhunt_test(NAME mission_realtime SOURCES realtime_executor_test.cpp DEPS airhunt::mission LABELS concurrency)
+# The mission core with no simulator: scripted VLM and detector, hand-made scans and states.
+airhunt_test(NAME mission_core SOURCES mission_test.cpp DEPS airhunt::mission)

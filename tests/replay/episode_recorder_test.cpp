@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <thread>
 
-#include "airhunt/mission/episode_runner.hpp"
+#include "airhunt/harness/episode_runner.hpp"
 #include "airhunt/reasoning/image_codec.hpp"
 #include "airhunt/replay/reader.hpp"
 #include "airhunt/map/camera.hpp"
@@ -28,8 +28,8 @@ class EpisodeRecorderTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  static mission::EpisodeStartInfo Start() {
-    mission::EpisodeStartInfo s;
+  static harness::EpisodeStartInfo Start() {
+    harness::EpisodeStartInfo s;
     s.family = "neighborhood";
     s.world_seed = 7;
     s.instruction = "find the red car";
@@ -73,9 +73,9 @@ TEST_F(EpisodeRecorderTest, WritesTheHeaderPosesAtTheRecordingRateAndTheEnd) {
       dut.OnPose(t, PoseYaw{Vec3d(t, 0, 3), 0.0}, Vec3d(1, 0, 0));
     }
     dut.OnTransition(0.5, "initialise", "search", "initial rotation done");
-    mission::EpisodeResult result;
+    harness::EpisodeResult result;
     result.sim_time_s = 3.005;
-    result.failure = mission::FailureReason::kTimeout;
+    result.failure = harness::FailureReason::kTimeout;
     result.trajectory.push_back({});
     dut.OnEnd(result);
     EXPECT_TRUE(dut.status().ok()) << dut.status().ToString();
@@ -113,7 +113,7 @@ TEST_F(EpisodeRecorderTest, TheLastPoseIsWrittenAtTheEnd) {
     dut.OnStart(Start());
     dut.OnPose(0.01, PoseYaw{Vec3d(0, 0, 3), 0.0}, Vec3d::Zero());
     dut.OnPose(0.02, PoseYaw{Vec3d(5, 0, 3), 0.0}, Vec3d::Zero());
-    dut.OnEnd(mission::EpisodeResult{});
+    dut.OnEnd(harness::EpisodeResult{});
   }
   Result<ReplayLog> log = ReadReplay(path);
   ASSERT_TRUE(log.ok());
@@ -138,7 +138,7 @@ TEST_F(EpisodeRecorderTest, ClusterSetsAreDecimatedAndFlushedWithATour) {
     for (int i = 0; i < 10; ++i) dut.OnClusters(0.1 * i, clusters);  // 0.0 written, 0.1-0.9 held
     mission::TourInfo tour{0.95, {PoseYaw{Vec3d(0, 0, 3), 0}, PoseYaw{Vec3d(4, 5, 6), 1.0}}, {3}, 12.5, "sgcp"};
     dut.OnTour(tour);  // flushes the set of 0.9 first
-    dut.OnEnd(mission::EpisodeResult{});
+    dut.OnEnd(harness::EpisodeResult{});
   }
   Result<ReplayLog> log = ReadReplay(path);
   ASSERT_TRUE(log.ok()) << log.status().ToString();
@@ -164,7 +164,7 @@ TEST_F(EpisodeRecorderTest, VlmQueriesKeepTheirTimesAndAnswers) {
     EpisodeRecorder dut(path);
     dut.OnStart(Start());
     dut.OnVlmQuery(Task2(2.0, 3.5, true, 5));
-    dut.OnEnd(mission::EpisodeResult{});
+    dut.OnEnd(harness::EpisodeResult{});
   }
   Result<ReplayLog> log = ReadReplay(path);
   ASSERT_TRUE(log.ok());
@@ -179,7 +179,7 @@ TEST_F(EpisodeRecorderTest, AFileThatCannotBeCreatedIsAStatusNotACrash) {
   EpisodeRecorder dut(Path("no/such/dir/e.replay.gz"));
   dut.OnStart(Start());
   dut.OnPose(0.1, PoseYaw{}, Vec3d::Zero());
-  dut.OnEnd(mission::EpisodeResult{});
+  dut.OnEnd(harness::EpisodeResult{});
   EXPECT_EQ(dut.status().code(), StatusCode::kIoError);
   EXPECT_THAT(dut.status().message(), HasSubstr("replay recording stopped"));
   EXPECT_THAT(dut.status().message(), HasSubstr("no/such/dir"));
@@ -191,7 +191,7 @@ TEST_F(EpisodeRecorderTest, ADiskFullStopsTheRecordingAndKeepsTheFirstError) {
   EpisodeRecorder dut("/dev/full");
   dut.OnStart(Start());
   for (int i = 1; i <= 100; ++i) dut.OnPose(0.1 * i, PoseYaw{}, Vec3d::Zero());
-  dut.OnEnd(mission::EpisodeResult{});
+  dut.OnEnd(harness::EpisodeResult{});
   EXPECT_EQ(dut.status().code(), StatusCode::kIoError);
   EXPECT_THAT(dut.status().message(), HasSubstr("/dev/full"));
   EXPECT_FALSE(dut.finished());
@@ -242,7 +242,7 @@ TEST_F(EpisodeRecorderTest, TheImagesOfARequestAreRecordedOnceWithTheCameraThatT
     reasoning::TaskKeyframe k2{AsKeyframe(front, 10), {{4, "car", {1, 1, 3, 3}, 0.7}}};
     t2.keyframes = {k1, k2};
     dut.OnVlmRequest(8.0, t2);
-    dut.OnEnd(mission::EpisodeResult{});
+    dut.OnEnd(harness::EpisodeResult{});
     EXPECT_TRUE(dut.status().ok()) << dut.status().ToString();
   }
   Result<ReplayLog> log = ReadReplay(path);
@@ -287,7 +287,7 @@ TEST_F(EpisodeRecorderTest, RequestImagesStopAtMaxFramesAndMayComeFromAnotherThr
     std::thread worker([&] { dut.OnVlmRequest(5.0, reasoning::Task1Request{"x", keyframes}); });
     for (int i = 0; i < 50; ++i) dut.OnPose(5.0 + 0.01 * i, PoseYaw{}, Vec3d::Zero());
     worker.join();
-    dut.OnEnd(mission::EpisodeResult{});
+    dut.OnEnd(harness::EpisodeResult{});
     EXPECT_TRUE(dut.status().ok()) << dut.status().ToString();
   }
   Result<ReplayLog> log = ReadReplay(path);

@@ -10,7 +10,7 @@
 
 #include <unistd.h>
 
-#include "airhunt/mission/episode_runner.hpp"
+#include "airhunt/harness/episode_runner.hpp"
 #include "airhunt/replay/episode_recorder.hpp"
 #include "airhunt/replay/figure.hpp"
 #include "airhunt/replay/reader.hpp"
@@ -23,8 +23,8 @@ namespace fs = std::filesystem;
 
 // The mission tests' small world (tests/mission/episode_runner_test.cpp): a 150 m neighborhood
 // with the drone spawned 20-35 m from the target.
-mission::MissionConfig SmallWorldConfig(double time_limit_s) {
-  mission::MissionConfig config;
+harness::EpisodeConfig SmallWorldConfig(double time_limit_s) {
+  harness::EpisodeConfig config;
   config.world.family = "neighborhood";
   config.world.seed = 3;
   config.world.size_m = 150.0;
@@ -34,8 +34,8 @@ mission::MissionConfig SmallWorldConfig(double time_limit_s) {
   return config;
 }
 
-mission::EpisodeSpec SmallWorldSpec(mission::Method method) {
-  mission::EpisodeSpec spec;
+harness::EpisodeSpec SmallWorldSpec(mission::Method method) {
+  harness::EpisodeSpec spec;
   spec.family = "neighborhood";
   spec.world_seed = 3;
   spec.run_seed = 3;
@@ -47,19 +47,19 @@ mission::EpisodeSpec SmallWorldSpec(mission::Method method) {
 class EpisodeRecordingTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const mission::MissionConfig config = SmallWorldConfig(90.0);
-    const mission::EpisodeSpec spec = SmallWorldSpec(mission::Method::kAirHunt);
+    const harness::EpisodeConfig config = SmallWorldConfig(90.0);
+    const harness::EpisodeSpec spec = SmallWorldSpec(mission::Method::kAirHunt);
     // One file per process: ctest runs each test of this suite as its own process, in parallel,
     // and with one shared name one process's TearDownTestSuite removed the file another was
     // reading, which failed the set-up and reported the tests as skipped.
     path_ = (fs::temp_directory_path() /
              ("airhunt_episode_recording_test." + std::to_string(::getpid()) + ".replay.gz")).string();
     EpisodeRecorder recorder(path_);
-    mission::RunHooks hooks;
+    harness::RunHooks hooks;
     hooks.observer = &recorder;
-    Result<mission::EpisodeResult> r = mission::RunEpisode(spec, config, hooks);
+    Result<harness::EpisodeResult> r = harness::RunEpisode(spec, config, hooks);
     ASSERT_TRUE(r.ok()) << r.status().ToString();
-    result_ = std::make_unique<mission::EpisodeResult>(std::move(*r));
+    result_ = std::make_unique<harness::EpisodeResult>(std::move(*r));
     recorder_status_ = recorder.status();
     Result<ReplayLog> log = ReadReplay(path_);
     ASSERT_TRUE(log.ok()) << log.status().ToString();
@@ -75,7 +75,7 @@ class EpisodeRecordingTest : public ::testing::Test {
   }
   static inline std::string path_;
   static inline Status recorder_status_;
-  static inline std::unique_ptr<mission::EpisodeResult> result_;
+  static inline std::unique_ptr<harness::EpisodeResult> result_;
   static inline std::unique_ptr<ReplayLog> log_;
 };
 
@@ -90,7 +90,7 @@ TEST_F(EpisodeRecordingTest, TheRecordingIsCompleteAndMatchesTheResult) {
   EXPECT_LT((log_->header.start_pose.p_W - result_->start_W.p_W).norm(), 1e-3);
   EXPECT_FALSE(log_->header.config_hash.empty());
   ASSERT_TRUE(log_->end.has_value());
-  EXPECT_EQ(log_->end->outcome, mission::FailureReasonName(result_->failure));
+  EXPECT_EQ(log_->end->outcome, harness::FailureReasonName(result_->failure));
   EXPECT_NEAR(log_->end->t_s, result_->sim_time_s, 1e-3);
   EXPECT_EQ(log_->end->metrics.value("vlm_queries", -1), result_->vlm_queries);
 }
@@ -203,14 +203,14 @@ TEST_F(EpisodeRecordingTest, FramesAreTheImagesOfTheSentBatchesAndObjectsHaveASi
 
 // rec-task2 (raw frames to Task 2): its frames, its objects and its yes/no answers are recorded.
 TEST(RecTask2RecordingTest, RawFramesObjectsAndAnswersAreRecorded) {
-  const mission::MissionConfig config = SmallWorldConfig(45.0);
-  const mission::EpisodeSpec spec = SmallWorldSpec(mission::Method::kRecTask2);
+  const harness::EpisodeConfig config = SmallWorldConfig(45.0);
+  const harness::EpisodeSpec spec = SmallWorldSpec(mission::Method::kRecTask2);
   const std::string path = (fs::temp_directory_path() / "airhunt_rec_task2_recording_test.replay.gz").string();
   {
     EpisodeRecorder recorder(path);
-    mission::RunHooks hooks;
+    harness::RunHooks hooks;
     hooks.observer = &recorder;
-    Result<mission::EpisodeResult> r = mission::RunEpisode(spec, config, hooks);
+    Result<harness::EpisodeResult> r = harness::RunEpisode(spec, config, hooks);
     ASSERT_TRUE(r.ok()) << r.status().ToString();
     ASSERT_TRUE(recorder.status().ok()) << recorder.status().ToString();
   }

@@ -108,7 +108,10 @@ TEST(SimulatedDetectorTest, UnoccludedNearObjectIsDetectedWithItsMaskAndBaseScor
   EXPECT_EQ(d.box.y_max, 20.0);
   EXPECT_DOUBLE_EQ(d.score, 0.85);
   EXPECT_EQ(d.camera, "front");
-  EXPECT_EQ(d.sim_instance_id, kTentId);
+  std::vector<std::uint32_t> instances;
+  SimulatedDetector again(TentScene(), NoErrors(), 7);
+  ASSERT_TRUE(again.DetectWithInstances(TentFrame(), {}, &instances).ok());
+  EXPECT_EQ(instances, std::vector<std::uint32_t>{kTentId}) << "the ground truth: the tent's instance";
 }
 
 TEST(SimulatedDetectorTest, HalfHiddenObjectIsDetectedAtTheRampRate) {
@@ -182,7 +185,6 @@ TEST(SimulatedDetectorTest, SurfaceLookAlikeRatesMatchTheirSetting) {
   for (int i = 0; i < n; ++i) {
     for (const perception::Detection& d : DetectAll(dut, frame, {})) {
       ++counts[d.category];
-      EXPECT_EQ(d.sim_instance_id, 0u);
     }
   }
   EXPECT_EQ(counts.size(), 3u);
@@ -219,7 +221,6 @@ TEST(SimulatedDetectorTest, HallucinationRateMatchesItsSetting) {
     for (const perception::Detection& d : DetectAll(dut, frame, wanted)) {
       ++hallucinated;
       EXPECT_EQ(d.category, "tent");
-      EXPECT_EQ(d.sim_instance_id, 0u);
       EXPECT_GE(static_cast<int>(d.mask.size()), o.min_pixels);
     }
   }

@@ -7,20 +7,20 @@
 #include <optional>
 #include <stdexcept>
 
-#include "airhunt/mission/episode_runner.hpp"
+#include "airhunt/harness/episode_runner.hpp"
 #include "airhunt/sim/episode.hpp"
 
 namespace airhunt::bench {
 
-sim::GroundTruthPathOptions GroundTruthOptionsOf(const mission::MissionConfig& config) {
+sim::GroundTruthPathOptions GroundTruthOptionsOf(const harness::EpisodeConfig& config) {
   sim::GroundTruthPathOptions gt = config.sim.ground_truth;
   gt.drone_radius_m = config.sim.drone.radius_m;
   gt.success_radius_m = config.mission.success_radius_m;
   return gt;
 }
 
-void ToMission(const EpisodeSpec& e, mission::Method method, std::uint64_t run_seed, mission::EpisodeSpec* spec,
-               mission::MissionConfig* config) {
+void ToMission(const EpisodeSpec& e, mission::Method method, std::uint64_t run_seed, harness::EpisodeSpec* spec,
+               harness::EpisodeConfig* config) {
   spec->family = e.family;
   spec->world_seed = e.world_seed;
   spec->instruction = e.instruction;
@@ -32,7 +32,7 @@ void ToMission(const EpisodeSpec& e, mission::Method method, std::uint64_t run_s
   config->mission.max_vlm_queries = e.max_vlm_queries;
 }
 
-EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const mission::MissionConfig& config,
+EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const harness::EpisodeConfig& config,
                                            const Clock* wall_clock, const SweepReplayOptions& replays,
                                            const std::string& results_dir) {
   if (const std::string why = replays.Validate(); !why.empty()) throw std::invalid_argument("replays: " + why);
@@ -45,10 +45,10 @@ EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const mission::Mis
     if (!parsed.ok()) return parsed.status();
     auto world = cache->World(e);
     if (!world.ok()) return world.status();
-    mission::EpisodeSpec spec;
-    mission::MissionConfig c = config;
+    harness::EpisodeSpec spec;
+    harness::EpisodeConfig c = config;
     ToMission(e, *parsed, run_seed, &spec, &c);
-    mission::RunHooks hooks;
+    harness::RunHooks hooks;
     hooks.cached_scene = &(*world)->scene;
     hooks.cached_caster = (*world)->caster.get();
     hooks.wall_clock = wall_clock;
@@ -62,7 +62,7 @@ EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const mission::Mis
                        nlohmann::json{{"episode", e.id}, {"run", key.run}, {"target_category", e.target_category}});
       hooks.observer = &*recorder;
     }
-    auto r = mission::RunEpisode(spec, c, hooks);
+    auto r = harness::RunEpisode(spec, c, hooks);
     if (!r.ok()) {
       std::error_code ec;
       if (recorder) std::filesystem::remove(recorder->path(), ec);
@@ -95,12 +95,37 @@ EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const mission::Mis
     out.metrics.min_distance_m = closest;
     out.vlm_queries = r->vlm_queries;
     out.timings_ms = r->timing_ms;
-    const nlohmann::json signal = mission::ToJson(r->value_signal);
+    const nlohmann::json signal = harness::ToJson(r->value_signal);
     for (const auto& [k, v] : signal.items()) {
       if (v.is_number()) out.value_signal[k] = v.get<double>();
     }
     return out;
   };
+}
+
+Status SpecFromSuite(const std::string& suite_name, std::optional<std::uint64_t> suite_seed,
+                     const std::string& episode_id, const std::string& method_name, int run,
+                     harness::EpisodeSpec* spec, harness::EpisodeConfig* config) {
+  if (episode_id.empty()) return InvalidArgument("--suite needs --episode ID (see `airhunt bench suite`)");
+  if (run < 0) return InvalidArgument("--run " + std::to_string(run) + ": must be >= 0");
+  Result<Suite> suite = BuildSuite(suite_name, suite_seed);
+  if (!suite.ok()) return suite.status().WithContext("--suite");
+  const auto it = std::find_if(suite->episodes.begin(), suite->episodes.end(),
+                               [&](const EpisodeSpec& e) { return e.id == episode_id; });
+  if (it == suite->episodes.end()) {
+    return InvalidArgument("--episode '" + episode_id + "': not in suite '" + suite_name +
+                           "' (list them with `airhunt bench suite --suite " + suite_name + "`)");
+  }
+  if (it->world_size_m > 0.0) config->world.size_m = it->world_size_m;
+  spec->family = it->family;
+  spec->world_seed = it->world_seed;
+  spec->instruction = it->instruction;
+  spec->target_id = it->target_instance;
+  spec->start_W = it->start;
+  spec->run_seed = RunSeed(*suite, RunKey{it->id, method_name, run});
+  config->mission.sim_time_limit_s = it->time_limit_s;
+  config->mission.max_vlm_queries = it->max_vlm_queries;
+  return Status::Ok();
 }
 
 }  // namespace airhunt::bench

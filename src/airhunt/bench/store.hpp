@@ -53,7 +53,7 @@ struct RunRecord {
   int vlm_queries = 0;
   /// Per-component mean computation times [ms] (e.g. "task1", "global"); stored as JSON.
   std::map<std::string, double> timings_ms;
-  /// mission::ValueSignal's numbers (auroc_first, auroc_end, precedence_share, ...); a key is
+  /// harness::ValueSignal's numbers (auroc_first, auroc_end, precedence_share, ...); a key is
   /// absent where the figure is undefined (an AUROC with no observed voxel near the target).
   std::map<std::string, double> value_signal;
   double wall_s = 0.0;       ///< wall-clock seconds the run took

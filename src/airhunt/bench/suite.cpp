@@ -7,7 +7,7 @@
 #include <set>
 
 #include "airhunt/core/rng.hpp"
-#include "airhunt/mission/mission_config.hpp"
+#include "airhunt/harness/episode_config.hpp"
 #include "airhunt/sim/detector.hpp"
 #include "airhunt/sim/episode.hpp"
 #include "airhunt/sim/instruction.hpp"
@@ -171,9 +171,9 @@ Result<Suite> BuildSuite(const std::string& name, std::optional<std::uint64_t> s
       spawn.max_attempts = shape.max_start_detection_probability < 1.0 ? 2000 : 500;
       // The hidden-target rule sees the start as the mission's default sensors would: its
       // camera rig, its detector model, its initial rotation.
-      const mission::MissionConfig sensors;
+      const harness::EpisodeConfig sensors;
       const auto rig = sim::ThreeCameraRig(sensors.sim.camera);
-      const sim::SimulatedDetector detector(*scene, sensors.perception.detector, 0);
+      const sim::SimulatedDetector detector(*scene, sensors.detector, 0);
       sim::RotationViewOptions rotation;
       rotation.rotation_rad = sensors.mission.initial_rotation_rad;
       rotation.stop_at_probability = shape.max_start_detection_probability;

@@ -1,13 +1,13 @@
 airhunt_module(NAME mission
   SOURCES
     arrival_confirmation.cpp
-    episode_observer.cpp
-    episode_runner.cpp
     event_sink.cpp
     executor.cpp
     exploration.cpp
     method_profile.cpp
+    mission.cpp
     mission_config.cpp
+    mission_observer.cpp
     navigation_goal.cpp
     reasoning_pathway.cpp
     search_behaviour.cpp
@@ -15,6 +15,6 @@ airhunt_module(NAME mission
     timings.cpp
     trajectory_follower.cpp
     world_model.cpp
-  DEPS airhunt::core airhunt::world airhunt::sim airhunt::map airhunt::perception airhunt::planning
+  DEPS airhunt::core airhunt::map airhunt::perception airhunt::planning
        airhunt::reasoning nlohmann_json::nlohmann_json
   PRIVATE_LIBS fmt::fmt)

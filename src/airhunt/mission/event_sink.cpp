@@ -1,6 +1,6 @@
 #include "airhunt/mission/event_sink.hpp"
 
-#include "airhunt/mission/episode_observer.hpp"
+#include "airhunt/mission/mission_observer.hpp"
 
 namespace airhunt::mission {
 

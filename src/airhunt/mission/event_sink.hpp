@@ -2,7 +2,7 @@
 /// @file
 /// The one place a running episode reports what happened: every event goes to the untyped event
 /// stream (RunHooks::on_event, the `--events` log) and, where there is one, to the typed observer
-/// (EpisodeObserver, the replay recorder), in simulated-time order. Both may be absent. The
+/// (MissionObserver, the replay recorder), in simulated-time order. Both may be absent. The
 /// sink also remembers what it has already shown, so the dispatcher's log and the pathway's
 /// rejections are each reported exactly once however often the runner asks.
 
@@ -19,7 +19,7 @@
 
 namespace airhunt::mission {
 
-class EpisodeObserver;  // episode_observer.hpp
+class MissionObserver;  // mission_observer.hpp
 
 /// One untyped event of a running episode.
 struct EpisodeEvent {
@@ -32,12 +32,12 @@ class EventSink {
  public:
   using EventFn = std::function<void(const EpisodeEvent&)>;
   /// Either may be empty / null; `observer` must outlive the sink.
-  EventSink(EventFn on_event, EpisodeObserver* observer) : on_event_(std::move(on_event)), observer_(observer) {}
+  EventSink(EventFn on_event, MissionObserver* observer) : on_event_(std::move(on_event)), observer_(observer) {}
 
   /// An untyped event (no-op without on_event).
   void Emit(double t_s, const char* kind, nlohmann::json payload) const;
   /// The typed observer, or null: for the calls that have no untyped twin.
-  [[nodiscard]] EpisodeObserver* observer() const { return observer_; }
+  [[nodiscard]] MissionObserver* observer() const { return observer_; }
 
   /// A state-machine transition: the "state" event, then OnTransition with its reason.
   void Transition(double t_s, std::string_view from, std::string_view to, std::string_view reason) const;
@@ -49,7 +49,7 @@ class EventSink {
 
  private:
   EventFn on_event_;
-  EpisodeObserver* observer_;
+  MissionObserver* observer_;
   std::size_t shown_queries_ = 0;
   std::size_t reported_rejections_ = 0;
 };

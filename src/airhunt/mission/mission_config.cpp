@@ -56,23 +56,6 @@ void VisitFields(FieldVisitor& v, MissionOptions& o) {
   v.Field("trajectory_sample_s", &o.trajectory_sample_s, "result trajectory sample period [s]");
 }
 
-std::string SimSensorOptions::Validate() const {
-  if (std::string w = drone.Validate(); !w.empty()) return "drone." + w;
-  if (std::string w = lidar.Validate(); !w.empty()) return "lidar." + w;
-  if (std::string w = camera.Validate(); !w.empty()) return "camera." + w;
-  if (std::string w = spawn.Validate(); !w.empty()) return "spawn." + w;
-  if (std::string w = ground_truth.Validate(); !w.empty()) return "ground_truth." + w;
-  return "";
-}
-
-void VisitFields(FieldVisitor& v, SimSensorOptions& o) {
-  v.Section("drone", &o.drone, "drone dynamics and limits");
-  v.Section("lidar", &o.lidar, "simulated LiDAR");
-  v.Section("camera", &o.camera, "the three simulated RGB-D cameras");
-  v.Section("spawn", &o.spawn, "start pose selection");
-  v.Section("ground_truth", &o.ground_truth, "ground-truth shortest path (SPL)");
-}
-
 std::string MapOptions::Validate() const {
   if (std::string w = occupancy.Validate(); !w.empty()) return "occupancy." + w;
   if (std::string w = esdf.Validate(); !w.empty()) return "esdf." + w;
@@ -94,34 +77,24 @@ std::string VlmOptions::Validate() const {
   if (backend != "simulated" && backend != "openai")
     return "backend = '" + backend + "': must be 'simulated' or 'openai'";
   if (std::string w = dispatcher.Validate(); !w.empty()) return "dispatcher." + w;
-  if (std::string w = simulated.Validate(); !w.empty()) return "simulated." + w;
   // Checked whichever back end is chosen: a bad key waiting for the day `--vlm openai` is
   // given is still a bad config (issue 23).
   if (std::string w = openai.Validate(); !w.empty()) return "openai." + w;
   return "";
 }
 
-void VisitFields(FieldVisitor& v, VlmOptions& o) {
+void VisitFields(FieldVisitor& v, VlmOptions& o, const ExtraFields& after_dispatcher) {
   v.Field("backend", &o.backend, "simulated | openai");
   v.Section("dispatcher", &o.dispatcher, "VLM request dispatcher");
-  v.Section("simulated", &o.simulated, "in-process simulated VLM");
-  v.Field("affinity_file", &o.affinity_file, "simulated VLM affinity table; empty = data/affinity/affinity.yaml");
+  if (after_dispatcher) after_dispatcher(v);
   v.Section("openai", &o.openai, "OpenAI-compatible server (backend: openai)");
 }
 
-MissionConfig::MissionConfig() {
+MissionCoreConfig::MissionCoreConfig() {
   // See the file comment of mission_config.hpp: these keep one simulated second within 20 ms.
-  sim.lidar.rays_per_scan = 1500;
-  sim.lidar.rate_hz = 5.0;
-  sim.camera.width_px = 96;
-  sim.camera.height_px = 56;
-  sim.camera.rate_hz = 2.0;
-  sim.camera.shadows = false;
-  sim.camera.max_depth_m = 120.0;
   maps.esdf.box_size_x_m = 14.0;
   maps.esdf.box_size_y_m = 14.0;
   maps.esdf.box_size_z_m = 6.0;
-  world.family = "downtown";
   // In simulated time the SOP is ended by its iteration cap alone (see episode_runner.cpp); the
   // planner's defaults (50 iterations, no beam) are kept: 500 made every tour ~10x slower.
   // Frontier clusters up to 14 m across instead of the planner's 8 m: the SOP's cost grows
@@ -137,22 +110,12 @@ MissionConfig::MissionConfig() {
   maps.value.voxel_factor = 4;
   maps.value.occlusion = map::ValueOcclusion::kDepth;
   perception.value_d_max_m = 50.0;
-  // Task 1 answered comparatively, as data/prompts/task1.txt asks the real model to.
-  vlm.simulated.comparative_weight = 0.5;
   // The optimiser's default of 3 knot-span re-allocations ends with the limits a few per cent
   // exceeded on many replans from a moving start (measured: 10 of ~60 plans in 60 s rejected at
   // a = 1.56-2.1 against 1.5, each leaving the drone braking); 8 rounds left none rejected at the
   // same trajectory median time. (Stretching the spline without re-optimising was tried: the
   // start points re-fitted to the start state kink the curve and make it worse.)
   trajectory.optimizer.max_time_reallocations = 8;
-  // The LiDAR tilted down 33 deg (a Mid-360's 59 deg band, [-40, 19] instead of [-7, 52]), as
-  // ground-search drones mount it. Level, its lowest beam never reached the ground within 10 m
-  // below 1.2 m of altitude and never saw a roof under the drone: such surfaces were only
-  // carved free by grazing rays. Measured on 24 paper episodes: collisions 4 → 3 with the margins
-  // below (the remaining three hit roofs or a bicycle whose voxels the map had as free) → 1 with
-  // the tilt too, and OSR 12.5 → 21.7 % (more ground seen per metre flown).
-  sim.lidar.min_elevation_deg = -40.0;
-  sim.lidar.max_elevation_deg = 19.0;
   // Margins that cover the map's quantisation: an occupied 0.4 m voxel's centre can lie
   // 0.35 m (half its diagonal) beyond the surface, so the optimiser's 0.5 m to voxel centres
   // left as little as 0.15 m to the real surface for a 0.3 m drone. 0.8 m / 0.6 m keep >= 0.45 m.
@@ -160,9 +123,7 @@ MissionConfig::MissionConfig() {
   replan.collision_distance_m = 0.6;
 }
 
-std::string MissionConfig::Validate() const {
-  if (std::string w = world.Validate(); !w.empty()) return "world." + w;
-  if (std::string w = sim.Validate(); !w.empty()) return "sim." + w;
+std::string MissionCoreConfig::Validate() const {
   if (std::string w = maps.Validate(); !w.empty()) return "maps." + w;
   if (std::string w = exploration.Validate(); !w.empty()) return "exploration." + w;
   if (std::string w = trajectory.Validate(); !w.empty()) return "trajectory." + w;
@@ -170,30 +131,6 @@ std::string MissionConfig::Validate() const {
   if (std::string w = perception.Validate(); !w.empty()) return "perception." + w;
   if (std::string w = vlm.Validate(); !w.empty()) return "vlm." + w;
   if (std::string w = mission.Validate(); !w.empty()) return "mission." + w;
-  // Keys whose value an episode takes from another key: setting one alone would have no effect.
-  struct Derived {
-    const char* key;
-    double value;
-    double default_value;
-    const char* source;
-    double source_value;
-  };
-  const Derived derived[] = {
-      {"exploration.planner.viewpoints.drone_radius_m", exploration.planner.viewpoints.drone_radius_m,
-       planning::ViewpointOptions{}.drone_radius_m, "sim.drone.radius_m", sim.drone.radius_m},
-      {"exploration.planner.costs.drone_radius_m", exploration.planner.costs.drone_radius_m,
-       planning::CostOptions{}.drone_radius_m, "sim.drone.radius_m", sim.drone.radius_m},
-      {"sim.ground_truth.drone_radius_m", sim.ground_truth.drone_radius_m,
-       sim::GroundTruthPathOptions{}.drone_radius_m, "sim.drone.radius_m", sim.drone.radius_m},
-      {"sim.ground_truth.success_radius_m", sim.ground_truth.success_radius_m,
-       sim::GroundTruthPathOptions{}.success_radius_m, "mission.success_radius_m", mission.success_radius_m},
-  };
-  for (const Derived& d : derived) {
-    if (d.value != d.default_value && d.value != d.source_value) {
-      return fmt::format("{} = {} has no effect: an episode sets it to {} ({}); set that key instead", d.key, d.value,
-                         d.source, d.source_value);
-    }
-  }
   if (exploration.nothing_to_explore_after_s * mission.planning_rate_hz < 0.5) {
     return fmt::format("exploration.nothing_to_explore_after_s = {} is shorter than one planning tick "
                        "(1 / mission.planning_rate_hz = {} s)", exploration.nothing_to_explore_after_s,
@@ -204,9 +141,7 @@ std::string MissionConfig::Validate() const {
   return "";
 }
 
-void VisitFields(FieldVisitor& v, MissionConfig& o) {
-  v.Section("world", &o.world, "world generator (family and seed come from the episode)");
-  v.Section("sim", &o.sim, "simulated drone and sensors");
+void VisitFields(FieldVisitor& v, MissionCoreConfig& o) {
   v.Section("maps", &o.maps, "maps of the planning pathway");
   v.Section("exploration", &o.exploration, "where to search next");
   v.Section("trajectory", &o.trajectory, "trajectory planning");
@@ -216,8 +151,8 @@ void VisitFields(FieldVisitor& v, MissionConfig& o) {
   v.Section("mission", &o.mission, "the mission itself");
 }
 
-Result<MissionConfig> LoadMissionConfig(const std::string& path) {
-  MissionConfig config;
+Result<MissionCoreConfig> LoadMissionCoreConfig(const std::string& path) {
+  MissionCoreConfig config;
   AIRHUNT_RETURN_IF_ERROR(LoadOptionsFromYamlFile(path, &config));
   if (const std::string why = config.Validate(); !why.empty()) return InvalidArgument("config '" + path + "': " + why);
   return config;

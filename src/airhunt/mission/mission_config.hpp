@@ -1,13 +1,14 @@
 #pragma once
 /// @file
-/// Every setting of one episode, as one YAML document (STYLE.md habit 4). Sections map 1:1 onto
+/// The mission core's settings, as one YAML document (STYLE.md habit 4). Sections map 1:1 onto
 /// the Options structs of the modules the mission assembles; `mission:` holds the mission's own.
+/// The simulator harness extends it (harness/episode_config.hpp) with the world and sensors.
 ///
 /// Mission-level sensor defaults differ from the sensor modules' defaults on purpose: the
 /// benchmark needs sim_speed >= 50 on one core, and at the modules' defaults a LiDAR scan
 /// (20 000 rays at 10 Hz) and three 160 x 92 shaded cameras at 5 Hz alone cost more than the
-/// 20 ms of wall time one simulated second may take. MissionConfig() therefore sets (see
-/// DefaultMissionConfig in mission_config.cpp, and benchmarks/mission for the measurements):
+/// 20 ms of wall time one simulated second may take. MissionCoreConfig() and harness::EpisodeConfig() therefore set (see
+/// mission_config.cpp and harness/episode_config.cpp, and benchmarks/mission for the measurements):
 ///   * LiDAR 1 500 rays per scan at 5 Hz: at 2 m/s the drone moves 0.4 m (one voxel) between scans,
 ///     and the non-repetitive pattern keeps filling the gaps from scan to scan;
 ///   * cameras 96 x 56 px at 2 Hz without shadow rays: keyframes need labels and depth, the
@@ -28,13 +29,6 @@
 #include "airhunt/planning/trajectory_planner.hpp"
 #include "airhunt/reasoning/dispatcher.hpp"
 #include "airhunt/reasoning/openai_client.hpp"
-#include "airhunt/sim/camera.hpp"
-#include "airhunt/sim/dynamics.hpp"
-#include "airhunt/sim/episode.hpp"
-#include "airhunt/sim/ground_truth_path.hpp"
-#include "airhunt/sim/lidar.hpp"
-#include "airhunt/sim/simulated_vlm.hpp"
-#include "airhunt/world/generator.hpp"
 #include "airhunt/mission/exploration.hpp"
 #include "airhunt/mission/reasoning_pathway.hpp"
 #include "airhunt/perception/depth_scan.hpp"
@@ -95,18 +89,6 @@ struct MissionOptions {
 };
 void VisitFields(FieldVisitor& v, MissionOptions& o);
 
-/// Simulated sensors and the drone.
-struct SimSensorOptions {
-  sim::DroneOptions drone;
-  sim::LidarOptions lidar;
-  sim::CameraOptions camera;
-  sim::SpawnOptions spawn;
-  /// Ground-truth shortest path for SPL (its drone and success radii follow drone/mission).
-  sim::GroundTruthPathOptions ground_truth;
-  [[nodiscard]] std::string Validate() const;
-};
-void VisitFields(FieldVisitor& v, SimSensorOptions& o);
-
 /// The maps of the planning pathway (and the value map, the pathways' meeting point).
 struct MapOptions {
   map::OccupancyOptions occupancy;
@@ -125,18 +107,19 @@ struct VlmOptions {
   /// server; needs the real-time executor, since its answers take real seconds).
   std::string backend = "simulated";
   reasoning::DispatcherOptions dispatcher;
-  sim::SimulatedVlmOptions simulated;
-  /// Affinity table of the simulated VLM; "" = the project's data/affinity/affinity.yaml.
-  std::string affinity_file;
   reasoning::OpenAiClientOptions openai;
   [[nodiscard]] std::string Validate() const;
 };
-void VisitFields(FieldVisitor& v, VlmOptions& o);
+/// `after_dispatcher` visits the fields a caller adds to the section (the simulator harness: the
+/// simulated VLM's), so the YAML layout and the config hash stay those of one `vlm:` section.
+void VisitFields(FieldVisitor& v, VlmOptions& o, const ExtraFields& after_dispatcher);
+inline void VisitFields(FieldVisitor& v, VlmOptions& o) { VisitFields(v, o, {}); }
 
-/// Everything one episode needs. `world.family` / `world.seed` are overridden by the episode spec.
-struct MissionConfig {
-  world::GeneratorOptions world;
-  SimSensorOptions sim;
+/// Everything the mission core needs, whatever feeds it (the simulator harness adds its world,
+/// sensors and simulated VLM/detector in harness::EpisodeConfig; the ROS node reads this alone).
+/// The vehicle's radius and the cameras' field of view come with MissionSetup (mission.hpp): they
+/// describe the vehicle, not the mission.
+struct MissionCoreConfig {
   MapOptions maps;
   ExplorationSettings exploration;
   planning::TrajectoryPlannerOptions trajectory;
@@ -146,14 +129,14 @@ struct MissionConfig {
   MissionOptions mission;
 
   /// The mission defaults (see the file comment); differs from a value-initialised config.
-  MissionConfig();
+  MissionCoreConfig();
   /// "" when valid, else "section.field = value: why".
   [[nodiscard]] std::string Validate() const;
 };
-void VisitFields(FieldVisitor& v, MissionConfig& o);
+void VisitFields(FieldVisitor& v, MissionCoreConfig& o);
 
 /// Reads a YAML file over the defaults; unknown keys and bad values are errors naming the key and
 /// line; Validate() failures are kInvalidArgument.
-[[nodiscard]] Result<MissionConfig> LoadMissionConfig(const std::string& path);
+[[nodiscard]] Result<MissionCoreConfig> LoadMissionCoreConfig(const std::string& path);
 
 }  // namespace airhunt::mission

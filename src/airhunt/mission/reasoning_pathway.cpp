@@ -22,7 +22,6 @@ std::string ReasoningOptions::Validate() const {
   if (std::string w = coverage.Validate(); !w.empty()) return "coverage." + w;
   if (std::string w = task.Validate(); !w.empty()) return "task." + w;
   if (std::string w = objects.Validate(); !w.empty()) return "objects." + w;
-  if (std::string w = detector.Validate(); !w.empty()) return "detector." + w;
   std::ostringstream s;
   if (top_k < 1) s << "top_k = " << top_k << ": must be >= 1";
   else if (visibility_stride_px < 1) s << "visibility_stride_px = " << visibility_stride_px << ": must be >= 1";
@@ -43,11 +42,11 @@ std::string ReasoningOptions::Validate() const {
   return s.str();
 }
 
-void VisitFields(FieldVisitor& v, ReasoningOptions& o) {
+void VisitFields(FieldVisitor& v, ReasoningOptions& o, const ExtraFields& after_objects) {
   v.Section("coverage", &o.coverage, "coverage-aware keyframes (Task 1)");
   v.Section("task", &o.task, "task-aware keyframes (Task 2)");
   v.Section("objects", &o.objects, "3D object map");
-  v.Section("detector", &o.detector, "simulated open-vocabulary detector");
+  if (after_objects) after_objects(v);
   v.Field("top_k", &o.top_k, "Task 0: number of relevant categories");
   v.Field("visibility_stride_px", &o.visibility_stride_px, "pixel stride for a frame's visible-voxel set");
   v.Field("value_d_max_m", &o.value_d_max_m, "d_max of the value confidence [m]");
@@ -225,9 +224,9 @@ void ReasoningPathway::SubmitConfirmation(perception::TaskKeyframe keyframe, dou
     confirmation_ = Confirmation::kConfirmed;  // nothing left to ask with: the paper's behaviour
     return;
   }
-  confirm_sim_ids_.clear();
+  confirm_detection_ids_.clear();
   for (std::size_t i = 0; i < keyframe.detections.size(); ++i) {
-    confirm_sim_ids_[keyframe.object_ids[i]] = keyframe.detections[i].sim_instance_id;
+    confirm_detection_ids_[keyframe.object_ids[i]] = keyframe.detections[i].detection_id;
   }
   std::vector<perception::TaskKeyframe> batch;
   batch.push_back(std::move(keyframe));
@@ -288,10 +287,10 @@ void ReasoningPathway::SubmitTask2(std::vector<perception::TaskKeyframe> batch, 
   task2_in_flight_[t.id] = std::move(batch);
 }
 
-void ReasoningPathway::OnFrame(const sim::CameraImage& image, double now_s) {
+void ReasoningPathway::OnFrame(const perception::CameraFrame& frame_in, double now_s) {
   if (!task0_done_) Start(now_s);
   const std::uint64_t id = next_frame_id_++;
-  perception::CameraFrame frame = sim::ToCameraFrame(image);
+  perception::CameraFrame frame = frame_in;  // the keyframe sets keep their own copy
   if (!waiting_task1_.empty()) SubmitTask1(std::exchange(waiting_task1_, {}), now_s);
   if (!waiting_task2_.empty()) SubmitTask2(std::exchange(waiting_task2_, {}), now_s);
 
@@ -358,7 +357,7 @@ void ReasoningPathway::OnFrame(const sim::CameraImage& image, double now_s) {
   }
 }
 
-bool ReasoningPathway::SubmitRawFrame(const sim::CameraImage& image, double now_s) {
+bool ReasoningPathway::SubmitRawFrame(const perception::CameraFrame& frame_in, double now_s) {
   if (!task0_done_) {
     Start(now_s);
     return false;
@@ -368,7 +367,7 @@ bool ReasoningPathway::SubmitRawFrame(const sim::CameraImage& image, double now_
     return false;
   }
   const std::uint64_t id = next_frame_id_++;
-  perception::CameraFrame frame = sim::ToCameraFrame(image);
+  perception::CameraFrame frame = frame_in;  // the keyframe sets keep their own copy
   Result<std::vector<perception::Detection>> detections = detector_->Detect(frame, categories_);
   if (!detections.ok() || detections->empty()) return false;
   const perception::IntegrateResult ir = objects_.Integrate(*detections, frame, id);
@@ -428,7 +427,7 @@ std::vector<reasoning::VlmAnswer> ReasoningPathway::Poll(double now_s, const map
             t2->found && !IsRejected(t2->object_id) ? objects_.Find(t2->object_id) : nullptr;
         RejectVerified(now_s);
         if (other != nullptr) {
-          verified_ = VerifiedTarget{other->id, other->p_W, confirm_sim_ids_[other->id], now_s};
+          verified_ = VerifiedTarget{other->id, other->p_W, confirm_detection_ids_[other->id], now_s};
           confirm_clear_misses_ = 0;
         }
       }
@@ -446,7 +445,7 @@ std::vector<reasoning::VlmAnswer> ReasoningPathway::Poll(double now_s, const map
         if (t2->keyframe_index >= 0 && t2->keyframe_index < static_cast<int>(batch.size())) {
           const perception::TaskKeyframe& k = batch[static_cast<std::size_t>(t2->keyframe_index)];
           for (std::size_t d = 0; d < k.object_ids.size(); ++d) {
-            if (k.object_ids[d] == o->id) v.sim_instance_id = k.detections[d].sim_instance_id;
+            if (k.object_ids[d] == o->id) v.detection_id = k.detections[d].detection_id;
           }
         }
         verified_ = v;

@@ -7,6 +7,7 @@
 /// planning pathway reads; the verified target is handed over as a value.
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -24,10 +25,13 @@
 #include "airhunt/perception/keyframes.hpp"
 #include "airhunt/perception/object_map.hpp"
 #include "airhunt/reasoning/dispatcher.hpp"
-#include "airhunt/sim/camera.hpp"
-#include "airhunt/sim/detector.hpp"
+#include "airhunt/perception/camera_frame.hpp"
 
 namespace airhunt::mission {
+
+/// Fields a caller adds to a section of the mission's config (the simulator harness adds its
+/// detector and VLM), visited at a fixed place so the YAML layout stays one section.
+using ExtraFields = std::function<void(FieldVisitor&)>;
 
 /// Keyframes, objects and the detector. Values the paper leaves out are chosen in the
 /// perception options; the mission adds:
@@ -35,7 +39,6 @@ struct ReasoningOptions {
   perception::CoverageKeyframeOptions coverage;
   perception::TaskKeyframeOptions task;
   perception::ObjectMapOptions objects;
-  sim::SimulatedDetectorOptions detector;
   /// Task 0: K categories (the paper leaves K out). 3: the target and its look-alikes, the
   /// detector's synonyms. With 5 the list reached context objects (a bench for "the scooter on
   /// the pavement") whose every sighting made a task-aware keyframe: 9 of 40 Task-2 queries of a
@@ -99,13 +102,18 @@ struct ReasoningOptions {
   bool pace_task1_to_horizon = true;
   [[nodiscard]] std::string Validate() const;
 };
-void VisitFields(FieldVisitor& v, ReasoningOptions& o);
+/// `after_objects` visits the fields a caller adds to the section (the harness: `detector`).
+void VisitFields(FieldVisitor& v, ReasoningOptions& o, const ExtraFields& after_objects);
+inline void VisitFields(FieldVisitor& v, ReasoningOptions& o) { VisitFields(v, o, {}); }
 
 /// A VLM verdict handed to the mission.
 struct VerifiedTarget {
   std::int64_t object_id = 0;  ///< object-map id
   Vec3d p_W = Vec3d::Zero();
-  std::uint32_t sim_instance_id = 0;  ///< what the detector saw (simulation only; for the log)
+  /// The detector's id of the detection Task 2 picked (Detection::detection_id; 0 = none): a
+  /// caller that knows where the detector's detections came from (the simulator harness's ground
+  /// truth) can tie the verdict to it. The pathway never reads it.
+  std::uint64_t detection_id = 0;
   double t_s = 0.0;
 };
 
@@ -121,10 +129,10 @@ class ReasoningPathway {
   /// Task 0 (once; again after a failed answer).
   void Start(double now_s);
   /// A new camera frame (called at the camera rate).
-  void OnFrame(const sim::CameraImage& image, double now_s);
+  void OnFrame(const perception::CameraFrame& frame, double now_s);
   /// rec-task2: one raw frame and its detections to Task 2 ("is the target visible here?").
   /// Returns false when nothing was sent (no detection, a query in flight, no budget).
-  bool SubmitRawFrame(const sim::CameraImage& image, double now_s);
+  bool SubmitRawFrame(const perception::CameraFrame& frame, double now_s);
   /// Delivers the answers due by now_s; applies Task 1 to the value map (occlusion from
   /// `occupancy`; `wall` times it) and Task 2 to the verified target. Returns the answers.
   std::vector<reasoning::VlmAnswer> Poll(double now_s, const map::OccupancyMap& occupancy, const Clock* wall);
@@ -148,6 +156,8 @@ class ReasoningPathway {
   [[nodiscard]] const std::vector<std::int64_t>& rejected() const { return rejected_; }
   [[nodiscard]] const perception::ObjectMap& objects() const { return objects_; }
   [[nodiscard]] bool task0_done() const { return task0_done_; }
+  /// Task 0's answer: the categories the detector is asked for (empty before it).
+  [[nodiscard]] const std::vector<std::string>& categories() const { return categories_; }
   [[nodiscard]] const std::vector<double>& value_map_ms() const { return value_map_ms_; }
 
   /// Task-1 results not yet taken (naive-async turns them into motions).
@@ -205,7 +215,7 @@ class ReasoningPathway {
   double confirm_since_s_ = 0.0;
   int confirm_clear_misses_ = 0;  // clear views in a row of the verified object without its detection
   std::uint64_t confirm_ticket_ = 0;
-  std::map<std::int64_t, std::uint32_t> confirm_sim_ids_;  // object id -> detector's instance (log)
+  std::map<std::int64_t, std::uint64_t> confirm_detection_ids_;  // object id -> detection id (log)
   std::vector<std::int64_t> rejected_;
   std::map<std::int64_t, double> judged_area_px_;  // object id -> largest box area Task 2 was asked with
   std::vector<ValuedKeyframe> new_values_;

@@ -26,9 +26,10 @@ struct Detection {
   double score = 0.0;                   ///< confidence in [0, 1]
   std::string camera;                   ///< the frame's camera name
   double stamp_s = 0.0;                 ///< the frame's time
-  /// Simulator bookkeeping for logs and tests: the instance the detection came from (0 for a
-  /// hallucination or a surface look-alike). The reasoning pathway must not read it.
-  std::uint32_t sim_instance_id = 0;
+  /// The detector's id for this detection, unique within a run (0 = none). The reasoning pathway
+  /// only carries it into its verdict (mission::VerifiedTarget), so that whoever knows where the
+  /// detector's output came from (a tracker, the simulator's ground truth) can tie the two.
+  std::uint64_t detection_id = 0;
 };
 
 /// An open-vocabulary detector.

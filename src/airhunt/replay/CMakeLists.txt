@@ -10,5 +10,5 @@ airhunt_module(NAME replay
   SOURCES codec.cpp records.cpp writer.cpp reader.cpp value_delta.cpp frame.cpp figure.cpp world_raster.cpp
     viewer_server.cpp world_record.cpp episode_recorder.cpp
   DEPS airhunt::core airhunt::map airhunt::world airhunt::sim airhunt::reasoning airhunt::perception
-    airhunt::planning airhunt::mission nlohmann_json::nlohmann_json
+    airhunt::planning airhunt::mission airhunt::harness nlohmann_json::nlohmann_json
   PRIVATE_LIBS fmt::fmt ZLIB::ZLIB PkgConfig::CPPHTTPLIB Threads::Threads)

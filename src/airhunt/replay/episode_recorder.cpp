@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <variant>
 
-#include "airhunt/mission/episode_runner.hpp"
+#include "airhunt/harness/episode_runner.hpp"
 
 namespace airhunt::replay {
 
@@ -70,7 +70,7 @@ void EpisodeRecorder::Put(const R& record) {
   if (Status s = writer_->Write(record); !s.ok()) Fail(std::move(s));
 }
 
-void EpisodeRecorder::OnStart(const mission::EpisodeStartInfo& info) {
+void EpisodeRecorder::OnStart(const harness::EpisodeStartInfo& info) {
   if (writer_ || !status_.ok()) return;
   ReplayHeader h;
   h.world_family = info.family;
@@ -161,13 +161,15 @@ void EpisodeRecorder::OnValueMap(double t_s, const map::ValueMap& values) {
 }
 
 void EpisodeRecorder::OnDetections(const perception::CameraFrame& frame,
-                                   std::span<const perception::Detection> detections) {
+                                   std::span<const perception::Detection> detections,
+                                   std::span<const std::uint32_t> instance_ids) {
   DrainFrames();
   if (!writer_ || detections.empty()) return;
   auto [it, inserted] = last_detection_s_.try_emplace(frame.camera, -1e300);
   if (frame.t_s - it->second < options_.detection_period_s) return;
   it->second = frame.t_s;
-  for (const perception::Detection& d : detections) {
+  for (std::size_t k = 0; k < detections.size(); ++k) {
+    const perception::Detection& d = detections[k];
     DetectionRecord r;
     r.t_s = frame.t_s;
     r.camera = d.camera.empty() ? frame.camera : d.camera;
@@ -175,7 +177,7 @@ void EpisodeRecorder::OnDetections(const perception::CameraFrame& frame,
     r.score = d.score;
     r.box_px = {static_cast<int>(std::lround(d.box.x_min)), static_cast<int>(std::lround(d.box.y_min)),
                 static_cast<int>(std::lround(d.box.x_max)), static_cast<int>(std::lround(d.box.y_max))};
-    r.instance_id = d.sim_instance_id;
+    r.instance_id = k < instance_ids.size() ? instance_ids[k] : 0;
     // Centre: the depth at the mask's middle pixel (the mask is sorted, so this is a pixel of
     // its middle row), else the box centre's.
     std::optional<Vec3d> p;
@@ -261,11 +263,11 @@ std::int64_t TimeKey(double t_s) { return std::llround(t_s * 1000.0); }
 
 }  // namespace
 
-void EpisodeRecorder::OnCameraImage(double /*t_s*/, const sim::CameraImage& image) {
+void EpisodeRecorder::OnCameraImage(double /*t_s*/, const perception::CameraFrame& frame) {
   DrainFrames();
   if (!writer_) return;
-  const ImageKey key{TimeKey(image.t_s), PixelHash(image.width, image.height, image.rgb)};
-  if (!images_.try_emplace(key, ImageInfo{image.name, CameraPoseOf(image.X_WC)}).second) return;
+  const ImageKey key{TimeKey(frame.t_s), PixelHash(frame.width(), frame.height(), frame.rgb)};
+  if (!images_.try_emplace(key, ImageInfo{frame.camera, CameraPoseOf(frame.X_WC)}).second) return;
   image_order_.push_back(key);
   while (static_cast<int>(image_order_.size()) > options_.image_history) {
     images_.erase(image_order_.front());
@@ -350,15 +352,15 @@ void EpisodeRecorder::DrainFrames() {
   }
 }
 
-void EpisodeRecorder::OnEnd(const mission::EpisodeResult& result) {
+void EpisodeRecorder::OnEnd(const harness::EpisodeResult& result) {
   DrainFrames();
   if (!writer_) return;
   FlushClusters();
   if (last_pose_ && !last_pose_written_) Put(*last_pose_);
   EpisodeEnd end;
   end.t_s = result.sim_time_s;
-  end.outcome = mission::FailureReasonName(result.failure);
-  end.metrics = mission::ToJson(result);
+  end.outcome = harness::FailureReasonName(result.failure);
+  end.metrics = harness::ToJson(result);
   end.metrics.erase("trajectory");  // the pose records hold it
   if (!writer_) return;
   if (Status s = writer_->Close(end); !s.ok()) {

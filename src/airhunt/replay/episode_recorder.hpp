@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Records a running episode into a replay file (README.md in this folder): a
-/// mission::EpisodeObserver that decimates what the runner reports and writes it with
+/// harness::EpisodeObserver that decimates what the runner reports and writes it with
 /// ReplayWriter. Pass it as RunHooks::observer.
 ///
 /// A write error (disk full, a removed directory) stops the recording: status() keeps the
@@ -24,7 +24,7 @@
 
 #include "airhunt/core/options.hpp"
 #include "airhunt/core/status.hpp"
-#include "airhunt/mission/episode_observer.hpp"
+#include "airhunt/harness/episode_observer.hpp"
 #include "airhunt/reasoning/vlm_types.hpp"
 #include "airhunt/replay/frame.hpp"
 #include "airhunt/replay/value_delta.hpp"
@@ -64,7 +64,7 @@ struct RecorderOptions {
 };
 void VisitFields(FieldVisitor& v, RecorderOptions& o);
 
-class EpisodeRecorder final : public mission::EpisodeObserver {
+class EpisodeRecorder final : public harness::EpisodeObserver {
  public:
   /// The file is created at OnStart. `metadata` goes into the header (suite, run id, ...).
   /// Throws std::invalid_argument when options.Validate() fails.
@@ -74,20 +74,21 @@ class EpisodeRecorder final : public mission::EpisodeObserver {
   EpisodeRecorder(const EpisodeRecorder&) = delete;
   EpisodeRecorder& operator=(const EpisodeRecorder&) = delete;
 
-  void OnStart(const mission::EpisodeStartInfo& info) override;
+  void OnStart(const harness::EpisodeStartInfo& info) override;
   void OnPose(double t_s, const PoseYaw& pose_W, const Vec3d& velocity_W) override;
   void OnTour(const mission::TourInfo& tour) override;
   void OnClusters(double t_s, std::span<const planning::FrontierCluster> clusters) override;
   void OnValueMap(double t_s, const map::ValueMap& values) override;
-  void OnDetections(const perception::CameraFrame& frame, std::span<const perception::Detection> detections) override;
+  void OnDetections(const perception::CameraFrame& frame, std::span<const perception::Detection> detections,
+                    std::span<const std::uint32_t> instance_ids) override;
   void OnObjects(double t_s, const perception::ObjectMap& objects, std::optional<std::int64_t> verified) override;
   void OnVlmQuery(const reasoning::QueryLogRecord& record) override;
   void OnTransition(double t_s, std::string_view from, std::string_view to, std::string_view reason) override;
-  void OnCameraImage(double t_s, const sim::CameraImage& image) override;
+  void OnCameraImage(double t_s, const perception::CameraFrame& frame) override;
   /// Thread-safe (a blocking back end calls it on a worker thread): only copies the images to
   /// keep; they are encoded and written by the next callback on the executor's thread.
   void OnVlmRequest(double send_time_s, const reasoning::VlmRequest& request) override;
-  void OnEnd(const mission::EpisodeResult& result) override;
+  void OnEnd(const harness::EpisodeResult& result) override;
 
   /// Ok, or the first error (recording stopped there).
   [[nodiscard]] const Status& status() const { return status_; }

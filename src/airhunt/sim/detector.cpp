@@ -138,6 +138,13 @@ double SimulatedDetector::InstanceProbability(const perception::CameraFrame& fra
 
 Result<std::vector<perception::Detection>> SimulatedDetector::Detect(const perception::CameraFrame& frame,
                                                                       std::span<const std::string> categories) {
+  return DetectWithInstances(frame, categories, nullptr);
+}
+
+Result<std::vector<perception::Detection>> SimulatedDetector::DetectWithInstances(
+    const perception::CameraFrame& frame, std::span<const std::string> categories,
+    std::vector<std::uint32_t>* instance_ids) {
+  if (instance_ids != nullptr) instance_ids->clear();
   if (std::string why = frame.Validate(); !why.empty()) {
     return InvalidArgument(fmt::format("frame '{}' at t = {} s: {}", frame.camera, frame.t_s, why));
   }
@@ -173,7 +180,7 @@ Result<std::vector<perception::Detection>> SimulatedDetector::Detect(const perce
     d.score = std::clamp(score + options_.score_noise_stddev * rng_.Normal(), options_.min_score, 1.0);
     d.camera = frame.camera;
     d.stamp_s = frame.t_s;
-    d.sim_instance_id = instance;
+    if (instance_ids != nullptr) instance_ids->push_back(instance);
     return d;
   };
 

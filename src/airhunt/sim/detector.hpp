@@ -76,6 +76,12 @@ class SimulatedDetector final : public perception::Detector {
   /// kInvalidArgument when the frame fails Validate() or has no labels.
   Result<std::vector<perception::Detection>> Detect(const perception::CameraFrame& frame,
                                                     std::span<const std::string> categories) override;
+  /// Detect(), and the ground truth of each detection in `*instance_ids` (same order): the scene
+  /// instance it came from, 0 for a hallucination or a surface look-alike. Simulator bookkeeping
+  /// for logs, metrics and tests; it never reaches the mission (harness::GroundTruthDetector).
+  Result<std::vector<perception::Detection>> DetectWithInstances(const perception::CameraFrame& frame,
+                                                                 std::span<const std::string> categories,
+                                                                 std::vector<std::uint32_t>* instance_ids);
 
   [[nodiscard]] const SimulatedDetectorOptions& options() const { return options_; }
 

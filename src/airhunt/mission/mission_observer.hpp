@@ -1,10 +1,11 @@
 #pragma once
 /// @file
-/// Typed observer of a running episode: the runner calls it in simulated-time order with what
-/// happened (poses, tours, frontier clusters, value-map changes, detections, the object map, VLM
-/// queries, state transitions, keyframe images, the end). The replay recorder
-/// (replay::EpisodeRecorder) implements it; the mission never depends on the replay module, so
-/// every argument is a plain value or a type of a module the mission already uses.
+/// Typed observer of a running mission: the mission calls it in time order with what it did
+/// (tours, frontier clusters, value-map changes, the object map, VLM queries, state transitions,
+/// camera and keyframe images). The simulator harness extends it with what only the simulator
+/// knows (harness::EpisodeObserver: start, poses, ground truth of detections, the end), and the
+/// replay recorder implements that; the mission never depends on the replay module, so every
+/// argument is a plain value or a type of a module the mission already uses.
 ///
 /// Every callback has an empty default, so an observer overrides only what it needs. The
 /// callbacks run on the executor's thread (the planning/simulation thread) and must be quick:
@@ -30,30 +31,8 @@
 #include "airhunt/planning/frontier_clusters.hpp"
 #include "airhunt/reasoning/dispatcher.hpp"
 #include "airhunt/reasoning/vlm_backend.hpp"
-#include "airhunt/sim/camera.hpp"
-#include "airhunt/world/scene.hpp"
 
 namespace airhunt::mission {
-
-struct EpisodeResult;
-
-/// What the episode is, known once the target, instruction and start pose are chosen.
-struct EpisodeStartInfo {
-  std::string family;             ///< world family
-  std::uint64_t world_seed = 0;
-  double world_size_m = 0.0;      ///< generator size_m (0 = the family default)
-  std::string instruction;
-  std::string method;             ///< MethodName()
-  std::uint64_t run_seed = 0;
-  std::uint32_t target_id = 0;    ///< scene instance id of the target
-  std::string target_description;
-  Aabb target_box;                ///< ground-truth bounds of the target
-  PoseYaw start_W;
-  double value_resolution_m = 0.0;  ///< voxel edge of the value map
-  std::string config_hash;          ///< HashOptions(MissionConfig) as hex
-  /// The episode's world (valid during the call only): an observer may record its geometry.
-  const world::Scene* scene = nullptr;
-};
 
 /// A global tour as the planner ordered it.
 struct TourInfo {
@@ -64,23 +43,16 @@ struct TourInfo {
   std::string strategy;                   ///< TourStrategyName()
 };
 
-class EpisodeObserver {
+class MissionObserver {
  public:
-  virtual ~EpisodeObserver() = default;
+  virtual ~MissionObserver() = default;
 
-  /// Once, before the first simulated step.
-  virtual void OnStart(const EpisodeStartInfo& /*info*/) {}
-  /// Every physics step (100 Hz): decimation is the observer's job.
-  virtual void OnPose(double /*t_s*/, const PoseYaw& /*pose_W*/, const Vec3d& /*velocity_W*/) {}
   /// When the planner picked a new goal (a changed tour).
   virtual void OnTour(const TourInfo& /*tour*/) {}
   /// After every planner update: the complete set of frontier clusters.
   virtual void OnClusters(double /*t_s*/, std::span<const planning::FrontierCluster> /*clusters*/) {}
   /// After VLM answers changed the value map.
   virtual void OnValueMap(double /*t_s*/, const map::ValueMap& /*values*/) {}
-  /// Every detector call with its output (possibly empty) on `frame`.
-  virtual void OnDetections(const perception::CameraFrame& /*frame*/,
-                            std::span<const perception::Detection> /*detections*/) {}
   /// After each camera tick: the object map and the verified object (object-map id), if any.
   virtual void OnObjects(double /*t_s*/, const perception::ObjectMap& /*objects*/,
                          std::optional<std::int64_t> /*verified_object_id*/) {}
@@ -90,41 +62,27 @@ class EpisodeObserver {
   virtual void OnTransition(double /*t_s*/, std::string_view /*from*/, std::string_view /*to*/,
                             std::string_view /*reason*/) {}
   /// A camera image at which a VLM query (Task 1 or Task 2 keyframe batch) was sent.
-  virtual void OnKeyframe(double /*t_s*/, const sim::CameraImage& /*image*/, std::string_view /*note*/) {}
+  virtual void OnKeyframe(double /*t_s*/, const perception::CameraFrame& /*frame*/, std::string_view /*note*/) {}
   /// Every camera image handed to the reasoning pathway (all cameras at the camera rate; for
   /// rec-task2 the raw frames it may send), before the pathway sees it. With OnVlmRequest an
   /// observer can tell which camera and pose an image sent to the VLM came from.
-  virtual void OnCameraImage(double /*t_s*/, const sim::CameraImage& /*image*/) {}
+  virtual void OnCameraImage(double /*t_s*/, const perception::CameraFrame& /*frame*/) {}
   /// A VLM request as the back end receives it (the images of the batch actually sent), via
   /// ObservedVlmBackend. Simulated back ends call it on the submitting (executor) thread in
   /// simulated-time order; blocking back ends on a dispatcher worker thread, so an observer that
   /// overrides it must be thread-safe here and should only queue the request.
   virtual void OnVlmRequest(double /*send_time_s*/, const reasoning::VlmRequest& /*request*/) {}
-  /// Once, with the finished result (metrics, failure reason).
-  virtual void OnEnd(const EpisodeResult& /*result*/) {}
 };
 
 /// Why the state machine took `step` from `from` ("initial rotation done", "target verified",
 /// or the ending's name): the reason of an OnTransition call.
 [[nodiscard]] std::string TransitionReason(Phase from, const PhaseStep& step);
 
-/// A detector that forwards to `inner` and shows every call to `observer` (nullptr: forwards only).
-class ObservedDetector final : public perception::Detector {
- public:
-  ObservedDetector(perception::Detector* inner, EpisodeObserver* observer) : inner_(inner), observer_(observer) {}
-  Result<std::vector<perception::Detection>> Detect(const perception::CameraFrame& frame,
-                                                    std::span<const std::string> categories) override;
-
- private:
-  perception::Detector* inner_;
-  EpisodeObserver* observer_;
-};
-
 /// A VLM back end that forwards to `inner` and shows every request to `observer` first
 /// (nullptr: forwards only). Name and blocking behaviour are the inner back end's.
 class ObservedVlmBackend final : public reasoning::VlmBackend {
  public:
-  ObservedVlmBackend(std::unique_ptr<reasoning::VlmBackend> inner, EpisodeObserver* observer)
+  ObservedVlmBackend(std::unique_ptr<reasoning::VlmBackend> inner, MissionObserver* observer)
       : inner_(std::move(inner)), observer_(observer) {}
   [[nodiscard]] std::string Name() const override { return inner_->Name(); }
   [[nodiscard]] bool IsBlocking() const override { return inner_->IsBlocking(); }
@@ -133,7 +91,7 @@ class ObservedVlmBackend final : public reasoning::VlmBackend {
 
  private:
   std::unique_ptr<reasoning::VlmBackend> inner_;
-  EpisodeObserver* observer_;
+  MissionObserver* observer_;
 };
 
 }  // namespace airhunt::mission

@@ -4,15 +4,15 @@
 /// a method; the two pathways run under an executor until the drone stops near an object, collides,
 /// runs out of VLM queries or of simulated time. The result carries the paper's metrics.
 ///
-/// RunEpisode is the simulator harness (world, spawn, ground truth, physics, LiDAR, cameras,
-/// metrics) wired to the mission's parts, each with its own header and tests:
-/// method_profile (what a method changes), world_model (the maps), trajectory_follower (the flown
-/// trajectory and the replan policy), search_behaviour (exploration goal selection, naive-async),
-/// navigation_goal (the goal near a verified object), arrival_confirmation, event_sink, timings.
+/// RunEpisode is the simulator harness: world, target, spawn, ground truth, physics, LiDAR,
+/// cameras, the simulated VLM and detector, metrics. It feeds the mission core (mission::Mission,
+/// which knows nothing of the simulator) the way a robot would, under an executor, and flies the
+/// simulated drone from the mission's setpoints.
 
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -24,19 +24,24 @@
 #include "airhunt/core/geometry.hpp"
 #include "airhunt/reasoning/dispatcher.hpp"
 #include "airhunt/core/status.hpp"
+#include "airhunt/harness/episode_config.hpp"
 #include "airhunt/mission/event_sink.hpp"
 #include "airhunt/mission/method_profile.hpp"
-#include "airhunt/mission/mission_config.hpp"
+#include "airhunt/mission/state_machine.hpp"
 #include "airhunt/planning/exploration_planner.hpp"
 #include "airhunt/sim/metrics.hpp"
 #include "airhunt/world/ray_caster.hpp"
 #include "airhunt/world/scene.hpp"
 
-namespace airhunt::mission {
+namespace airhunt::harness {
+
+using mission::EpisodeEvent;
+using mission::Method;
+using mission::MethodName;
 
 class EpisodeObserver;  // episode_observer.hpp
 
-/// Why an episode ended (paper §VI failure analysis): the simulator's metric type, so the mission,
+/// Why an episode ended (paper §VI failure analysis): the simulator's metric type, so the harness,
 /// the benchmark store and the report share one enum and one set of names. kMaxSteps also covers
 /// "the planner gave up: nowhere left to go".
 using FailureReason = sim::FailureReason;
@@ -149,10 +154,33 @@ struct RunHooks {
   std::function<std::unique_ptr<reasoning::VlmBackend>()> make_backend;
 };
 
+/// The simulator's side of an episode before it flies: the world (generated, or the cached one),
+/// the target, the instruction, the start pose, and the result's fields known so far (target,
+/// start, shortest path for SPL). RunEpisode and the ROS simulator bridge both start here.
+struct PreparedEpisode {
+  std::unique_ptr<world::Scene> own_scene;  ///< null when a cached scene is used
+  std::unique_ptr<world::RayCaster> own_caster;
+  const world::Scene* scene = nullptr;
+  const world::RayCaster* caster = nullptr;
+  const world::SceneObject* target = nullptr;
+  std::string instruction;
+  PoseYaw start_W;
+  EpisodeResult result;
+};
+/// `config.world` must already name the spec's family and seed. Errors as RunEpisode's.
+[[nodiscard]] Result<PreparedEpisode> PrepareEpisode(const EpisodeSpec& spec, const EpisodeConfig& config,
+                                                     const world::Scene* cached_scene = nullptr,
+                                                     const world::RayCaster* cached_caster = nullptr);
+
+/// The paper's metrics of a flown episode (sim::ComputeMetrics): success, OSR, SPL, DTG, path
+/// length and failure into `*result`, whose flight_time_s and shortest_path_m are set.
+[[nodiscard]] Status ScoreEpisode(const world::SceneObject& target, std::vector<Vec3d> flown_W, mission::Ending ending,
+                                  double success_radius_m, EpisodeResult* result);
+
 /// Runs one episode. Errors: kInvalidArgument (bad config, unknown family, no such target,
 /// instruction matching no object), kInfeasible (no start pose). A failed mission is not an
 /// error: it is a result with success == false and the failure reason.
-[[nodiscard]] Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const MissionConfig& config,
+[[nodiscard]] Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const EpisodeConfig& config,
                                                const RunHooks& hooks = {});
 
-}  // namespace airhunt::mission
+}  // namespace airhunt::harness

@@ -1,15 +1,16 @@
-#include "airhunt/mission/mission_config.hpp"
+#include "airhunt/harness/episode_config.hpp"
 
 #include <gtest/gtest.h>
 
 #include <sstream>
 #include <string>
 
-namespace airhunt::mission {
+namespace airhunt::harness {
+using namespace airhunt::mission;  // the mission core the harness drives
 namespace {
 
-TEST(MissionConfig, DefaultsAreValidAndUseTheMissionSensorSettings) {
-  const MissionConfig dut;
+TEST(EpisodeConfig, DefaultsAreValidAndUseTheMissionSensorSettings) {
+  const EpisodeConfig dut;
   EXPECT_EQ(dut.Validate(), "");
   EXPECT_EQ(dut.mission.success_radius_m, 5.0);
   EXPECT_EQ(dut.mission.max_vlm_queries, 50);
@@ -36,8 +37,8 @@ TEST(ExplorationVolume, IsTheSceneVolumeCutByTheConfiguredViewpointBox) {
   EXPECT_TRUE(ExplorationVolume(scene, vp).IsEmpty());
 }
 
-TEST(MissionConfig, LoadsNestedKeys) {
-  MissionConfig dut;
+TEST(EpisodeConfig, LoadsNestedKeys) {
+  EpisodeConfig dut;
   ASSERT_TRUE(LoadOptionsFromYaml("mission:\n  success_radius_m: 4.0\n  executor: realtime\n"
                                   "sim:\n  lidar:\n    rays_per_scan: 900\n",
                                   "test.yaml", &dut)
@@ -47,57 +48,57 @@ TEST(MissionConfig, LoadsNestedKeys) {
   EXPECT_EQ(dut.sim.lidar.rays_per_scan, 900);
 }
 
-TEST(MissionConfig, UnknownKeyIsAnErrorNamingIt) {
-  MissionConfig dut;
+TEST(EpisodeConfig, UnknownKeyIsAnErrorNamingIt) {
+  EpisodeConfig dut;
   const Status s = LoadOptionsFromYaml("mission:\n  succes_radius_m: 4.0\n", "test.yaml", &dut);
   EXPECT_FALSE(s.ok());
   EXPECT_NE(s.message().find("mission.succes_radius_m"), std::string::npos) << s.message();
 }
 
-TEST(MissionConfig, BadEnumValueIsAnError) {
-  MissionConfig dut;
+TEST(EpisodeConfig, BadEnumValueIsAnError) {
+  EpisodeConfig dut;
   const Status s = LoadOptionsFromYaml("mission:\n  executor: warp\n", "test.yaml", &dut);
   EXPECT_FALSE(s.ok());
   EXPECT_NE(s.message().find("warp"), std::string::npos);
 }
 
-TEST(MissionConfig, ValidateNamesSectionAndField) {
-  MissionConfig dut;
+TEST(EpisodeConfig, ValidateNamesSectionAndField) {
+  EpisodeConfig dut;
   dut.mission.success_radius_m = -2.0;
   EXPECT_NE(dut.Validate().find("mission.success_radius_m = -2"), std::string::npos) << dut.Validate();
-  MissionConfig real;
+  EpisodeConfig real;
   real.vlm.backend = "openai";
   EXPECT_NE(real.Validate().find("realtime"), std::string::npos);
 }
 
 // Regression (issue 23): vlm.openai.* was validated only when --vlm openai was given.
-TEST(MissionConfig, OpenAiSectionIsValidatedWithTheSimulatedBackEndToo) {
-  MissionConfig dut;
+TEST(EpisodeConfig, OpenAiSectionIsValidatedWithTheSimulatedBackEndToo) {
+  EpisodeConfig dut;
   ASSERT_EQ(dut.vlm.backend, "simulated");
   dut.vlm.openai.max_attempts = 0;
   EXPECT_NE(dut.Validate().find("vlm.openai.max_attempts = 0"), std::string::npos) << dut.Validate();
 }
 
-TEST(MissionConfig, AKeyAnEpisodeOverwritesIsAnErrorNamingTheKeyToSet) {
-  MissionConfig dut;
+TEST(EpisodeConfig, AKeyAnEpisodeOverwritesIsAnErrorNamingTheKeyToSet) {
+  EpisodeConfig dut;
   dut.exploration.planner.viewpoints.drone_radius_m = 0.5;
   EXPECT_NE(dut.Validate().find("exploration.planner.viewpoints.drone_radius_m = 0.5 has no effect"), std::string::npos)
       << dut.Validate();
   EXPECT_NE(dut.Validate().find("sim.drone.radius_m"), std::string::npos);
   dut.sim.drone.radius_m = 0.5;  // the same value in both places is consistent
   EXPECT_EQ(dut.Validate(), "");
-  MissionConfig gt;
+  EpisodeConfig gt;
   gt.sim.ground_truth.success_radius_m = 3.0;
   EXPECT_NE(gt.Validate().find("mission.success_radius_m"), std::string::npos) << gt.Validate();
-  MissionConfig source_only;  // changing only the source key is what users should do
+  EpisodeConfig source_only;  // changing only the source key is what users should do
   source_only.sim.drone.radius_m = 0.45;
   source_only.mission.success_radius_m = 4.0;
   EXPECT_EQ(source_only.Validate(), "");
 }
 
 // "Nothing to explore" is a duration (it was 50 planning ticks, 5 s only at 10 Hz).
-TEST(MissionConfig, NothingToExploreIsADurationOfAtLeastOnePlanningTick) {
-  MissionConfig dut;
+TEST(EpisodeConfig, NothingToExploreIsADurationOfAtLeastOnePlanningTick) {
+  EpisodeConfig dut;
   EXPECT_EQ(dut.exploration.nothing_to_explore_after_s, 5.0);
   dut.exploration.nothing_to_explore_after_s = -1.0;
   EXPECT_NE(dut.Validate().find("exploration.nothing_to_explore_after_s = -1"), std::string::npos) << dut.Validate();
@@ -108,11 +109,11 @@ TEST(MissionConfig, NothingToExploreIsADurationOfAtLeastOnePlanningTick) {
   EXPECT_EQ(dut.Validate(), "");
 }
 
-TEST(MissionConfig, DumpedYamlLoadsBackToTheSameConfig) {
-  MissionConfig a;
+TEST(EpisodeConfig, DumpedYamlLoadsBackToTheSameConfig) {
+  EpisodeConfig a;
   a.mission.sim_time_limit_s = 123.0;
   a.exploration.planner.strategy = planning::TourStrategy::kTwoStage;
-  MissionConfig b;
+  EpisodeConfig b;
   ASSERT_TRUE(LoadOptionsFromYaml(DumpOptionsToYaml(a), "dump.yaml", &b).ok());
   EXPECT_EQ(HashOptions(a), HashOptions(b));
   EXPECT_EQ(b.mission.sim_time_limit_s, 123.0);
@@ -120,11 +121,11 @@ TEST(MissionConfig, DumpedYamlLoadsBackToTheSameConfig) {
 
 // configs/default.yaml is what `airhunt run --help` points users to for every key; it must be
 // the defaults exactly, or a changed default leaves it lying.
-TEST(MissionConfig, TheShippedDefaultConfigIsTheDefaults) {
+TEST(EpisodeConfig, TheShippedDefaultConfigIsTheDefaults) {
   const std::string path = std::string(AIRHUNT_SOURCE_DIR) + "/configs/default.yaml";
-  Result<MissionConfig> shipped = LoadMissionConfig(path);
+  Result<EpisodeConfig> shipped = LoadEpisodeConfig(path);
   ASSERT_TRUE(shipped.ok()) << shipped.status().ToString();
-  EXPECT_EQ(HashOptions(*shipped), HashOptions(MissionConfig{}))
+  EXPECT_EQ(HashOptions(*shipped), HashOptions(EpisodeConfig{}))
       << path << " is out of date: regenerate it with `airhunt run --print-config` (keep its header)";
   // The hash only sees the values: a key missing from the file loads as its default. The text
   // (below the '#' header) must list every key, as the dump does.
@@ -133,7 +134,7 @@ TEST(MissionConfig, TheShippedDefaultConfigIsTheDefaults) {
   std::size_t body = 0;
   while (body < text.size() && text[body] == '#') body = text.find('\n', body) + 1;
   std::istringstream file(text.substr(body));
-  std::istringstream dump(DumpOptionsToYaml(MissionConfig{}));
+  std::istringstream dump(DumpOptionsToYaml(EpisodeConfig{}));
   std::string file_line;
   std::string dump_line;
   for (int line = 1;; ++line) {
@@ -147,4 +148,4 @@ TEST(MissionConfig, TheShippedDefaultConfigIsTheDefaults) {
 }
 
 }  // namespace
-}  // namespace airhunt::mission
+}  // namespace airhunt::harness

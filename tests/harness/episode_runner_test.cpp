@@ -1,5 +1,5 @@
 // Whole episodes on a small world (integration: a few seconds each in Release).
-#include "airhunt/mission/episode_runner.hpp"
+#include "airhunt/harness/episode_runner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,14 +9,15 @@
 #include "airhunt/reasoning/vlm_backend.hpp"
 #include "airhunt/world/generator.hpp"
 
-namespace airhunt::mission {
+namespace airhunt::harness {
+using namespace airhunt::mission;  // the mission core the harness drives
 namespace {
 
 // One small world shared by the tests (generation and the BVH are built once).
 class EpisodeRunnerTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    config_ = std::make_unique<MissionConfig>();
+    config_ = std::make_unique<EpisodeConfig>();
     config_->world.family = kFamily;
     config_->world.seed = kSeed;
     config_->world.size_m = 150.0;
@@ -52,7 +53,7 @@ class EpisodeRunnerTest : public ::testing::Test {
   static constexpr const char* kFamily = "neighborhood";
   static constexpr std::uint64_t kSeed = 3;
   static constexpr std::uint64_t kRunSeed = 3;
-  static inline std::unique_ptr<MissionConfig> config_;
+  static inline std::unique_ptr<EpisodeConfig> config_;
   static inline std::unique_ptr<world::Scene> scene_;
   static inline std::unique_ptr<world::RayCaster> caster_;
 };
@@ -211,4 +212,4 @@ TEST(EpisodeResult, JsonHasTheContractKeys) {
 }
 
 }  // namespace
-}  // namespace airhunt::mission
+}  // namespace airhunt::harness

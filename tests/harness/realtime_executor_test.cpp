@@ -10,7 +10,8 @@
 #include "airhunt/mission/executor.hpp"
 #include "airhunt/reasoning/dispatcher.hpp"
 
-namespace airhunt::mission {
+namespace airhunt::harness {
+using namespace airhunt::mission;  // the mission core the harness drives
 namespace {
 
 class SlowVlm final : public reasoning::VlmBackend {
@@ -81,4 +82,4 @@ TEST(RealTimeExecutor, PlanningTicksKeepTheirRateWhileSlowAnswersAreInFlight) {
 }
 
 }  // namespace
-}  // namespace airhunt::mission
+}  // namespace airhunt::harness
