@@ -6,6 +6,7 @@
 #   make bench   build and run the benchmarks (SOP table over data/sop, micro-benchmarks)
 #   make build   configure and build (Release, warnings as errors)
 #   make fuzz    build the libFuzzer targets with clang and run each FUZZ_SECONDS (fuzz/README.md)
+#   make ros-demo  the ROS 1 node and the simulator bridge on a small world (README "Running the ROS node")
 JOBS ?= $(shell nproc)
 MAKEFLAGS += --no-print-directory
 BUILD_DIR ?= build
@@ -20,7 +21,7 @@ CMAKE_FLAGS ?=
 GENERATOR ?= $(if $(shell command -v ninja 2>/dev/null),Ninja)
 gen = $(if $(GENERATOR),$(if $(wildcard $(1)/CMakeCache.txt),,-G "$(GENERATOR)"))
 
-.PHONY: all deps build demo test test-fast test-release test-asan test-tsan bench fuzz clean
+.PHONY: all deps build demo ros-demo test test-fast test-release test-asan test-tsan bench fuzz clean
 
 all: build
 
@@ -33,6 +34,12 @@ build: deps
 
 demo: build
 	$(BUILD_DIR)/bin/airhunt demo
+
+# ROS master on a free port, bridge + node, one ci-suite episode over ROS topics, a rosbag, and
+# the result JSON of `airhunt run --json` (scripts/ros-demo; ROS_DEMO_FLAGS e.g. --rate 1).
+ROS_DEMO_FLAGS ?=
+ros-demo: build
+	scripts/ros-demo --build-dir $(BUILD_DIR) $(ROS_DEMO_FLAGS)
 
 test-fast: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 600

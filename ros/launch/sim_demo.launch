@@ -1,0 +1,25 @@
+<!-- The whole ROS path on our simulator (`make ros-demo`, scripts/ros-demo): the bridge owns
+     simulated time (/clock) and flies the simulated drone from the node's setpoints. -->
+<launch>
+  <arg name="suite" default="ci"/>
+  <arg name="episode" default="neighborhood-00"/>
+  <arg name="method" default="airhunt"/>
+  <arg name="rate" default="2.0"/>
+  <arg name="config" default=""/>
+  <arg name="result_file" default=""/>
+  <param name="/use_sim_time" value="true"/>
+  <node pkg="airhunt_ros" type="airhunt_sim_bridge" name="airhunt_sim_bridge" output="screen" required="true">
+    <param name="suite" value="$(arg suite)"/>
+    <param name="episode" value="$(arg episode)"/>
+    <param name="method" value="$(arg method)"/>
+    <param name="rate" value="$(arg rate)"/>
+    <param name="config" value="$(arg config)"/>
+    <param name="result_file" value="$(arg result_file)"/>
+  </node>
+  <node pkg="airhunt_ros" type="airhunt_node" name="airhunt_node" output="screen" required="true">
+    <param name="method" value="$(arg method)"/>
+    <param name="config" value="$(arg config)"/>
+    <param name="vlm" value="simulated"/>
+    <param name="use_labels" value="true"/>
+  </node>
+</launch>
