@@ -35,7 +35,7 @@ build: deps
 demo: build
 	$(BUILD_DIR)/bin/airhunt demo
 
-# ROS master on a free port, bridge + node, one ci-suite episode over ROS topics, a rosbag, and
+# ROS master on a free port, bridge + node, one quick-suite episode over ROS topics, a rosbag, and
 # the result JSON of `airhunt run --json` (scripts/ros-demo; ROS_DEMO_FLAGS e.g. --rate 1).
 ROS_DEMO_FLAGS ?=
 ros-demo: build

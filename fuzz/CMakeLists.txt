@@ -17,6 +17,11 @@ set(fuzz_deps_answer_parser airhunt::reasoning)
 set(fuzz_deps_prompt_template airhunt::reasoning)
 set(fuzz_deps_viewer_request airhunt::replay)
 set(fuzz_deps_tour_record airhunt::planning)
+# The ROS node's message conversions, when the ROS node is built (AIRHUNT_ROS).
+if(TARGET airhunt_ros)
+  list(APPEND AIRHUNT_FUZZ_TARGETS ros_messages)
+  set(fuzz_deps_ros_messages airhunt::ros)
+endif()
 
 foreach(name IN LISTS AIRHUNT_FUZZ_TARGETS)
   if(AIRHUNT_FUZZ)

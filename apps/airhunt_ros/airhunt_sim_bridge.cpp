@@ -68,8 +68,8 @@ int Run() {
   std::string suite_name, episode_id, method_name, config_file, result_file;
   int run = 0;
   double rate = 1.0;
-  pnh.param<std::string>("suite", suite_name, "ci");
-  pnh.param<std::string>("episode", episode_id, "neighborhood-00");
+  pnh.param<std::string>("suite", suite_name, "quick");
+  pnh.param<std::string>("episode", episode_id, "neighborhood-01");
   pnh.param<std::string>("method", method_name, "airhunt");
   pnh.param<std::string>("config", config_file, "");
   pnh.param<std::string>("result_file", result_file, "");

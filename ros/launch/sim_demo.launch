@@ -1,8 +1,8 @@
 <!-- The whole ROS path on our simulator (`make ros-demo`, scripts/ros-demo): the bridge owns
      simulated time (/clock) and flies the simulated drone from the node's setpoints. -->
 <launch>
-  <arg name="suite" default="ci"/>
-  <arg name="episode" default="neighborhood-00"/>
+  <arg name="suite" default="quick"/>
+  <arg name="episode" default="neighborhood-01"/>
   <arg name="method" default="airhunt"/>
   <arg name="rate" default="2.0"/>
   <arg name="config" default=""/>

@@ -5,12 +5,12 @@
 #include <string>
 #include <vector>
 
-#include "airhunt/mission/episode_observer.hpp"
+#include "airhunt/mission/mission_observer.hpp"
 
 namespace airhunt::mission {
 namespace {
 
-class RecordingObserver final : public EpisodeObserver {
+class RecordingObserver final : public MissionObserver {
  public:
   void OnTransition(double t_s, std::string_view from, std::string_view to, std::string_view reason) override {
     transitions.push_back(std::to_string(t_s) + " " + std::string(from) + ">" + std::string(to) + " " + std::string(reason));

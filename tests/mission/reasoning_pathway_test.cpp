@@ -81,20 +81,18 @@ class CentreDetector final : public perception::Detector {
 };
 
 // A 32 x 20 frame looking along yaw (default +x) from (0, y, 3) at a wall 10 m away.
-sim::CameraImage Frame(double t_s, double y_m, double yaw_rad = 0.0) {
-  sim::CameraImage img;
-  img.name = "front";
-  img.t_s = t_s;
-  img.width = 32;
-  img.height = 20;
-  img.intrinsics = sim::CameraIntrinsics::FromFov(32, 20, kPi / 2, kPi / 3);
-  img.X_WC = map::CameraPoseLookingAlong(Vec3d(0.0, y_m, 3.0), yaw_rad);
+perception::CameraFrame Frame(double t_s, double y_m, double yaw_rad = 0.0) {
+  perception::CameraFrame f;
+  f.camera = "front";
+  f.t_s = t_s;
+  f.intrinsics = map::PinholeCamera::FromFov(32, 20, kPi / 2, kPi / 3);
+  f.X_WC = map::CameraPoseLookingAlong(Vec3d(0.0, y_m, 3.0), yaw_rad);
   const std::size_t n = 32 * 20;
-  img.depth_m.assign(n, 10.0f);
-  img.class_id.assign(n, world::LabelOf(world::SurfaceClass::kBeach));
-  img.instance_id.assign(n, 0);
-  img.rgb.assign(3 * n, 120);
-  return img;
+  f.depth_m.assign(n, 10.0f);
+  f.rgb.assign(3 * n, 120);
+  f.labels = perception::FrameLabels{std::vector<std::uint32_t>(n, world::LabelOf(world::SurfaceClass::kBeach)),
+                                     std::vector<std::uint32_t>(n, 0)};
+  return f;
 }
 
 class ReasoningPathwayTest : public ::testing::Test {

@@ -11,6 +11,7 @@
 #include "airhunt/harness/episode_runner.hpp"
 #include "airhunt/reasoning/image_codec.hpp"
 #include "airhunt/replay/reader.hpp"
+#include "airhunt/sim/detector.hpp"
 #include "airhunt/map/camera.hpp"
 
 namespace airhunt::replay {
@@ -205,6 +206,8 @@ sim::CameraImage Image(const std::string& name, double t_s, std::uint8_t grey, d
   img.t_s = t_s;
   img.width = 8;
   img.height = 6;
+  img.intrinsics.width = 8;  // what the frame the mission sees takes its size from
+  img.intrinsics.height = 6;
   img.rgb.assign(8 * 6 * 3, grey);
   img.X_WC = map::CameraPoseLookingAlong(Vec3d(x, 0, 3), 0.0);
   return img;
@@ -230,7 +233,7 @@ TEST_F(EpisodeRecorderTest, TheImagesOfARequestAreRecordedOnceWithTheCameraThatT
     o.frame.png = true;  // lossless, so the pixels can be compared
     EpisodeRecorder dut(path, o);
     dut.OnStart(Start());
-    for (const auto* img : {&front, &left, &later}) dut.OnCameraImage(img->t_s, *img);
+    for (const auto* img : {&front, &left, &later}) dut.OnCameraImage(img->t_s, sim::ToCameraFrame(*img));
     // Task 1 at t = 6 s sends two older images: the frame at send time is not among them.
     reasoning::Task1Request t1{"find the red car", {AsKeyframe(left, 11), AsKeyframe(later, 12)}};
     dut.OnVlmRequest(6.0, t1);
@@ -280,7 +283,7 @@ TEST_F(EpisodeRecorderTest, RequestImagesStopAtMaxFramesAndMayComeFromAnotherThr
     std::vector<reasoning::Keyframe> keyframes;
     for (int i = 0; i < 4; ++i) {
       const sim::CameraImage img = Image("front", 1.0 + i, static_cast<std::uint8_t>(10 * i), 0.0);
-      dut.OnCameraImage(img.t_s, img);
+      dut.OnCameraImage(img.t_s, sim::ToCameraFrame(img));
       keyframes.push_back(AsKeyframe(img, static_cast<std::uint64_t>(i)));
     }
     // A blocking back end calls OnVlmRequest on a dispatcher worker thread.

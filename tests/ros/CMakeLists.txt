@@ -1,6 +1,7 @@
 airhunt_test(NAME ros_conversions SOURCES conversions_test.cpp DEPS airhunt::ros)
-# End to end over ROS topics: its own ROS master on a free port, the bridge and the node on the
-# ci suite's small world, and bad messages on the node's topics (scripts/ros-demo --test).
+# End to end over ROS topics: its own ROS master on a free port, the bridge and the node on a
+# quick-suite episode (neighborhood-01, 87 s of flight), and bad messages on the node's topics
+# (scripts/ros-demo --test).
 add_test(NAME ros_end_to_end COMMAND ${CMAKE_SOURCE_DIR}/scripts/ros-demo --test --build-dir ${CMAKE_BINARY_DIR})
 set_tests_properties(ros_end_to_end PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL ON)
 # GCC 12 at -O3 reports a false stringop-overflow inside std::vector's construction of the
