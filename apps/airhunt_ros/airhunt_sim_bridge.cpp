@@ -95,6 +95,10 @@ int Run() {
     ROS_FATAL("airhunt_sim_bridge: %s", s.ToString().c_str());
     return 2;
   }
+  // ~time_limit_s (> 0) replaces the suite's limit: the ctest keeps its runtime bounded.
+  double time_limit_s = 0.0;
+  pnh.param("time_limit_s", time_limit_s, 0.0);
+  if (time_limit_s > 0.0) config.mission.sim_time_limit_s = time_limit_s;
   config.world.family = spec.family;
   config.world.seed = spec.world_seed;
   Result<harness::PreparedEpisode> prepared = harness::PrepareEpisode(spec, config);

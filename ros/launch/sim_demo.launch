@@ -7,6 +7,7 @@
   <arg name="rate" default="2.0"/>
   <arg name="config" default=""/>
   <arg name="result_file" default=""/>
+  <arg name="time_limit_s" default="0"/>  <!-- > 0: replaces the suite's sim-time limit [s] -->
   <param name="/use_sim_time" value="true"/>
   <node pkg="airhunt_ros" type="airhunt_sim_bridge" name="airhunt_sim_bridge" output="screen" required="true">
     <param name="suite" value="$(arg suite)"/>
@@ -15,6 +16,7 @@
     <param name="rate" value="$(arg rate)"/>
     <param name="config" value="$(arg config)"/>
     <param name="result_file" value="$(arg result_file)"/>
+    <param name="time_limit_s" value="$(arg time_limit_s)"/>
   </node>
   <node pkg="airhunt_ros" type="airhunt_node" name="airhunt_node" output="screen" required="true">
     <param name="method" value="$(arg method)"/>
