@@ -7,11 +7,13 @@
 #include "airhunt/harness/episode_runner.hpp"
 #include "airhunt/world/generator.hpp"
 
-namespace airhunt::mission {
+namespace airhunt::harness {
 namespace {
 
+using mission::Method;
+
 void BM_Episode(benchmark::State& state, const char* family, double size_m, Method method) {
-  MissionConfig config;
+  EpisodeConfig config;
   config.world.family = family;
   config.world.seed = 3;
   config.world.size_m = size_m;
@@ -55,6 +57,6 @@ BENCHMARK_CAPTURE(BM_Episode, downtown_full_airhunt, "downtown", 0.0, Method::kA
     ->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
-}  // namespace airhunt::mission
+}  // namespace airhunt::harness
 
 BENCHMARK_MAIN();
