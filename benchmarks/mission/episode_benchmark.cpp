@@ -8,8 +8,9 @@
 #include "airhunt/world/generator.hpp"
 
 namespace airhunt::harness {
-using mission::Method;
 namespace {
+
+using mission::Method;
 
 void BM_Episode(benchmark::State& state, const char* family, double size_m, Method method) {
   EpisodeConfig config;
