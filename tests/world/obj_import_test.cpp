@@ -97,6 +97,28 @@ TEST_F(ObjImportTest, BadFaceNamesFileAndLine) {
   EXPECT_NE(s.status().message().find("'9'"), std::string::npos);
 }
 
+// Regression (issue 23): a line of any length was read whole (std::getline), like the replay's
+// 300 MB line; a line beyond kMaxObjLineBytes is refused naming the file and the line.
+TEST_F(ObjImportTest, OverlongLineIsRefusedNamingFileAndLine) {
+  // (Built with append: GCC 12 warns falsely, -Warray-bounds, on operator+ with a long string.)
+  std::string text = "v 0 0 0\nv 1 0 0\n# ";
+  text.append(2 * kMaxObjLineBytes, 'x').append("\nv 1 1 0\nf 1 2 3\n");
+  Write("long.obj", text);
+  const auto s = ImportObjScene(P("long.obj"), P("labels.json"));
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.status().code(), StatusCode::kParseError);
+  EXPECT_THAT(s.status().message(), ::testing::HasSubstr("long.obj' line 3: longer than 1048576 bytes"));
+  EXPECT_LT(s.status().message().size(), 300u);
+  // A line of exactly the cap is read, and a last line without a line end still counts.
+  text = "v 0 0 0\nv 1 0 0\n#";
+  text.append(kMaxObjLineBytes - 1, 'x').append("\nv 1 1 0\nf 1 2 3");
+  Write("edge.obj", text);
+  Write("edge_labels.json", R"({"default": "grass", "groups": {}})");
+  const auto edge = ImportObjScene(P("edge.obj"), P("edge_labels.json"));
+  ASSERT_TRUE(edge.ok()) << edge.status().ToString();
+  EXPECT_EQ(edge->mesh.triangles.size(), 1u);
+}
+
 TEST_F(ObjImportTest, MissingFilesAreNotFound) {
   EXPECT_EQ(ImportObjScene(P("none.obj"), P("labels.json")).status().code(), StatusCode::kNotFound);
   EXPECT_EQ(ImportObjScene(P("scene.obj"), P("none.json")).status().code(), StatusCode::kNotFound);

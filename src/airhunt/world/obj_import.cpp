@@ -15,6 +15,7 @@
 #include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <vector>
 
 #include "airhunt/core/input_file.hpp"
 
@@ -399,9 +400,25 @@ Result<Scene> ImportObjScene(const std::string& obj_path, const std::string& lab
   SceneAssembler assembler(*labels, labels_path);
   std::vector<Vec3f>& verts = assembler.vertices();
   std::string group_name = "default", material;
+  // Lines are read into a buffer of kMaxObjLineBytes (issue 23: std::getline holds a line of
+  // any length, so one 300 MB line would take the memory of several copies of it).
+  std::vector<char> buffer(kMaxObjLineBytes + 1);
   std::string text;
   int line = 0;
-  while (std::getline(in, text)) {
+  while (true) {
+    in.getline(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    if (in.fail() && !in.eof()) {
+      if (in.gcount() < static_cast<std::streamsize>(kMaxObjLineBytes)) {
+        return IoError(fmt::format("OBJ file '{}' line {}: read error", obj_path, line + 1));
+      }
+      return ParseError(fmt::format("OBJ file '{}' line {}: longer than {} bytes (an OBJ line is a few dozen); the file "
+                                    "is corrupt or not an OBJ file",
+                                    obj_path, line + 1, kMaxObjLineBytes));
+    }
+    if (in.bad()) return IoError(fmt::format("OBJ file '{}' line {}: read error", obj_path, line + 1));
+    if (in.gcount() == 0 && in.eof()) break;
+    // gcount counts the '\n' too, unless the last line ended at the end of the file.
+    text.assign(buffer.data(), static_cast<std::size_t>(in.gcount()) - (in.eof() ? 0 : 1));
     ++line;
     std::istringstream ls(text);
     std::string tag;
@@ -409,7 +426,8 @@ Result<Scene> ImportObjScene(const std::string& obj_path, const std::string& lab
     if (tag == "v") {
       double x, y, z;
       if (!(ls >> x >> y >> z)) {
-        return ParseError(fmt::format("OBJ file '{}' line {}: 'v' needs three numbers: '{}'", obj_path, line, text));
+        return ParseError(fmt::format("OBJ file '{}' line {}: 'v' needs three numbers: '{}'", obj_path, line,
+                                      text.size() > 80 ? text.substr(0, 80) + "..." : text));
       }
       verts.push_back(ToSceneFrame(x, y, z, options));
     } else if (tag == "o" || tag == "g") {

@@ -56,9 +56,13 @@ void VisitFields(FieldVisitor& v, ObjImportOptions& o);
 /// header line and the element.
 [[nodiscard]] Status CheckPlyHeader(const std::string& path);
 
+/// The longest OBJ line ImportObjScene reads (a vertex or face line is a few dozen bytes; a
+/// 10 000-vertex polygon fits). A longer line is a corrupt file, refused before it is held.
+inline constexpr std::size_t kMaxObjLineBytes = std::size_t{1} << 20;
+
 /// Reads the OBJ and the label file into a Scene (family "external"). Errors: missing files
-/// (kNotFound), malformed OBJ (kParseError with file and line), malformed label file or an
-/// unknown label name (kParseError naming the group).
+/// (kNotFound), malformed OBJ or a line longer than kMaxObjLineBytes (kParseError with file and
+/// line), malformed label file or an unknown label name (kParseError naming the group).
 [[nodiscard]] Result<Scene> ImportObjScene(const std::string& obj_path, const std::string& labels_path,
                                            const ObjImportOptions& options = {});
 
