@@ -234,6 +234,23 @@ TEST_F(ObjImportTest, PlyHeaderChecks) {
   EXPECT_TRUE(CheckPlyHeader(P("scene.obj")).ok());  // not a PLY: left to the importer
 }
 
+// Found by fuzzing (issue 23, fuzz/corpus/ply_import/timeout-garbled-magic): a first line of
+// "ply" and garbage passed the header check as "not a PLY file", and Assimp, whose magic check
+// reads three bytes, then read a vertex count of 1e15 unchecked (a hang). A file starting with
+// "ply" in any case is checked as PLY, and its first line must be exactly the magic.
+TEST_F(ObjImportTest, PlyMagicWithGarbageOrInUpperCaseIsChecked) {
+  Write("garbled.ply", "ply\xb0\xb0\xb0\nformat ascii 1.0\nelement vertex 1000000000000000\nproperty float x\nend_header\n");
+  EXPECT_THAT(CheckPlyHeader(P("garbled.ply")).message(),
+              ::testing::HasSubstr("garbled.ply' line 1: the first line must be 'ply', not 'ply"));
+  Write("upper.ply", "PLY\r\nformat ascii 1.0\nelement vertex 1000000000000000\nproperty float x\nend_header\n");
+  EXPECT_THAT(CheckPlyHeader(P("upper.ply")).message(),
+              ::testing::HasSubstr("element 'vertex' declares 1000000000000000 entries"));
+  const auto start = std::chrono::steady_clock::now();
+  const auto s = ImportMeshScene(P("garbled.ply"), P("labels.json"));
+  EXPECT_FALSE(s.ok());
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+}
+
 TEST_F(ObjImportTest, DirectoryGivenAsAFileIsNamedAsADirectory) {
   const auto mesh = ImportMeshScene(dir_.string(), P("labels.json"));
   EXPECT_EQ(mesh.status().code(), StatusCode::kInvalidArgument);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "airhunt/core/input_file.hpp"
+#include "airhunt/core/text.hpp"
 
 namespace airhunt::world {
 
@@ -319,10 +320,24 @@ Status CheckPlyHeader(const std::string& path) {
     ++line_no;
     return c == '\n';
   };
-  if (!next_line() || line != "ply") return Status::Ok();  // not a PLY file: Assimp decides
+  next_line();
   const auto error = [&](const std::string& what) {
     return ParseError(fmt::format("PLY file '{}' line {}: {}", path, line_no, what));
   };
+  const auto lower = [](std::string_view text) {
+    std::string out(text);
+    for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return out;
+  };
+  // Assimp's PLY reader takes any file whose first three bytes are "ply" in any case, so such a
+  // file is a PLY file here too (found by fuzzing, issue 23: "ply" and garbage on the first line
+  // passed as "not PLY", and Assimp then read the vertex count 1e15 unchecked: a hang).
+  if (lower(std::string_view(line).substr(0, 3)) != "ply") return Status::Ok();  // not PLY: Assimp decides
+  std::string magic = line;
+  while (!magic.empty() && std::isspace(static_cast<unsigned char>(magic.back())) != 0) magic.pop_back();
+  if (lower(magic) != "ply") {
+    return error(fmt::format("the first line must be 'ply', not '{}'", RepairUtf8(magic.substr(0, 40))));
+  }
   struct Element {
     std::string name;
     std::uint64_t count = 0;
