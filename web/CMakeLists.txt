@@ -35,6 +35,10 @@ add_custom_command(OUTPUT ${web_dist}/index.html ${web_dist}/viewer.js
 add_custom_target(airhunt_viewer ALL DEPENDS ${web_dist}/index.html ${web_dist}/viewer.js)
 add_dependencies(airhunt airhunt_viewer)
 target_compile_definitions(airhunt PRIVATE AIRHUNT_VIEWER_DIR="${web_dist}")
+# `cmake --install`: the page goes to PREFIX/share/airhunt/web, where an installed `airhunt view`
+# looks first (apps/airhunt/view_command.cpp), so it serves the page after the tree is moved away.
+include(GNUInstallDirs)
+install(DIRECTORY ${web_dist}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/airhunt/web)
 
 if(AIRHUNT_BUILD_TESTS)
   # Headless Debian chromium driven by playwright-core: the page loads a replay written by the

@@ -1,10 +1,12 @@
 // `airhunt view REPLAY [--port P]`: serves the 3D replay viewer on localhost.
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "airhunt/core/data_path.hpp"
 #include "airhunt/core/logging.hpp"
 #include "airhunt/replay/reader.hpp"
 #include "airhunt/replay/viewer_server.hpp"
@@ -15,6 +17,18 @@
 #endif
 
 namespace airhunt::app {
+namespace {
+
+// The viewer page: DATA/web (what `cmake --install` puts beside the binary, or --data-dir's),
+// else the page this build made (its path is compiled in), else none ("").
+std::string DefaultViewerDirectory() {
+  std::error_code ec;
+  const std::string installed = DataFilePath("web");
+  if (std::filesystem::is_regular_file(installed + "/index.html", ec)) return installed;
+  return AIRHUNT_VIEWER_DIR;
+}
+
+}  // namespace
 
 void AddViewCommand(CLI::App& app, Action* action) {
   struct Args {
@@ -25,12 +39,12 @@ void AddViewCommand(CLI::App& app, Action* action) {
     replay::ViewerOptions viewer;
   };
   auto a = std::make_shared<Args>();
-  a->viewer.web_dir = AIRHUNT_VIEWER_DIR;
   CLI::App* cmd = app.add_subcommand("view", "Serve the 3D replay viewer of a replay on localhost");
   cmd->add_option("replay", a->replay, "replay file (.replay.gz)")->required();
   cmd->add_option("--port", a->viewer.port, "TCP port (0 = any free port)")->capture_default_str();
   cmd->add_option("--host", a->viewer.host, "address to listen on")->capture_default_str();
-  cmd->add_option("--web-dir", a->viewer.web_dir, "folder of the built viewer page")->capture_default_str();
+  cmd->add_option("--web-dir", a->viewer.web_dir,
+                  "folder of the built viewer page (default: DATA/web when installed, else this build's page)");
   cmd->add_option("--world-cell", a->viewer.world.cell_m, "world raster cell sent to the page [m]")->capture_default_str();
   cmd->add_flag("--allow-truncated", a->allow_truncated, "serve a killed run's replay (the page shows what it holds)");
   cmd->add_flag("--check", a->check, "only read and check the replay, print its summary, do not serve");
@@ -44,6 +58,7 @@ void AddViewCommand(CLI::App& app, Action* action) {
                       "mean it)",
                       a->viewer.host);
       }
+      if (a->viewer.web_dir.empty()) a->viewer.web_dir = DefaultViewerDirectory();
       replay::ReadOptions ro;
       ro.allow_truncated = a->allow_truncated;
       ro.skip_frame_bytes = true;
@@ -60,7 +75,8 @@ void AddViewCommand(CLI::App& app, Action* action) {
                                   {"detections", log->detections.size()},
                                   {"format_version", log->header.format_version},
                                   {"world_primitives", log->world ? static_cast<long>(log->world->primitives.size()) : -1},
-                                  {"outcome", log->end ? log->end->outcome : ""}};
+                                  {"outcome", log->end ? log->end->outcome : ""},
+                                  {"web_dir", a->viewer.web_dir}};
         std::cout << (a->json ? JsonText(j) : JsonText(j, 2)) << "\n";
         return kExitOk;
       }

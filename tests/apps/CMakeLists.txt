@@ -290,6 +290,18 @@ airhunt_cli_test(NAME installed_demo_uses_prefix_data RC 2
   SHELL "rm -rf ${CLI_TMP}/prefix && ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${CLI_TMP}/prefix >/dev/null && cd ${CLI_TMP} && ${CLI_TMP}/prefix/bin/airhunt demo --out ${CLI_TMP}/demo_installed >/dev/null && echo demo-ok >&2 && rm ${CLI_TMP}/prefix/share/airhunt/affinity/affinity.yaml && ${CLI_TMP}/prefix/bin/airhunt demo --out ${CLI_TMP}/demo_installed"
   STDERR "demo-ok.*prefix/share/airhunt/affinity/affinity\\.yaml")
 set_tests_properties(cli.installed_demo_uses_prefix_data PROPERTIES TIMEOUT 300)
+# The installed viewer page (web/CMakeLists.txt installs it to PREFIX/share/airhunt/web): after the
+# prefix is moved, `view --check` names the page beside the moved binary. Without the viewer build
+# (no npm) nothing installs the page, so the test puts one there: it then checks the lookup only.
+if(AIRHUNT_BUILD_VIEWER)
+  set(view_page_setup "test -f ${CLI_TMP}/prefix_view/share/airhunt/web/index.html")
+else()
+  set(view_page_setup "mkdir -p ${CLI_TMP}/prefix_view/share/airhunt/web && echo '<html></html>' > ${CLI_TMP}/prefix_view/share/airhunt/web/index.html")
+endif()
+airhunt_cli_test(NAME installed_view_finds_its_page_after_a_move RC 0
+  SHELL "rm -rf ${CLI_TMP}/prefix_view ${CLI_TMP}/prefix_view_moved && ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${CLI_TMP}/prefix_view >/dev/null && ${view_page_setup} && mv ${CLI_TMP}/prefix_view ${CLI_TMP}/prefix_view_moved && cd ${CLI_TMP} && ${CLI_TMP}/prefix_view_moved/bin/airhunt view ${CLI_TMP}/run3/episode.replay.gz --check --json"
+  STDOUT "\"web_dir\": *\"[^\"]*prefix_view_moved/share/airhunt/web\"")
+set_tests_properties(cli.installed_view_finds_its_page_after_a_move PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED run3_replay)
 
 # Found by fuzzing (issue 23): a PLY header with a garbled line made Assimp abort in an internal
 # assertion (exit 134); the header check refuses it naming the line.
