@@ -207,6 +207,7 @@ int Run() {
   const double lidar_period = 1.0 / config.sim.lidar.rate_hz, camera_period = 1.0 / config.sim.camera.rate_hz;
   double next_lidar = 0.0, next_camera = 0.05, next_sample = 0.0;
   std::uint64_t lidar_index = 0;
+  Rng lidar_noise = RngStreams(spec.run_seed).Stream("lidar_noise");  // sim.lidar.range_noise_m (unused at 0)
   std::optional<mission::Ending> ending;
   double mission_t_end = 0.0;
   bool collided = false;
@@ -250,7 +251,8 @@ int Run() {
       next_lidar += lidar_period;
       // No-return rays as a point beyond the range: the node's map carves free space along them.
       const map::Scan scan =
-          harness::SimulateLidarScan(*ep.caster, config.sim.lidar, drone.p_W, drone.yaw_rad, lidar_index++);
+          harness::SimulateLidarScan(*ep.caster, config.sim.lidar, drone.p_W, drone.yaw_rad, lidar_index++,
+                                     &lidar_noise);
       pub_cloud.publish(PointCloud2FromScan(scan, stamp));
     }
     if (t >= next_camera) {

@@ -156,6 +156,31 @@ TEST_F(EpisodeRunnerTest, BadSpecsAreInvalidArgumentsNamingTheProblem) {
   EXPECT_NE(r.status().message().find("spaceship"), std::string::npos);
 }
 
+// Regression (issue 23): sim.lidar.range_noise_m had no effect (the runner cast the LiDAR's rays
+// itself and never applied the noise model): with noise the map, and so the flight, differ.
+TEST_F(EpisodeRunnerTest, LidarRangeNoiseChangesTheFlight) {
+  EpisodeConfig config = *config_;
+  config.mission.sim_time_limit_s = 40.0;
+  RunHooks hooks;
+  hooks.cached_scene = scene_.get();
+  hooks.cached_caster = caster_.get();
+  Result<EpisodeResult> exact = RunEpisode(Spec(Method::kAirHunt), config, hooks);
+  config.sim.lidar.range_noise_m = 0.3;
+  Result<EpisodeResult> noisy = RunEpisode(Spec(Method::kAirHunt), config, hooks);
+  ASSERT_TRUE(exact.ok() && noisy.ok());
+  ASSERT_FALSE(exact->trajectory.empty());
+  ASSERT_FALSE(noisy->trajectory.empty());
+  bool differ = exact->trajectory.size() != noisy->trajectory.size();
+  for (std::size_t i = 0; !differ && i < exact->trajectory.size(); ++i) {
+    differ = exact->trajectory[i].pose_W.p_W != noisy->trajectory[i].pose_W.p_W;
+  }
+  EXPECT_TRUE(differ) << "a LiDAR with 0.3 m range noise flew exactly the noiseless trajectory";
+  // The same noisy configuration is still deterministic (the noise has its own seeded stream).
+  Result<EpisodeResult> again = RunEpisode(Spec(Method::kAirHunt), config, hooks);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->path_length_m, noisy->path_length_m);
+}
+
 TEST(Methods, NamesRoundTripAndUnknownNamesListTheValidOnes) {
   for (Method m : AllMethods()) {
     Result<Method> parsed = ParseMethod(MethodName(m));

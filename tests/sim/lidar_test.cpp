@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "airhunt/world/mesh_builder.hpp"
@@ -125,6 +126,29 @@ TEST(LidarTest, NoiseNeedsAnRngAndKeepsPointsInRange) {
   for (const Vec3f& p : scan.points_W) EXPECT_LE((p.cast<double>() - Vec3d(0, 0, 2)).norm(), o.range_m + 1e-4);
   o.range_m = -1;
   EXPECT_NE(o.Validate().find("range_m = -1"), std::string::npos);
+}
+
+TEST(LidarTest, NoisyRangeIsExactWithoutNoiseAndGaussianWithIt) {
+  LidarOptions o;
+  EXPECT_EQ(NoisyRange(4.25f, o, nullptr), std::optional<float>(4.25f));
+  o.range_noise_m = 0.1;
+  EXPECT_THROW((void)NoisyRange(4.0f, o, nullptr), std::invalid_argument);
+  Rng rng(7);
+  double sum = 0.0, sum_sq = 0.0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    const std::optional<float> t = NoisyRange(5.0f, o, &rng);
+    ASSERT_TRUE(t.has_value());
+    sum += *t - 5.0;
+    sum_sq += (*t - 5.0) * (*t - 5.0);
+  }
+  EXPECT_NEAR(sum / n, 0.0, 0.005);
+  EXPECT_NEAR(std::sqrt(sum_sq / n), 0.1, 0.005);
+  // Returns the noise pushes outside [min_range_m, range_m] are lost.
+  int lost = 0;
+  for (int i = 0; i < 1000; ++i) lost += NoisyRange(static_cast<float>(o.range_m), o, &rng).has_value() ? 0 : 1;
+  EXPECT_GT(lost, 400);
+  EXPECT_LT(lost, 600);
 }
 
 // Regression (issue 23): sim.lidar.rate_hz: 1e9 never finished (work per simulated second is

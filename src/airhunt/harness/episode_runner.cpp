@@ -332,6 +332,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const EpisodeConfig& c
   bool collided = false;
   std::string collision_detail;  // what was hit and what the map knew there (for the message)
   std::uint64_t lidar_index = 0;
+  Rng lidar_noise = streams.Stream("lidar_noise");  // sim.lidar.range_noise_m (unused at 0)
   double next_sample_s = 0.0;
   ValueSignal& signal = result.value_signal;
   const auto rank_target = [&] {
@@ -376,7 +377,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const EpisodeConfig& c
     map::Scan scan;
     {
       const mission::ScopedWallTimer timer = timings.Time(wall, "lidar");
-      scan = SimulateLidarScan(*caster, config.sim.lidar, drone.p_W, drone.yaw_rad, lidar_index++);
+      scan = SimulateLidarScan(*caster, config.sim.lidar, drone.p_W, drone.yaw_rad, lidar_index++, &lidar_noise);
     }
     m.OnScan(now, scan);
   });

@@ -8,13 +8,19 @@
 #include <cstdint>
 
 #include "airhunt/core/geometry.hpp"
+#include "airhunt/core/rng.hpp"
 #include "airhunt/map/scan.hpp"
 #include "airhunt/sim/lidar.hpp"
 #include "airhunt/world/ray_caster.hpp"
 
 namespace airhunt::harness {
 
+/// One scan of the LiDAR at (p_W, yaw_rad); no-return rays are reported beyond the range (free
+/// space). With lidar.range_noise_m > 0 a return's range is noisy (sim::NoisyRange, drawn from
+/// `noise`, required then); a return the noise puts outside [min_range_m, range_m] is lost:
+/// neither a hit nor free space.
 [[nodiscard]] map::Scan SimulateLidarScan(const world::RayCaster& caster, const sim::LidarOptions& lidar,
-                                          const Vec3d& p_W, double yaw_rad, std::uint64_t scan_index);
+                                          const Vec3d& p_W, double yaw_rad, std::uint64_t scan_index,
+                                          Rng* noise = nullptr);
 
 }  // namespace airhunt::harness

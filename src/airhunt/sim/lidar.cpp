@@ -84,6 +84,14 @@ std::vector<Vec3f> LidarDirections_B(const LidarOptions& o, std::uint64_t scan_i
   return dirs;
 }
 
+std::optional<float> NoisyRange(float distance_m, const LidarOptions& options, Rng* noise) {
+  if (!(options.range_noise_m > 0.0)) return distance_m;
+  if (noise == nullptr) throw std::invalid_argument("lidar options: range_noise_m > 0 needs an Rng");
+  const float t = distance_m + static_cast<float>(noise->Normal(0.0, options.range_noise_m));
+  if (t < options.min_range_m || t > options.range_m) return std::nullopt;
+  return t;
+}
+
 LidarScan SimulateLidar(const world::RayCaster& caster, const PoseYaw& X_WB, const LidarOptions& options,
                         std::uint64_t scan_index, double t_s, Rng* noise) {
   if (const std::string why = options.Validate(); !why.empty()) throw std::invalid_argument("lidar options: " + why);
@@ -114,12 +122,9 @@ LidarScan SimulateLidar(const world::RayCaster& caster, const PoseYaw& X_WB, con
   scan.instance_ids.reserve(rays.size());
   for (std::size_t i = 0; i < hits.size(); ++i) {
     if (!hits[i].hit) continue;
-    float t = hits[i].distance_m;
-    if (options.range_noise_m > 0.0) {
-      t += static_cast<float>(noise->Normal(0.0, options.range_noise_m));
-      if (t < options.min_range_m || t > options.range_m) continue;
-    }
-    scan.points_W.push_back(origin + t * rays[i].direction_W);
+    const std::optional<float> t = NoisyRange(hits[i].distance_m, options, noise);
+    if (!t) continue;
+    scan.points_W.push_back(origin + *t * rays[i].direction_W);
     scan.class_ids.push_back(hits[i].label);
     scan.instance_ids.push_back(hits[i].instance);
   }

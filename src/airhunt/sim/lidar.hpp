@@ -6,6 +6,7 @@
 /// that continues from scan to scan so coverage keeps filling in), or N spinning beams.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,12 @@ struct LidarScan {
 
 /// Unit ray directions of scan `scan_index` in the body frame (yaw = 0).
 [[nodiscard]] std::vector<Vec3f> LidarDirections_B(const LidarOptions& options, std::uint64_t scan_index);
+
+/// The range reported for a return at `distance_m`: the distance itself when range_noise_m = 0
+/// (`noise` unused, may be null), else the distance plus Gaussian noise of that sigma drawn from
+/// `noise`; nullopt when the noisy range leaves [min_range_m, range_m] (the return is lost).
+/// Throws std::invalid_argument when range_noise_m > 0 and `noise` is null.
+[[nodiscard]] std::optional<float> NoisyRange(float distance_m, const LidarOptions& options, Rng* noise);
 
 /// Simulates one scan at body pose X_WB. `noise` is used only when range_noise_m > 0 (may be
 /// null otherwise). Throws std::invalid_argument on invalid options.
