@@ -253,6 +253,7 @@ perception:  # keyframes and detection
   task2_single_view_score: 1  # an object with a detection scoring above this goes to Task 2 after one view (1 = never)
   task2_reserve_queries: 8  # Task 1 leaves the last this-many queries to Task 2
   pace_task1_to_horizon: true  # spread Task-1 queries over the time left before the episode's limit
+  vlm_failures_to_fall_back: 3  # failed VLM answers in a row before the fallback: Task 0 -> the instruction's words, hovering methods keep flying (0 = never)
 vlm:  # vision-language model
   backend: simulated  # simulated | openai
   dispatcher:  # VLM request dispatcher

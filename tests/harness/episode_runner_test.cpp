@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "airhunt/reasoning/vlm_backend.hpp"
 #include "airhunt/world/generator.hpp"
@@ -223,6 +225,51 @@ TEST_F(EpisodeRunnerTest, VlmFailuresAreCountedByKindInTheResult) {
   const nlohmann::json j = ToJson(*r);
   ASSERT_TRUE(j.contains("vlm_errors"));
   EXPECT_EQ(j["vlm_errors"]["total"], r->vlm_errors.total());
+}
+
+// The fallback of issue 23 in a whole episode: with a VLM that always fails, Task 0 gives way to
+// the instruction's own words (result.json says so and when), so the detector looks for the
+// target; the search goes on (tours keep being planned) to the time limit.
+TEST_F(EpisodeRunnerTest, AlwaysFailingVlmFallsBackToTheInstructionsWords) {
+  RunHooks hooks;
+  hooks.cached_scene = scene_.get();
+  hooks.cached_caster = caster_.get();
+  hooks.make_backend = [] { return std::make_unique<FailingVlm>(); };
+  int fallback_events = 0;
+  hooks.on_event = [&](const EpisodeEvent& e) { fallback_events += e.kind == "vlm_fallback" ? 1 : 0; };
+  Result<EpisodeResult> r = RunEpisode(Spec(Method::kAirHunt), *config_, hooks);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ASSERT_TRUE(r->vlm_fallback.task0_t_s.has_value());
+  EXPECT_GT(*r->vlm_fallback.task0_t_s, 0.0);
+  EXPECT_LT(*r->vlm_fallback.task0_t_s, 60.0) << "three failures with back-off 2, 4 s";
+  EXPECT_EQ(fallback_events, 1);
+  // The target's category (a picnic table) is among the words searched for.
+  const std::vector<std::string>& c = r->vlm_fallback.categories;
+  EXPECT_NE(std::find(c.begin(), c.end(), "picnic_table"), c.end()) << r->instruction;
+  const nlohmann::json j = ToJson(*r);
+  ASSERT_TRUE(j.contains("vlm_fallback"));
+  EXPECT_EQ(j["vlm_fallback"]["task0_t_s"], *r->vlm_fallback.task0_t_s);
+  EXPECT_EQ(r->failure, FailureReason::kTimeout) << r->message;
+  EXPECT_GT(r->value_signal.plans, 20) << "the search went on on geometry";
+}
+
+// The sequential method hovers while a query is pending; with a failing VLM (and the back-off
+// holding the next query) that was most of the episode. While the VLM fails it keeps flying.
+TEST_F(EpisodeRunnerTest, SequentialKeepsFlyingWhileTheVlmFails) {
+  RunHooks hooks;
+  hooks.cached_scene = scene_.get();
+  hooks.cached_caster = caster_.get();
+  hooks.make_backend = [] { return std::make_unique<FailingVlm>(); };
+  Result<EpisodeResult> flying = RunEpisode(Spec(Method::kSequential), *config_, hooks);
+  EpisodeConfig paper = *config_;
+  paper.perception.vlm_failures_to_fall_back = 0;  // no fallback: hover for every pending query
+  Result<EpisodeResult> hovering = RunEpisode(Spec(Method::kSequential), paper, hooks);
+  ASSERT_TRUE(flying.ok() && hovering.ok());
+  EXPECT_GT(flying->vlm_fallback.flew_while_failing_s, 30.0);
+  EXPECT_FALSE(hovering->vlm_fallback.happened());
+  EXPECT_FALSE(ToJson(*hovering).contains("vlm_fallback"));
+  EXPECT_GT(flying->path_length_m, 1.5 * hovering->path_length_m)
+      << "flying " << flying->message << "\nhovering " << hovering->message;
 }
 
 TEST(EpisodeResult, JsonHasTheContractKeys) {

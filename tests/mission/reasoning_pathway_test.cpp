@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -18,6 +21,8 @@ struct Task2Script {
   std::vector<std::string> categories{"tent"};  // the Task-0 answer
   int task1_asked = 0;
   int task2_asked = 0;
+  bool task0_fails = false;  // Task 0 comes back as a server error
+  int task0_asked = 0;
 };
 
 // Answers at once with a fixed latency: Task 0 "tent", Task 1 0.8 everywhere, Task 2 the first
@@ -31,6 +36,14 @@ class ScriptedVlm final : public reasoning::VlmBackend {
   reasoning::BackendReply Answer(const reasoning::VlmRequest& request, double send_time_s, std::stop_token) override {
     nlohmann::json j;
     if (std::holds_alternative<reasoning::Task0Request>(request)) {
+      ++script_->task0_asked;
+      if (script_->task0_fails) {
+        reasoning::BackendReply failed;
+        failed.status = Unavailable("HTTP 500 from the scripted server");
+        failed.usage.attempts = 1;
+        failed.receive_time_s = send_time_s + kLatency;
+        return failed;
+      }
       j["categories"] = script_->categories;
     } else if (const auto* t1 = std::get_if<reasoning::Task1Request>(&request)) {
       ++script_->task1_asked;
@@ -427,6 +440,75 @@ TEST_F(ReasoningPathwayTest, OneViewIsEnoughWithTheDefault) {
   dut.OnFrame(Frame(2.0, 0.0), 2.0);
   (void)dut.Poll(10.0, occupancy_, nullptr);
   EXPECT_EQ(script_->task2_asked, 1);
+}
+
+// The fallback of issue 23: a Task 0 that keeps failing left the detector without categories for
+// the whole episode (nothing could be found); after vlm_failures_to_fall_back failures in a row
+// the instruction's own words are the categories.
+TEST_F(ReasoningPathwayTest, FailingTask0FallsBackToTheInstructionsOwnWords) {
+  script_->task0_fails = true;
+  ReasoningPathway dut(options_, KeyframePolicy::kCoverage, "the tent on the beach", &dispatcher_, &values_, &detector_);
+  double t = 0.0;
+  for (; t < 200.0 && !dut.task0_done(); t += 0.5) {
+    dut.OnFrame(Frame(t, 0.0), t);
+    (void)dut.Poll(t, occupancy_, nullptr);
+  }
+  ASSERT_TRUE(dut.task0_done());
+  ASSERT_TRUE(dut.task0_fallback_s().has_value());
+  EXPECT_EQ(script_->task0_asked, options_.vlm_failures_to_fall_back);
+  EXPECT_EQ(dispatcher_.error_counts().total(), 3);
+  EXPECT_EQ(dut.categories(), (std::vector<std::string>{"tent", "beach"}));
+  // The detector looks for the tent now, and Task 2 may be asked about it.
+  dut.OnFrame(Frame(t, 0.0), t);
+  EXPECT_EQ(dut.objects().size(), 1u);
+}
+
+TEST_F(ReasoningPathwayTest, Task0FallbackCanBeTurnedOff) {
+  script_->task0_fails = true;
+  options_.vlm_failures_to_fall_back = 0;
+  ReasoningPathway dut(options_, KeyframePolicy::kCoverage, "the tent on the beach", &dispatcher_, &values_, &detector_);
+  for (double t = 0.0; t < 200.0; t += 0.5) {
+    dut.OnFrame(Frame(t, 0.0), t);
+    (void)dut.Poll(t, occupancy_, nullptr);
+  }
+  EXPECT_FALSE(dut.task0_done());
+  EXPECT_FALSE(dut.task0_fallback_s().has_value());
+  EXPECT_GT(script_->task0_asked, 3);
+  EXPECT_EQ(dut.objects().size(), 0u);
+}
+
+TEST_F(ReasoningPathwayTest, VlmFailingAfterThatManyFailuresInARow) {
+  script_->task0_fails = true;
+  ReasoningPathway dut(options_, KeyframePolicy::kCoverage, "the tent on the beach", &dispatcher_, &values_, &detector_);
+  EXPECT_FALSE(dut.vlm_failing());
+  double t = 0.0;
+  for (; t < 200.0 && dispatcher_.consecutive_failures() < 2; t += 0.5) {
+    dut.Start(t);
+    (void)dut.Poll(t, occupancy_, nullptr);
+  }
+  EXPECT_FALSE(dut.vlm_failing()) << "two failures in a row are not yet a failing VLM";
+  for (; t < 200.0 && dispatcher_.consecutive_failures() < 3; t += 0.5) {
+    dut.Start(t);
+    (void)dut.Poll(t, occupancy_, nullptr);
+  }
+  EXPECT_TRUE(dut.vlm_failing());
+}
+
+TEST(InstructionCategories, TheHeadNounFirstThenEveryWordPairAndWord) {
+  const std::vector<std::string> c = InstructionCategories("look for a white picnic table on the lawn");
+  ASSERT_GE(c.size(), 2u);
+  EXPECT_EQ(c[0], "picnic_table");
+  EXPECT_EQ(c[1], "table");
+  for (const char* w : {"white", "picnic", "lawn", "white_picnic"}) {
+    EXPECT_NE(std::find(c.begin(), c.end(), w), c.end()) << w;
+  }
+  for (const char* w : {"look", "for", "a", "on", "the", "table_on", "on_the"}) {
+    EXPECT_EQ(std::find(c.begin(), c.end(), w), c.end()) << w;
+  }
+  EXPECT_EQ(InstructionCategories("Find the RED car, near the bus!").front(), "red_car");
+  EXPECT_EQ(InstructionCategories("the orange traffic cone")[0], "traffic_cone");
+  EXPECT_TRUE(InstructionCategories("on the").empty());
+  EXPECT_TRUE(InstructionCategories("").empty());
 }
 
 TEST(ReasoningOptions, ValidateNamesTheBadField) {

@@ -61,6 +61,11 @@ nlohmann::json ToJson(const EpisodeResult& r) {
   j["shortest_path_source"] = r.shortest_path_source;
   j["vlm_queries"] = r.vlm_queries;
   j["vlm_errors"] = reasoning::ToJson(r.vlm_errors);
+  if (r.vlm_fallback.happened()) {
+    j["vlm_fallback"] = {{"task0_t_s", r.vlm_fallback.task0_t_s ? nlohmann::json(*r.vlm_fallback.task0_t_s) : nlohmann::json()},
+                         {"categories", r.vlm_fallback.categories},
+                         {"flew_while_failing_s", r.vlm_fallback.flew_while_failing_s}};
+  }
   j["failure"] = FailureReasonName(r.failure);
   j["sim_time_s"] = r.sim_time_s;
   j["sim_speed"] = r.sim_speed;
@@ -458,6 +463,9 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const EpisodeConfig& c
   result.message = msg.str();
   m.Finish(result.sim_time_s);
   result.vlm_errors = m.dispatcher().error_counts();
+  result.vlm_fallback.task0_t_s = m.task0_fallback_s();
+  if (result.vlm_fallback.task0_t_s) result.vlm_fallback.categories = m.categories();
+  result.vlm_fallback.flew_while_failing_s = m.flew_while_vlm_failing_s();
   events.Emit(result.sim_time_s, "end", {{"ending", EndingName(ending)}, {"failure", FailureReasonName(result.failure)}});
   if (observer) observer->OnEnd(result);
   return result;

@@ -106,6 +106,17 @@ struct EpisodeResult {
   int vlm_queries = 0;
   /// The dispatcher's failed queries by kind (each also counted in vlm_queries).
   reasoning::VlmErrorCounts vlm_errors;
+  /// The fallback when the VLM failed (ReasoningOptions::vlm_failures_to_fall_back; result.json
+  /// "vlm_fallback", written only when one happened): the time Task 0 gave way to the
+  /// instruction's own words and those words, and the simulated seconds a method that hovers
+  /// while a query is pending kept flying because the VLM was failing.
+  struct VlmFallback {
+    std::optional<double> task0_t_s;
+    std::vector<std::string> categories;
+    double flew_while_failing_s = 0.0;
+    [[nodiscard]] bool happened() const { return task0_t_s.has_value() || flew_while_failing_s > 0.0; }
+  };
+  VlmFallback vlm_fallback;
   FailureReason failure = FailureReason::kTimeout;
   double sim_time_s = 0.0;
   double sim_speed = 0.0;        ///< simulated seconds per wall second

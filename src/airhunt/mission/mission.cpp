@@ -200,6 +200,7 @@ Result<std::unique_ptr<Mission>> Mission::Create(const MissionCoreConfig& config
 
 const std::optional<VerifiedTarget>& Mission::verified() const { return parts_->reasoning.verified(); }
 const perception::ObjectMap& Mission::objects() const { return parts_->reasoning.objects(); }
+std::optional<double> Mission::task0_fallback_s() const { return parts_->reasoning.task0_fallback_s(); }
 const std::vector<std::string>& Mission::categories() const { return parts_->reasoning.categories(); }
 const map::ValueMap& Mission::values() const { return parts_->world_model.values(); }
 const map::OccupancyMap& Mission::occupancy() const { return parts_->world_model.occupancy(); }
@@ -233,8 +234,12 @@ PlanOutcome Mission::PlanTo(double now, const PoseYaw& pose, bool goal_directed)
 
 FlightSetpoint Mission::Setpoint(double now, double dt) {
   TrajectoryFollower& follower = parts_->follower;
-  const bool wait_for_vlm =
+  // While the VLM is failing (ReasoningOptions::vlm_failures_to_fall_back) the drone does not
+  // wait for it: the search goes on on geometry (issue 23's fallback).
+  const bool pending_vlm =
       profile_->hovers_while_vlm_pending && dispatcher_->pending() > 0 && phase_ != Phase::kDone;
+  const bool wait_for_vlm = pending_vlm && !parts_->reasoning.vlm_failing();
+  if (pending_vlm && !wait_for_vlm) flew_while_vlm_failing_s_ += dt;
   if (wait_for_vlm && !hovering_for_vlm_) follower.HoldAt(vehicle_.Pose());
   hovering_for_vlm_ = wait_for_vlm;
   if (wait_for_vlm) {
@@ -308,6 +313,7 @@ void Mission::PollAnswers(double now) {
   const bool had = reasoning.verified().has_value();
   const std::int64_t had_id = had ? reasoning.verified()->object_id : 0;
   const Confirmation had_confirmation = reasoning.confirmation();
+  const bool had_fallback = reasoning.task0_fallback_s().has_value();
   for (const reasoning::VlmAnswer& a : reasoning.Poll(now, parts_->world_model.occupancy(), &wall_)) {
     if (a.task == reasoning::VlmTask::kTask1 && a.ok()) parts_->search.OnValuesChanged();
     if (observer && a.task == reasoning::VlmTask::kTask1 && a.ok()) observer->OnValueMap(now, parts_->world_model.values());
@@ -317,6 +323,9 @@ void Mission::PollAnswers(double now) {
     if (profile_->stops_on_found && a.task == reasoning::VlmTask::kTask2 && a.task2() && a.task2()->found) {
       stop_requested_ = true;
     }
+  }
+  if (!had_fallback && reasoning.task0_fallback_s()) {
+    events_->Emit(now, "vlm_fallback", {{"task", "task0"}, {"categories", reasoning.categories()}});
   }
   events_->ShowNewQueries(dispatcher_->log());
   events_->ReportNewRejections(now, reasoning.rejected(), "confirmation");

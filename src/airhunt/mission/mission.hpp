@@ -142,6 +142,11 @@ class Mission {
   [[nodiscard]] const std::vector<PoseYaw>& tour() const { return tour_; }
   [[nodiscard]] const std::optional<PoseYaw>& goal() const { return goal_; }
   [[nodiscard]] const reasoning::VlmDispatcher& dispatcher() const { return *dispatcher_; }
+  /// The fallback when the VLM fails (ReasoningOptions::vlm_failures_to_fall_back): when Task 0
+  /// gave way to the instruction's own words (nullopt = it did not), and the seconds a method
+  /// that hovers while a query is pending kept flying because the VLM was failing.
+  [[nodiscard]] std::optional<double> task0_fallback_s() const;
+  [[nodiscard]] double flew_while_vlm_failing_s() const { return flew_while_vlm_failing_s_; }
   [[nodiscard]] const EpisodeTimings& timings() const { return timings_; }
   /// Per-update durations of the value map [ms] (EpisodeTimings::MediansMs takes them).
   [[nodiscard]] const std::vector<double>& value_map_ms() const;
@@ -176,6 +181,7 @@ class Mission {
   bool stop_requested_ = false;
   bool pending_replan_ = false;
   bool hovering_for_vlm_ = false;
+  double flew_while_vlm_failing_s_ = 0.0;
   bool new_trajectory_ = false;
   double next_raw_frame_s_ = 0.0;
   std::vector<PoseYaw> tour_;

@@ -4,6 +4,8 @@
 #include <cctype>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <utility>
 
 #include "airhunt/map/visibility.hpp"
 #include "airhunt/perception/vlm_requests.hpp"
@@ -17,6 +19,50 @@ std::string Snake(std::string s) {
 }
 
 }  // namespace
+
+std::vector<std::string> InstructionCategories(const std::string& instruction) {
+  static constexpr std::string_view kFunctionWords[] = {
+      "a", "an", "the", "find", "look", "search", "locate", "for", "is", "it", "its", "and", "or", "please", "some", "any"};
+  // Words that end the first noun phrase (the target's surroundings follow them).
+  static constexpr std::string_view kPrepositions[] = {"on",     "in",    "at",     "near",   "by",    "next",
+                                                       "beside", "behind", "under", "over",   "with",  "of",
+                                                       "from",   "to",    "along", "across", "inside", "outside"};
+  const auto is = [](std::string_view w, const auto& list) { return std::find(std::begin(list), std::end(list), w) != std::end(list); };
+  std::vector<std::string> words;
+  std::string word;
+  for (const char raw : instruction + " ") {
+    const auto c = static_cast<unsigned char>(raw);
+    if (std::isalnum(c) != 0 || c >= 0x80) {
+      word.push_back(static_cast<char>(std::tolower(c)));
+    } else if (!word.empty()) {
+      words.push_back(std::exchange(word, {}));
+    }
+  }
+  std::vector<std::string> out;
+  const auto add = [&out](std::string c) {
+    if (!c.empty() && std::find(out.begin(), out.end(), c) == out.end()) out.push_back(std::move(c));
+  };
+  std::vector<std::string> head;  // the first noun phrase
+  for (const std::string& w : words) {
+    if (is(w, kPrepositions)) {
+      if (!head.empty()) break;
+      continue;
+    }
+    if (!is(w, kFunctionWords)) head.push_back(w);
+  }
+  if (head.size() >= 2) add(head[head.size() - 2] + "_" + head.back());
+  if (!head.empty()) add(head.back());
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    const bool content = !is(words[i], kFunctionWords) && !is(words[i], kPrepositions);
+    if (content && i + 1 < words.size() && !is(words[i + 1], kFunctionWords) && !is(words[i + 1], kPrepositions)) {
+      add(words[i] + "_" + words[i + 1]);
+    }
+  }
+  for (const std::string& w : words) {
+    if (!is(w, kFunctionWords) && !is(w, kPrepositions)) add(w);
+  }
+  return out;
+}
 
 std::string ReasoningOptions::Validate() const {
   if (std::string w = coverage.Validate(); !w.empty()) return "coverage." + w;
@@ -41,6 +87,8 @@ std::string ReasoningOptions::Validate() const {
   else if (!(task2_single_view_score >= 0.0 && task2_single_view_score <= 1.0))
     s << "task2_single_view_score = " << task2_single_view_score << ": must be in [0, 1]";
   else if (task2_reserve_queries < 0) s << "task2_reserve_queries = " << task2_reserve_queries << ": must be >= 0";
+  else if (vlm_failures_to_fall_back < 0)
+    s << "vlm_failures_to_fall_back = " << vlm_failures_to_fall_back << ": must be >= 0";
   return s.str();
 }
 
@@ -72,6 +120,9 @@ void VisitFields(FieldVisitor& v, ReasoningOptions& o, const ExtraFields& after_
   v.Field("task2_reserve_queries", &o.task2_reserve_queries, "Task 1 leaves the last this-many queries to Task 2");
   v.Field("pace_task1_to_horizon", &o.pace_task1_to_horizon,
           "spread Task-1 queries over the time left before the episode's limit");
+  v.Field("vlm_failures_to_fall_back", &o.vlm_failures_to_fall_back,
+          "failed VLM answers in a row before the fallback: Task 0 -> the instruction's words, hovering methods keep "
+          "flying (0 = never)");
 }
 
 const char* ConfirmationName(Confirmation c) {
@@ -400,6 +451,12 @@ std::vector<reasoning::VlmAnswer> ReasoningPathway::Poll(double now_s, const map
         for (const std::string& c : t0->categories) categories_.push_back(Snake(c));
         task_.SetTargetCategories(categories_);
         task0_done_ = true;
+      } else if (++task0_failures_ >= options_.vlm_failures_to_fall_back && options_.vlm_failures_to_fall_back > 0) {
+        // The fallback (issue 23): search for what the instruction names rather than for nothing.
+        categories_ = InstructionCategories(instruction_);
+        task_.SetTargetCategories(categories_);
+        task0_done_ = true;
+        task0_fallback_s_ = now_s;
       }
       continue;
     }

@@ -106,8 +106,23 @@ struct ReasoningOptions {
   /// (time left) / (queries left - reserve) between Task-1 queries, never less than
   /// min_task1_interval_s. At a fixed 10 s a 600 s episode would need 60 Task-1 queries of 50.
   bool pace_task1_to_horizon = true;
+  /// Fallback when the VLM fails (issue 23), ours: after this many failed Task-0 answers in a
+  /// row the search goes on with the instruction's own words as the detector's categories
+  /// (InstructionCategories), and while this many answers in a row have failed the methods
+  /// that hover while a query is pending keep flying (the search goes on on geometry, frontier
+  /// exploration). 0 = never (Task 0 is asked again until the budget is gone). The simulated VLM
+  /// does not fail, so this changes nothing there.
+  int vlm_failures_to_fall_back = 3;
   [[nodiscard]] std::string Validate() const;
 };
+
+/// The instruction's own words as detector categories, for when Task 0 cannot be had: the head
+/// of its first noun phrase (the words before the first preposition, without an opening verb
+/// or article) as its last two words in snake_case ("picnic_table") and its last word
+/// ("table"), then every other pair of adjacent words and every word, lower-case, without
+/// function words. A heuristic: an open-vocabulary detector finds nothing for the words that
+/// name no object.
+[[nodiscard]] std::vector<std::string> InstructionCategories(const std::string& instruction);
 /// `after_objects` visits the fields a caller adds to the section (the harness: `detector`).
 void VisitFields(FieldVisitor& v, ReasoningOptions& o, const ExtraFields& after_objects);
 inline void VisitFields(FieldVisitor& v, ReasoningOptions& o) { VisitFields(v, o, {}); }
@@ -162,8 +177,16 @@ class ReasoningPathway {
   [[nodiscard]] const std::vector<std::int64_t>& rejected() const { return rejected_; }
   [[nodiscard]] const perception::ObjectMap& objects() const { return objects_; }
   [[nodiscard]] bool task0_done() const { return task0_done_; }
-  /// Task 0's answer: the categories the detector is asked for (empty before it).
+  /// Set when Task 0 failed vlm_failures_to_fall_back times in a row and the instruction's own
+  /// words became the categories (the time of the fallback).
+  [[nodiscard]] std::optional<double> task0_fallback_s() const { return task0_fallback_s_; }
+  /// The categories the detector looks for (Task 0's answer or the fallback's words).
   [[nodiscard]] const std::vector<std::string>& categories() const { return categories_; }
+  /// The last vlm_failures_to_fall_back answers (of any task) all failed: the VLM is down for now.
+  [[nodiscard]] bool vlm_failing() const {
+    return options_.vlm_failures_to_fall_back > 0 &&
+           dispatcher_->consecutive_failures() >= options_.vlm_failures_to_fall_back;
+  }
   [[nodiscard]] const std::vector<double>& value_map_ms() const { return value_map_ms_; }
 
   /// Task-1 results not yet taken (naive-async turns them into motions).
@@ -212,6 +235,8 @@ class ReasoningPathway {
   std::vector<std::string> categories_;
   bool task0_pending_ = false;
   bool task0_done_ = false;
+  int task0_failures_ = 0;  // failed Task-0 answers in a row
+  std::optional<double> task0_fallback_s_;
   std::uint64_t next_frame_id_ = 1;
   std::map<std::uint64_t, std::vector<perception::CoverageKeyframe>> task1_in_flight_;
   std::map<std::uint64_t, std::vector<perception::TaskKeyframe>> task2_in_flight_;
