@@ -4,3 +4,11 @@ airhunt_test(NAME harness_episode_runner SOURCES episode_runner_test.cpp DEPS ai
 airhunt_test(NAME harness_realtime SOURCES realtime_executor_test.cpp DEPS airhunt::harness LABELS concurrency)
 airhunt_test(NAME harness_episode_config SOURCES episode_config_test.cpp DEPS airhunt::harness)
 airhunt_test(NAME harness_ground_truth_detector SOURCES ground_truth_detector_test.cpp DEPS airhunt::harness)
+# Whole real-time episodes against hostile loopback endpoints (issue 23), about one 8 s episode of
+# wall time. Labelled concurrency: `make test-tsan` runs it under ThreadSanitizer. The fake server
+# and the TSan suppressions for Debian's uninstrumented cpp-httplib are the reasoning tests'.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+airhunt_test(NAME harness_hostile_episode SOURCES hostile_episode_test.cpp ${CMAKE_SOURCE_DIR}/tests/reasoning/tsan_suppressions.cpp
+  DEPS airhunt::harness PkgConfig::CPPHTTPLIB LABELS concurrency)
+target_include_directories(test_harness_hostile_episode PRIVATE ${CMAKE_SOURCE_DIR}/tests/reasoning)

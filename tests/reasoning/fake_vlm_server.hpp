@@ -45,6 +45,27 @@ inline std::string ChatResponse(const std::string& content) {
   return j.dump();
 }
 
+// Where slow handlers wait: until the test releases them (or their time is up).
+class ReleaseGate {
+ public:
+  void Wait(double max_s) {
+    std::unique_lock lock(mutex_);
+    cv_.wait_for(lock, std::chrono::duration<double>(max_s), [this] { return released_; });
+  }
+  void Release() {
+    {
+      std::lock_guard lock(mutex_);
+      released_ = true;
+    }
+    cv_.notify_all();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool released_ = false;
+};
+
 class FakeVlmServer {
  public:
   // `handler(request, response, call_index)` fills the response; call_index counts from 0.
@@ -86,17 +107,8 @@ class FakeVlmServer {
   }
 
   // For slow replies: a handler waits here until the test ends (or max_s passes).
-  void WaitForRelease(double max_s) {
-    std::unique_lock lock(mutex_);
-    release_cv_.wait_for(lock, std::chrono::duration<double>(max_s), [this] { return released_; });
-  }
-  void Release() {
-    {
-      std::lock_guard lock(mutex_);
-      released_ = true;
-    }
-    release_cv_.notify_all();
-  }
+  void WaitForRelease(double max_s) { gate_.Wait(max_s); }
+  void Release() { gate_.Release(); }
 
  private:
   Handler handler_;
@@ -104,8 +116,7 @@ class FakeVlmServer {
   int port_ = 0;
   std::thread thread_;
   mutable std::mutex mutex_;
-  std::condition_variable release_cv_;
-  bool released_ = false;
+  ReleaseGate gate_;
   std::vector<RecordedRequest> requests_;
 };
 
