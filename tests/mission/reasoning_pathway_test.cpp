@@ -119,6 +119,17 @@ class ReasoningPathwayTest : public ::testing::Test {
     options_.coverage.min_visible_voxels = 1;
     options_.task.capacity = 1;
   }
+  // Task 0 answered, one frame that shows the object at t = 2 s, then 10 s of frames without it.
+  void ShowOnceThenNothingFor10s(ReasoningPathway& dut) {
+    dut.Start(0.0);
+    (void)dut.Poll(2.0, occupancy_, nullptr);
+    dut.OnFrame(Frame(2.0, 0.0), 2.0);
+    detector_.enabled = false;
+    for (int i = 1; i <= 20; ++i) {
+      dut.OnFrame(Frame(2.0 + 0.5 * i, 0.0), 2.0 + 0.5 * i);
+      (void)dut.Poll(2.0 + 0.5 * i, occupancy_, nullptr);
+    }
+  }
   std::shared_ptr<Task2Script> script_ = std::make_shared<Task2Script>();
   SimClock clock_;
   map::OccupancyMap occupancy_;
@@ -385,14 +396,7 @@ TEST_F(ReasoningPathwayTest, AnObjectSeenInOneFrameWaitsForASecondViewBeforeTask
   options_.task2_min_views = 2;
   options_.task.timeout_s = 1.0;
   ReasoningPathway dut(options_, KeyframePolicy::kCoverage, "the tent on the beach", &dispatcher_, &values_, &detector_);
-  dut.Start(0.0);
-  (void)dut.Poll(2.0, occupancy_, nullptr);
-  dut.OnFrame(Frame(2.0, 0.0), 2.0);
-  detector_.enabled = false;
-  for (int i = 1; i <= 20; ++i) {
-    dut.OnFrame(Frame(2.0 + 0.5 * i, 0.0), 2.0 + 0.5 * i);
-    (void)dut.Poll(2.0 + 0.5 * i, occupancy_, nullptr);
-  }
+  ShowOnceThenNothingFor10s(dut);
   ASSERT_EQ(dut.objects().size(), 1u);
   EXPECT_EQ(script_->task2_asked, 0) << "one frame saw it: not asked about";
   EXPECT_FALSE(dut.verified());
@@ -414,14 +418,7 @@ class SingleViewScoreTest : public ReasoningPathwayTest {
     options_.task.timeout_s = 1.0;
     detector_.score = score;
     ReasoningPathway dut(options_, KeyframePolicy::kCoverage, "the tent on the beach", &dispatcher_, &values_, &detector_);
-    dut.Start(0.0);
-    (void)dut.Poll(2.0, occupancy_, nullptr);
-    dut.OnFrame(Frame(2.0, 0.0), 2.0);
-    detector_.enabled = false;
-    for (int i = 1; i <= 20; ++i) {
-      dut.OnFrame(Frame(2.0 + 0.5 * i, 0.0), 2.0 + 0.5 * i);
-      (void)dut.Poll(2.0 + 0.5 * i, occupancy_, nullptr);
-    }
+    ShowOnceThenNothingFor10s(dut);
     EXPECT_EQ(dut.objects().size(), 1u);
     return script_->task2_asked;
   }
