@@ -150,6 +150,9 @@ exploration:  # where to search next
   max_goal_altitude_m: 8  # mission-made goals: highest altitude [m]
   nothing_to_explore_after_s: 5  # end the search when no viewpoint was left to visit for this long of planning ticks [s]
   search_half_width_m: 0  # frontiers and viewpoints within this distance of the start in x and y [m] (0 = no search box)
+  search_ring_start_radius_m: 0  # expanding search: tour only clusters within this distance of the start in x/y at first [m] (0 = no ring)
+  search_ring_growth_mps: 0.05  # expanding search: the ring's radius grows this fast from the first plan on [m/s]
+  search_ring_step_m: 10  # expanding search: with no cluster left inside, the ring grows to the nearest one plus this [m]
 trajectory:  # trajectory planning
   search:  # A* front end
     resolution_m: 0.5  # A* grid resolution [m]

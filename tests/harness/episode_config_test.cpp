@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 #include <string>
 
@@ -52,6 +53,25 @@ TEST(ExplorationSettings, ValidateRejectsANegativeSearchHalfWidth) {
   ExplorationSettings o;
   o.search_half_width_m = -1.0;
   EXPECT_NE(o.Validate().find("search_half_width_m = -1"), std::string::npos) << o.Validate();
+}
+
+TEST(ExplorationSettings, TheSearchRingGrowsFromItsStartRadiusAndIsOffAtZero) {
+  mission::ExplorationSettings o;
+  EXPECT_EQ(o.SearchRingRadius(100.0), 0.0);  // default: no ring
+  o.search_ring_start_radius_m = 30.0;
+  o.search_ring_growth_mps = 0.15;
+  EXPECT_DOUBLE_EQ(o.SearchRingRadius(0.0), 30.0);
+  EXPECT_DOUBLE_EQ(o.SearchRingRadius(200.0), 60.0);
+  EXPECT_DOUBLE_EQ(o.SearchRingRadius(-5.0), 30.0);  // before the first plan: the start radius
+  EXPECT_EQ(o.Validate(), "");
+  o.search_ring_start_radius_m = -1.0;
+  EXPECT_NE(o.Validate().find("search_ring_start_radius_m = -1"), std::string::npos) << o.Validate();
+  o.search_ring_start_radius_m = 30.0;
+  o.search_ring_growth_mps = std::nan("");
+  EXPECT_NE(o.Validate().find("search_ring_growth_mps = nan"), std::string::npos) << o.Validate();
+  o.search_ring_growth_mps = 0.05;
+  o.search_ring_step_m = 0.0;
+  EXPECT_NE(o.Validate().find("search_ring_step_m = 0"), std::string::npos) << o.Validate();
 }
 
 TEST(EpisodeConfig, LoadsNestedKeys) {

@@ -231,6 +231,58 @@ TEST(ExplorationPlanner, TheHorizonKeepsTheValuableFarClusterAndTheNearestOthers
   EXPECT_EQ(full.cluster_order.size(), 3u);
 }
 
+TEST(ExplorationPlanner, TheSearchRingKeepsTheTourNearItsCentreUntilNothingIsLeftThere) {
+  Scene s = FarHighValueScene();  // pockets at x = 8, 16 (low value) and x = -24 (high value)
+  const PoseYaw start = Pose(0, 0, 3.5);
+  ExplorationPlanner sgcp(OptionsFor(s, TourStrategy::kSgcp));
+  (void)sgcp.Update(*s.occupancy, *s.frontiers, *s.values);
+  ASSERT_EQ(sgcp.clusters().size(), 3u);
+  const std::uint64_t west = IdNear(sgcp, Vec3d(-24, 0, 3.5));
+  const std::uint64_t near_east = IdNear(sgcp, Vec3d(8, 0, 3.5));
+  const std::uint64_t far_east = IdNear(sgcp, Vec3d(16, 0, 3.5));
+  ASSERT_TRUE(west != 0 && near_east != 0 && far_east != 0);
+
+  // A 12 m ring around the start holds only the near east pocket: the valuable west one waits.
+  sgcp.set_search_ring(SearchRing{Vec2d(0, 0), 12.0});
+  ExplorationPlan plan = sgcp.Plan(start, *s.occupancy);
+  ASSERT_EQ(plan.status, ExplorationStatus::kOk) << plan.message;
+  EXPECT_EQ(plan.clusters_beyond_ring, 2);
+  EXPECT_THAT(plan.cluster_order, ::testing::ElementsAre(near_east));
+
+  // Grown to 20 m, both east pockets are inside (the west one, 24 m away, is not).
+  sgcp.set_search_ring(SearchRing{Vec2d(0, 0), 20.0});
+  plan = sgcp.Plan(start, *s.occupancy);
+  EXPECT_EQ(plan.clusters_beyond_ring, 1);
+  EXPECT_THAT(plan.cluster_order, ::testing::UnorderedElementsAre(near_east, far_east));
+
+  // The ring is measured from its centre in x/y, not from the drone: centred out west it holds
+  // the west pocket only.
+  sgcp.set_search_ring(SearchRing{Vec2d(-20, 0), 6.0});
+  plan = sgcp.Plan(start, *s.occupancy);
+  EXPECT_THAT(plan.cluster_order, ::testing::ElementsAre(west));
+
+  // No cluster inside: the ring does not stall the search. It grows to the nearest cluster's
+  // distance plus its step (8 m + 10 m: both east pockets) and keeps that radius.
+  sgcp.set_search_ring(SearchRing{Vec2d(0, 0), 2.0, 10.0});
+  plan = sgcp.Plan(start, *s.occupancy);
+  ASSERT_EQ(plan.status, ExplorationStatus::kOk) << plan.message;
+  EXPECT_EQ(plan.clusters_beyond_ring, 1);
+  EXPECT_THAT(plan.cluster_order, ::testing::UnorderedElementsAre(near_east, far_east));
+  ASSERT_TRUE(sgcp.search_ring().has_value());
+  EXPECT_NEAR(sgcp.search_ring()->radius_m, 18.0, 0.5);
+  // With a 1 m step only the nearest.
+  sgcp.set_search_ring(SearchRing{Vec2d(0, 0), 2.0, 1.0});
+  EXPECT_THAT(sgcp.Plan(start, *s.occupancy).cluster_order, ::testing::ElementsAre(near_east));
+
+  // Removed: all three again.
+  sgcp.set_search_ring(std::nullopt);
+  EXPECT_EQ(sgcp.Plan(start, *s.occupancy).cluster_order.size(), 3u);
+
+  EXPECT_THROW(sgcp.set_search_ring(SearchRing{Vec2d(0, 0), -1.0}), std::invalid_argument);
+  EXPECT_THROW(sgcp.set_search_ring(SearchRing{Vec2d(std::nan(""), 0), 5.0}), std::invalid_argument);
+  EXPECT_THROW(sgcp.set_search_ring(SearchRing{Vec2d(0, 0), 5.0, 0.0}), std::invalid_argument);
+}
+
 TEST(ExplorationPlanner, EqualValuesGiveTheDistanceTour) {
   Scene s = MakeSlab(Vec3d(-32, -8, 0), Vec3d(24, 8, 7));
   s.AddPocket(Vec3d(8, 0, 3.5), 2.0);

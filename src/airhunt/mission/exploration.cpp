@@ -17,7 +17,18 @@ std::string ExplorationSettings::Validate() const {
     s << "nothing_to_explore_after_s = " << nothing_to_explore_after_s << ": must be in (0, 1e9)";
   else if (!(search_half_width_m >= 0.0 && search_half_width_m <= 1e6))
     s << "search_half_width_m = " << search_half_width_m << ": must be in [0, 1e6] (0 = no search box)";
+  else if (!(search_ring_start_radius_m >= 0.0 && search_ring_start_radius_m <= 1e6))
+    s << "search_ring_start_radius_m = " << search_ring_start_radius_m << ": must be in [0, 1e6] (0 = no ring)";
+  else if (!(search_ring_growth_mps >= 0.0 && search_ring_growth_mps <= 100.0))
+    s << "search_ring_growth_mps = " << search_ring_growth_mps << ": must be in [0, 100]";
+  else if (!(search_ring_step_m > 0.0 && search_ring_step_m <= 1e6))
+    s << "search_ring_step_m = " << search_ring_step_m << ": must be in (0, 1e6]";
   return s.str();
+}
+
+double ExplorationSettings::SearchRingRadius(double t_since_first_plan_s) const {
+  if (search_ring_start_radius_m <= 0.0) return 0.0;
+  return search_ring_start_radius_m + search_ring_growth_mps * std::max(0.0, t_since_first_plan_s);
 }
 
 void VisitFields(FieldVisitor& v, ExplorationSettings& o) {
@@ -30,6 +41,12 @@ void VisitFields(FieldVisitor& v, ExplorationSettings& o) {
           "end the search when no viewpoint was left to visit for this long of planning ticks [s]");
   v.Field("search_half_width_m", &o.search_half_width_m,
           "frontiers and viewpoints within this distance of the start in x and y [m] (0 = no search box)");
+  v.Field("search_ring_start_radius_m", &o.search_ring_start_radius_m,
+          "expanding search: tour only clusters within this distance of the start in x/y at first [m] (0 = no ring)");
+  v.Field("search_ring_growth_mps", &o.search_ring_growth_mps,
+          "expanding search: the ring's radius grows this fast from the first plan on [m/s]");
+  v.Field("search_ring_step_m", &o.search_ring_step_m,
+          "expanding search: with no cluster left inside, the ring grows to the nearest one plus this [m]");
 }
 
 Aabb ExplorationVolume(const Aabb& scene_volume, const planning::ViewpointOptions& viewpoints,

@@ -34,6 +34,19 @@ struct ExplorationSettings {
   /// exploration of a 750 m scene leads the drone away from the start for good. Trajectories
   /// and the verified target's goal are not bound by it.
   double search_half_width_m = 0.0;
+  /// Expanding search (planning::SearchRing): the tour orders only the clusters whose centroid
+  /// lies within a ring around the start in x/y. Its radius starts at search_ring_start_radius_m,
+  /// grows by search_ring_growth_mps from the first exploration plan on, and, whenever no
+  /// reachable cluster is left inside, jumps to the nearest one plus search_ring_step_m. 0 = no
+  /// ring. Without it frontier exploration follows the frontier it started on away from the start
+  /// for good (docs/bench.md, session 13), where the paper regime's targets lie 7-61 m from it;
+  /// an expanding search around the last known position is search-and-rescue practice (the
+  /// IAMSAR manual's expanding square search).
+  double search_ring_start_radius_m = 0.0;
+  double search_ring_growth_mps = 0.05;
+  double search_ring_step_m = 10.0;
+  /// The ring's radius by time alone, `t_since_first_plan_s` after the first plan; 0 = no ring.
+  [[nodiscard]] double SearchRingRadius(double t_since_first_plan_s) const;
   [[nodiscard]] std::string Validate() const;
 };
 void VisitFields(FieldVisitor& v, ExplorationSettings& o);

@@ -128,6 +128,7 @@ Mission::Mission(const MissionCoreConfig& config, const MissionSetup& setup, con
       events_(events),
       on_plan_(std::move(on_plan)) {
   vehicle_.p_W = setup.start_W.p_W;
+  start_xy_W_ = setup.start_W.p_W.head<2>();
   vehicle_.yaw_rad = setup.start_W.yaw_rad;
 }
 
@@ -359,6 +360,14 @@ bool Mission::SelectExplorationGoal(double now, bool* goal_changed) {
   // The planner's clock bounds the SOP. In simulated time it gets none, so the SOP's iteration
   // cap alone ends it and the tour does not depend on the machine's load; the wall clock then
   // only times (the timing clock).
+  if (config_.exploration.search_ring_start_radius_m > 0.0) {
+    if (!first_plan_s_) first_plan_s_ = now;
+    // The ring keeps what the planner grew it to when it ran out of clusters inside.
+    const double grown = p.planner.search_ring() ? p.planner.search_ring()->radius_m : 0.0;
+    p.planner.set_search_ring(planning::SearchRing{
+        start_xy_W_, std::max(grown, config_.exploration.SearchRingRadius(now - *first_plan_s_)),
+        config_.exploration.search_ring_step_m});
+  }
   const planning::ExplorationPlan plan =
       p.planner.Plan(vehicle_.Pose(), p.world_model.occupancy(), realtime_ ? &wall_ : nullptr, vehicle_.v_W, &wall_);
   timings_.global_tour_ms.push_back(plan.timings.global_tour_ms);

@@ -179,6 +179,8 @@ class Mission {
   double rotated_rad_ = 0.0;
   bool collided_ = false;
   bool stop_requested_ = false;
+  Vec2d start_xy_W_ = Vec2d::Zero();          ///< the search ring's centre
+  std::optional<double> first_plan_s_;        ///< the search ring grows from here
   bool pending_replan_ = false;
   bool hovering_for_vlm_ = false;
   double flew_while_vlm_failing_s_ = 0.0;

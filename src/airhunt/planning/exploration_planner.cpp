@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <unordered_map>
@@ -126,6 +128,16 @@ ExplorationUpdateResult ExplorationPlanner::Update(const map::OccupancyMap& occu
   return out;
 }
 
+void ExplorationPlanner::set_search_ring(const std::optional<SearchRing>& ring) {
+  if (ring && !(ring->center_W.allFinite() && std::isfinite(ring->radius_m) && ring->radius_m >= 0.0 &&
+                std::isfinite(ring->step_m) && ring->step_m > 0.0)) {
+    throw std::invalid_argument(
+        fmt::format("search ring: centre ({}, {}), radius {} m and step {} m must be finite, radius >= 0, step > 0",
+                    ring->center_W.x(), ring->center_W.y(), ring->radius_m, ring->step_m));
+  }
+  ring_ = ring;
+}
+
 ExplorationPlan ExplorationPlanner::Plan(const PoseYaw& current_W, const map::OccupancyMap& occupancy,
                                          const Clock* clock, const Vec3d& velocity_W, const Clock* timing_clock) {
   ExplorationPlan plan;
@@ -165,8 +177,21 @@ ExplorationPlan ExplorationPlanner::Plan(const PoseYaw& current_W, const map::Oc
     return plan;
   }
   std::sort(live_ids.begin(), live_ids.end());
-  // Every active cluster keeps its cached costs, also one beyond this tour's horizon.
+  // Every active cluster keeps its cached costs, also one beyond this tour's horizon or ring.
   cost_cache_.Prune(live_ids);
+  if (ring_) {
+    const auto distance = [&](int i) { return (clusters[i].centroid_W.head<2>() - ring_->center_W).norm(); };
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int i : active) nearest = std::min(nearest, distance(i));
+    // Nothing left inside: the ring grows just past the nearest cluster.
+    if (nearest > ring_->radius_m) ring_->radius_m = nearest + ring_->step_m;
+    std::vector<int> inside;
+    for (int i : active) {
+      if (distance(i) <= ring_->radius_m) inside.push_back(i);
+    }
+    plan.clusters_beyond_ring = static_cast<int>(active.size() - inside.size());
+    active = std::move(inside);
+  }
   if (options_.max_tour_clusters > 0 && static_cast<int>(active.size()) > options_.max_tour_clusters) {
     double best = 0.0;
     for (int i : active) best = std::max(best, clusters[i].mean_value);

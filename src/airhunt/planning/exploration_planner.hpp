@@ -8,6 +8,7 @@
 /// Plan() builds the tour from the current pose. Timings are measured with the given Clock only.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -63,6 +64,16 @@ void VisitFields(FieldVisitor& v, ExplorationOptions& o);
 [[nodiscard]] std::vector<int> SelectTourHorizon(const std::vector<bool>& priority, const std::vector<double>& travel_s,
                                                  int max_clusters);
 
+/// A horizontal disc the tour stays inside (ExplorationPlanner::set_search_ring): an expanding
+/// search around the start. Plan() orders only the active clusters whose centroid lies within
+/// radius_m of center_W in x/y. When none does, the ring grows to the nearest active cluster's
+/// distance plus step_m (so the search never stalls), and the grown radius is kept.
+struct SearchRing {
+  Vec2d center_W = Vec2d::Zero();
+  double radius_m = 0.0;
+  double step_m = 10.0;
+};
+
 struct ExplorationTimings {
   double frontier_viewpoint_ms = 0;  ///< last Update(): clusters + viewpoints
   double global_tour_ms = 0;         ///< Plan(): costs + strategy (SOP)
@@ -95,6 +106,8 @@ struct ExplorationPlan {
   int clusters_dormant = 0;
   /// Active clusters left out of this tour by ExplorationOptions::max_tour_clusters.
   int clusters_beyond_horizon = 0;
+  /// Active clusters left out because they lie outside the search ring (set_search_ring).
+  int clusters_beyond_ring = 0;
   int costs_computed = 0;       ///< cache misses in this Plan()
   int warm_start_clusters = 0;  ///< clusters of the previous tour the SOP started from
   std::string message;
@@ -131,6 +144,10 @@ class ExplorationPlanner {
   [[nodiscard]] const ExplorationOptions& options() const { return options_; }
   /// Changes the strategy (benchmark ablations) without losing the clusters.
   void set_strategy(TourStrategy strategy) { options_.strategy = strategy; }
+  /// Bounds the next Plan()s to a disc (SearchRing); std::nullopt (the default) = no ring.
+  /// Throws std::invalid_argument when the centre or radius is not finite or the radius is < 0.
+  void set_search_ring(const std::optional<SearchRing>& ring);
+  [[nodiscard]] const std::optional<SearchRing>& search_ring() const { return ring_; }
 
  private:
   ExplorationOptions options_;
@@ -140,6 +157,7 @@ class ExplorationPlanner {
   std::size_t dormant_cursor_ = 0;
   double last_update_ms_ = 0.0;
   std::vector<std::uint64_t> previous_order_;  ///< cluster ids of the last tour (the warm start)
+  std::optional<SearchRing> ring_;
 };
 
 }  // namespace airhunt::planning
