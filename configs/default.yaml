@@ -98,7 +98,7 @@ exploration:  # where to search next
       height_offsets_m: [0, 2]  # candidate heights relative to the centroid [m]
       drone_radius_m: 0.3  # no occupied voxel within this radius of a viewpoint [m]
       flight_volume_min_m: [-375, -375, 0.5]  # viewpoints lie inside this box: min corner [m]
-      flight_volume_max_m: [375, 375, 60]  # viewpoints lie inside this box: max corner [m]
+      flight_volume_max_m: [375, 375, 10]  # viewpoints lie inside this box: max corner [m]
       hfov_rad: 1.5707963267948966  # camera horizontal field of view for the gain [rad]
       vfov_rad: 1.0471975511965976  # camera vertical field of view for the gain [rad]
       max_range_m: 10  # camera range for the gain [m]
@@ -150,7 +150,7 @@ exploration:  # where to search next
   max_goal_altitude_m: 8  # mission-made goals: highest altitude [m]
   nothing_to_explore_after_s: 5  # end the search when no viewpoint was left to visit for this long of planning ticks [s]
   search_half_width_m: 0  # frontiers and viewpoints within this distance of the start in x and y [m] (0 = no search box)
-  search_ring_start_radius_m: 0  # expanding search: tour only clusters within this distance of the start in x/y at first [m] (0 = no ring)
+  search_ring_start_radius_m: 20  # expanding search: tour only clusters within this distance of the start in x/y at first [m] (0 = no ring)
   search_ring_growth_mps: 0.05  # expanding search: the ring's radius grows this fast from the first plan on [m/s]
   search_ring_step_m: 10  # expanding search: with no cluster left inside, the ring grows to the nearest one plus this [m]
 trajectory:  # trajectory planning

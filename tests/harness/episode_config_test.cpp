@@ -57,7 +57,9 @@ TEST(ExplorationSettings, ValidateRejectsANegativeSearchHalfWidth) {
 
 TEST(ExplorationSettings, TheSearchRingGrowsFromItsStartRadiusAndIsOffAtZero) {
   mission::ExplorationSettings o;
-  EXPECT_EQ(o.SearchRingRadius(100.0), 0.0);  // default: no ring
+  EXPECT_DOUBLE_EQ(o.SearchRingRadius(100.0), 20.0 + 0.05 * 100.0);  // the defaults
+  o.search_ring_start_radius_m = 0.0;
+  EXPECT_EQ(o.SearchRingRadius(100.0), 0.0);  // no ring
   o.search_ring_start_radius_m = 30.0;
   o.search_ring_growth_mps = 0.15;
   EXPECT_DOUBLE_EQ(o.SearchRingRadius(0.0), 30.0);

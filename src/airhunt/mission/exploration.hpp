@@ -13,8 +13,17 @@ namespace airhunt::mission {
 
 struct ExplorationSettings {
   /// The planner. Its strategy is overridden by the episode's method (airhunt → sgcp, ...), and
-  /// its viewpoint flight volume is intersected with the scene's (ExplorationVolume).
-  planning::ExplorationOptions planner;
+  /// its viewpoint flight volume is intersected with the scene's (ExplorationVolume). The
+  /// viewpoint box's ceiling is 10 m (the exploration band; the authors' release maps 10 m):
+  /// frontiers and viewpoints stay low, where the cameras resolve small ground objects, while
+  /// trajectories and the verified target's goal keep the whole flight volume (roofs stay
+  /// reachable). Without it the search climbs to the 60 m ceiling, because the free cone's upper
+  /// surface is frontier everywhere (docs/bench.md, sessions 11 and 13).
+  planning::ExplorationOptions planner = [] {
+    planning::ExplorationOptions o;
+    o.viewpoints.flight_volume_max_m[2] = 10.0;
+    return o;
+  }();
   /// Plan() again at least this often while searching [s] (new frontiers and value-map updates
   /// change the tour); also whenever the goal is reached or a VLM answer changed the values.
   double replan_period_s = 2.0;
@@ -42,7 +51,7 @@ struct ExplorationSettings {
   /// for good (docs/bench.md, session 13), where the paper regime's targets lie 7-61 m from it;
   /// an expanding search around the last known position is search-and-rescue practice (the
   /// IAMSAR manual's expanding square search).
-  double search_ring_start_radius_m = 0.0;
+  double search_ring_start_radius_m = 20.0;
   double search_ring_growth_mps = 0.05;
   double search_ring_step_m = 10.0;
   /// The ring's radius by time alone, `t_since_first_plan_s` after the first plan; 0 = no ring.
