@@ -27,6 +27,7 @@
 #include "airhunt/reasoning/openai_client.hpp"
 #include "airhunt/reasoning/prompt_template.hpp"
 #include "airhunt/ros/conversions.hpp"
+#include "airhunt/ros/odometry_history.hpp"
 #include "airhunt/ros/topic_detector.hpp"
 #include "airhunt/sim/simulated_vlm.hpp"
 #include "airhunt/world/generator.hpp"
@@ -113,7 +114,9 @@ class AirhuntNode {
     }
     if (const std::string why = config_.Validate(); !why.empty()) return Fail("config: " + why);
 
-    sub_odom_ = nh_.subscribe("odometry", 50, &AirhuntNode::OnOdometry, this);
+    // No Nagle on the small 100 Hz odometry messages: batched, they arrived up to 0.1 s (sim)
+    // after the clouds and images taken at their stamps (issue 22).
+    sub_odom_ = nh_.subscribe("odometry", 50, &AirhuntNode::OnOdometry, this, ::ros::TransportHints().tcpNoDelay());
     sub_cloud_ = nh_.subscribe("lidar/points", 5, &AirhuntNode::OnCloud, this);
     sub_instruction_ = nh_.subscribe("instruction", 1, &AirhuntNode::OnInstruction, this);
     sub_detections_ = nh_.subscribe("detections", 20, &AirhuntNode::OnDetections, this);
@@ -170,16 +173,35 @@ class AirhuntNode {
     Result<mission::VehicleState> state = VehicleStateFromOdometry(*msg, t);
     if (!state.ok()) return Reject(sub_odom_.getTopic(), state.status());
     latest_state_ = *state;
-    history_.push_back({msg->header.stamp.toSec(), state->Pose()});
-    while (history_.size() > 400) history_.pop_front();
+    odometry_.Add(msg->header.stamp.toSec(), *state);
     if (mission_) mission_->OnVehicleState(*state);
+    ProcessClouds();
+    TryAssemble();
   }
 
   void OnCloud(const msg::PointCloud2::ConstPtr& msg) {
     if (!mission_ || !latest_state_) return;
-    Result<map::Scan> scan = ScanFromPointCloud2(*msg, latest_state_->p_W, static_cast<float>(lidar_range_m_));
-    if (!scan.ok()) return Reject(sub_cloud_.getTopic(), scan.status());
-    mission_->OnScan(clock_.NowSeconds(), *scan);
+    clouds_.push_back(msg);
+    ProcessClouds();
+  }
+
+  // The rays start where the LiDAR was at the cloud's stamp, so a cloud waits for the odometry
+  // of its stamp (up to odometry_wait_s_), oldest first (issue 22: taken from the latest
+  // odometry, the origins were up to 15 cm off in the ci suite's neighborhood-00).
+  void ProcessClouds() {
+    const double now = ::ros::Time::now().toSec();
+    while (!clouds_.empty() && mission_) {
+      const msg::PointCloud2::ConstPtr msg = clouds_.front();
+      const double stamp = msg->header.stamp.toSec();
+      if (!odometry_.Covers(stamp) && now - stamp <= odometry_wait_s_ && clouds_.size() <= 5) return;
+      clouds_.pop_front();
+      Result<map::Scan> scan = ScanAtStamp(*msg, odometry_, static_cast<float>(lidar_range_m_));
+      if (!scan.ok()) {
+        Reject(sub_cloud_.getTopic(), scan.status());
+        continue;
+      }
+      mission_->OnScan(clock_.ToMission(msg->header.stamp), *scan);
+    }
   }
 
   void OnInstruction(const msg::String::ConstPtr& msg) {
@@ -237,27 +259,18 @@ class AirhuntNode {
         return;
       }
       if (images && !detections && wait_for_detections_ && !timed_out && mission_ && !mission_->categories().empty()) return;
+      // The camera poses are the odometry's at the images' stamp: wait for it (as clouds do).
+      if (images && !odometry_.Covers(stamp) && now - stamp <= odometry_wait_s_) return;
       if (images) ProcessFrames(stamp, it->second);
       pending_.erase(it);
     }
   }
 
-  std::optional<PoseYaw> PoseAt(double stamp_s) const {
-    std::optional<PoseYaw> best;
-    double best_dt = 0.1;  // [s]: older than this, the frame's pose is unknown
-    for (const auto& [t, pose] : history_) {
-      if (std::abs(t - stamp_s) <= best_dt) {
-        best_dt = std::abs(t - stamp_s);
-        best = pose;
-      }
-    }
-    return best;
-  }
-
   void ProcessFrames(double stamp_s, std::map<std::string, FrameParts>& parts) {
     if (!mission_) return;
-    const std::optional<PoseYaw> X_WB = PoseAt(stamp_s);
-    if (!X_WB) return Reject("camera/*", InvalidArgument("no odometry within 0.1 s of the images' stamp"));
+    const std::optional<mission::VehicleState> at = odometry_.At(stamp_s);
+    if (!at) return Reject("camera/*", InvalidArgument("no odometry within 0.1 s of the images' stamp"));
+    const PoseYaw X_WB = at->Pose();
     const double t = clock_.ToMission(::ros::Time(stamp_s));
     std::vector<perception::CameraFrame> frames;
     for (const CameraMount& c : cameras_) {
@@ -265,7 +278,7 @@ class AirhuntNode {
       const auto info = info_.find(c.name);
       if (info == info_.end()) return Reject("camera/" + c.name + "/camera_info", InvalidArgument("none received yet"));
       Result<perception::CameraFrame> f = CameraFrameFromImages(c.name, t, *p.rgb, *p.depth, *info->second,
-                                                                CameraPoseFromBody(*X_WB, c.yaw_rad, Vec3d::Zero()),
+                                                                CameraPoseFromBody(X_WB, c.yaw_rad, Vec3d::Zero()),
                                                                 use_labels_ ? p.labels.get() : nullptr);
       if (!f.ok()) return Reject("camera/" + c.name, f.status());
       detector_.Set(c.name, t, std::move(p.detections));
@@ -386,6 +399,7 @@ class AirhuntNode {
   }
 
   void OnControl(const ::ros::TimerEvent&) {
+    ProcessClouds();
     TryAssemble();
     if (!mission_) return;
     const double t = clock_.NowSeconds();
@@ -454,7 +468,9 @@ class AirhuntNode {
   std::unique_ptr<mission::EventSink> events_;
   std::unique_ptr<mission::Mission> mission_;
   std::optional<mission::VehicleState> latest_state_;
-  std::deque<std::pair<double, PoseYaw>> history_;
+  OdometryHistory odometry_;  // by stamp: the pose each cloud and image was taken from
+  std::deque<msg::PointCloud2::ConstPtr> clouds_;  // waiting for the odometry of their stamp
+  double odometry_wait_s_ = 0.1;  // [s] of ROS time; then the newest odometry within max_gap_s serves
   std::string instruction_;
   std::map<std::int64_t, std::map<std::string, FrameParts>> pending_;
   std::map<std::string, msg::CameraInfo::ConstPtr> info_;

@@ -188,6 +188,16 @@ Result<map::Scan> ScanFromPointCloud2(const msg::PointCloud2& msg, const Vec3d& 
   return scan;
 }
 
+Result<map::Scan> ScanAtStamp(const msg::PointCloud2& msg, const OdometryHistory& odometry, float max_range_m,
+                              int* skipped) {
+  const std::optional<mission::VehicleState> at = odometry.At(msg.header.stamp.toSec());
+  if (!at) {
+    return InvalidArgument(fmt::format("header.stamp = {:.3f} s: no odometry near it (the scan's origin is unknown)",
+                                       msg.header.stamp.toSec()));
+  }
+  return ScanFromPointCloud2(msg, at->p_W, max_range_m, skipped);
+}
+
 msg::PointCloud2 PointCloud2FromScan(const map::Scan& scan, const ::ros::Time& stamp) {
   msg::PointCloud2 c = MakeCloud({"x", "y", "z"}, scan.points_W.size(), stamp);
   for (std::size_t i = 0; i < scan.points_W.size(); ++i) {

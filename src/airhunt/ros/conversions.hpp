@@ -38,6 +38,7 @@
 #include "airhunt/perception/camera_frame.hpp"
 #include "airhunt/perception/detection.hpp"
 #include "airhunt/planning/frontier_clusters.hpp"
+#include "airhunt/ros/odometry_history.hpp"
 
 namespace airhunt::ros1 {
 
@@ -111,6 +112,12 @@ inline constexpr const char* kBaseFrame = "base_link";
 /// (counted in `*skipped` when given); a cloud with no finite point is an error.
 [[nodiscard]] Result<map::Scan> ScanFromPointCloud2(const msg::PointCloud2& msg, const Vec3d& origin_W,
                                                     float max_range_m, int* skipped = nullptr);
+/// The cloud as a scan from where the vehicle was at the cloud's header stamp (`odometry`),
+/// not where the latest odometry puts it: a registered cloud's rays start at the sensor when it
+/// was taken. Errors: no odometry within the history's max_gap_s of the stamp, and those of
+/// ScanFromPointCloud2.
+[[nodiscard]] Result<map::Scan> ScanAtStamp(const msg::PointCloud2& msg, const OdometryHistory& odometry,
+                                            float max_range_m, int* skipped = nullptr);
 [[nodiscard]] msg::PointCloud2 PointCloud2FromScan(const map::Scan& scan, const ::ros::Time& stamp);
 
 /// A camera's colour image (rgb8 or bgr8), depth image (32FC1 in metres or 16UC1 in millimetres,
