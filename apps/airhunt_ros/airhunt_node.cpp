@@ -70,6 +70,7 @@ class AirhuntNode {
     pnh_.param("detection_timeout_s", detection_timeout_s_, 0.5);
     pnh_.param("use_labels", use_labels_, vlm_ == "simulated");
     pnh_.param("wait_for_detections", wait_for_detections_, true);
+    pnh_.param("acceleration_from_velocity", acceleration_from_velocity_, true);
     if (!config_file.empty()) {
       Result<harness::EpisodeConfig> loaded = harness::LoadEpisodeConfig(config_file);
       if (!loaded.ok()) return Fail(loaded.status().ToString());
@@ -172,6 +173,8 @@ class AirhuntNode {
     const double t = mission_ ? clock_.ToMission(msg->header.stamp) : 0.0;
     Result<mission::VehicleState> state = VehicleStateFromOdometry(*msg, t);
     if (!state.ok()) return Reject(sub_odom_.getTopic(), state.status());
+    // The planner starts from the vehicle's acceleration, which odometry does not carry.
+    if (acceleration_from_velocity_) state->a_W = odometry_.AccelerationAt(msg->header.stamp.toSec(), state->v_W);
     latest_state_ = *state;
     odometry_.Add(msg->header.stamp.toSec(), *state);
     if (mission_) mission_->OnVehicleState(*state);
@@ -456,7 +459,7 @@ class AirhuntNode {
   mission::Method method_ = mission::Method::kAirHunt;
   std::string vlm_;
   double control_rate_hz_ = 50.0, detection_timeout_s_ = 0.5;
-  bool use_labels_ = true, wait_for_detections_ = true;
+  bool use_labels_ = true, wait_for_detections_ = true, acceleration_from_velocity_ = true;
   double drone_radius_m_ = 0.3, vfov_deg_ = 60.0, lidar_range_m_ = 10.0;
   std::optional<Aabb> volume_;
   std::uint64_t run_seed_ = 1;

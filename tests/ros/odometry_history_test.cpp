@@ -74,6 +74,16 @@ TEST(OdometryHistoryTest, OutOfOrderSamplesAreKeptInStampOrderAndOldOnesDropped)
   EXPECT_EQ(dut.size(), 2u);  // 1.0 and 1.1 are more than 1 s behind 2.15
 }
 
+TEST(OdometryHistoryTest, AccelerationIsTheVelocityDifferencedWithThePreviousSample) {
+  OdometryHistory dut;
+  EXPECT_EQ(dut.AccelerationAt(1.0, Vec3d(1, 0, 0)), Vec3d::Zero());  // nothing to difference with
+  dut.Add(1.00, At(0.00, Vec3d::Zero(), 0.0, Vec3d(0.0, 1.0, 0.0)));
+  const Vec3d a = dut.AccelerationAt(1.01, Vec3d(0.0, 1.02, -0.01));
+  EXPECT_NEAR((a - Vec3d(0.0, 2.0, -1.0)).norm(), 0.0, 1e-9);
+  EXPECT_EQ(dut.AccelerationAt(1.5, Vec3d(0.0, 9.0, 0.0)), Vec3d::Zero());  // 0.5 s gap: unknown
+  EXPECT_EQ(dut.AccelerationAt(1.0, Vec3d(0.0, 9.0, 0.0)), Vec3d::Zero());  // same stamp again
+}
+
 TEST(OdometryHistoryTest, CoversAStampOnceOdometryAtOrAfterItArrived) {
   const OdometryHistory dut = Climbing();
   EXPECT_TRUE(dut.Covers(1.2));

@@ -102,7 +102,8 @@ inline constexpr const char* kBaseFrame = "base_link";
 
 /// nav_msgs/Odometry (frame map or odom; twist in child_frame_id, i.e. the body frame, per the
 /// message's definition) -> the vehicle state in W. `t_s` is the mission's time of the stamp.
-/// The acceleration is left zero (odometry has none; the planner starts from zero acceleration).
+/// The acceleration is left zero (odometry has none; the node differences the twist instead,
+/// OdometryHistory::AccelerationAt).
 [[nodiscard]] Result<mission::VehicleState> VehicleStateFromOdometry(const msg::Odometry& msg, double t_s);
 /// The simulator bridge's odometry (frame map, child base_link, twist in base_link).
 [[nodiscard]] msg::Odometry OdometryFromVehicleState(const mission::VehicleState& state, const ::ros::Time& stamp);

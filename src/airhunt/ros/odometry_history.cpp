@@ -29,6 +29,16 @@ void OdometryHistory::Add(double stamp_s, const mission::VehicleState& state) {
   }
 }
 
+Vec3d OdometryHistory::AccelerationAt(double stamp_s, const Vec3d& v_W) const {
+  const auto later = std::lower_bound(samples_.begin(), samples_.end(), stamp_s,
+                                      [](const Sample& s, double t) { return s.stamp_s < t; });
+  if (later == samples_.begin() || !v_W.allFinite()) return Vec3d::Zero();
+  const Sample& previous = *std::prev(later);
+  const double dt = stamp_s - previous.stamp_s;
+  if (!(dt > 0.0 && dt <= options_.max_gap_s)) return Vec3d::Zero();
+  return (v_W - previous.state.v_W) / dt;
+}
+
 std::optional<mission::VehicleState> OdometryHistory::At(double stamp_s) const {
   if (samples_.empty() || !std::isfinite(stamp_s)) return std::nullopt;
   const auto later = std::lower_bound(samples_.begin(), samples_.end(), stamp_s,

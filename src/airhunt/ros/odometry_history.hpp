@@ -36,6 +36,12 @@ class OdometryHistory {
   /// nullopt otherwise. The returned t_s is the earlier sample's t_s plus the stamp difference.
   [[nodiscard]] std::optional<mission::VehicleState> At(double stamp_s) const;
 
+  /// nav_msgs/Odometry carries no acceleration; the planner starts each trajectory from the
+  /// vehicle's. This is the velocity `v_W` at `stamp_s` differenced with the newest sample before
+  /// it, (v_W - v_prev) / dt, when 0 < dt <= max_gap_s; zero otherwise (no sample, a gap). The
+  /// simulator's own acceleration is that same difference over its physics step.
+  [[nodiscard]] Vec3d AccelerationAt(double stamp_s, const Vec3d& v_W) const;
+
   /// Whether odometry stamped at or after `stamp_s` has arrived: a message stamped `stamp_s` is
   /// best handled once it has (odometry and sensors travel on separate connections, and the
   /// small odometry messages come in bursts), else At() gives an older pose.
