@@ -28,6 +28,7 @@
 #include "airhunt/reasoning/prompt_template.hpp"
 #include "airhunt/ros/conversions.hpp"
 #include "airhunt/ros/odometry_history.hpp"
+#include "airhunt/ros/static_transforms.hpp"
 #include "airhunt/ros/topic_detector.hpp"
 #include "airhunt/sim/simulated_vlm.hpp"
 #include "airhunt/world/generator.hpp"
@@ -121,6 +122,10 @@ class AirhuntNode {
     sub_cloud_ = nh_.subscribe("lidar/points", 5, &AirhuntNode::OnCloud, this);
     sub_instruction_ = nh_.subscribe("instruction", 1, &AirhuntNode::OnInstruction, this);
     sub_detections_ = nh_.subscribe("detections", 20, &AirhuntNode::OnDetections, this);
+    // The cameras' mounts: base_link -> the images' frame_id on /tf_static (latched).
+    sub_tf_static_ = nh_.subscribe<msg::TFMessage>("/tf_static", 10, [this](const msg::TFMessage::ConstPtr& m) {
+      if (Status s = mounts_.Add(*m); !s.ok()) Reject("/tf_static", s);
+    });
     for (const CameraMount& c : cameras_) {
       const std::string base = "camera/" + c.name + "/";
       const std::string name = c.name;
@@ -269,6 +274,22 @@ class AirhuntNode {
     }
   }
 
+  // The optical frame's pose: from its mount on /tf_static when TF has base_link -> frame_id,
+  // else the fixed mount (level, at the body origin, facing c.yaw_rad). Said once per camera.
+  Iso3d CameraPose(const CameraMount& c, const std::string& frame_id, const PoseYaw& X_WB) {
+    const std::optional<Iso3d> X_BC = mounts_.Lookup(kBaseFrame, frame_id);
+    if (mount_source_[c.name] != (X_BC ? 1 : 2)) {
+      mount_source_[c.name] = X_BC ? 1 : 2;
+      if (X_BC) {
+        ROS_INFO("airhunt_node: camera %s: mount from TF (%s -> %s)", c.name.c_str(), kBaseFrame, frame_id.c_str());
+      } else {
+        ROS_WARN("airhunt_node: camera %s: no TF %s -> '%s' on /tf_static; fixed level mount at %.0f deg", c.name.c_str(),
+                 kBaseFrame, frame_id.c_str(), c.yaw_rad * 180.0 / M_PI);
+      }
+    }
+    return X_BC ? CameraPoseFromMount(X_WB, *X_BC) : CameraPoseFromBody(X_WB, c.yaw_rad, Vec3d::Zero());
+  }
+
   void ProcessFrames(double stamp_s, std::map<std::string, FrameParts>& parts) {
     if (!mission_) return;
     const std::optional<mission::VehicleState> at = odometry_.At(stamp_s);
@@ -281,7 +302,7 @@ class AirhuntNode {
       const auto info = info_.find(c.name);
       if (info == info_.end()) return Reject("camera/" + c.name + "/camera_info", InvalidArgument("none received yet"));
       Result<perception::CameraFrame> f = CameraFrameFromImages(c.name, t, *p.rgb, *p.depth, *info->second,
-                                                                CameraPoseFromBody(X_WB, c.yaw_rad, Vec3d::Zero()),
+                                                                CameraPose(c, p.rgb->header.frame_id, X_WB),
                                                                 use_labels_ ? p.labels.get() : nullptr);
       if (!f.ok()) return Reject("camera/" + c.name, f.status());
       detector_.Set(c.name, t, std::move(p.detections));
@@ -481,7 +502,9 @@ class AirhuntNode {
   std::map<std::string, double> last_warning_s_;
   std::vector<std::string> categories_;
   std::uint64_t values_published_ = 0;
-  ::ros::Subscriber sub_odom_, sub_cloud_, sub_instruction_, sub_detections_;
+  ::ros::Subscriber sub_odom_, sub_cloud_, sub_instruction_, sub_detections_, sub_tf_static_;
+  StaticTransforms mounts_;                   // /tf_static: the cameras' mounts
+  std::map<std::string, int> mount_source_;  // per camera: 1 TF, 2 fixed (logged on change)
   std::vector<::ros::Subscriber> subs_;
   ::ros::Publisher pub_setpoint_, pub_values_, pub_markers_, pub_state_, pub_categories_;
   ::ros::Timer control_timer_, plan_timer_, viz_timer_, state_timer_;

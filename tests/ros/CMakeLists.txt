@@ -1,5 +1,6 @@
 airhunt_test(NAME ros_conversions SOURCES conversions_test.cpp DEPS airhunt::ros)
 airhunt_test(NAME ros_odometry_history SOURCES odometry_history_test.cpp DEPS airhunt::ros)
+airhunt_test(NAME ros_static_transforms SOURCES static_transforms_test.cpp DEPS airhunt::ros)
 # End to end over ROS topics: its own ROS master on a free port, the bridge and the node on a
 # quick-suite episode (neighborhood-01, 87 s of flight), and bad messages on the node's topics
 # (scripts/ros-demo --test).
@@ -10,4 +11,5 @@ set_tests_properties(ros_end_to_end PROPERTIES LABELS integration TIMEOUT 300 SK
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(test_ros_conversions PRIVATE -Wno-stringop-overflow)
   target_compile_options(test_ros_odometry_history PRIVATE -Wno-stringop-overflow)
+  target_compile_options(test_ros_static_transforms PRIVATE -Wno-stringop-overflow)
 endif()
