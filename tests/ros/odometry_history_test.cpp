@@ -126,5 +126,16 @@ TEST(ScanAtStampTest, CloudWithoutOdometryAtItsStampIsRejectedNamingTheStamp) {
   EXPECT_THAT(dut.status().message(), HasSubstr("header.stamp = 3.000 s"));
 }
 
+// ros-demo --test publishes an empty cloud stamped 0, long before any odometry: the rejection
+// must name the cloud's fault (what an operator fixes), not the missing odometry.
+TEST(ScanAtStampTest, EmptyCloudIsRejectedAsEmptyWhateverItsStamp) {
+  const OdometryHistory odometry = Climbing();
+  msg::PointCloud2 empty;
+  empty.header.frame_id = kMapFrame;
+  Result<map::Scan> dut = ScanAtStamp(empty, odometry, 10.0f);
+  ASSERT_FALSE(dut.ok());
+  EXPECT_THAT(dut.status().message(), HasSubstr("empty cloud"));
+}
+
 }  // namespace
 }  // namespace airhunt::ros1

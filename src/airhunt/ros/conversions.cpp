@@ -190,12 +190,17 @@ Result<map::Scan> ScanFromPointCloud2(const msg::PointCloud2& msg, const Vec3d& 
 
 Result<map::Scan> ScanAtStamp(const msg::PointCloud2& msg, const OdometryHistory& odometry, float max_range_m,
                               int* skipped) {
+  // The cloud's own faults first (an empty cloud is that, whatever its stamp), then its origin.
+  Result<map::Scan> scan = ScanFromPointCloud2(msg, Vec3d::Zero(), max_range_m, skipped);
+  if (!scan.ok()) return scan;
   const std::optional<mission::VehicleState> at = odometry.At(msg.header.stamp.toSec());
   if (!at) {
     return InvalidArgument(fmt::format("header.stamp = {:.3f} s: no odometry near it (the scan's origin is unknown)",
                                        msg.header.stamp.toSec()));
   }
-  return ScanFromPointCloud2(msg, at->p_W, max_range_m, skipped);
+  if (!at->p_W.allFinite()) return InvalidArgument("origin: the vehicle's position is not finite");
+  scan->origin_W = at->p_W.cast<float>();
+  return scan;
 }
 
 msg::PointCloud2 PointCloud2FromScan(const map::Scan& scan, const ::ros::Time& stamp) {
