@@ -27,6 +27,8 @@
 #include "airhunt/reasoning/openai_client.hpp"
 #include "airhunt/reasoning/prompt_template.hpp"
 #include "airhunt/ros/conversions.hpp"
+#include "airhunt/ros/odometry_history.hpp"
+#include "airhunt/ros/static_transforms.hpp"
 #include "airhunt/ros/topic_detector.hpp"
 #include "airhunt/sim/simulated_vlm.hpp"
 #include "airhunt/world/generator.hpp"
@@ -69,6 +71,7 @@ class AirhuntNode {
     pnh_.param("detection_timeout_s", detection_timeout_s_, 0.5);
     pnh_.param("use_labels", use_labels_, vlm_ == "simulated");
     pnh_.param("wait_for_detections", wait_for_detections_, true);
+    pnh_.param("acceleration_from_velocity", acceleration_from_velocity_, true);
     if (!config_file.empty()) {
       Result<harness::EpisodeConfig> loaded = harness::LoadEpisodeConfig(config_file);
       if (!loaded.ok()) return Fail(loaded.status().ToString());
@@ -113,10 +116,16 @@ class AirhuntNode {
     }
     if (const std::string why = config_.Validate(); !why.empty()) return Fail("config: " + why);
 
-    sub_odom_ = nh_.subscribe("odometry", 50, &AirhuntNode::OnOdometry, this);
+    // No Nagle on the small 100 Hz odometry messages: batched, they arrived up to 0.1 s (sim)
+    // after the clouds and images taken at their stamps (issue 22).
+    sub_odom_ = nh_.subscribe("odometry", 50, &AirhuntNode::OnOdometry, this, ::ros::TransportHints().tcpNoDelay());
     sub_cloud_ = nh_.subscribe("lidar/points", 5, &AirhuntNode::OnCloud, this);
     sub_instruction_ = nh_.subscribe("instruction", 1, &AirhuntNode::OnInstruction, this);
     sub_detections_ = nh_.subscribe("detections", 20, &AirhuntNode::OnDetections, this);
+    // The cameras' mounts: base_link -> the images' frame_id on /tf_static (latched).
+    sub_tf_static_ = nh_.subscribe<msg::TFMessage>("/tf_static", 10, [this](const msg::TFMessage::ConstPtr& m) {
+      if (Status s = mounts_.Add(*m); !s.ok()) Reject("/tf_static", s);
+    });
     for (const CameraMount& c : cameras_) {
       const std::string base = "camera/" + c.name + "/";
       const std::string name = c.name;
@@ -169,17 +178,38 @@ class AirhuntNode {
     const double t = mission_ ? clock_.ToMission(msg->header.stamp) : 0.0;
     Result<mission::VehicleState> state = VehicleStateFromOdometry(*msg, t);
     if (!state.ok()) return Reject(sub_odom_.getTopic(), state.status());
+    // The planner starts from the vehicle's acceleration, which odometry does not carry.
+    if (acceleration_from_velocity_) state->a_W = odometry_.AccelerationAt(msg->header.stamp.toSec(), state->v_W);
     latest_state_ = *state;
-    history_.push_back({msg->header.stamp.toSec(), state->Pose()});
-    while (history_.size() > 400) history_.pop_front();
+    odometry_.Add(msg->header.stamp.toSec(), *state);
     if (mission_) mission_->OnVehicleState(*state);
+    ProcessClouds();
+    TryAssemble();
   }
 
   void OnCloud(const msg::PointCloud2::ConstPtr& msg) {
     if (!mission_ || !latest_state_) return;
-    Result<map::Scan> scan = ScanFromPointCloud2(*msg, latest_state_->p_W, static_cast<float>(lidar_range_m_));
-    if (!scan.ok()) return Reject(sub_cloud_.getTopic(), scan.status());
-    mission_->OnScan(clock_.NowSeconds(), *scan);
+    clouds_.push_back(msg);
+    ProcessClouds();
+  }
+
+  // The rays start where the LiDAR was at the cloud's stamp, so a cloud waits for the odometry
+  // of its stamp (up to odometry_wait_s_), oldest first (issue 22: taken from the latest
+  // odometry, the origins were up to 15 cm off in the ci suite's neighborhood-00).
+  void ProcessClouds() {
+    const double now = ::ros::Time::now().toSec();
+    while (!clouds_.empty() && mission_) {
+      const msg::PointCloud2::ConstPtr msg = clouds_.front();
+      const double stamp = msg->header.stamp.toSec();
+      if (!odometry_.Covers(stamp) && now - stamp <= odometry_wait_s_ && clouds_.size() <= 5) return;
+      clouds_.pop_front();
+      Result<map::Scan> scan = ScanAtStamp(*msg, odometry_, static_cast<float>(lidar_range_m_));
+      if (!scan.ok()) {
+        Reject(sub_cloud_.getTopic(), scan.status());
+        continue;
+      }
+      mission_->OnScan(clock_.ToMission(msg->header.stamp), *scan);
+    }
   }
 
   void OnInstruction(const msg::String::ConstPtr& msg) {
@@ -237,27 +267,34 @@ class AirhuntNode {
         return;
       }
       if (images && !detections && wait_for_detections_ && !timed_out && mission_ && !mission_->categories().empty()) return;
+      // The camera poses are the odometry's at the images' stamp: wait for it (as clouds do).
+      if (images && !odometry_.Covers(stamp) && now - stamp <= odometry_wait_s_) return;
       if (images) ProcessFrames(stamp, it->second);
       pending_.erase(it);
     }
   }
 
-  std::optional<PoseYaw> PoseAt(double stamp_s) const {
-    std::optional<PoseYaw> best;
-    double best_dt = 0.1;  // [s]: older than this, the frame's pose is unknown
-    for (const auto& [t, pose] : history_) {
-      if (std::abs(t - stamp_s) <= best_dt) {
-        best_dt = std::abs(t - stamp_s);
-        best = pose;
+  // The optical frame's pose: from its mount on /tf_static when TF has base_link -> frame_id,
+  // else the fixed mount (level, at the body origin, facing c.yaw_rad). Said once per camera.
+  Iso3d CameraPose(const CameraMount& c, const std::string& frame_id, const PoseYaw& X_WB) {
+    const std::optional<Iso3d> X_BC = mounts_.Lookup(kBaseFrame, frame_id);
+    if (mount_source_[c.name] != (X_BC ? 1 : 2)) {
+      mount_source_[c.name] = X_BC ? 1 : 2;
+      if (X_BC) {
+        ROS_INFO("airhunt_node: camera %s: mount from TF (%s -> %s)", c.name.c_str(), kBaseFrame, frame_id.c_str());
+      } else {
+        ROS_WARN("airhunt_node: camera %s: no TF %s -> '%s' on /tf_static; fixed level mount at %.0f deg", c.name.c_str(),
+                 kBaseFrame, frame_id.c_str(), c.yaw_rad * 180.0 / M_PI);
       }
     }
-    return best;
+    return X_BC ? CameraPoseFromMount(X_WB, *X_BC) : CameraPoseFromBody(X_WB, c.yaw_rad, Vec3d::Zero());
   }
 
   void ProcessFrames(double stamp_s, std::map<std::string, FrameParts>& parts) {
     if (!mission_) return;
-    const std::optional<PoseYaw> X_WB = PoseAt(stamp_s);
-    if (!X_WB) return Reject("camera/*", InvalidArgument("no odometry within 0.1 s of the images' stamp"));
+    const std::optional<mission::VehicleState> at = odometry_.At(stamp_s);
+    if (!at) return Reject("camera/*", InvalidArgument("no odometry within 0.1 s of the images' stamp"));
+    const PoseYaw X_WB = at->Pose();
     const double t = clock_.ToMission(::ros::Time(stamp_s));
     std::vector<perception::CameraFrame> frames;
     for (const CameraMount& c : cameras_) {
@@ -265,7 +302,7 @@ class AirhuntNode {
       const auto info = info_.find(c.name);
       if (info == info_.end()) return Reject("camera/" + c.name + "/camera_info", InvalidArgument("none received yet"));
       Result<perception::CameraFrame> f = CameraFrameFromImages(c.name, t, *p.rgb, *p.depth, *info->second,
-                                                                CameraPoseFromBody(*X_WB, c.yaw_rad, Vec3d::Zero()),
+                                                                CameraPose(c, p.rgb->header.frame_id, X_WB),
                                                                 use_labels_ ? p.labels.get() : nullptr);
       if (!f.ok()) return Reject("camera/" + c.name, f.status());
       detector_.Set(c.name, t, std::move(p.detections));
@@ -386,6 +423,7 @@ class AirhuntNode {
   }
 
   void OnControl(const ::ros::TimerEvent&) {
+    ProcessClouds();
     TryAssemble();
     if (!mission_) return;
     const double t = clock_.NowSeconds();
@@ -442,7 +480,7 @@ class AirhuntNode {
   mission::Method method_ = mission::Method::kAirHunt;
   std::string vlm_;
   double control_rate_hz_ = 50.0, detection_timeout_s_ = 0.5;
-  bool use_labels_ = true, wait_for_detections_ = true;
+  bool use_labels_ = true, wait_for_detections_ = true, acceleration_from_velocity_ = true;
   double drone_radius_m_ = 0.3, vfov_deg_ = 60.0, lidar_range_m_ = 10.0;
   std::optional<Aabb> volume_;
   std::uint64_t run_seed_ = 1;
@@ -454,7 +492,9 @@ class AirhuntNode {
   std::unique_ptr<mission::EventSink> events_;
   std::unique_ptr<mission::Mission> mission_;
   std::optional<mission::VehicleState> latest_state_;
-  std::deque<std::pair<double, PoseYaw>> history_;
+  OdometryHistory odometry_;  // by stamp: the pose each cloud and image was taken from
+  std::deque<msg::PointCloud2::ConstPtr> clouds_;  // waiting for the odometry of their stamp
+  double odometry_wait_s_ = 0.1;  // [s] of ROS time; then the newest odometry within max_gap_s serves
   std::string instruction_;
   std::map<std::int64_t, std::map<std::string, FrameParts>> pending_;
   std::map<std::string, msg::CameraInfo::ConstPtr> info_;
@@ -462,7 +502,9 @@ class AirhuntNode {
   std::map<std::string, double> last_warning_s_;
   std::vector<std::string> categories_;
   std::uint64_t values_published_ = 0;
-  ::ros::Subscriber sub_odom_, sub_cloud_, sub_instruction_, sub_detections_;
+  ::ros::Subscriber sub_odom_, sub_cloud_, sub_instruction_, sub_detections_, sub_tf_static_;
+  StaticTransforms mounts_;                   // /tf_static: the cameras' mounts
+  std::map<std::string, int> mount_source_;  // per camera: 1 TF, 2 fixed (logged on change)
   std::vector<::ros::Subscriber> subs_;
   ::ros::Publisher pub_setpoint_, pub_values_, pub_markers_, pub_state_, pub_categories_;
   ::ros::Timer control_timer_, plan_timer_, viz_timer_, state_timer_;

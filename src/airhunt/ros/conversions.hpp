@@ -38,6 +38,7 @@
 #include "airhunt/perception/camera_frame.hpp"
 #include "airhunt/perception/detection.hpp"
 #include "airhunt/planning/frontier_clusters.hpp"
+#include "airhunt/ros/odometry_history.hpp"
 
 namespace airhunt::ros1 {
 
@@ -101,7 +102,8 @@ inline constexpr const char* kBaseFrame = "base_link";
 
 /// nav_msgs/Odometry (frame map or odom; twist in child_frame_id, i.e. the body frame, per the
 /// message's definition) -> the vehicle state in W. `t_s` is the mission's time of the stamp.
-/// The acceleration is left zero (odometry has none; the planner starts from zero acceleration).
+/// The acceleration is left zero (odometry has none; the node differences the twist instead,
+/// OdometryHistory::AccelerationAt).
 [[nodiscard]] Result<mission::VehicleState> VehicleStateFromOdometry(const msg::Odometry& msg, double t_s);
 /// The simulator bridge's odometry (frame map, child base_link, twist in base_link).
 [[nodiscard]] msg::Odometry OdometryFromVehicleState(const mission::VehicleState& state, const ::ros::Time& stamp);
@@ -111,6 +113,12 @@ inline constexpr const char* kBaseFrame = "base_link";
 /// (counted in `*skipped` when given); a cloud with no finite point is an error.
 [[nodiscard]] Result<map::Scan> ScanFromPointCloud2(const msg::PointCloud2& msg, const Vec3d& origin_W,
                                                     float max_range_m, int* skipped = nullptr);
+/// The cloud as a scan from where the vehicle was at the cloud's header stamp (`odometry`),
+/// not where the latest odometry puts it: a registered cloud's rays start at the sensor when it
+/// was taken. Errors: no odometry within the history's max_gap_s of the stamp, and those of
+/// ScanFromPointCloud2.
+[[nodiscard]] Result<map::Scan> ScanAtStamp(const msg::PointCloud2& msg, const OdometryHistory& odometry,
+                                            float max_range_m, int* skipped = nullptr);
 [[nodiscard]] msg::PointCloud2 PointCloud2FromScan(const map::Scan& scan, const ::ros::Time& stamp);
 
 /// A camera's colour image (rgb8 or bgr8), depth image (32FC1 in metres or 16UC1 in millimetres,
