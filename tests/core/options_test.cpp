@@ -212,6 +212,59 @@ TEST(HashOptions, ChangesWithAnyField) {
   EXPECT_NE(HashOptions(a), HashOptions(c));
 }
 
+// A config that sets a nested struct's field itself, and once spelled a key differently
+// (STYLE.md habit 15: no knob without effect; issue 22).
+struct RetiringOptions {
+  DemoOptions demo;
+  double speed_m_s = 2.0;
+};
+void VisitFields(FieldVisitor& v, RetiringOptions& o) {
+  v.Retire("demo.inner.hit_probability", "removed: the sensor model sets it (sensor.p_hit)");
+  v.Retire("speed_mps", "renamed: use speed_m_s");
+  v.Section("demo", &o.demo);
+  v.Field("speed_m_s", &o.speed_m_s);
+}
+
+TEST(Retire, AValueAtARetiredKeyIsRefusedWithItsMessageNamingTheReplacement) {
+  RetiringOptions dut;
+  const Status s = LoadOptionsFromYaml("demo:\n  inner:\n    hit_probability: 0.9\n", "r.yaml", &dut);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.message(),
+            "r.yaml: key 'demo.inner.hit_probability' (line 3): removed: the sensor model sets it (sensor.p_hit)");
+  EXPECT_EQ(dut.demo.inner.hit_probability, 0.7) << "not read";
+  const Status renamed = LoadOptionsFromYaml("speed_mps: 3\n", "r.yaml", &dut);
+  EXPECT_EQ(renamed.message(), "r.yaml: key 'speed_mps' (line 1): renamed: use speed_m_s");
+  EXPECT_TRUE(LoadOptionsFromYaml("speed_m_s: 3\ndemo:\n  inner:\n    radii_m: [1]\n", "r.yaml", &dut).ok());
+  EXPECT_EQ(dut.speed_m_s, 3.0);
+}
+
+TEST(Retire, OtherKeysStayUnknownAndTheRetiredOnesAreNotListedAsKnown) {
+  RetiringOptions dut;
+  const Status s = LoadOptionsFromYaml("demo:\n  inner:\n    hit_probabilty: 0.9\n", "r.yaml", &dut);
+  EXPECT_THAT(s.message(), HasSubstr("key 'demo.inner.hit_probabilty' (line 3): unknown key; known keys here: radii_m"));
+}
+
+TEST(Retire, ARetiredFieldIsNeitherWrittenNorHashed) {
+  RetiringOptions dut;
+  const std::string yaml = DumpOptionsToYaml(dut);
+  EXPECT_EQ(yaml.find("hit_probability"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("radii_m"), std::string::npos) << yaml;
+  RetiringOptions other;
+  other.demo.inner.hit_probability = 0.1;  // what the enclosing config would set itself
+  EXPECT_EQ(HashOptions(dut), HashOptions(other));
+  other.demo.inner.radii_m = {1.0};
+  EXPECT_NE(HashOptions(dut), HashOptions(other));
+  // The same struct visited on its own keeps the field.
+  EXPECT_NE(DumpOptionsToYaml(dut.demo).find("hit_probability"), std::string::npos);
+}
+
+TEST(FieldError, IsNameEqualsValueColonWhy) {
+  EXPECT_EQ(FieldError("rate_hz", 1e9, "must be in (0, 100]"), "rate_hz = 1e+09: must be in (0, 100]");
+  EXPECT_EQ(FieldError("radius_m", -0.25, "must be > 0"), "radius_m = -0.25: must be > 0");
+  EXPECT_EQ(ProbabilityError("p", 0.5), "");
+  EXPECT_EQ(ProbabilityError("p", 2.0), "p = 2: must be in [0, 1]");
+}
+
 TEST(LoadOptionsFromYamlFile, MissingFileIsNotFound) {
   DemoOptions dut;
   const Status s = LoadOptionsFromYamlFile("/nonexistent/airhunt.yaml", &dut);

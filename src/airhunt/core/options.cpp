@@ -149,6 +149,7 @@ class YamlReader final : public FieldVisitor {
 
   template <class T>
   void Read(std::string_view name, T* value, const char* expected) {
+    if (RetiredMessage(name) != nullptr) return;  // left unseen: ReportUnknownKeys names it
     Frame& top = frames_.back();
     top.seen.insert(std::string(name));
     if (!top.node.IsMap()) return;
@@ -170,6 +171,7 @@ class YamlReader final : public FieldVisitor {
 
   template <class T>
   void ReadList(std::string_view name, std::vector<T>* value, const char* expected) {
+    if (RetiredMessage(name) != nullptr) return;
     Frame& top = frames_.back();
     top.seen.insert(std::string(name));
     if (!top.node.IsMap()) return;
@@ -197,7 +199,10 @@ class YamlReader final : public FieldVisitor {
     if (!frame.node.IsMap()) return;
     for (const auto& kv : frame.node) {
       const std::string key = kv.first.Scalar();
-      if (frame.seen.count(key) == 0) {
+      if (frame.seen.count(key) != 0) continue;
+      if (const std::string* retired = RetiredMessage(key)) {
+        Error(JoinPath(frame.path, key), kv.first, *retired);
+      } else {
         std::string known;
         for (const auto& k : frame.seen) known += (known.empty() ? "" : ", ") + k;
         Error(JoinPath(frame.path, key), kv.first,
@@ -227,10 +232,12 @@ class YamlWriter final : public FieldVisitor {
   void Field(std::string_view name, bool* value, std::string_view doc) override { Write(name, *value, doc); }
   void Field(std::string_view name, std::string* value, std::string_view doc) override { Write(name, *value, doc); }
   void Field(std::string_view name, std::vector<double>* value, std::string_view doc) override {
+    if (RetiredMessage(name) != nullptr) return;
     out_ << YAML::Key << std::string(name) << YAML::Value << YAML::Flow << *value;
     Comment(doc);
   }
   void Field(std::string_view name, std::vector<std::string>* value, std::string_view doc) override {
+    if (RetiredMessage(name) != nullptr) return;
     out_ << YAML::Key << std::string(name) << YAML::Value << YAML::Flow << *value;
     Comment(doc);
   }
@@ -253,6 +260,7 @@ class YamlWriter final : public FieldVisitor {
   }
   template <class T>
   void Write(std::string_view name, const T& value, std::string_view doc) {
+    if (RetiredMessage(name) != nullptr) return;
     out_ << YAML::Key << std::string(name) << YAML::Value;
     if constexpr (std::is_same_v<T, double>) {
       // The shortest text that reads back as the same double ("0.9", not "0.90000000000000002").
@@ -276,17 +284,17 @@ class Hasher final : public FieldVisitor {
   void Field(std::string_view name, double* value, std::string_view) override {
     std::uint64_t bits;
     std::memcpy(&bits, value, sizeof bits);
-    Mix(name, std::to_string(bits));
+    MixField(name, std::to_string(bits));
   }
-  void Field(std::string_view name, int* value, std::string_view) override { Mix(name, std::to_string(*value)); }
+  void Field(std::string_view name, int* value, std::string_view) override { MixField(name, std::to_string(*value)); }
   void Field(std::string_view name, std::int64_t* value, std::string_view) override {
-    Mix(name, std::to_string(*value));
+    MixField(name, std::to_string(*value));
   }
   void Field(std::string_view name, std::uint64_t* value, std::string_view) override {
-    Mix(name, std::to_string(*value));
+    MixField(name, std::to_string(*value));
   }
-  void Field(std::string_view name, bool* value, std::string_view) override { Mix(name, *value ? "1" : "0"); }
-  void Field(std::string_view name, std::string* value, std::string_view) override { Mix(name, *value); }
+  void Field(std::string_view name, bool* value, std::string_view) override { MixField(name, *value ? "1" : "0"); }
+  void Field(std::string_view name, std::string* value, std::string_view) override { MixField(name, *value); }
   void Field(std::string_view name, std::vector<double>* value, std::string_view) override {
     std::string s;
     for (double d : *value) {
@@ -294,12 +302,12 @@ class Hasher final : public FieldVisitor {
       std::memcpy(&bits, &d, sizeof bits);
       s += std::to_string(bits) + ",";
     }
-    Mix(name, s);
+    MixField(name, s);
   }
   void Field(std::string_view name, std::vector<std::string>* value, std::string_view) override {
     std::string s;
     for (const auto& v : *value) s += std::to_string(v.size()) + ":" + v;
-    Mix(name, s);
+    MixField(name, s);
   }
 
  protected:
@@ -311,6 +319,9 @@ class Hasher final : public FieldVisitor {
   void ReportBadValue(std::string_view, const std::string&) override {}
 
  private:
+  void MixField(std::string_view name, std::string_view value) {
+    if (RetiredMessage(name) == nullptr) Mix(name, value);
+  }
   void Mix(std::string_view name, std::string_view value) {
     hash_ = SplitMix64(hash_ ^ HashName(name));
     hash_ = SplitMix64(hash_ ^ HashName(value));
@@ -319,6 +330,24 @@ class Hasher final : public FieldVisitor {
 };
 
 }  // namespace
+
+void FieldVisitor::Retire(std::string_view path, std::string_view message) {
+  std::string full;
+  for (const std::string& p : path_) full += p + ".";
+  full += path;
+  retired_.emplace_back(std::move(full), std::string(message));
+}
+
+const std::string* FieldVisitor::RetiredMessage(std::string_view name) const {
+  if (retired_.empty()) return nullptr;
+  std::string full;
+  for (const std::string& p : path_) full += p + ".";
+  full += name;
+  for (const auto& [path, message] : retired_) {
+    if (path == full) return &message;
+  }
+  return nullptr;
+}
 
 Status ReadTextFile(const std::string& path, std::string* text) {
   AIRHUNT_RETURN_IF_ERROR(CheckInputFile(path, "file", kMaxTextFileBytes));

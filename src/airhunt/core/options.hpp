@@ -47,10 +47,19 @@ class FieldVisitor {
   template <class T>
   void Section(std::string_view name, T* sub, std::string_view doc = {}) {
     if (BeginSection(name, doc)) {
+      path_.emplace_back(name);
       VisitFields(*this, *sub);
       EndSection();
+      path_.pop_back();
     }
   }
+
+  /// A key this config does not have (STYLE.md habit 15): `path` is dotted, relative to the
+  /// section being visited, and names a key that was renamed or removed, or a field of a nested
+  /// struct that the enclosing config sets itself (from another key, the method, the vehicle).
+  /// Reading refuses a value there with "key 'PATH' (line N): `message`" (say what replaces it);
+  /// writing and hashing skip such a field. Call before visiting the fields it covers.
+  void Retire(std::string_view path, std::string_view message);
 
   /// An enum stored as one of a fixed set of strings.
   template <class E>
@@ -79,6 +88,12 @@ class FieldVisitor {
   virtual bool BeginSection(std::string_view name, std::string_view doc) = 0;
   virtual void EndSection() = 0;
   virtual void ReportBadValue(std::string_view name, const std::string& why) = 0;
+  /// The message of the retired key `name` of the section being visited, or nullptr.
+  [[nodiscard]] const std::string* RetiredMessage(std::string_view name) const;
+
+ private:
+  std::vector<std::string> path_;                             // the sections being visited
+  std::vector<std::pair<std::string, std::string>> retired_;  // full dotted path, message
 };
 
 // Type-erased implementation behind the templates below.
