@@ -229,18 +229,18 @@ set_tests_properties(cli.world_shoot_nan_pose cli.world_shoot_far_pose cli.world
   PROPERTIES DEPENDS cli.world_generate)
 airhunt_cli_test(NAME run_altitude_1e20 RC 2
   ARGS run --world venice --seed 3 --config ${CLI_DATA}/altitude_1e20.yaml
-  STDERR "max_altitude_m = 1e\\+20 must exceed .* and be at most 1000")
+  STDERR "max_altitude_m = 1e\\+20: must exceed .* and be at most 1000")
 airhunt_cli_test(NAME run_spawn_distance_1e20 RC 2
   ARGS run --world venice --seed 3 --config ${CLI_DATA}/spawn_distance_1e20.yaml
-  STDERR "sim.spawn.max_distance_to_target_m = 1e\\+20 must be at most 10000")
+  STDERR "sim.spawn.max_distance_to_target_m = 1e\\+20: must be at most 10000")
 
 # Hardening (issue 23): rates that multiply work are bounded (1e9 Hz hung the episode).
 airhunt_cli_test(NAME run_lidar_rate_1e9 RC 2
   ARGS run --world venice --seed 3 --config ${CLI_DATA}/lidar_rate_1e9.yaml
-  STDERR "lidar_rate_1e9\\.yaml': sim\\.lidar\\.rate_hz = 1000000000 must be in \\(0, 100\\]")
+  STDERR "lidar_rate_1e9\\.yaml': sim\\.lidar\\.rate_hz = 1e\\+09: must be in \\(0, 100\\]")
 airhunt_cli_test(NAME run_camera_rate_1e9 RC 2
   ARGS run --world venice --seed 3 --config ${CLI_DATA}/camera_rate_1e9.yaml
-  STDERR "camera_rate_1e9\\.yaml': sim\\.camera\\.rate_hz = 1000000000 must be in \\(0, 60\\]")
+  STDERR "camera_rate_1e9\\.yaml': sim\\.camera\\.rate_hz = 1e\\+09: must be in \\(0, 60\\]")
 
 # Hardening (issue 23): every write is checked. A failed write is exit 1 naming the file; stdout
 # included (`--json > full disk`).

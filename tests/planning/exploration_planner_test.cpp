@@ -52,11 +52,11 @@ TEST(ExplorationOptions, ValidateNamesTheSection) {
   EXPECT_EQ(ExplorationOptions{}.Validate(), "");
   ExplorationOptions o;
   o.tour.rho = -1.0;
-  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("tour: rho = -1"));
+  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("tour.rho = -1"));
   EXPECT_THROW(ExplorationPlanner{o}, std::invalid_argument);
   o = ExplorationOptions{};
   o.viewpoints.max_viewpoints = 0;
-  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("viewpoints: max_viewpoints = 0"));
+  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("viewpoints.max_viewpoints = 0"));
   o = ExplorationOptions{};
   o.max_tour_clusters = -1;
   EXPECT_THAT(o.Validate(), ::testing::HasSubstr("max_tour_clusters = -1"));

@@ -177,7 +177,7 @@ TEST(ReplanMonitorOptionsTest, ValidateNamesTheField) {
   ReplanMonitorOptions o;
   EXPECT_EQ(o.Validate(), "");
   o.backoff_factor = 0.5;
-  EXPECT_NE(o.Validate().find("backoff_factor must be >= 1, got 0.5"), std::string::npos);
+  EXPECT_NE(o.Validate().find("backoff_factor = 0.5: must be >= 1"), std::string::npos);
   ReplanMonitorState state;
   EXPECT_THROW((void)DecideReplan(o, ReplanTickInput(), &state), std::invalid_argument);
 }

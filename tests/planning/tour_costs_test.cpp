@@ -32,7 +32,7 @@ TEST(CostOptions, ValidateQuotesBadValues) {
   EXPECT_THAT(o.Validate(), ::testing::HasSubstr("detour_factor = 0.5"));
   o = CostOptions{};
   o.path_search.max_expansions = 0;
-  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("path_search: max_expansions"));
+  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("path_search.max_expansions"));
 }
 
 TEST(CostOptions, ValidateRejectsANegativeDirectionChangeWeight) {

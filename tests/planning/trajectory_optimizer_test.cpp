@@ -229,7 +229,7 @@ TEST(TrajectoryOptimizerTest, InvalidInputIsReportedWithTheValue) {
   SimClock clock;
   TrajectoryResult dut = OptimizeTrajectory(problem, field, options, clock);
   EXPECT_EQ(dut.status, TrajectoryStatus::kInvalidInput);
-  EXPECT_NE(dut.message.find("max_velocity_m_s must be > 0, got -2"), std::string::npos) << dut.message;
+  EXPECT_NE(dut.message.find("max_velocity_m_s = -2: must be > 0"), std::string::npos) << dut.message;
   problem.start.v_W = Vec3d(std::nan(""), 0, 0);
   dut = OptimizeTrajectory(problem, field, TrajectoryOptimizerOptions(), clock);
   EXPECT_EQ(dut.status, TrajectoryStatus::kInvalidInput);

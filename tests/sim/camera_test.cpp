@@ -129,7 +129,7 @@ TEST(CameraTest, ShadedImageHasSkyGroundAndShadows) {
 TEST(CameraTest, RateIsBounded) {
   CameraOptions o;
   o.rate_hz = 1e9;
-  EXPECT_NE(o.Validate().find("rate_hz = 1000000000 must be in (0, 60]"), std::string::npos) << o.Validate();
+  EXPECT_NE(o.Validate().find("rate_hz = 1e+09: must be in (0, 60]"), std::string::npos) << o.Validate();
   o.rate_hz = 60.0;
   o.width_px = 4096;
   o.height_px = 4096;

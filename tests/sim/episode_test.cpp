@@ -67,7 +67,7 @@ TEST(EpisodeTest, ImpossibleBandIsInfeasible) {
   EXPECT_NE(o.Validate().find("distance band"), std::string::npos);
   SpawnOptions far;
   far.max_distance_to_target_m = 1e20;  // reached an Embree assertion (issue 23)
-  EXPECT_NE(far.Validate().find("max_distance_to_target_m = 1e+20 must be at most 10000"), std::string::npos)
+  EXPECT_NE(far.Validate().find("max_distance_to_target_m = 1e+20: must be at most 10000"), std::string::npos)
       << far.Validate();
   SpawnOptions high;
   high.altitude_m = std::numeric_limits<double>::infinity();

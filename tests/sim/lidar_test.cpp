@@ -156,7 +156,7 @@ TEST(LidarTest, NoisyRangeIsExactWithoutNoiseAndGaussianWithIt) {
 TEST(LidarTest, RateIsBounded) {
   LidarOptions o;
   o.rate_hz = 1e9;
-  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("rate_hz = 1000000000 must be in (0, 100]"));
+  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("rate_hz = 1e+09: must be in (0, 100]"));
   o.rate_hz = 100.0;
   o.rays_per_scan = 2000000;
   EXPECT_THAT(o.Validate(), ::testing::HasSubstr("rate_hz x rays_per_scan = 100 x 2000000 must be at most"));

@@ -189,7 +189,7 @@ TEST(HeuristicSolverTest, CandidateVariantsKeepOrdersFeasibleAndAreDeterministic
 TEST(HeuristicOptionsTest, ValidateQuotesTheBadCandidateValue) {
   HeuristicOptions options;
   options.candidate_neighbours = 0;
-  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("candidate_neighbours must be >= 1, got 0"));
+  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("candidate_neighbours = 0: must be >= 1"));
   options = HeuristicOptions{};
   options.candidate_accept_worse_arcs = -2.5;
   EXPECT_THAT(options.Validate(), ::testing::HasSubstr("-2.5"));
@@ -198,7 +198,7 @@ TEST(HeuristicOptionsTest, ValidateQuotesTheBadCandidateValue) {
   EXPECT_THAT(options.Validate(), ::testing::HasSubstr("candidate_kick_segment"));
   options = HeuristicOptions{};
   options.candidate_chain_max_arcs = -1.5;
-  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("candidate_chain_max_arcs must be >= 0 and finite, got -1.5"));
+  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("candidate_chain_max_arcs = -1.5: must be >= 0 and finite"));
 
 }
 

@@ -208,7 +208,7 @@ TEST(GeneratorTest, AltitudesAreBounded) {
   }
   GeneratorOptions dut;
   dut.min_altitude_m = 1e20;
-  EXPECT_NE(dut.Validate().find("min_altitude_m = 1e+20 must be in [0, 1000]"), std::string::npos) << dut.Validate();
+  EXPECT_NE(dut.Validate().find("min_altitude_m = 1e+20: must be in [0, 1000]"), std::string::npos) << dut.Validate();
   dut = GeneratorOptions{};
   dut.max_altitude_m = 1000.0;
   EXPECT_EQ(dut.Validate(), "");

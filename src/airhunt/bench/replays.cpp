@@ -14,7 +14,7 @@ namespace airhunt::bench {
 namespace fs = std::filesystem;
 
 std::string SweepReplayOptions::Validate() const {
-  if (runs < 1) return fmt::format("runs = {} must be >= 1", runs);
+  if (runs < 1) return FieldError("runs", runs, "must be >= 1");
   if (std::string why = recorder.Validate(); !why.empty()) return "recorder." + why;
   return "";
 }

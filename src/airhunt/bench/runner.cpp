@@ -34,12 +34,12 @@ std::string RunnerOptions::Validate() const {
     }
     if (std::count(methods.begin(), methods.end(), m) > 1) return fmt::format("method '{}' is listed twice", m);
   }
-  if (runs < 1) return fmt::format("runs = {} must be >= 1", runs);
-  if (jobs < 1) return fmt::format("jobs = {} must be >= 1", jobs);
+  if (runs < 1) return FieldError("runs", runs, "must be >= 1");
+  if (jobs < 1) return FieldError("jobs", jobs, "must be >= 1");
   if (shard_count < 1 || shard_index < 1 || shard_index > shard_count) {
     return fmt::format("shard {}/{} must satisfy 1 <= k <= n", shard_index, shard_count);
   }
-  if (max_runs < 0) return fmt::format("max_runs = {} must be >= 0", max_runs);
+  if (max_runs < 0) return FieldError("max_runs", max_runs, "must be >= 0");
   return "";
 }
 

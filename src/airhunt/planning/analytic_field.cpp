@@ -175,8 +175,8 @@ std::string ClutterFieldOptions::Validate() const {
   }
   for (int i = 0; i < 3; ++i) {
     if (!(region_min_xyz_m[i] < region_max_xyz_m[i])) {
-      return fmt::format("region_min_xyz_m[{}] = {} must be below region_max_xyz_m[{}] = {}", i, region_min_xyz_m[i], i,
-                         region_max_xyz_m[i]);
+      return fmt::format("region_min_xyz_m[{}] = {}: must be below region_max_xyz_m[{}] = {}", i, region_min_xyz_m[i],
+                         i, region_max_xyz_m[i]);
     }
   }
   if (num_poles < 0 || num_trees < 0 || num_boxes < 0) {
@@ -193,11 +193,11 @@ std::string ClutterFieldOptions::Validate() const {
     return fmt::format("need 0 < crown_min_radius_m <= crown_max_radius_m, got {} and {}", crown_min_radius_m,
                        crown_max_radius_m);
   }
-  if (!(box_max_size_m > 0.0)) return fmt::format("box_max_size_m must be > 0, got {}", box_max_size_m);
+  if (!(box_max_size_m > 0.0)) return FieldError("box_max_size_m", box_max_size_m, "must be > 0");
   if (keep_clear_points_xyz.size() % 3 != 0) {
     return fmt::format("keep_clear_points_xyz must hold x, y, z triples, got {} numbers", keep_clear_points_xyz.size());
   }
-  if (!(keep_clear_radius_m >= 0.0)) return fmt::format("keep_clear_radius_m must be >= 0, got {}", keep_clear_radius_m);
+  if (!(keep_clear_radius_m >= 0.0)) return FieldError("keep_clear_radius_m", keep_clear_radius_m, "must be >= 0");
   return "";
 }
 

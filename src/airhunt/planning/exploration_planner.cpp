@@ -30,11 +30,11 @@ const char* ExplorationStatusName(ExplorationStatus status) {
 }
 
 std::string ExplorationOptions::Validate() const {
-  if (std::string why = clusters.Validate(); !why.empty()) return "clusters: " + why;
-  if (std::string why = viewpoints.Validate(); !why.empty()) return "viewpoints: " + why;
-  if (std::string why = costs.Validate(); !why.empty()) return "costs: " + why;
-  if (std::string why = tour.Validate(); !why.empty()) return "tour: " + why;
-  if (std::string why = refinement.Validate(); !why.empty()) return "refinement: " + why;
+  if (std::string why = clusters.Validate(); !why.empty()) return "clusters." + why;
+  if (std::string why = viewpoints.Validate(); !why.empty()) return "viewpoints." + why;
+  if (std::string why = costs.Validate(); !why.empty()) return "costs." + why;
+  if (std::string why = tour.Validate(); !why.empty()) return "tour." + why;
+  if (std::string why = refinement.Validate(); !why.empty()) return "refinement." + why;
   if (!(two_stage_value_threshold >= 0.0 && two_stage_value_threshold <= 1.0)) {
     return fmt::format("two_stage_value_threshold = {}: must be in [0, 1]", two_stage_value_threshold);
   }

@@ -11,12 +11,12 @@
 namespace airhunt::planning {
 
 std::string PathSearchOptions::Validate() const {
-  if (!(resolution_m > 0.0)) return fmt::format("resolution_m must be > 0, got {}", resolution_m);
-  if (!(heuristic_weight >= 1.0)) return fmt::format("heuristic_weight must be >= 1, got {}", heuristic_weight);
-  if (max_expansions < 1) return fmt::format("max_expansions must be >= 1, got {}", max_expansions);
-  if (!(time_budget_s >= 0.0)) return fmt::format("time_budget_s must be >= 0, got {}", time_budget_s);
-  if (!(line_of_sight_step_m > 0.0)) return fmt::format("line_of_sight_step_m must be > 0, got {}", line_of_sight_step_m);
-  if (!(search_margin_m >= 0.0)) return fmt::format("search_margin_m must be >= 0, got {}", search_margin_m);
+  if (!(resolution_m > 0.0)) return FieldError("resolution_m", resolution_m, "must be > 0");
+  if (!(heuristic_weight >= 1.0)) return FieldError("heuristic_weight", heuristic_weight, "must be >= 1");
+  if (max_expansions < 1) return FieldError("max_expansions", max_expansions, "must be >= 1");
+  if (!(time_budget_s >= 0.0)) return FieldError("time_budget_s", time_budget_s, "must be >= 0");
+  if (!(line_of_sight_step_m > 0.0)) return FieldError("line_of_sight_step_m", line_of_sight_step_m, "must be > 0");
+  if (!(search_margin_m >= 0.0)) return FieldError("search_margin_m", search_margin_m, "must be >= 0");
   return "";
 }
 

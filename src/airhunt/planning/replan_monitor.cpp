@@ -11,29 +11,29 @@ namespace airhunt::planning {
 
 std::string ReplanMonitorOptions::Validate() const {
   if (!(min_replan_interval_s >= 0.0)) {
-    return fmt::format("min_replan_interval_s must be >= 0, got {}", min_replan_interval_s);
+    return FieldError("min_replan_interval_s", min_replan_interval_s, "must be >= 0");
   }
-  if (!(collision_horizon_s > 0.0)) return fmt::format("collision_horizon_s must be > 0, got {}", collision_horizon_s);
+  if (!(collision_horizon_s > 0.0)) return FieldError("collision_horizon_s", collision_horizon_s, "must be > 0");
   if (!(collision_check_step_s > 0.0)) {
-    return fmt::format("collision_check_step_s must be > 0, got {}", collision_check_step_s);
+    return FieldError("collision_check_step_s", collision_check_step_s, "must be > 0");
   }
   if (!(collision_distance_m >= 0.0)) {
-    return fmt::format("collision_distance_m must be >= 0, got {}", collision_distance_m);
+    return FieldError("collision_distance_m", collision_distance_m, "must be >= 0");
   }
-  if (!(initial_backoff_s > 0.0)) return fmt::format("initial_backoff_s must be > 0, got {}", initial_backoff_s);
-  if (!(backoff_factor >= 1.0)) return fmt::format("backoff_factor must be >= 1, got {}", backoff_factor);
+  if (!(initial_backoff_s > 0.0)) return FieldError("initial_backoff_s", initial_backoff_s, "must be > 0");
+  if (!(backoff_factor >= 1.0)) return FieldError("backoff_factor", backoff_factor, "must be >= 1");
   if (!(max_backoff_s >= initial_backoff_s)) {
     return fmt::format("max_backoff_s ({}) must be >= initial_backoff_s ({})", max_backoff_s, initial_backoff_s);
   }
-  if (max_retries < 0 || max_retries > 1000) return fmt::format("max_retries must be in [0, 1000], got {}", max_retries);
+  if (max_retries < 0 || max_retries > 1000) return FieldError("max_retries", max_retries, "must be in [0, 1000]");
   if (!(braking_acceleration_fraction > 0.0 && braking_acceleration_fraction <= 1.0)) {
-    return fmt::format("braking_acceleration_fraction must be in (0, 1], got {}", braking_acceleration_fraction);
+    return FieldError("braking_acceleration_fraction", braking_acceleration_fraction, "must be in (0, 1]");
   }
   if (!(max_acceleration_m_s2 > 0.0)) {
-    return fmt::format("max_acceleration_m_s2 must be > 0, got {}", max_acceleration_m_s2);
+    return FieldError("max_acceleration_m_s2", max_acceleration_m_s2, "must be > 0");
   }
   if (!(braking_knot_span_s > 0.0 && braking_knot_span_s <= 1.0)) {
-    return fmt::format("braking_knot_span_s must be in (0, 1], got {}", braking_knot_span_s);
+    return FieldError("braking_knot_span_s", braking_knot_span_s, "must be in (0, 1]");
   }
   return "";
 }

@@ -32,7 +32,7 @@ std::string CostOptions::Validate() const {
   if (!(detour_factor >= 1.0) || !std::isfinite(detour_factor)) {
     return fmt::format("detour_factor = {}: must be finite and >= 1", detour_factor);
   }
-  if (const std::string why = path_search.Validate(); !why.empty()) return "path_search: " + why;
+  if (const std::string why = path_search.Validate(); !why.empty()) return "path_search." + why;
   return "";
 }
 

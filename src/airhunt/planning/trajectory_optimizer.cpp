@@ -12,44 +12,44 @@ namespace airhunt::planning {
 
 std::string TrajectoryOptimizerOptions::Validate() const {
   auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
-  if (!positive(max_velocity_m_s)) return fmt::format("max_velocity_m_s must be > 0, got {}", max_velocity_m_s);
+  if (!positive(max_velocity_m_s)) return FieldError("max_velocity_m_s", max_velocity_m_s, "must be > 0");
   if (!positive(max_acceleration_m_s2)) {
-    return fmt::format("max_acceleration_m_s2 must be > 0, got {}", max_acceleration_m_s2);
+    return FieldError("max_acceleration_m_s2", max_acceleration_m_s2, "must be > 0");
   }
-  if (!(safety_margin_m >= 0.0)) return fmt::format("safety_margin_m must be >= 0, got {}", safety_margin_m);
-  if (!(clearance_buffer_m >= 0.0)) return fmt::format("clearance_buffer_m must be >= 0, got {}", clearance_buffer_m);
+  if (!(safety_margin_m >= 0.0)) return FieldError("safety_margin_m", safety_margin_m, "must be >= 0");
+  if (!(clearance_buffer_m >= 0.0)) return FieldError("clearance_buffer_m", clearance_buffer_m, "must be >= 0");
   if (!(initial_speed_fraction > 0.0 && initial_speed_fraction <= 1.0)) {
-    return fmt::format("initial_speed_fraction must be in (0, 1], got {}", initial_speed_fraction);
+    return FieldError("initial_speed_fraction", initial_speed_fraction, "must be in (0, 1]");
   }
   if (!(initial_acceleration_fraction > 0.0 && initial_acceleration_fraction <= 1.0)) {
-    return fmt::format("initial_acceleration_fraction must be in (0, 1], got {}", initial_acceleration_fraction);
+    return FieldError("initial_acceleration_fraction", initial_acceleration_fraction, "must be in (0, 1]");
   }
   if (!positive(control_point_spacing_m)) {
-    return fmt::format("control_point_spacing_m must be > 0, got {}", control_point_spacing_m);
+    return FieldError("control_point_spacing_m", control_point_spacing_m, "must be > 0");
   }
-  if (!(smoothness_weight >= 0.0)) return fmt::format("smoothness_weight must be >= 0, got {}", smoothness_weight);
-  if (!(clearance_weight >= 0.0)) return fmt::format("clearance_weight must be >= 0, got {}", clearance_weight);
-  if (!(feasibility_weight >= 0.0)) return fmt::format("feasibility_weight must be >= 0, got {}", feasibility_weight);
+  if (!(smoothness_weight >= 0.0)) return FieldError("smoothness_weight", smoothness_weight, "must be >= 0");
+  if (!(clearance_weight >= 0.0)) return FieldError("clearance_weight", clearance_weight, "must be >= 0");
+  if (!(feasibility_weight >= 0.0)) return FieldError("feasibility_weight", feasibility_weight, "must be >= 0");
   if (clearance_samples_per_span < 1 || clearance_samples_per_span > 20) {
-    return fmt::format("clearance_samples_per_span must be in [1, 20], got {}", clearance_samples_per_span);
+    return FieldError("clearance_samples_per_span", clearance_samples_per_span, "must be in [1, 20]");
   }
-  if (max_iterations < 1) return fmt::format("max_iterations must be >= 1, got {}", max_iterations);
-  if (!(relative_tolerance >= 0.0)) return fmt::format("relative_tolerance must be >= 0, got {}", relative_tolerance);
-  if (lbfgs_memory < 1 || lbfgs_memory > 100) return fmt::format("lbfgs_memory must be in [1, 100], got {}", lbfgs_memory);
+  if (max_iterations < 1) return FieldError("max_iterations", max_iterations, "must be >= 1");
+  if (!(relative_tolerance >= 0.0)) return FieldError("relative_tolerance", relative_tolerance, "must be >= 0");
+  if (lbfgs_memory < 1 || lbfgs_memory > 100) return FieldError("lbfgs_memory", lbfgs_memory, "must be in [1, 100]");
   if (max_time_reallocations < 0) {
-    return fmt::format("max_time_reallocations must be >= 0, got {}", max_time_reallocations);
+    return FieldError("max_time_reallocations", max_time_reallocations, "must be >= 0");
   }
   if (!(limit_tolerance >= 0.0 && limit_tolerance < 1.0)) {
-    return fmt::format("limit_tolerance must be in [0, 1), got {}", limit_tolerance);
+    return FieldError("limit_tolerance", limit_tolerance, "must be in [0, 1)");
   }
-  if (!positive(check_step_s)) return fmt::format("check_step_s must be > 0, got {}", check_step_s);
-  if (!(time_budget_s >= 0.0)) return fmt::format("time_budget_s must be >= 0, got {}", time_budget_s);
-  if (!(start_escape_time_s >= 0.0)) return fmt::format("start_escape_time_s must be >= 0, got {}", start_escape_time_s);
+  if (!positive(check_step_s)) return FieldError("check_step_s", check_step_s, "must be > 0");
+  if (!(time_budget_s >= 0.0)) return FieldError("time_budget_s", time_budget_s, "must be >= 0");
+  if (!(start_escape_time_s >= 0.0)) return FieldError("start_escape_time_s", start_escape_time_s, "must be >= 0");
   if (!(start_escape_slack_m >= 0.0)) {
-    return fmt::format("start_escape_slack_m must be >= 0, got {}", start_escape_slack_m);
+    return FieldError("start_escape_slack_m", start_escape_slack_m, "must be >= 0");
   }
   if (!(warm_start_goal_tolerance_m >= 0.0)) {
-    return fmt::format("warm_start_goal_tolerance_m must be >= 0, got {}", warm_start_goal_tolerance_m);
+    return FieldError("warm_start_goal_tolerance_m", warm_start_goal_tolerance_m, "must be >= 0");
   }
   return "";
 }

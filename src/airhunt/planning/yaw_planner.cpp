@@ -9,16 +9,16 @@
 namespace airhunt::planning {
 
 std::string YawPlannerOptions::Validate() const {
-  if (!(max_yaw_rate_rad_s > 0.0)) return fmt::format("max_yaw_rate_rad_s must be > 0, got {}", max_yaw_rate_rad_s);
+  if (!(max_yaw_rate_rad_s > 0.0)) return FieldError("max_yaw_rate_rad_s", max_yaw_rate_rad_s, "must be > 0");
   if (!(sample_step_s > 0.0 && sample_step_s <= 1.0)) {
-    return fmt::format("sample_step_s must be in (0, 1], got {}", sample_step_s);
+    return FieldError("sample_step_s", sample_step_s, "must be in (0, 1]");
   }
   if (!(min_heading_speed_m_s >= 0.0)) {
-    return fmt::format("min_heading_speed_m_s must be >= 0, got {}", min_heading_speed_m_s);
+    return FieldError("min_heading_speed_m_s", min_heading_speed_m_s, "must be >= 0");
   }
-  if (!(look_ahead_s >= 0.0)) return fmt::format("look_ahead_s must be >= 0, got {}", look_ahead_s);
+  if (!(look_ahead_s >= 0.0)) return FieldError("look_ahead_s", look_ahead_s, "must be >= 0");
   if (!(final_turn_time_factor >= 1.0)) {
-    return fmt::format("final_turn_time_factor must be >= 1, got {}", final_turn_time_factor);
+    return FieldError("final_turn_time_factor", final_turn_time_factor, "must be >= 1");
   }
   return "";
 }

@@ -12,17 +12,17 @@
 namespace airhunt::replay {
 
 std::string RecorderOptions::Validate() const {
-  if (!(pose_rate_hz > 0.0 && pose_rate_hz <= 1000.0)) return fmt::format("pose_rate_hz = {} must be in (0, 1000]", pose_rate_hz);
+  if (!(pose_rate_hz > 0.0 && pose_rate_hz <= 1000.0)) return FieldError("pose_rate_hz", pose_rate_hz, "must be in (0, 1000]");
   // A whole value map per snapshot: more often than once a second would grow the replay without bound.
   if (!(full_values_period_s >= 1.0)) {
-    return fmt::format("full_values_period_s = {} must be >= 1", full_values_period_s);
+    return FieldError("full_values_period_s", full_values_period_s, "must be >= 1");
   }
-  if (!(clusters_period_s >= 0.0)) return fmt::format("clusters_period_s = {} must be >= 0", clusters_period_s);
-  if (!(detection_period_s >= 0.0)) return fmt::format("detection_period_s = {} must be >= 0", detection_period_s);
-  if (!(object_period_s >= 0.0)) return fmt::format("object_period_s = {} must be >= 0", object_period_s);
-  if (max_frames < 0) return fmt::format("max_frames = {} must be >= 0", max_frames);
-  if (!(min_frame_interval_s >= 0.0)) return fmt::format("min_frame_interval_s = {} must be >= 0", min_frame_interval_s);
-  if (image_history < 1) return fmt::format("image_history = {} must be >= 1", image_history);
+  if (!(clusters_period_s >= 0.0)) return FieldError("clusters_period_s", clusters_period_s, "must be >= 0");
+  if (!(detection_period_s >= 0.0)) return FieldError("detection_period_s", detection_period_s, "must be >= 0");
+  if (!(object_period_s >= 0.0)) return FieldError("object_period_s", object_period_s, "must be >= 0");
+  if (max_frames < 0) return FieldError("max_frames", max_frames, "must be >= 0");
+  if (!(min_frame_interval_s >= 0.0)) return FieldError("min_frame_interval_s", min_frame_interval_s, "must be >= 0");
+  if (image_history < 1) return FieldError("image_history", image_history, "must be >= 1");
   if (std::string w = values.Validate(); !w.empty()) return "values." + w;
   if (std::string w = world.Validate(); !w.empty()) return "world." + w;
   if (std::string w = frame.Validate(); !w.empty()) return "frame." + w;

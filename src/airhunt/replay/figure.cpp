@@ -107,14 +107,14 @@ void DrawWorldRecord(const WorldRecord& w, const FigureFrame& fr, RgbImage* img)
 
 std::string FigureOptions::Validate() const {
   if (!(metres_per_pixel >= 0.05 && metres_per_pixel <= 20.0)) {
-    return fmt::format("metres_per_pixel = {} must be in [0.05, 20]", metres_per_pixel);
+    return FieldError("metres_per_pixel", metres_per_pixel, "must be in [0.05, 20]");
   }
-  if (!(value_alpha >= 0.0 && value_alpha <= 1.0)) return fmt::format("value_alpha = {} must be in [0, 1]", value_alpha);
-  if (!(margin_m >= 0.0)) return fmt::format("margin_m = {} must be >= 0", margin_m);
+  if (!(value_alpha >= 0.0 && value_alpha <= 1.0)) return FieldError("value_alpha", value_alpha, "must be in [0, 1]");
+  if (!(margin_m >= 0.0)) return FieldError("margin_m", margin_m, "must be >= 0");
   if (trajectory_width_px < 1 || trajectory_width_px > 32) {
-    return fmt::format("trajectory_width_px = {} must be in [1, 32]", trajectory_width_px);
+    return FieldError("trajectory_width_px", trajectory_width_px, "must be in [1, 32]");
   }
-  if (max_side_px < 16) return fmt::format("max_side_px = {} must be >= 16", max_side_px);
+  if (max_side_px < 16) return FieldError("max_side_px", max_side_px, "must be >= 16");
   return "";
 }
 

@@ -9,7 +9,7 @@
 namespace airhunt::replay {
 
 std::string FrameOptions::Validate() const {
-  if (jpeg_quality < 1 || jpeg_quality > 100) return fmt::format("jpeg_quality = {} must be in [1, 100]", jpeg_quality);
+  if (jpeg_quality < 1 || jpeg_quality > 100) return FieldError("jpeg_quality", jpeg_quality, "must be in [1, 100]");
   return "";
 }
 

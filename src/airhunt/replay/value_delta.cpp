@@ -21,9 +21,9 @@ std::string ValueDeltaOptions::Validate() const {
   // A power of two up to the block edge: coarse voxels then never straddle map blocks, so they
   // are merged block by block without a hash map.
   if (stride < 1 || stride > map::kBlockSize || (stride & (stride - 1)) != 0) {
-    return fmt::format("stride = {} must be 1, 2, 4 or 8", stride);
+    return FieldError("stride", stride, "must be 1, 2, 4 or 8");
   }
-  if (deadband_q < 1 || deadband_q > 255) return fmt::format("deadband_q = {} must be in [1, 255]", deadband_q);
+  if (deadband_q < 1 || deadband_q > 255) return FieldError("deadband_q", deadband_q, "must be in [1, 255]");
   return "";
 }
 

@@ -15,9 +15,9 @@
 namespace airhunt::replay {
 
 std::string ViewerOptions::Validate() const {
-  if (port < 0 || port > 65535) return fmt::format("port = {} must be in [0, 65535]", port);
+  if (port < 0 || port > 65535) return FieldError("port", port, "must be in [0, 65535]");
   if (host.empty()) return "host must not be empty";
-  if (const std::string w = world.Validate(); !w.empty()) return "world: " + w;
+  if (const std::string w = world.Validate(); !w.empty()) return "world." + w;
   return "";
 }
 

@@ -11,8 +11,8 @@
 namespace airhunt::replay {
 
 std::string WorldRasterOptions::Validate() const {
-  if (!(cell_m >= 0.25 && cell_m <= 50.0)) return fmt::format("cell_m = {} must be in [0.25, 50]", cell_m);
-  if (max_cells < 1) return fmt::format("max_cells = {} must be >= 1", max_cells);
+  if (!(cell_m >= 0.25 && cell_m <= 50.0)) return FieldError("cell_m", cell_m, "must be in [0.25, 50]");
+  if (max_cells < 1) return FieldError("max_cells", max_cells, "must be >= 1");
   return "";
 }
 

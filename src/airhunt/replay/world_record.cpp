@@ -59,9 +59,9 @@ struct InstanceGeometry {
 
 std::string WorldRecordOptions::Validate() const {
   if (!(ground_cell_m >= 0.1 && ground_cell_m <= 10.0)) {
-    return fmt::format("ground_cell_m = {} must be in [0.1, 10]", ground_cell_m);
+    return FieldError("ground_cell_m", ground_cell_m, "must be in [0.1, 10]");
   }
-  if (max_ground_cells < 1) return fmt::format("max_ground_cells = {} must be >= 1", max_ground_cells);
+  if (max_ground_cells < 1) return FieldError("max_ground_cells", max_ground_cells, "must be >= 1");
   return "";
 }
 

@@ -8,19 +8,19 @@
 namespace airhunt::sim {
 
 std::string CameraOptions::Validate() const {
-  if (width_px < 2 || width_px > 4096) return fmt::format("width_px = {} must be in [2, 4096]", width_px);
-  if (height_px < 2 || height_px > 4096) return fmt::format("height_px = {} must be in [2, 4096]", height_px);
-  if (!(hfov_deg > 1.0 && hfov_deg < 179.0)) return fmt::format("hfov_deg = {} must be in (1, 179)", hfov_deg);
-  if (!(vfov_deg > 1.0 && vfov_deg < 179.0)) return fmt::format("vfov_deg = {} must be in (1, 179)", vfov_deg);
+  if (width_px < 2 || width_px > 4096) return FieldError("width_px", width_px, "must be in [2, 4096]");
+  if (height_px < 2 || height_px > 4096) return FieldError("height_px", height_px, "must be in [2, 4096]");
+  if (!(hfov_deg > 1.0 && hfov_deg < 179.0)) return FieldError("hfov_deg", hfov_deg, "must be in (1, 179)");
+  if (!(vfov_deg > 1.0 && vfov_deg < 179.0)) return FieldError("vfov_deg", vfov_deg, "must be in (1, 179)");
   // Upper bounds because work per simulated second is rate x pixels (issue 23: rate_hz 1e9 hung).
   if (!(rate_hz > 0.0 && rate_hz <= kMaxRateHz)) {
-    return fmt::format("rate_hz = {} must be in (0, {}]", rate_hz, kMaxRateHz);
+    return FieldError("rate_hz", rate_hz, fmt::format("must be in (0, {}]", kMaxRateHz));
   }
   if (!(rate_hz * width_px * height_px <= kMaxPixelsPerSecond)) {
     return fmt::format("rate_hz x width_px x height_px = {} x {} x {} must be at most {} pixels per second", rate_hz,
                        width_px, height_px, kMaxPixelsPerSecond);
   }
-  if (!(max_depth_m > 0.0)) return fmt::format("max_depth_m = {} must be > 0", max_depth_m);
+  if (!(max_depth_m > 0.0)) return FieldError("max_depth_m", max_depth_m, "must be > 0");
   return "";
 }
 

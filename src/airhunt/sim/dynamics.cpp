@@ -8,15 +8,14 @@
 namespace airhunt::sim {
 
 std::string DroneOptions::Validate() const {
-  if (!(v_max_mps > 0.0)) return fmt::format("v_max_mps = {} must be > 0", v_max_mps);
-  if (!(a_max_mps2 > 0.0)) return fmt::format("a_max_mps2 = {} must be > 0", a_max_mps2);
-  if (!(yaw_rate_max_radps > 0.0)) return fmt::format("yaw_rate_max_radps = {} must be > 0", yaw_rate_max_radps);
-  if (!(rate_hz >= 10.0 && rate_hz <= 10000.0)) return fmt::format("rate_hz = {} must be in [10, 10000]", rate_hz);
-  if (!(kp_position > 0.0 && kp_velocity > 0.0 && kp_yaw > 0.0)) {
-    return fmt::format("gains kp_position = {}, kp_velocity = {}, kp_yaw = {} must be > 0", kp_position, kp_velocity,
-                       kp_yaw);
-  }
-  if (!(radius_m > 0.0 && radius_m < 5.0)) return fmt::format("radius_m = {} must be in (0, 5)", radius_m);
+  if (!(v_max_mps > 0.0)) return FieldError("v_max_mps", v_max_mps, "must be > 0");
+  if (!(a_max_mps2 > 0.0)) return FieldError("a_max_mps2", a_max_mps2, "must be > 0");
+  if (!(yaw_rate_max_radps > 0.0)) return FieldError("yaw_rate_max_radps", yaw_rate_max_radps, "must be > 0");
+  if (!(rate_hz >= 10.0 && rate_hz <= 10000.0)) return FieldError("rate_hz", rate_hz, "must be in [10, 10000]");
+  if (!(kp_position > 0.0)) return FieldError("kp_position", kp_position, "must be > 0");
+  if (!(kp_velocity > 0.0)) return FieldError("kp_velocity", kp_velocity, "must be > 0");
+  if (!(kp_yaw > 0.0)) return FieldError("kp_yaw", kp_yaw, "must be > 0");
+  if (!(radius_m > 0.0 && radius_m < 5.0)) return FieldError("radius_m", radius_m, "must be in (0, 5)");
   return "";
 }
 

@@ -19,19 +19,19 @@ std::string SpawnOptions::Validate() const {
   constexpr double kMaxDistanceM = 10000.0;
   constexpr double kMaxHeightM = 1000.0;
   if (!(altitude_m > 0.0 && altitude_m <= kMaxHeightM)) {
-    return fmt::format("altitude_m = {} must be > 0 and at most {}", altitude_m, kMaxHeightM);
+    return FieldError("altitude_m", altitude_m, fmt::format("must be > 0 and at most {}", kMaxHeightM));
   }
   if (!(min_distance_to_target_m >= 0.0 && max_distance_to_target_m > min_distance_to_target_m)) {
     return fmt::format("distance band [{}, {}] m must be non-negative and increasing", min_distance_to_target_m,
                        max_distance_to_target_m);
   }
   if (!(max_distance_to_target_m <= kMaxDistanceM)) {
-    return fmt::format("max_distance_to_target_m = {} must be at most {}", max_distance_to_target_m, kMaxDistanceM);
+    return FieldError("max_distance_to_target_m", max_distance_to_target_m, fmt::format("must be at most {}", kMaxDistanceM));
   }
   if (!(clearance_m >= 0.0 && clearance_m <= kMaxHeightM)) {
-    return fmt::format("clearance_m = {} must be >= 0 and at most {}", clearance_m, kMaxHeightM);
+    return FieldError("clearance_m", clearance_m, fmt::format("must be >= 0 and at most {}", kMaxHeightM));
   }
-  if (max_attempts < 1) return fmt::format("max_attempts = {} must be >= 1", max_attempts);
+  if (max_attempts < 1) return FieldError("max_attempts", max_attempts, "must be >= 1");
   return "";
 }
 

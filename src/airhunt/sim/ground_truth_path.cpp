@@ -63,10 +63,10 @@ struct NodeData {
 }  // namespace
 
 std::string GroundTruthPathOptions::Validate() const {
-  if (!(drone_radius_m >= 0.0)) return fmt::format("drone_radius_m = {} must be >= 0", drone_radius_m);
-  if (!(success_radius_m > 0.0)) return fmt::format("success_radius_m = {} must be > 0", success_radius_m);
-  if (!(cell_m > 0.0)) return fmt::format("cell_m = {} must be > 0", cell_m);
-  if (max_expansions < 1) return fmt::format("max_expansions = {} must be >= 1", max_expansions);
+  if (!(drone_radius_m >= 0.0)) return FieldError("drone_radius_m", drone_radius_m, "must be >= 0");
+  if (!(success_radius_m > 0.0)) return FieldError("success_radius_m", success_radius_m, "must be > 0");
+  if (!(cell_m > 0.0)) return FieldError("cell_m", cell_m, "must be > 0");
+  if (max_expansions < 1) return FieldError("max_expansions", max_expansions, "must be >= 1");
   return "";
 }
 

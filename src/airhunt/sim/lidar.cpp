@@ -8,17 +8,17 @@
 namespace airhunt::sim {
 
 std::string LidarOptions::Validate() const {
-  if (!(range_m > 0.0 && range_m <= 1000.0)) return fmt::format("range_m = {} must be in (0, 1000]", range_m);
+  if (!(range_m > 0.0 && range_m <= 1000.0)) return FieldError("range_m", range_m, "must be in (0, 1000]");
   if (!(min_range_m >= 0.0 && min_range_m < range_m)) {
-    return fmt::format("min_range_m = {} must be in [0, range_m = {})", min_range_m, range_m);
+    return FieldError("min_range_m", min_range_m, fmt::format("must be in [0, range_m = {})", range_m));
   }
   if (rays_per_scan < 1 || rays_per_scan > 2000000) {
-    return fmt::format("rays_per_scan = {} must be in [1, 2000000]", rays_per_scan);
+    return FieldError("rays_per_scan", rays_per_scan, "must be in [1, 2000000]");
   }
   // Upper bounds because work per simulated second is rate x rays (issue 23: rate_hz 1e9 never
   // finished). Real scanners spin at 5-20 Hz; 4 M rays/s is twice a 128-beam automotive LiDAR.
   if (!(rate_hz > 0.0 && rate_hz <= kMaxRateHz)) {
-    return fmt::format("rate_hz = {} must be in (0, {}]", rate_hz, kMaxRateHz);
+    return FieldError("rate_hz", rate_hz, fmt::format("must be in (0, {}]", kMaxRateHz));
   }
   if (!(rate_hz * rays_per_scan <= kMaxRaysPerSecond)) {
     return fmt::format("rate_hz x rays_per_scan = {} x {} must be at most {} rays per second", rate_hz, rays_per_scan,
@@ -29,9 +29,9 @@ std::string LidarOptions::Validate() const {
                        max_elevation_deg);
   }
   if (pattern == LidarPattern::kSpinning && (beams < 1 || beams > rays_per_scan)) {
-    return fmt::format("beams = {} must be in [1, rays_per_scan = {}]", beams, rays_per_scan);
+    return FieldError("beams", beams, fmt::format("must be in [1, rays_per_scan = {}]", rays_per_scan));
   }
-  if (!(range_noise_m >= 0.0)) return fmt::format("range_noise_m = {} must be >= 0", range_noise_m);
+  if (!(range_noise_m >= 0.0)) return FieldError("range_noise_m", range_noise_m, "must be >= 0");
   return "";
 }
 

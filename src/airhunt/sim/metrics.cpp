@@ -26,8 +26,8 @@ std::optional<FailureReason> FailureReasonFromName(std::string_view name) {
 }
 
 std::string MetricsOptions::Validate() const {
-  if (!(success_radius_m > 0.0)) return fmt::format("success_radius_m = {} must be > 0", success_radius_m);
-  if (!(osr_sample_step_m > 0.0)) return fmt::format("osr_sample_step_m = {} must be > 0", osr_sample_step_m);
+  if (!(success_radius_m > 0.0)) return FieldError("success_radius_m", success_radius_m, "must be > 0");
+  if (!(osr_sample_step_m > 0.0)) return FieldError("osr_sample_step_m", osr_sample_step_m, "must be > 0");
   return "";
 }
 

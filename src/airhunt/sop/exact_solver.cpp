@@ -398,9 +398,9 @@ DpOutcome RunArrayDp(const SopProblem& problem, const DpConfig& config, const De
 std::string ExactOptions::Validate() const {
   std::ostringstream os;
   if (!(memory_limit_mb > 0.0)) {
-    os << "memory_limit_mb must be > 0, got " << memory_limit_mb;
+    os << "memory_limit_mb = " << memory_limit_mb << ": must be > 0";
   } else if (!(prune_relative_tolerance >= 0.0 && prune_relative_tolerance < 1e-3)) {
-    os << "prune_relative_tolerance must be in [0, 1e-3), got " << prune_relative_tolerance;
+    os << "prune_relative_tolerance = " << prune_relative_tolerance << ": must be in [0, 1e-3)";
   }
   return os.str();
 }

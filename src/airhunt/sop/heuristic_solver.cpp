@@ -13,9 +13,9 @@ namespace airhunt::sop {
 std::string ValidateSolveBudget(double time_limit_s, std::int64_t max_iterations) {
   std::ostringstream os;
   if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) {
-    os << "time_limit_s must be >= 0 and finite, got " << time_limit_s;
+    os << "time_limit_s = " << time_limit_s << ": must be >= 0 and finite";
   } else if (max_iterations < 0) {
-    os << "max_iterations must be >= 0, got " << max_iterations;
+    os << "max_iterations = " << max_iterations << ": must be >= 0";
   } else if (time_limit_s == 0.0 && max_iterations == 0) {
     os << "either time_limit_s or max_iterations must be > 0 (both are 0)";
   }
@@ -26,39 +26,39 @@ std::string HeuristicOptions::Validate() const {
   if (std::string why = ValidateSolveBudget(time_limit_s, max_iterations); !why.empty()) return why;
   std::ostringstream os;
   if (greedy_starts < 0) {
-    os << "greedy_starts must be >= 0, got " << greedy_starts;
+    os << "greedy_starts = " << greedy_starts << ": must be >= 0";
   } else if (!(greedy_noise >= 0.0 && greedy_noise <= 1.0)) {
-    os << "greedy_noise must be in [0, 1], got " << greedy_noise;
+    os << "greedy_noise = " << greedy_noise << ": must be in [0, 1]";
   } else if (beam_max_width < 0) {
-    os << "beam_max_width must be >= 0, got " << beam_max_width;
+    os << "beam_max_width = " << beam_max_width << ": must be >= 0";
   } else if (!(beam_time_fraction >= 0.0 && beam_time_fraction <= 1.0)) {
-    os << "beam_time_fraction must be in [0, 1], got " << beam_time_fraction;
+    os << "beam_time_fraction = " << beam_time_fraction << ": must be in [0, 1]";
   } else if (!(reversed_exchange_max_asymmetry >= 0.0) || !std::isfinite(reversed_exchange_max_asymmetry)) {
-    os << "reversed_exchange_max_asymmetry must be >= 0 and finite, got " << reversed_exchange_max_asymmetry;
+    os << "reversed_exchange_max_asymmetry = " << reversed_exchange_max_asymmetry << ": must be >= 0 and finite";
   } else if (max_segment_length < 0) {
-    os << "max_segment_length must be >= 0, got " << max_segment_length;
+    os << "max_segment_length = " << max_segment_length << ": must be >= 0";
   } else if (perturbation_swaps < 1) {
-    os << "perturbation_swaps must be >= 1, got " << perturbation_swaps;
+    os << "perturbation_swaps = " << perturbation_swaps << ": must be >= 1";
   } else if (perturbation_max_segment < 1) {
-    os << "perturbation_max_segment must be >= 1, got " << perturbation_max_segment;
+    os << "perturbation_max_segment = " << perturbation_max_segment << ": must be >= 1";
   } else if (!(accept_worse_arcs >= 0.0 && std::isfinite(accept_worse_arcs))) {
-    os << "accept_worse_arcs must be >= 0 and finite, got " << accept_worse_arcs;
+    os << "accept_worse_arcs = " << accept_worse_arcs << ": must be >= 0 and finite";
   } else if (restart_after_iterations < 1) {
-    os << "restart_after_iterations must be >= 1, got " << restart_after_iterations;
+    os << "restart_after_iterations = " << restart_after_iterations << ": must be >= 1";
   } else if (!(candidate_max_asymmetry >= 0.0) || !std::isfinite(candidate_max_asymmetry)) {
-    os << "candidate_max_asymmetry must be >= 0 and finite, got " << candidate_max_asymmetry;
+    os << "candidate_max_asymmetry = " << candidate_max_asymmetry << ": must be >= 0 and finite";
   } else if (candidate_restart_after_iterations < 1) {
-    os << "candidate_restart_after_iterations must be >= 1, got " << candidate_restart_after_iterations;
+    os << "candidate_restart_after_iterations = " << candidate_restart_after_iterations << ": must be >= 1";
   } else if (candidate_neighbours < 1) {
-    os << "candidate_neighbours must be >= 1, got " << candidate_neighbours;
+    os << "candidate_neighbours = " << candidate_neighbours << ": must be >= 1";
   } else if (candidate_max_segment < 1) {
-    os << "candidate_max_segment must be >= 1, got " << candidate_max_segment;
+    os << "candidate_max_segment = " << candidate_max_segment << ": must be >= 1";
   } else if (candidate_kick_segment < 1) {
-    os << "candidate_kick_segment must be >= 1, got " << candidate_kick_segment;
+    os << "candidate_kick_segment = " << candidate_kick_segment << ": must be >= 1";
   } else if (!(candidate_accept_worse_arcs >= 0.0 && std::isfinite(candidate_accept_worse_arcs))) {
-    os << "candidate_accept_worse_arcs must be >= 0 and finite, got " << candidate_accept_worse_arcs;
+    os << "candidate_accept_worse_arcs = " << candidate_accept_worse_arcs << ": must be >= 0 and finite";
   } else if (!(candidate_chain_max_arcs >= 0.0 && std::isfinite(candidate_chain_max_arcs))) {
-    os << "candidate_chain_max_arcs must be >= 0 and finite, got " << candidate_chain_max_arcs;
+    os << "candidate_chain_max_arcs = " << candidate_chain_max_arcs << ": must be >= 0 and finite";
   }
   return os.str();
 }

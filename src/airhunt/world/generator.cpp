@@ -20,26 +20,26 @@ std::string GeneratorOptions::Validate() const {
     return fmt::format("family '{}' is not one of: downtown, cabinlake, neighborhood, venice", family);
   }
   if (size_m != 0.0 && !(size_m >= 100.0 && size_m <= 1000.0)) {
-    return fmt::format("size_m = {} must be 0 (family default) or in [100, 1000]", size_m);
+    return FieldError("size_m", size_m, "must be 0 (family default) or in [100, 1000]");
   }
-  if (!(raster_m >= 0.25 && raster_m <= 4.0)) return fmt::format("raster_m = {} must be in [0.25, 4]", raster_m);
+  if (!(raster_m >= 0.25 && raster_m <= 4.0)) return FieldError("raster_m", raster_m, "must be in [0.25, 4]");
   if (!(object_density >= 0.0 && object_density <= 10.0)) {
-    return fmt::format("object_density = {} must be in [0, 10]", object_density);
+    return FieldError("object_density", object_density, "must be in [0, 10]");
   }
   if (!(tree_density >= 0.0 && tree_density <= 10.0)) {
-    return fmt::format("tree_density = {} must be in [0, 10]", tree_density);
+    return FieldError("tree_density", tree_density, "must be in [0, 10]");
   }
   // The ceiling bounds every ray the simulator casts; 1e20 reached an Embree assertion. 1000 m
   // is far above any family's tallest building (~150 m).
   constexpr double kMaxAltitudeM = 1000.0;
   if (!(min_altitude_m >= 0.0 && min_altitude_m <= kMaxAltitudeM)) {
-    return fmt::format("min_altitude_m = {} must be in [0, {}]", min_altitude_m, kMaxAltitudeM);
+    return FieldError("min_altitude_m", min_altitude_m, fmt::format("must be in [0, {}]", kMaxAltitudeM));
   }
   if (!(max_altitude_m > min_altitude_m + 1.0 && max_altitude_m <= kMaxAltitudeM)) {
-    return fmt::format("max_altitude_m = {} must exceed min_altitude_m + 1 = {} and be at most {}", max_altitude_m,
-                       min_altitude_m + 1.0, kMaxAltitudeM);
+    return FieldError("max_altitude_m", max_altitude_m,
+                      fmt::format("must exceed min_altitude_m + 1 = {} and be at most {}", min_altitude_m + 1.0, kMaxAltitudeM));
   }
-  if (!(border_m >= 0.0 && border_m <= 50.0)) return fmt::format("border_m = {} must be in [0, 50]", border_m);
+  if (!(border_m >= 0.0 && border_m <= 50.0)) return FieldError("border_m", border_m, "must be in [0, 50]");
   return "";
 }
 

@@ -23,8 +23,8 @@
 namespace airhunt::world {
 
 std::string ObjImportOptions::Validate() const {
-  if (!(scale > 0.0)) return fmt::format("scale = {} must be > 0", scale);
-  if (!(max_altitude_margin_m > 1.0)) return fmt::format("max_altitude_margin_m = {} must be > 1", max_altitude_margin_m);
+  if (!(scale > 0.0)) return FieldError("scale", scale, "must be > 0");
+  if (!(max_altitude_margin_m > 1.0)) return FieldError("max_altitude_margin_m", max_altitude_margin_m, "must be > 1");
   return "";
 }
 

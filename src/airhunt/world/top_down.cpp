@@ -9,9 +9,9 @@ namespace airhunt::world {
 
 std::string TopDownOptions::Validate() const {
   if (!(metres_per_pixel >= 0.05 && metres_per_pixel <= 20.0)) {
-    return fmt::format("metres_per_pixel = {} must be in [0.05, 20]", metres_per_pixel);
+    return FieldError("metres_per_pixel", metres_per_pixel, "must be in [0.05, 20]");
   }
-  if (max_side_px < 16) return fmt::format("max_side_px = {} must be >= 16", max_side_px);
+  if (max_side_px < 16) return FieldError("max_side_px", max_side_px, "must be >= 16");
   return "";
 }
 
