@@ -14,9 +14,9 @@ world:  # world generator (family and seed come from the episode)
   border_m: 5  # flight volume margin inside the scene edge [m]
 sim:  # simulated drone and sensors
   drone:  # drone dynamics and limits
-    v_max_mps: 2  # speed limit [m/s]
-    a_max_mps2: 1.5  # acceleration limit [m/s^2]
-    yaw_rate_max_radps: 0.9  # yaw rate limit [rad/s]
+    v_max_m_s: 2  # speed limit [m/s]
+    a_max_m_s2: 1.5  # acceleration limit [m/s^2]
+    yaw_rate_max_rad_s: 0.9  # yaw rate limit [rad/s]
     rate_hz: 100  # physics step rate [Hz]
     kp_position: 1  # position gain [1/s]
     kp_velocity: 3  # velocity gain [1/s]
@@ -108,8 +108,8 @@ exploration:  # where to search next
       min_gain_fraction: 0.5  # kept viewpoints reach this fraction of the prime gain
       gain_value_floor: 0.05  # added to each visible voxel's value in the gain
     costs:  # travel-time costs between viewpoints (paper V-C)
-      v_max_mps: 2  # v_max of the travel-time cost [m/s]
-      omega_max_radps: 0.9  # omega_max of the travel-time cost [rad/s]
+      v_max_m_s: 2  # v_max of the travel-time cost [m/s]
+      omega_max_rad_s: 0.9  # omega_max of the travel-time cost [rad/s]
       drone_radius_m: 0.3  # inflation radius of segment checks and A* [m]
       astar_max_distance_m: 20  # pairs farther apart use the straight distance unchecked [m]
       cache_reuse_distance_m: 1  # a regenerated prime viewpoint that moved less than this keeps its cached costs [m]

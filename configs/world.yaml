@@ -35,9 +35,9 @@ camera:
   max_depth_m: 300
   shadows: true
 drone:
-  v_max_mps: 2.0           # paper
-  a_max_mps2: 1.5          # paper
-  yaw_rate_max_radps: 0.9  # paper
+  v_max_m_s: 2.0           # paper
+  a_max_m_s2: 1.5          # paper
+  yaw_rate_max_rad_s: 0.9  # paper
   rate_hz: 100
   kp_position: 1.0
   kp_velocity: 3.0

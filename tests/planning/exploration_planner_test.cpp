@@ -68,13 +68,13 @@ TEST(ExplorationOptions, LoadsFromYaml) {
       "strategy: two-stage\n"
       "two_stage_value_threshold: 0.7\n"
       "tour:\n  rho: 0.3\n"
-      "costs:\n  v_max_mps: 3.0\n  path_search:\n    max_expansions: 100\n",
+      "costs:\n  v_max_m_s: 3.0\n  path_search:\n    max_expansions: 100\n",
       "test.yaml", &o);
   ASSERT_TRUE(st.ok()) << st.ToString();
   EXPECT_EQ(o.strategy, TourStrategy::kTwoStage);
   EXPECT_DOUBLE_EQ(o.two_stage_value_threshold, 0.7);
   EXPECT_DOUBLE_EQ(o.tour.rho, 0.3);
-  EXPECT_DOUBLE_EQ(o.costs.v_max_mps, 3.0);
+  EXPECT_DOUBLE_EQ(o.costs.v_max_m_s, 3.0);
   EXPECT_EQ(o.costs.path_search.max_expansions, 100);
   const Status bad = LoadOptionsFromYaml("strategy: greedy\n", "test.yaml", &o);
   EXPECT_FALSE(bad.ok());

@@ -25,8 +25,8 @@ PoseYaw At(double x, double y, double z, double yaw = 0.0) {
 TEST(CostOptions, ValidateQuotesBadValues) {
   EXPECT_EQ(CostOptions{}.Validate(), "");
   CostOptions o;
-  o.v_max_mps = 0.0;
-  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("v_max_mps = 0"));
+  o.v_max_m_s = 0.0;
+  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("v_max_m_s = 0"));
   o = CostOptions{};
   o.detour_factor = 0.5;
   EXPECT_THAT(o.Validate(), ::testing::HasSubstr("detour_factor = 0.5"));

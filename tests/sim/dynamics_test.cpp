@@ -11,9 +11,9 @@ namespace {
 
 TEST(DynamicsTest, DefaultsAreThePapersLimits) {
   const DroneOptions o;
-  EXPECT_DOUBLE_EQ(o.v_max_mps, 2.0);
-  EXPECT_DOUBLE_EQ(o.a_max_mps2, 1.5);
-  EXPECT_DOUBLE_EQ(o.yaw_rate_max_radps, 0.9);
+  EXPECT_DOUBLE_EQ(o.v_max_m_s, 2.0);
+  EXPECT_DOUBLE_EQ(o.a_max_m_s2, 1.5);
+  EXPECT_DOUBLE_EQ(o.yaw_rate_max_rad_s, 0.9);
   EXPECT_DOUBLE_EQ(o.rate_hz, 100.0);
   EXPECT_EQ(o.Validate(), "");
 }
@@ -31,10 +31,10 @@ TEST(DynamicsTest, LimitsHoldUnderAnArbitraryReference) {
       ref.yaw_rad = rng.Uniform(-kPi, kPi);
     }
     const DroneState next = StepDrone(s, ref, o);
-    ASSERT_LE(next.v_W.norm(), o.v_max_mps + 1e-9) << "step " << k;
-    ASSERT_LE(next.a_W.norm(), o.a_max_mps2 + 1e-9) << "step " << k;
-    ASSERT_LE((next.v_W - s.v_W).norm(), o.a_max_mps2 / o.rate_hz + 1e-9);
-    ASSERT_LE(AngleDistance(next.yaw_rad, s.yaw_rad), o.yaw_rate_max_radps / o.rate_hz + 1e-9);
+    ASSERT_LE(next.v_W.norm(), o.v_max_m_s + 1e-9) << "step " << k;
+    ASSERT_LE(next.a_W.norm(), o.a_max_m_s2 + 1e-9) << "step " << k;
+    ASSERT_LE((next.v_W - s.v_W).norm(), o.a_max_m_s2 / o.rate_hz + 1e-9);
+    ASSERT_LE(AngleDistance(next.yaw_rad, s.yaw_rad), o.yaw_rate_max_rad_s / o.rate_hz + 1e-9);
     ASSERT_NEAR(next.t_s - s.t_s, 0.01, 1e-12);
     s = next;
   }
@@ -60,7 +60,7 @@ TEST(DynamicsTest, LongMoveCruisesAtVmax) {
     s = StepDrone(s, ref, o);
     top = std::max(top, s.v_W.norm());
   }
-  EXPECT_NEAR(top, o.v_max_mps, 1e-6);
+  EXPECT_NEAR(top, o.v_max_m_s, 1e-6);
   // Accelerating from rest at a_max takes v_max / a_max = 1.33 s and covers 1.33 m, then 2 m/s.
   EXPECT_NEAR(s.p_W.x(), 2.0 * 20.0 - 0.5 * 2.0 * 2.0 / 1.5, 0.3);
 }
@@ -74,13 +74,13 @@ TEST(DynamicsTest, TurningHalfACircleTakesPiOverOmegaMax) {
     s = StepDrone(s, ref, o);
     ++steps;
   }
-  EXPECT_GE(steps * 0.01, (kPi - 0.011) / o.yaw_rate_max_radps - 0.02);
+  EXPECT_GE(steps * 0.01, (kPi - 0.011) / o.yaw_rate_max_rad_s - 0.02);
 }
 
 TEST(DynamicsTest, InvalidOptionsThrowWithTheField) {
   DroneOptions o;
-  o.v_max_mps = -1;
-  EXPECT_NE(o.Validate().find("v_max_mps = -1"), std::string::npos);
+  o.v_max_m_s = -1;
+  EXPECT_NE(o.Validate().find("v_max_m_s = -1"), std::string::npos);
   EXPECT_THROW((void)StepDrone(DroneState{}, DroneReference{}, o), std::invalid_argument);
 }
 

@@ -183,8 +183,8 @@ ExplorationPlan ExplorationPlanner::Plan(const PoseYaw& current_W, const map::Oc
         case TourStrategy::kTwoStage: priority.push_back(v >= options_.two_stage_value_threshold); break;
         case TourStrategy::kGeometric: priority.push_back(false); break;
       }
-      travel_s.push_back(StraightLineCost(current_W, clusters[i].viewpoints.front().pose_W, options_.costs.v_max_mps,
-                                          options_.costs.omega_max_radps));
+      travel_s.push_back(StraightLineCost(current_W, clusters[i].viewpoints.front().pose_W, options_.costs.v_max_m_s,
+                                          options_.costs.omega_max_rad_s));
     }
     std::vector<int> kept;
     for (int k : SelectTourHorizon(priority, travel_s, options_.max_tour_clusters)) {
@@ -265,7 +265,7 @@ ExplorationPlan ExplorationPlanner::Plan(const PoseYaw& current_W, const map::Oc
     const PoseYaw* next =
         head < tour.order.size() ? &clusters[active[tour.order[head]]].viewpoints.front().pose_W : nullptr;
     const RefinementResult r =
-        RefineViewpoints(current_W, layers, next, options_.costs.v_max_mps, options_.costs.omega_max_radps);
+        RefineViewpoints(current_W, layers, next, options_.costs.v_max_m_s, options_.costs.omega_max_rad_s);
     if (r.choice.size() == head) choice = r.choice;
     plan.refined_cost_s = r.cost_s;
   }

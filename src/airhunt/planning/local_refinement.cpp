@@ -19,7 +19,7 @@ void VisitFields(FieldVisitor& v, RefinementOptions& o) {
 }
 
 RefinementResult RefineViewpoints(const PoseYaw& start, const std::vector<std::vector<PoseYaw>>& layers,
-                                  const PoseYaw* next, double v_max_mps, double omega_max_radps) {
+                                  const PoseYaw* next, double v_max_m_s, double omega_max_rad_s) {
   RefinementResult out;
   if (layers.empty()) return out;
   for (const auto& layer : layers) {
@@ -34,11 +34,11 @@ RefinementResult RefineViewpoints(const PoseYaw& start, const std::vector<std::v
     from[k].assign(layers[k].size(), -1);
     for (std::size_t j = 0; j < layers[k].size(); ++j) {
       if (k == 0) {
-        best[0][j] = StraightLineCost(start, layers[0][j], v_max_mps, omega_max_radps);
+        best[0][j] = StraightLineCost(start, layers[0][j], v_max_m_s, omega_max_rad_s);
         continue;
       }
       for (std::size_t i = 0; i < layers[k - 1].size(); ++i) {
-        const double c = best[k - 1][i] + StraightLineCost(layers[k - 1][i], layers[k][j], v_max_mps, omega_max_radps);
+        const double c = best[k - 1][i] + StraightLineCost(layers[k - 1][i], layers[k][j], v_max_m_s, omega_max_rad_s);
         if (c < best[k][j]) {
           best[k][j] = c;
           from[k][j] = static_cast<int>(i);
@@ -50,7 +50,7 @@ RefinementResult RefineViewpoints(const PoseYaw& start, const std::vector<std::v
   int arg = 0;
   double total = kInf;
   for (std::size_t j = 0; j < layers[last].size(); ++j) {
-    const double c = best[last][j] + (next != nullptr ? StraightLineCost(layers[last][j], *next, v_max_mps, omega_max_radps) : 0.0);
+    const double c = best[last][j] + (next != nullptr ? StraightLineCost(layers[last][j], *next, v_max_m_s, omega_max_rad_s) : 0.0);
     if (c < total) {
       total = c;
       arg = static_cast<int>(j);

@@ -35,6 +35,6 @@ struct RefinementResult {
 /// Chooses one candidate per layer minimising the travel time start -> layer 0 -> ... -> last
 /// layer -> `next` (when not null). Empty layers are not allowed (returns an empty choice).
 [[nodiscard]] RefinementResult RefineViewpoints(const PoseYaw& start, const std::vector<std::vector<PoseYaw>>& layers,
-                                                const PoseYaw* next, double v_max_mps, double omega_max_radps);
+                                                const PoseYaw* next, double v_max_m_s, double omega_max_rad_s);
 
 }  // namespace airhunt::planning

@@ -10,9 +10,9 @@
 namespace airhunt::planning {
 
 std::string CostOptions::Validate() const {
-  if (!(v_max_mps > 0.0) || !std::isfinite(v_max_mps)) return fmt::format("v_max_mps = {}: must be finite and > 0", v_max_mps);
-  if (!(omega_max_radps > 0.0) || !std::isfinite(omega_max_radps)) {
-    return fmt::format("omega_max_radps = {}: must be finite and > 0", omega_max_radps);
+  if (!(v_max_m_s > 0.0) || !std::isfinite(v_max_m_s)) return fmt::format("v_max_m_s = {}: must be finite and > 0", v_max_m_s);
+  if (!(omega_max_rad_s > 0.0) || !std::isfinite(omega_max_rad_s)) {
+    return fmt::format("omega_max_rad_s = {}: must be finite and > 0", omega_max_rad_s);
   }
   if (!(drone_radius_m >= 0.0) || !std::isfinite(drone_radius_m)) {
     return fmt::format("drone_radius_m = {}: must be finite and >= 0", drone_radius_m);
@@ -37,8 +37,11 @@ std::string CostOptions::Validate() const {
 }
 
 void VisitFields(FieldVisitor& v, CostOptions& o) {
-  v.Field("v_max_mps", &o.v_max_mps, "v_max of the travel-time cost [m/s]");
-  v.Field("omega_max_radps", &o.omega_max_radps, "omega_max of the travel-time cost [rad/s]");
+  // Unit suffixes are spelled _m_s, _rad_s across the config (issue 22).
+  v.Retire("v_max_mps", "renamed: use v_max_m_s");
+  v.Retire("omega_max_radps", "renamed: use omega_max_rad_s");
+  v.Field("v_max_m_s", &o.v_max_m_s, "v_max of the travel-time cost [m/s]");
+  v.Field("omega_max_rad_s", &o.omega_max_rad_s, "omega_max of the travel-time cost [rad/s]");
   v.Field("drone_radius_m", &o.drone_radius_m, "inflation radius of segment checks and A* [m]");
   v.Field("astar_max_distance_m", &o.astar_max_distance_m, "pairs farther apart use the straight distance unchecked [m]");
   v.Field("cache_reuse_distance_m", &o.cache_reuse_distance_m,
@@ -56,7 +59,7 @@ double DirectionChangeCost(const Vec3d& a_W, const Vec3d& velocity_W, const Vec3
   const double distance = dir.norm();
   if (options.direction_change_s_per_rad <= 0.0 || speed < 1e-3 || distance < 1e-6) return 0.0;
   const double cos_angle = std::clamp(velocity_W.dot(dir) / (speed * distance), -1.0, 1.0);
-  return options.direction_change_s_per_rad * std::acos(cos_angle) * std::min(1.0, speed / options.v_max_mps);
+  return options.direction_change_s_per_rad * std::acos(cos_angle) * std::min(1.0, speed / options.v_max_m_s);
 }
 
 PathCost CostFromCurrent(const map::OccupancyMap& occupancy, const PoseYaw& current_W, const Vec3d& velocity_W,
@@ -66,8 +69,8 @@ PathCost CostFromCurrent(const map::OccupancyMap& occupancy, const PoseYaw& curr
   return out;
 }
 
-double StraightLineCost(const PoseYaw& a, const PoseYaw& b, double v_max_mps, double omega_max_radps) {
-  return std::max((a.p_W - b.p_W).norm() / v_max_mps, AngleDistance(a.yaw_rad, b.yaw_rad) / omega_max_radps);
+double StraightLineCost(const PoseYaw& a, const PoseYaw& b, double v_max_m_s, double omega_max_rad_s) {
+  return std::max((a.p_W - b.p_W).norm() / v_max_m_s, AngleDistance(a.yaw_rad, b.yaw_rad) / omega_max_rad_s);
 }
 
 PathCost ViewpointCost(const map::OccupancyMap& occupancy, const PoseYaw& a, const PoseYaw& b,
@@ -96,7 +99,7 @@ PathCost ViewpointCost(const map::OccupancyMap& occupancy, const PoseYaw& a, con
       out.length_m = straight_m * options.detour_factor;
     }
   }
-  out.time_s = std::max(out.length_m / options.v_max_mps, AngleDistance(a.yaw_rad, b.yaw_rad) / options.omega_max_radps);
+  out.time_s = std::max(out.length_m / options.v_max_m_s, AngleDistance(a.yaw_rad, b.yaw_rad) / options.omega_max_rad_s);
   return out;
 }
 

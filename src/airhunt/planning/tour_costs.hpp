@@ -29,8 +29,8 @@
 namespace airhunt::planning {
 
 struct CostOptions {
-  double v_max_mps = 2.0;         ///< v_max of the cost (paper)
-  double omega_max_radps = 0.9;   ///< omega_max of the cost (paper)
+  double v_max_m_s = 2.0;         ///< v_max of the cost (paper)
+  double omega_max_rad_s = 0.9;   ///< omega_max of the cost (paper)
   double drone_radius_m = 0.3;    ///< inflation of the straight-segment check and of A*
   /// Pairs farther apart than this skip A* (see the file comment) [m].
   double astar_max_distance_m = 20.0;
@@ -89,7 +89,7 @@ struct PathCost {
                                          const CostOptions& options);
 
 /// The straight-line cost max(|p_a - p_b| / v_max, |dyaw| / omega_max), no map.
-[[nodiscard]] double StraightLineCost(const PoseYaw& a, const PoseYaw& b, double v_max_mps, double omega_max_radps);
+[[nodiscard]] double StraightLineCost(const PoseYaw& a, const PoseYaw& b, double v_max_m_s, double omega_max_rad_s);
 
 /// Cache of symmetric cluster-pair costs.
 class TourCostCache {

@@ -15,9 +15,9 @@
 namespace airhunt::sim {
 
 struct DroneOptions {
-  double v_max_mps = 2.0;           ///< paper §VI-A
-  double a_max_mps2 = 1.5;          ///< paper §VI-A
-  double yaw_rate_max_radps = 0.9;  ///< paper §VI-A
+  double v_max_m_s = 2.0;           ///< paper §VI-A
+  double a_max_m_s2 = 1.5;          ///< paper §VI-A
+  double yaw_rate_max_rad_s = 0.9;  ///< paper §VI-A
   double rate_hz = 100.0;           ///< physics step rate
   double kp_position = 1.0;         ///< [1/s] position error → velocity; not in the paper
   double kp_velocity = 3.0;         ///< [1/s] velocity error → acceleration; not in the paper
