@@ -1,6 +1,7 @@
 # Every key of the mission config with its default and meaning: `airhunt run --print-config` wrote it.
 # Pass any subset with --config FILE; unknown keys and wrong types are errors naming the key.
 # world.family and world.seed come from the episode (--world/--seed or --suite/--episode).
+# sim.drone is the vehicle: its radius and limits also feed every planner and the ground truth (docs/mission.md).
 world:  # world generator (family and seed come from the episode)
   family: downtown  # downtown, cabinlake, neighborhood or venice
   seed: 1  # generator seed
@@ -13,7 +14,7 @@ world:  # world generator (family and seed come from the episode)
   max_altitude_m: 60  # flight volume ceiling [m]
   border_m: 5  # flight volume margin inside the scene edge [m]
 sim:  # simulated drone and sensors
-  drone:  # drone dynamics and limits
+  drone:  # the drone: dynamics, and the radius and limits every planner uses
     v_max_m_s: 2  # speed limit [m/s]
     a_max_m_s2: 1.5  # acceleration limit [m/s^2]
     yaw_rate_max_rad_s: 0.9  # yaw rate limit [rad/s]
@@ -47,8 +48,6 @@ sim:  # simulated drone and sensors
     clearance_m: 2  # free radius around the spawn [m]
     max_attempts: 2000  # sampling attempts before giving up
   ground_truth:  # ground-truth shortest path (SPL)
-    drone_radius_m: 0.3  # geometry inflation: the drone's collision radius [m]
-    success_radius_m: 5  # goal region: distance to the target's box [m]
     cell_m: 2  # search lattice spacing [m]
     max_expansions: 400000  # A* expansion budget
 maps:  # maps of the planning pathway
@@ -76,17 +75,12 @@ maps:  # maps of the planning pathway
     occlusion_margin_voxels: 1  # visible depth beyond the first occupied entry [voxels]
     update_unknown_voxels: true  # give values to voxels the occupancy map never observed
     unobserved_value: 0  # value reported where confidence is 0
-  visibility:  # visible-voxel sets
-    rays_x: 64  # ray grid columns across the image
-    rays_y: 43  # ray grid rows across the image
-    max_range_m: 20  # ray length [m]
   depth_cameras:  # the cameras' depth in the occupancy map besides the LiDAR
     enabled: false  # integrate the cameras' depth into the occupancy map (false: LiDAR only, the paper)
     range_m: 25  # farthest depth return that marks a hit; farther ones clear the ray up to it [m]
     stride_px: 3  # every stride-th pixel in u and v becomes a ray
 exploration:  # where to search next
   planner:  # SGCP exploration planner (strategy set by the method)
-    strategy: sgcp  # global tour strategy; one of: sgcp, value-greedy, scalarization, two-stage, geometric
     clusters:  # semantic frontier clusters (paper V-A)
       tau_s: 0.2  # semantic similarity threshold of the region growing
       min_cluster_size: 8  # smaller groups of frontier voxels are no cluster
@@ -96,7 +90,6 @@ exploration:  # where to search next
       ring_radii_m: [3, 5, 7]  # candidate ring radii around the cluster centroid [m]
       angular_step_rad: 0.5235987755982988  # angle between candidates on a ring [rad]
       height_offsets_m: [0, 2]  # candidate heights relative to the centroid [m]
-      drone_radius_m: 0.3  # no occupied voxel within this radius of a viewpoint [m]
       flight_volume_min_m: [-375, -375, 0.5]  # viewpoints lie inside this box: min corner [m]
       flight_volume_max_m: [375, 375, 60]  # viewpoints lie inside this box: max corner [m]
       hfov_rad: 1.5707963267948966  # camera horizontal field of view for the gain [rad]
@@ -108,9 +101,6 @@ exploration:  # where to search next
       min_gain_fraction: 0.5  # kept viewpoints reach this fraction of the prime gain
       gain_value_floor: 0.05  # added to each visible voxel's value in the gain
     costs:  # travel-time costs between viewpoints (paper V-C)
-      v_max_m_s: 2  # v_max of the travel-time cost [m/s]
-      omega_max_rad_s: 0.9  # omega_max of the travel-time cost [rad/s]
-      drone_radius_m: 0.3  # inflation radius of segment checks and A* [m]
       astar_max_distance_m: 20  # pairs farther apart use the straight distance unchecked [m]
       cache_reuse_distance_m: 1  # a regenerated prime viewpoint that moved less than this keeps its cached costs [m]
       cache_reuse_yaw_rad: 0.5  # ... and turned less than this [rad]
@@ -162,8 +152,6 @@ trajectory:  # trajectory planning
     search_margin_m: 20  # search box margin around start and goal [m]
     allow_occupied_start: true  # accept a start inside the inflated margin
   optimizer:  # B-spline back end
-    max_velocity_m_s: 2  # v_max [m/s]
-    max_acceleration_m_s2: 1.5  # a_max [m/s^2]
     safety_margin_m: 0.8  # hard minimum obstacle distance of the drone centre [m]
     clearance_buffer_m: 0.3  # penalty starts this far beyond the margin [m]
     initial_speed_fraction: 0.75  # initial cruise speed / v_max
@@ -185,7 +173,6 @@ trajectory:  # trajectory planning
     start_escape_slack_m: 0.05  # how much closer than the start the escape may come [m]
     warm_start_goal_tolerance_m: 0.05  # warm start only when it ends this close to the goal [m]
   yaw:  # yaw planning
-    max_yaw_rate_rad_s: 0.9  # omega_max [rad/s]
     mode: along_path  # yaw strategy; one of: towards_goal, along_path
     sample_step_s: 0.05  # yaw profile step [s]
     min_heading_speed_m_s: 0.3  # speed below which travel direction is ignored [m/s]
@@ -202,7 +189,6 @@ replan:  # replanning policy
   max_backoff_s: 3  # longest retry delay [s]
   max_retries: 5  # retries before giving up
   braking_acceleration_fraction: 0.9  # braking deceleration / a_max
-  max_acceleration_m_s2: 1.5  # a_max [m/s^2]
   braking_knot_span_s: 0.1  # knot span of the braking trajectory [s]
 perception:  # keyframes and detection
   coverage:  # coverage-aware keyframes (Task 1)
@@ -257,7 +243,6 @@ perception:  # keyframes and detection
 vlm:  # vision-language model
   backend: simulated  # simulated | openai
   dispatcher:  # VLM request dispatcher
-    query_budget: 50  # VLM queries accepted per episode (paper: 50)
     worker_threads: 2  # threads running a blocking (HTTP) back end
     failure_backoff_s: 2  # after a failed query the next is sent this much later, doubling per failure in a row [s]
     max_failure_backoff_s: 60  # cap on that wait [s]
@@ -329,7 +314,7 @@ mission:  # the mission itself
   executor: sim  # sim: simulated time, as fast as possible; realtime: wall-clock time (real VLMs); one of: sim, realtime
   planning_rate_hz: 10  # planning pathway tick rate [Hz]
   initial_rotation_rad: 6.283185307179586  # initialisation: rotate this much in place [rad]
-  stop_speed_mps: 0.1  # slower than this counts as stopped [m/s]
+  stop_speed_m_s: 0.1  # slower than this counts as stopped [m/s]
   goal_standoff_m: 2.5  # navigation goal distance from the target centre [m]
   approach_min_altitude_m: 1.5  # the navigation goal beside the verified object may be this low (known free space) [m]
   naive_async_step_m: 12  # naive-async: length of one VLM-commanded move [m]

@@ -95,6 +95,9 @@ airhunt_cli_test(NAME run_unknown_family RC 2
   ARGS run --world atlantis --seed 3 STDERR "atlantis")
 airhunt_cli_test(NAME run_unknown_config_key RC 2
   ARGS run --world neighborhood --seed 3 --config ${CLI_DATA}/mission_unknown_key.yaml STDERR "mission\\.bogus_key")
+airhunt_cli_test(NAME run_retired_config_key RC 2
+  ARGS run --world neighborhood --seed 3 --config ${CLI_DATA}/retired_vehicle_key.yaml
+  STDERR "key 'trajectory\\.optimizer\\.max_velocity_m_s' \\(line 5\\): removed: the vehicle's speed limit sets it \\(sim\\.drone\\.v_max_m_s")
 airhunt_cli_test(NAME run_missing_config_file RC 2
   ARGS run --world neighborhood --seed 3 --config ${CLI_DATA}/no_such_config.yaml STDERR "no_such_config")
 airhunt_cli_test(NAME run_requires_world RC 2 ARGS run --seed 3)

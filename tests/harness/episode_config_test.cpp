@@ -1,5 +1,6 @@
 #include "airhunt/harness/episode_config.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -96,21 +97,110 @@ TEST(EpisodeConfig, OpenAiSectionIsValidatedWithTheSimulatedBackEndToo) {
   EXPECT_NE(dut.Validate().find("vlm.openai.max_attempts = 0"), std::string::npos) << dut.Validate();
 }
 
-TEST(EpisodeConfig, AKeyAnEpisodeOverwritesIsAnErrorNamingTheKeyToSet) {
+// Issue 22: one source of truth. Keys the episode set from another key, the method or the
+// vehicle, keys without effect and old spellings are refused with what replaces them.
+TEST(EpisodeConfig, ARemovedOrRenamedKeyIsRefusedNamingItsReplacement) {
+  struct Case {
+    const char* yaml;
+    const char* key;
+    const char* replacement;
+  };
+  const Case cases[] = {
+      {"sim:\n  drone:\n    v_max_mps: 3\n", "sim.drone.v_max_mps", "use v_max_m_s"},
+      {"sim:\n  drone:\n    a_max_mps2: 1\n", "sim.drone.a_max_mps2", "use a_max_m_s2"},
+      {"sim:\n  drone:\n    yaw_rate_max_radps: 1\n", "sim.drone.yaw_rate_max_radps", "use yaw_rate_max_rad_s"},
+      {"sim:\n  ground_truth:\n    drone_radius_m: 0.5\n", "sim.ground_truth.drone_radius_m", "sim.drone.radius_m"},
+      {"sim:\n  ground_truth:\n    success_radius_m: 4\n", "sim.ground_truth.success_radius_m",
+       "mission.success_radius_m"},
+      {"exploration:\n  planner:\n    viewpoints:\n      drone_radius_m: 0.5\n",
+       "exploration.planner.viewpoints.drone_radius_m", "sim.drone.radius_m"},
+      {"exploration:\n  planner:\n    costs:\n      drone_radius_m: 0.5\n", "exploration.planner.costs.drone_radius_m",
+       "sim.drone.radius_m"},
+      {"exploration:\n  planner:\n    costs:\n      v_max_mps: 3\n", "exploration.planner.costs.v_max_mps",
+       "sim.drone.v_max_m_s"},
+      {"exploration:\n  planner:\n    costs:\n      v_max_m_s: 3\n", "exploration.planner.costs.v_max_m_s",
+       "sim.drone.v_max_m_s"},
+      {"exploration:\n  planner:\n    costs:\n      omega_max_radps: 1\n", "exploration.planner.costs.omega_max_radps",
+       "sim.drone.yaw_rate_max_rad_s"},
+      {"exploration:\n  planner:\n    strategy: geometric\n", "exploration.planner.strategy", "--method"},
+      {"trajectory:\n  optimizer:\n    max_velocity_m_s: 3\n", "trajectory.optimizer.max_velocity_m_s",
+       "sim.drone.v_max_m_s"},
+      {"trajectory:\n  optimizer:\n    max_acceleration_m_s2: 1\n", "trajectory.optimizer.max_acceleration_m_s2",
+       "sim.drone.a_max_m_s2"},
+      {"trajectory:\n  yaw:\n    max_yaw_rate_rad_s: 1\n", "trajectory.yaw.max_yaw_rate_rad_s",
+       "sim.drone.yaw_rate_max_rad_s"},
+      {"replan:\n  max_acceleration_m_s2: 1\n", "replan.max_acceleration_m_s2", "sim.drone.a_max_m_s2"},
+      {"vlm:\n  dispatcher:\n    query_budget: 10\n", "vlm.dispatcher.query_budget", "mission.max_vlm_queries"},
+      {"maps:\n  visibility:\n    rays_x: 10\n", "maps.visibility", "perception.visibility_stride_px"},
+      {"mission:\n  stop_speed_mps: 0.2\n", "mission.stop_speed_mps", "use stop_speed_m_s"},
+  };
+  for (const Case& c : cases) {
+    EpisodeConfig dut;
+    const Status s = LoadOptionsFromYaml(c.yaml, "old.yaml", &dut);
+    ASSERT_FALSE(s.ok()) << c.key << " was accepted";
+    EXPECT_THAT(s.message(), ::testing::HasSubstr(std::string("old.yaml: key '") + c.key + "'")) << s.message();
+    EXPECT_THAT(s.message(), ::testing::HasSubstr(c.replacement)) << s.message();
+    EXPECT_THAT(s.message(), ::testing::Not(::testing::HasSubstr("unknown key"))) << s.message();
+  }
+}
+
+TEST(EpisodeConfig, TheEffectiveConfigHasNoRetiredKeyAndReadsBack) {
   EpisodeConfig dut;
-  dut.exploration.planner.viewpoints.drone_radius_m = 0.5;
-  EXPECT_NE(dut.Validate().find("exploration.planner.viewpoints.drone_radius_m = 0.5 has no effect"), std::string::npos)
-      << dut.Validate();
-  EXPECT_NE(dut.Validate().find("sim.drone.radius_m"), std::string::npos);
-  dut.sim.drone.radius_m = 0.5;  // the same value in both places is consistent
-  EXPECT_EQ(dut.Validate(), "");
-  EpisodeConfig gt;
-  gt.sim.ground_truth.success_radius_m = 3.0;
-  EXPECT_NE(gt.Validate().find("mission.success_radius_m"), std::string::npos) << gt.Validate();
-  EpisodeConfig source_only;  // changing only the source key is what users should do
-  source_only.sim.drone.radius_m = 0.45;
-  source_only.mission.success_radius_m = 4.0;
-  EXPECT_EQ(source_only.Validate(), "");
+  dut.sim.drone.v_max_m_s = 2.5;
+  const std::string yaml = DumpOptionsToYaml(dut);
+  for (const char* gone : {"max_velocity_m_s", "max_acceleration_m_s2", "max_yaw_rate_rad_s", "drone_radius_m",
+                           "query_budget", "strategy:", "visibility:", "_mps", "radps"}) {
+    EXPECT_EQ(yaml.find(gone), std::string::npos) << gone;
+  }
+  EpisodeConfig back;
+  ASSERT_TRUE(LoadOptionsFromYaml(yaml, "effective.yaml", &back).ok());
+  EXPECT_EQ(back.sim.drone.v_max_m_s, 2.5);
+  EXPECT_EQ(HashOptions(back), HashOptions(dut));
+}
+
+// The single vehicle: sim.drone's radius and limits are what the mission core and the ground
+// truth are given.
+TEST(EpisodeConfig, TheDronesRadiusAndLimitsReachTheMissionAndTheGroundTruth) {
+  EpisodeConfig config;
+  config.sim.drone.radius_m = 0.45;
+  config.sim.drone.v_max_m_s = 2.5;
+  config.sim.drone.a_max_m_s2 = 1.25;
+  config.sim.drone.yaw_rate_max_rad_s = 0.7;
+  config.sim.camera.vfov_deg = 50.0;
+  config.mission.success_radius_m = 4.0;
+  MissionSetup setup;
+  SetVehicle(config, &setup);
+  EXPECT_EQ(setup.drone_radius_m, 0.45);
+  EXPECT_EQ(setup.v_max_m_s, 2.5);
+  EXPECT_EQ(setup.a_max_m_s2, 1.25);
+  EXPECT_EQ(setup.omega_max_rad_s, 0.7);
+  EXPECT_EQ(setup.camera_vfov_deg, 50.0);
+  const sim::GroundTruthPathOptions gt = GroundTruthOptionsOf(config);
+  EXPECT_EQ(gt.drone_radius_m, 0.45);
+  EXPECT_EQ(gt.success_radius_m, 4.0);
+  EXPECT_EQ(gt.cell_m, config.sim.ground_truth.cell_m);
+}
+
+// One message format: "section.field = value: why", whichever module validates.
+TEST(EpisodeConfig, ValidationMessagesAreSectionFieldEqualsValueColonWhy) {
+  const auto message = [](auto mutate) {
+    EpisodeConfig dut;
+    mutate(dut);
+    return dut.Validate();
+  };
+  EXPECT_EQ(message([](EpisodeConfig& c) { c.sim.drone.v_max_m_s = -1.0; }), "sim.drone.v_max_m_s = -1: must be > 0");
+  EXPECT_EQ(message([](EpisodeConfig& c) { c.sim.drone.kp_yaw = 0.0; }), "sim.drone.kp_yaw = 0: must be > 0");
+  EXPECT_EQ(message([](EpisodeConfig& c) { c.trajectory.optimizer.safety_margin_m = -1.0; }),
+            "trajectory.optimizer.safety_margin_m = -1: must be >= 0");
+  EXPECT_EQ(message([](EpisodeConfig& c) { c.trajectory.search.max_expansions = 0; }),
+            "trajectory.search.max_expansions = 0: must be >= 1");
+  EXPECT_EQ(message([](EpisodeConfig& c) { c.exploration.planner.costs.path_search.max_expansions = 0; }),
+            "exploration.planner.costs.path_search.max_expansions = 0: must be >= 1");
+  EXPECT_EQ(message([](EpisodeConfig& c) { c.replan.backoff_factor = 0.5; }), "replan.backoff_factor = 0.5: must be >= 1");
+  EXPECT_EQ(message([](EpisodeConfig& c) { c.exploration.planner.tour.rho = -1.0; }),
+            "exploration.planner.tour.rho = -1: must be finite and >= 0");
+  EXPECT_EQ(message([](EpisodeConfig& c) { c.mission.stop_speed_m_s = 0.0; }), "mission.stop_speed_m_s = 0: must be > 0");
+  EXPECT_EQ(message([](EpisodeConfig& c) { c.world.raster_m = 8.0; }), "world.raster_m = 8: must be in [0.25, 4]");
 }
 
 // "Nothing to explore" is a duration (it was 50 planning ticks, 5 s only at 10 Hz).

@@ -68,6 +68,44 @@ TEST_F(MissionTest, RejectsASetupWithoutFlightVolume) {
   EXPECT_THAT(dut.status().message(), HasSubstr("flight_volume_W"));
 }
 
+// Issue 22: the vehicle's radius and limits (MissionSetup) are the one source of every planner's
+// and of the trajectory search's occupancy view; the config has no keys for them.
+TEST_F(MissionTest, TheVehiclesRadiusAndLimitsReachEveryPlannerAndTheOccupancyView) {
+  MissionSetup s = Setup();
+  s.drone_radius_m = 0.45;
+  s.v_max_m_s = 2.5;
+  s.a_max_m_s2 = 1.25;
+  s.omega_max_rad_s = 0.7;
+  s.method = Method::kGeometric;
+  config_.mission.max_vlm_queries = 12;
+  Result<std::unique_ptr<Mission>> made = Make(s);
+  ASSERT_TRUE(made.ok()) << made.status().ToString();
+  const Mission& dut = **made;
+  // The exploration planner: viewpoint safety and the tour's travel-time costs.
+  EXPECT_EQ(dut.planner_options().viewpoints.drone_radius_m, 0.45);
+  EXPECT_EQ(dut.planner_options().costs.drone_radius_m, 0.45);
+  EXPECT_EQ(dut.planner_options().costs.v_max_m_s, 2.5);
+  EXPECT_EQ(dut.planner_options().costs.omega_max_rad_s, 0.7);
+  // The trajectory search's view of the occupancy map, inflated by the radius.
+  EXPECT_EQ(dut.occupancy_view().drone_radius_m(), 0.45);
+  // The trajectory planner (optimiser, yaw) and the replan policy's braking.
+  EXPECT_EQ(dut.config().trajectory.optimizer.max_velocity_m_s, 2.5);
+  EXPECT_EQ(dut.config().trajectory.optimizer.max_acceleration_m_s2, 1.25);
+  EXPECT_EQ(dut.config().trajectory.yaw.max_yaw_rate_rad_s, 0.7);
+  EXPECT_EQ(dut.config().replan.max_acceleration_m_s2, 1.25);
+  // What the method and the mission section decide.
+  EXPECT_EQ(dut.planner_options().strategy, planning::TourStrategy::kGeometric);
+  EXPECT_EQ(dut.dispatcher().queries_remaining(), 12);
+}
+
+TEST_F(MissionTest, RejectsAVehicleWithoutLimits) {
+  MissionSetup s = Setup();
+  s.v_max_m_s = 0.0;
+  Result<std::unique_ptr<Mission>> dut = Make(s);
+  ASSERT_FALSE(dut.ok());
+  EXPECT_EQ(dut.status().message(), "mission setup: v_max_m_s = 0: must be > 0");
+}
+
 TEST_F(MissionTest, TurnsInPlaceUntilTheInitialRotationThenSearches) {
   Result<std::unique_ptr<Mission>> made = Make(Setup());
   ASSERT_TRUE(made.ok()) << made.status().ToString();

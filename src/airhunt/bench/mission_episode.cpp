@@ -12,13 +12,6 @@
 
 namespace airhunt::bench {
 
-sim::GroundTruthPathOptions GroundTruthOptionsOf(const harness::EpisodeConfig& config) {
-  sim::GroundTruthPathOptions gt = config.sim.ground_truth;
-  gt.drone_radius_m = config.sim.drone.radius_m;
-  gt.success_radius_m = config.mission.success_radius_m;
-  return gt;
-}
-
 void ToMission(const EpisodeSpec& e, mission::Method method, std::uint64_t run_seed, harness::EpisodeSpec* spec,
                harness::EpisodeConfig* config) {
   spec->family = e.family;

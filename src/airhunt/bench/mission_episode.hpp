@@ -16,9 +16,9 @@
 
 namespace airhunt::bench {
 
-/// The ground-truth path options the mission uses (its lattice options, drone radius and success
-/// radius), for a WorldCache whose oracle and SPL must agree with the mission's.
-[[nodiscard]] sim::GroundTruthPathOptions GroundTruthOptionsOf(const harness::EpisodeConfig& config);
+/// The ground-truth path options the mission uses, for a WorldCache whose oracle and SPL must
+/// agree with the mission's (harness::GroundTruthOptionsOf: the drone's and the success radius).
+using harness::GroundTruthOptionsOf;
 
 /// What the runner flies for one bench episode: its world (family, seed), target, start,
 /// instruction, sim-time limit and query budget set into `spec` and `config` (whose other fields

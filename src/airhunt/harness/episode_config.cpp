@@ -1,7 +1,5 @@
 #include "airhunt/harness/episode_config.hpp"
 
-#include <fmt/format.h>
-
 namespace airhunt::harness {
 
 std::string SimSensorOptions::Validate() const {
@@ -14,7 +12,7 @@ std::string SimSensorOptions::Validate() const {
 }
 
 void VisitFields(FieldVisitor& v, SimSensorOptions& o) {
-  v.Section("drone", &o.drone, "drone dynamics and limits");
+  v.Section("drone", &o.drone, "the drone: dynamics, and the radius and limits every planner uses");
   v.Section("lidar", &o.lidar, "simulated LiDAR");
   v.Section("camera", &o.camera, "the three simulated RGB-D cameras");
   v.Section("spawn", &o.spawn, "start pose selection");
@@ -49,30 +47,6 @@ std::string EpisodeConfig::Validate() const {
   if (std::string w = detector.Validate(); !w.empty()) return "perception.detector." + w;
   if (std::string w = simulated_vlm.Validate(); !w.empty()) return "vlm.simulated." + w;
   if (std::string w = mission::MissionCoreConfig::Validate(); !w.empty()) return w;
-  // Keys whose value an episode takes from another key: setting one alone would have no effect.
-  struct Derived {
-    const char* key;
-    double value;
-    double default_value;
-    const char* source;
-    double source_value;
-  };
-  const Derived derived[] = {
-      {"exploration.planner.viewpoints.drone_radius_m", exploration.planner.viewpoints.drone_radius_m,
-       planning::ViewpointOptions{}.drone_radius_m, "sim.drone.radius_m", sim.drone.radius_m},
-      {"exploration.planner.costs.drone_radius_m", exploration.planner.costs.drone_radius_m,
-       planning::CostOptions{}.drone_radius_m, "sim.drone.radius_m", sim.drone.radius_m},
-      {"sim.ground_truth.drone_radius_m", sim.ground_truth.drone_radius_m,
-       sim::GroundTruthPathOptions{}.drone_radius_m, "sim.drone.radius_m", sim.drone.radius_m},
-      {"sim.ground_truth.success_radius_m", sim.ground_truth.success_radius_m,
-       sim::GroundTruthPathOptions{}.success_radius_m, "mission.success_radius_m", mission.success_radius_m},
-  };
-  for (const Derived& d : derived) {
-    if (d.value != d.default_value && d.value != d.source_value) {
-      return fmt::format("{} = {} has no effect: an episode sets it to {} ({}); set that key instead", d.key, d.value,
-                         d.source, d.source_value);
-    }
-  }
   return "";
 }
 
@@ -104,7 +78,25 @@ void VisitFields(FieldVisitor& v, VlmSection& s) {
 
 }  // namespace
 
+void SetVehicle(const EpisodeConfig& config, mission::MissionSetup* setup) {
+  setup->drone_radius_m = config.sim.drone.radius_m;
+  setup->v_max_m_s = config.sim.drone.v_max_m_s;
+  setup->a_max_m_s2 = config.sim.drone.a_max_m_s2;
+  setup->omega_max_rad_s = config.sim.drone.yaw_rate_max_rad_s;
+  setup->camera_vfov_deg = config.sim.camera.vfov_deg;
+}
+
+sim::GroundTruthPathOptions GroundTruthOptionsOf(const EpisodeConfig& config) {
+  sim::GroundTruthPathOptions gt = config.sim.ground_truth;
+  gt.drone_radius_m = config.sim.drone.radius_m;
+  gt.success_radius_m = config.mission.success_radius_m;
+  return gt;
+}
+
 void VisitFields(FieldVisitor& v, EpisodeConfig& o) {
+  mission::RetireDerivedKeys(v);
+  v.Retire("sim.ground_truth.drone_radius_m", "removed: sim.drone.radius_m sets it (one radius for the drone)");
+  v.Retire("sim.ground_truth.success_radius_m", "removed: mission.success_radius_m sets it");
   PerceptionSection perception{&o.perception, &o.detector};
   VlmSection vlm{&o.vlm, &o.simulated_vlm, &o.affinity_file};
   v.Section("world", &o.world, "world generator (family and seed come from the episode)");

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "airhunt/core/options.hpp"
+#include "airhunt/mission/mission.hpp"
 #include "airhunt/mission/mission_config.hpp"
 #include "airhunt/sim/camera.hpp"
 #include "airhunt/sim/detector.hpp"
@@ -27,7 +28,8 @@ struct SimSensorOptions {
   sim::LidarOptions lidar;
   sim::CameraOptions camera;
   sim::SpawnOptions spawn;
-  /// Ground-truth shortest path for SPL (its drone and success radii follow drone/mission).
+  /// Ground-truth shortest path for SPL (its drone and success radii are drone.radius_m and
+  /// mission.success_radius_m: GroundTruthOptionsOf).
   sim::GroundTruthPathOptions ground_truth;
   [[nodiscard]] std::string Validate() const;
 };
@@ -52,6 +54,14 @@ struct EpisodeConfig : mission::MissionCoreConfig {
   [[nodiscard]] std::string Validate() const;
 };
 void VisitFields(FieldVisitor& v, EpisodeConfig& o);
+
+/// The vehicle of the mission core from the simulated drone (sim.drone: radius and limits) and
+/// cameras (sim.camera.vfov_deg): the one place an episode's vehicle reaches the mission.
+void SetVehicle(const EpisodeConfig& config, mission::MissionSetup* setup);
+
+/// The ground-truth path options with the drone's radius (sim.drone.radius_m) and the success
+/// radius (mission.success_radius_m) applied.
+[[nodiscard]] sim::GroundTruthPathOptions GroundTruthOptionsOf(const EpisodeConfig& config);
 
 /// Reads a YAML file over the defaults; unknown keys and bad values are errors naming the key and
 /// line; Validate() failures are kInvalidArgument.

@@ -173,9 +173,7 @@ Result<PreparedEpisode> PrepareEpisode(const EpisodeSpec& spec, const EpisodeCon
   result.run_seed = spec.run_seed;
   const double radius = config.mission.success_radius_m;
   {
-    sim::GroundTruthPathOptions gt = config.sim.ground_truth;
-    gt.drone_radius_m = config.sim.drone.radius_m;
-    gt.success_radius_m = radius;
+    const sim::GroundTruthPathOptions gt = GroundTruthOptionsOf(config);
     Result<sim::GroundTruthPath> path = sim::ShortestPathToTarget(*scene, *caster, start.p_W, *target, gt);
     if (path.ok()) {
       result.shortest_path_m = path->length_m;
@@ -228,9 +226,6 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const EpisodeConfig& c
   }
   config.world.family = spec.family;
   config.world.seed = spec.world_seed;
-  config.vlm.dispatcher.query_budget = config.mission.max_vlm_queries;
-  // What Mission::Create does to its copy too: the hash in OnStart is of the effective config.
-  config.exploration.planner.strategy = mission::ProfileOf(spec.method).tour_strategy;
   if (const std::string why = config.Validate(); !why.empty()) return InvalidArgument("config: " + why);
   if ((hooks.cached_scene == nullptr) != (hooks.cached_caster == nullptr)) {
     return InvalidArgument("RunHooks: cached_scene and cached_caster go together");
@@ -314,8 +309,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const EpisodeConfig& c
   setup.method = spec.method;
   setup.start_W = start;
   setup.flight_volume_W = scene_volume;
-  setup.drone_radius_m = config.sim.drone.radius_m;
-  setup.camera_vfov_deg = config.sim.camera.vfov_deg;
+  SetVehicle(config, &setup);
   Result<std::unique_ptr<mission::Mission>> made_mission = mission::Mission::Create(
       config, setup, std::move(backend), &truth_detector, executor->clock(), wall, &events, on_plan);
   if (!made_mission.ok()) return made_mission.status();

@@ -37,7 +37,7 @@ struct ArrivalOptions {
 struct ArrivalInputs {
   double now_s = 0.0;
   Vec3d drone_p_W = Vec3d::Zero();
-  bool stopped = false;              ///< slower than mission.stop_speed_mps
+  bool stopped = false;              ///< slower than mission.stop_speed_m_s
   bool trajectory_finished = false;  ///< no trajectory, or the flown one has ended
   Vec3d goal_W = Vec3d::Zero();
   bool goal_is_final = false;        ///< the goal is within the success radius

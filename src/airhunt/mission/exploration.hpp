@@ -12,8 +12,9 @@
 namespace airhunt::mission {
 
 struct ExplorationSettings {
-  /// The planner. Its strategy is overridden by the episode's method (airhunt → sgcp, ...), and
-  /// its viewpoint flight volume is intersected with the scene's (ExplorationVolume).
+  /// The planner. Its strategy is the episode's method's (airhunt → sgcp, ...), its radius and
+  /// limits the vehicle's (EffectiveConfig; no keys), and its viewpoint flight volume is
+  /// intersected with the scene's (ExplorationVolume).
   planning::ExplorationOptions planner;
   /// Plan() again at least this often while searching [s] (new frontiers and value-map updates
   /// change the tour); also whenever the goal is reached or a VLM answer changed the values.

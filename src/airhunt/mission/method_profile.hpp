@@ -37,7 +37,7 @@ enum class SearchMode {
 struct MethodProfile {
   Method method = Method::kAirHunt;
   const char* name = "";
-  /// The exploration planner's tour strategy (exploration.planner.strategy is overridden by it).
+  /// The exploration planner's tour strategy (the config has no key for it).
   planning::TourStrategy tour_strategy = planning::TourStrategy::kSgcp;
   /// Which frames go to Task 1.
   KeyframePolicy task1_keyframes = KeyframePolicy::kCoverage;

@@ -77,11 +77,31 @@ nlohmann::json Xyz(const Vec3d& p) { return {p.x(), p.y(), p.z()}; }
 
 std::string MissionSetup::Validate() const {
   if (flight_volume_W.IsEmpty()) return "flight_volume_W is empty";
-  if (!(drone_radius_m > 0.0)) return fmt::format("drone_radius_m = {}: must be > 0", drone_radius_m);
+  if (!(drone_radius_m > 0.0)) return FieldError("drone_radius_m", drone_radius_m, "must be > 0");
+  if (!(v_max_m_s > 0.0)) return FieldError("v_max_m_s", v_max_m_s, "must be > 0");
+  if (!(a_max_m_s2 > 0.0)) return FieldError("a_max_m_s2", a_max_m_s2, "must be > 0");
+  if (!(omega_max_rad_s > 0.0)) return FieldError("omega_max_rad_s", omega_max_rad_s, "must be > 0");
   if (!(camera_vfov_deg > 0.0 && camera_vfov_deg < 180.0))
-    return fmt::format("camera_vfov_deg = {}: must be in (0, 180)", camera_vfov_deg);
+    return FieldError("camera_vfov_deg", camera_vfov_deg, "must be in (0, 180)");
   if (!start_W.p_W.allFinite() || !std::isfinite(start_W.yaw_rad)) return "start_W is not finite";
   return "";
+}
+
+MissionCoreConfig EffectiveConfig(const MissionCoreConfig& config_in, const MissionSetup& setup) {
+  MissionCoreConfig config = config_in;
+  config.vlm.dispatcher.query_budget = config.mission.max_vlm_queries;
+  config.exploration.planner.strategy = ProfileOf(setup.method).tour_strategy;
+  // The vehicle: one radius and one set of limits for every planner that needs them.
+  planning::ExplorationOptions& planner = config.exploration.planner;
+  planner.viewpoints.drone_radius_m = setup.drone_radius_m;
+  planner.costs.drone_radius_m = setup.drone_radius_m;
+  planner.costs.v_max_m_s = setup.v_max_m_s;
+  planner.costs.omega_max_rad_s = setup.omega_max_rad_s;
+  config.trajectory.optimizer.max_velocity_m_s = setup.v_max_m_s;
+  config.trajectory.optimizer.max_acceleration_m_s2 = setup.a_max_m_s2;
+  config.trajectory.yaw.max_yaw_rate_rad_s = setup.omega_max_rad_s;
+  config.replan.max_acceleration_m_s2 = setup.a_max_m_s2;
+  return config;
 }
 
 // Everything whose construction needs the validated config, the volume and the dispatcher.
@@ -141,10 +161,8 @@ Result<std::unique_ptr<Mission>> Mission::Create(const MissionCoreConfig& config
     return InvalidArgument("Mission::Create: backend, detector and events are required");
   }
   if (const std::string why = setup.Validate(); !why.empty()) return InvalidArgument("mission setup: " + why);
-  MissionCoreConfig config = config_in;
-  config.vlm.dispatcher.query_budget = config.mission.max_vlm_queries;
+  const MissionCoreConfig config = EffectiveConfig(config_in, setup);
   const MethodProfile& profile = ProfileOf(setup.method);
-  config.exploration.planner.strategy = profile.tour_strategy;
   if (const std::string why = config.Validate(); !why.empty()) return InvalidArgument("config: " + why);
 
   // Exploration (frontiers and viewpoints) stays inside the flight volume and the configured
@@ -168,8 +186,6 @@ Result<std::unique_ptr<Mission>> Mission::Create(const MissionCoreConfig& config
   planning::ExplorationOptions planner_options = config.exploration.planner;
   planner_options.viewpoints.flight_volume_min_m = world_options.frontiers.flight_volume_min_m;
   planner_options.viewpoints.flight_volume_max_m = world_options.frontiers.flight_volume_max_m;
-  planner_options.viewpoints.drone_radius_m = setup.drone_radius_m;
-  planner_options.costs.drone_radius_m = setup.drone_radius_m;
   if (const std::string why = planner_options.Validate(); !why.empty()) {
     return InvalidArgument("exploration.planner (with the scene's flight volume): " + why);
   }
@@ -198,6 +214,8 @@ Result<std::unique_ptr<Mission>> Mission::Create(const MissionCoreConfig& config
   return m;
 }
 
+const planning::ExplorationOptions& Mission::planner_options() const { return parts_->planner.options(); }
+const planning::OccupancyMapView& Mission::occupancy_view() const { return parts_->occupancy_view; }
 const std::optional<VerifiedTarget>& Mission::verified() const { return parts_->reasoning.verified(); }
 const perception::ObjectMap& Mission::objects() const { return parts_->reasoning.objects(); }
 std::optional<double> Mission::task0_fallback_s() const { return parts_->reasoning.task0_fallback_s(); }
@@ -428,7 +446,7 @@ void Mission::StepTick(double now) {
     ArrivalInputs a;
     a.now_s = now;
     a.drone_p_W = vehicle_.p_W;
-    a.stopped = vehicle_.v_W.norm() < config_.mission.stop_speed_mps;
+    a.stopped = vehicle_.v_W.norm() < config_.mission.stop_speed_m_s;
     a.trajectory_finished = follower.TrajectoryFinished(now);
     a.goal_W = p.navigation.goal()->p_W;
     a.goal_is_final = p.navigation.goal_is_final();

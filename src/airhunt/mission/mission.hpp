@@ -42,6 +42,7 @@
 #include "airhunt/perception/detection.hpp"
 #include "airhunt/planning/exploration_planner.hpp"
 #include "airhunt/planning/frontier_clusters.hpp"
+#include "airhunt/planning/map_adapters.hpp"
 #include "airhunt/reasoning/dispatcher.hpp"
 #include "airhunt/reasoning/vlm_backend.hpp"
 
@@ -65,10 +66,22 @@ struct MissionSetup {
   /// Where the vehicle may fly (trajectories and goals); exploration also stays inside
   /// exploration.planner.viewpoints.flight_volume_* (ExplorationVolume).
   Aabb flight_volume_W;
+  /// The vehicle's collision radius and limits: the one source of the planners' (viewpoint
+  /// safety, tour costs, trajectory optimiser, yaw, braking) and of the occupancy view the
+  /// trajectory search uses; the config has no keys for them (EffectiveConfig). The simulator
+  /// harness fills them from sim.drone (harness::VehicleSetupOf).
   double drone_radius_m = 0.3;    ///< collision sphere of the vehicle [m]
+  double v_max_m_s = 2.0;         ///< speed limit [m/s] (paper §VI-A)
+  double a_max_m_s2 = 1.5;        ///< acceleration limit [m/s^2] (paper §VI-A)
+  double omega_max_rad_s = 0.9;   ///< yaw rate limit [rad/s] (paper §VI-A)
   double camera_vfov_deg = 60.0;  ///< vertical field of view of the (level) cameras [deg]
   [[nodiscard]] std::string Validate() const;
 };
+
+/// `config` with the fields the mission sets itself rather than reads from a key (their keys are
+/// retired, mission::RetireDerivedKeys): the vehicle's radius and limits from `setup`, the tour
+/// strategy from the method, the dispatcher's budget from mission.max_vlm_queries.
+[[nodiscard]] MissionCoreConfig EffectiveConfig(const MissionCoreConfig& config, const MissionSetup& setup);
 
 /// What the vehicle should do, after a planning tick.
 struct MissionCommand {
@@ -92,8 +105,8 @@ class Mission {
   /// Called after every exploration plan (time, plan); may be empty.
   using PlanHook = std::function<void(double t_s, const planning::ExplorationPlan& plan)>;
 
-  /// `config` is taken as is except for what the method decides (the tour strategy, and the
-  /// dispatcher's budget from mission.max_vlm_queries). `backend` answers the VLM queries,
+  /// `config` is taken as EffectiveConfig(config, setup) makes it (the vehicle's limits, the
+  /// method's tour strategy, the dispatcher's budget from mission.max_vlm_queries). `backend` answers the VLM queries,
   /// `detector` the frames' detections; `clock` stamps blocking answers (the executor's clock);
   /// `wall` times. `detector`, the clocks and `events` must outlive the mission.
   /// Errors: kInvalidArgument (bad config or setup, an exploration volume outside the flight volume).
@@ -151,6 +164,12 @@ class Mission {
   /// Per-update durations of the value map [ms] (EpisodeTimings::MediansMs takes them).
   [[nodiscard]] const std::vector<double>& value_map_ms() const;
   [[nodiscard]] const MissionSetup& setup() const { return setup_; }
+  /// The configuration the parts were built from (EffectiveConfig of Create's arguments).
+  [[nodiscard]] const MissionCoreConfig& config() const { return config_; }
+  /// The exploration planner's options as built (the flight volume and vehicle applied).
+  [[nodiscard]] const planning::ExplorationOptions& planner_options() const;
+  /// The occupancy map as the trajectory search sees it (inflated by the vehicle's radius).
+  [[nodiscard]] const planning::OccupancyMapView& occupancy_view() const;
   /// The value map's voxel edge [m].
   [[nodiscard]] double value_resolution_m() const;
 

@@ -14,7 +14,7 @@ std::string MissionOptions::Validate() const {
   else if (!(planning_rate_hz > 0.0 && planning_rate_hz <= 1000.0))
     s << "planning_rate_hz = " << planning_rate_hz << ": must be in (0, 1000]";
   else if (!(initial_rotation_rad >= 0.0)) s << "initial_rotation_rad = " << initial_rotation_rad << ": must be >= 0";
-  else if (!(stop_speed_mps > 0.0)) s << "stop_speed_mps = " << stop_speed_mps << ": must be > 0";
+  else if (!(stop_speed_m_s > 0.0)) s << "stop_speed_m_s = " << stop_speed_m_s << ": must be > 0";
   else if (!(goal_standoff_m >= 0.0 && goal_standoff_m < success_radius_m))
     s << "goal_standoff_m = " << goal_standoff_m << ": must be in [0, success_radius_m)";
   else if (!(approach_min_altitude_m > 0.0))
@@ -32,6 +32,7 @@ std::string MissionOptions::Validate() const {
 }
 
 void VisitFields(FieldVisitor& v, MissionOptions& o) {
+  v.Retire("stop_speed_mps", "renamed: use stop_speed_m_s");
   v.Field("success_radius_m", &o.success_radius_m, "success: stop within this distance of the target [m]");
   v.Field("max_vlm_queries", &o.max_vlm_queries, "VLM query budget per episode");
   v.Field("sim_time_limit_s", &o.sim_time_limit_s, "simulated-time limit [s]");
@@ -39,7 +40,7 @@ void VisitFields(FieldVisitor& v, MissionOptions& o) {
          "sim: simulated time, as fast as possible; realtime: wall-clock time (real VLMs)");
   v.Field("planning_rate_hz", &o.planning_rate_hz, "planning pathway tick rate [Hz]");
   v.Field("initial_rotation_rad", &o.initial_rotation_rad, "initialisation: rotate this much in place [rad]");
-  v.Field("stop_speed_mps", &o.stop_speed_mps, "slower than this counts as stopped [m/s]");
+  v.Field("stop_speed_m_s", &o.stop_speed_m_s, "slower than this counts as stopped [m/s]");
   v.Field("goal_standoff_m", &o.goal_standoff_m, "navigation goal distance from the target centre [m]");
   v.Field("approach_min_altitude_m", &o.approach_min_altitude_m,
           "the navigation goal beside the verified object may be this low (known free space) [m]");
@@ -60,7 +61,6 @@ std::string MapOptions::Validate() const {
   if (std::string w = occupancy.Validate(); !w.empty()) return "occupancy." + w;
   if (std::string w = esdf.Validate(); !w.empty()) return "esdf." + w;
   if (std::string w = value.Validate(); !w.empty()) return "value." + w;
-  if (std::string w = visibility.Validate(); !w.empty()) return "visibility." + w;
   if (std::string w = depth_cameras.Validate(); !w.empty()) return "depth_cameras." + w;
   return "";
 }
@@ -69,7 +69,6 @@ void VisitFields(FieldVisitor& v, MapOptions& o) {
   v.Section("occupancy", &o.occupancy, "occupancy map");
   v.Section("esdf", &o.esdf, "local ESDF for trajectory safety");
   v.Section("value", &o.value, "semantic value map");
-  v.Section("visibility", &o.visibility, "visible-voxel sets");
   v.Section("depth_cameras", &o.depth_cameras, "the cameras' depth in the occupancy map besides the LiDAR");
 }
 
@@ -141,7 +140,37 @@ std::string MissionCoreConfig::Validate() const {
   return "";
 }
 
+void RetireDerivedKeys(FieldVisitor& v) {
+  // The vehicle (MissionSetup: its radius and limits feed every planner; issue 22).
+  constexpr const char* kRadius = "removed: the vehicle's radius sets it (sim.drone.radius_m; MissionSetup::drone_radius_m)";
+  constexpr const char* kSpeed = "removed: the vehicle's speed limit sets it (sim.drone.v_max_m_s; MissionSetup::v_max_m_s)";
+  constexpr const char* kAcceleration =
+      "removed: the vehicle's acceleration limit sets it (sim.drone.a_max_m_s2; MissionSetup::a_max_m_s2)";
+  constexpr const char* kYawRate =
+      "removed: the vehicle's yaw rate limit sets it (sim.drone.yaw_rate_max_rad_s; MissionSetup::omega_max_rad_s)";
+  v.Retire("exploration.planner.viewpoints.drone_radius_m", kRadius);
+  v.Retire("exploration.planner.costs.drone_radius_m", kRadius);
+  v.Retire("exploration.planner.costs.v_max_m_s", kSpeed);
+  v.Retire("exploration.planner.costs.v_max_mps", kSpeed);
+  v.Retire("exploration.planner.costs.omega_max_rad_s", kYawRate);
+  v.Retire("exploration.planner.costs.omega_max_radps", kYawRate);
+  v.Retire("trajectory.optimizer.max_velocity_m_s", kSpeed);
+  v.Retire("trajectory.optimizer.max_acceleration_m_s2", kAcceleration);
+  v.Retire("trajectory.yaw.max_yaw_rate_rad_s", kYawRate);
+  v.Retire("replan.max_acceleration_m_s2", kAcceleration);
+  // Set by the method and by the mission section.
+  v.Retire("exploration.planner.strategy",
+           "removed: the method sets the tour strategy (--method: airhunt and the ablations sgcp, value-greedy, "
+           "scalarization, two-stage, geometric)");
+  v.Retire("vlm.dispatcher.query_budget", "removed: use mission.max_vlm_queries (the dispatcher's budget)");
+  // Read by nothing: the keyframes' visible-voxel sets come from the depth images.
+  v.Retire("maps.visibility",
+           "removed: it had no effect (a keyframe's visible-voxel set comes from its depth image, "
+           "perception.visibility_stride_px)");
+}
+
 void VisitFields(FieldVisitor& v, MissionCoreConfig& o) {
+  RetireDerivedKeys(v);
   v.Section("maps", &o.maps, "maps of the planning pathway");
   v.Section("exploration", &o.exploration, "where to search next");
   v.Section("trajectory", &o.trajectory, "trajectory planning");

@@ -24,7 +24,6 @@
 #include "airhunt/map/frontier.hpp"
 #include "airhunt/map/occupancy_map.hpp"
 #include "airhunt/map/value_map.hpp"
-#include "airhunt/map/visibility.hpp"
 #include "airhunt/planning/replan_monitor.hpp"
 #include "airhunt/planning/trajectory_planner.hpp"
 #include "airhunt/reasoning/dispatcher.hpp"
@@ -50,7 +49,7 @@ struct MissionOptions {
   /// Initialisation: rotate this much in place before searching (paper §III-B: 360°).
   double initial_rotation_rad = 6.283185307179586;
   /// The drone has "stopped" when slower than this [m/s] (success is tested on a stop).
-  double stop_speed_mps = 0.1;
+  double stop_speed_m_s = 0.1;
   /// Navigation goal: a viewpoint this far from the verified object's centre [m], well inside
   /// the success radius so tracking error cannot spoil a success.
   double goal_standoff_m = 2.5;
@@ -94,7 +93,6 @@ struct MapOptions {
   map::OccupancyOptions occupancy;
   map::EsdfOptions esdf;
   map::ValueMapOptions value;
-  map::VisibilityOptions visibility;
   /// The cameras' depth in the occupancy map besides the LiDAR (the authors' release; off = the paper).
   perception::DepthScanOptions depth_cameras;
   [[nodiscard]] std::string Validate() const;
@@ -117,8 +115,9 @@ inline void VisitFields(FieldVisitor& v, VlmOptions& o) { VisitFields(v, o, {});
 
 /// Everything the mission core needs, whatever feeds it (the simulator harness adds its world,
 /// sensors and simulated VLM/detector in harness::EpisodeConfig; the ROS node reads this alone).
-/// The vehicle's radius and the cameras' field of view come with MissionSetup (mission.hpp): they
-/// describe the vehicle, not the mission.
+/// The vehicle's radius and limits and the cameras' field of view come with MissionSetup
+/// (mission.hpp): they describe the vehicle, not the mission, and the module Options fields they
+/// set have no keys here (RetireDerivedKeys).
 struct MissionCoreConfig {
   MapOptions maps;
   ExplorationSettings exploration;
@@ -134,6 +133,12 @@ struct MissionCoreConfig {
   [[nodiscard]] std::string Validate() const;
 };
 void VisitFields(FieldVisitor& v, MissionCoreConfig& o);
+
+/// Retires (FieldVisitor::Retire) the keys of the module Options inside the mission config that
+/// the mission sets itself (EffectiveConfig in mission.hpp: the vehicle's radius and limits, the
+/// method's tour strategy, the dispatcher's budget) and the keys that were removed for having no
+/// effect. Reading one is an error naming what replaces it. Call at the config's top level.
+void RetireDerivedKeys(FieldVisitor& v);
 
 /// Reads a YAML file over the defaults; unknown keys and bad values are errors naming the key and
 /// line; Validate() failures are kInvalidArgument.

@@ -23,7 +23,7 @@ namespace airhunt::mission {
 
 struct TrajectoryFollowerOptions {
   planning::ReplanMonitorOptions replan;
-  /// The trajectory planner's limits (trajectory.optimizer.max_velocity_m_s / _acceleration_m_s2).
+  /// The vehicle's limits (MissionSetup::v_max_m_s / a_max_m_s2), as the trajectory planner has them.
   double max_velocity_m_s = 2.0;
   double max_acceleration_m_s2 = 1.5;
   /// The tracking controller may momentarily exceed the planner's limits (a = 1.6 against

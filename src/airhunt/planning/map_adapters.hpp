@@ -24,6 +24,7 @@ class OccupancyMapView final : public OccupancyQuery {
   [[nodiscard]] bool IsFree(const Vec3d& p_W) const override;
   [[nodiscard]] bool IsKnown(const Vec3d& p_W) const override;
   [[nodiscard]] Aabb Bounds() const override { return bounds_W_; }
+  [[nodiscard]] double drone_radius_m() const { return drone_radius_m_; }
 
  private:
   const map::OccupancyMap* map_;
