@@ -357,6 +357,9 @@ class AirhuntNode {
     setup.method = method_;
     setup.start_W = latest_state_->Pose();
     setup.flight_volume_W = *volume_;
+    // The vehicle's limits from the config (sim.drone), then the node's own radius and camera
+    // parameters on top: the one place the planners' limits come from (issue 22 step 3).
+    harness::SetVehicle(config_, &setup);
     setup.drone_radius_m = drone_radius_m_;
     setup.camera_vfov_deg = vfov_deg_;
     std::unique_ptr<reasoning::VlmBackend> backend;

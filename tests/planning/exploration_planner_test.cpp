@@ -52,11 +52,11 @@ TEST(ExplorationOptions, ValidateNamesTheSection) {
   EXPECT_EQ(ExplorationOptions{}.Validate(), "");
   ExplorationOptions o;
   o.tour.rho = -1.0;
-  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("tour: rho = -1"));
+  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("tour.rho = -1"));
   EXPECT_THROW(ExplorationPlanner{o}, std::invalid_argument);
   o = ExplorationOptions{};
   o.viewpoints.max_viewpoints = 0;
-  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("viewpoints: max_viewpoints = 0"));
+  EXPECT_THAT(o.Validate(), ::testing::HasSubstr("viewpoints.max_viewpoints = 0"));
   o = ExplorationOptions{};
   o.max_tour_clusters = -1;
   EXPECT_THAT(o.Validate(), ::testing::HasSubstr("max_tour_clusters = -1"));
@@ -68,13 +68,13 @@ TEST(ExplorationOptions, LoadsFromYaml) {
       "strategy: two-stage\n"
       "two_stage_value_threshold: 0.7\n"
       "tour:\n  rho: 0.3\n"
-      "costs:\n  v_max_mps: 3.0\n  path_search:\n    max_expansions: 100\n",
+      "costs:\n  v_max_m_s: 3.0\n  path_search:\n    max_expansions: 100\n",
       "test.yaml", &o);
   ASSERT_TRUE(st.ok()) << st.ToString();
   EXPECT_EQ(o.strategy, TourStrategy::kTwoStage);
   EXPECT_DOUBLE_EQ(o.two_stage_value_threshold, 0.7);
   EXPECT_DOUBLE_EQ(o.tour.rho, 0.3);
-  EXPECT_DOUBLE_EQ(o.costs.v_max_mps, 3.0);
+  EXPECT_DOUBLE_EQ(o.costs.v_max_m_s, 3.0);
   EXPECT_EQ(o.costs.path_search.max_expansions, 100);
   const Status bad = LoadOptionsFromYaml("strategy: greedy\n", "test.yaml", &o);
   EXPECT_FALSE(bad.ok());

@@ -19,8 +19,8 @@ std::string ExplorationSettings::Validate() const {
     s << "search_half_width_m = " << search_half_width_m << ": must be in [0, 1e6] (0 = no search box)";
   else if (!(search_ring_start_radius_m >= 0.0 && search_ring_start_radius_m <= 1e6))
     s << "search_ring_start_radius_m = " << search_ring_start_radius_m << ": must be in [0, 1e6] (0 = no ring)";
-  else if (!(search_ring_growth_mps >= 0.0 && search_ring_growth_mps <= 100.0))
-    s << "search_ring_growth_mps = " << search_ring_growth_mps << ": must be in [0, 100]";
+  else if (!(search_ring_growth_m_s >= 0.0 && search_ring_growth_m_s <= 100.0))
+    s << "search_ring_growth_m_s = " << search_ring_growth_m_s << ": must be in [0, 100]";
   else if (!(search_ring_step_m > 0.0 && search_ring_step_m <= 1e6))
     s << "search_ring_step_m = " << search_ring_step_m << ": must be in (0, 1e6]";
   return s.str();
@@ -28,7 +28,7 @@ std::string ExplorationSettings::Validate() const {
 
 double ExplorationSettings::SearchRingRadius(double t_since_first_plan_s) const {
   if (search_ring_start_radius_m <= 0.0) return 0.0;
-  return search_ring_start_radius_m + search_ring_growth_mps * std::max(0.0, t_since_first_plan_s);
+  return search_ring_start_radius_m + search_ring_growth_m_s * std::max(0.0, t_since_first_plan_s);
 }
 
 void VisitFields(FieldVisitor& v, ExplorationSettings& o) {
@@ -43,7 +43,7 @@ void VisitFields(FieldVisitor& v, ExplorationSettings& o) {
           "frontiers and viewpoints within this distance of the start in x and y [m] (0 = no search box)");
   v.Field("search_ring_start_radius_m", &o.search_ring_start_radius_m,
           "expanding search: tour only clusters within this distance of the start in x/y at first [m] (0 = no ring)");
-  v.Field("search_ring_growth_mps", &o.search_ring_growth_mps,
+  v.Field("search_ring_growth_m_s", &o.search_ring_growth_m_s,
           "expanding search: the ring's radius grows this fast from the first plan on [m/s]");
   v.Field("search_ring_step_m", &o.search_ring_step_m,
           "expanding search: with no cluster left inside, the ring grows to the nearest one plus this [m]");

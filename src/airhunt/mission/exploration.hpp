@@ -12,13 +12,14 @@
 namespace airhunt::mission {
 
 struct ExplorationSettings {
-  /// The planner. Its strategy is overridden by the episode's method (airhunt → sgcp, ...), and
-  /// its viewpoint flight volume is intersected with the scene's (ExplorationVolume). The
-  /// viewpoint box's ceiling is 10 m (the exploration band; the authors' release maps 10 m):
-  /// frontiers and viewpoints stay low, where the cameras resolve small ground objects, while
-  /// trajectories and the verified target's goal keep the whole flight volume (roofs stay
-  /// reachable). Without it the search climbs to the 60 m ceiling, because the free cone's upper
-  /// surface is frontier everywhere (docs/bench.md, sessions 11 and 13).
+  /// The planner. Its strategy is the episode's method's (airhunt → sgcp, ...), its radius and
+  /// limits the vehicle's (EffectiveConfig; no keys), and its viewpoint flight volume is
+  /// intersected with the scene's (ExplorationVolume). The viewpoint box's ceiling is 10 m (the
+  /// exploration band; the authors' release maps 10 m): frontiers and viewpoints stay low, where
+  /// the cameras resolve small ground objects, while trajectories and the verified target's goal
+  /// keep the whole flight volume (roofs stay reachable). Without it the search climbs to the
+  /// 60 m ceiling, because the free cone's upper surface is frontier everywhere (docs/bench.md,
+  /// sessions 11 and 13).
   planning::ExplorationOptions planner = [] {
     planning::ExplorationOptions o;
     o.viewpoints.flight_volume_max_m[2] = 10.0;
@@ -45,14 +46,14 @@ struct ExplorationSettings {
   double search_half_width_m = 0.0;
   /// Expanding search (planning::SearchRing): the tour orders only the clusters whose centroid
   /// lies within a ring around the start in x/y. Its radius starts at search_ring_start_radius_m,
-  /// grows by search_ring_growth_mps from the first exploration plan on, and, whenever no
+  /// grows by search_ring_growth_m_s from the first exploration plan on, and, whenever no
   /// reachable cluster is left inside, jumps to the nearest one plus search_ring_step_m. 0 = no
   /// ring. Without it frontier exploration follows the frontier it started on away from the start
   /// for good (docs/bench.md, session 13), where the paper regime's targets lie 7-61 m from it;
   /// an expanding search around the last known position is search-and-rescue practice (the
   /// IAMSAR manual's expanding square search).
   double search_ring_start_radius_m = 20.0;
-  double search_ring_growth_mps = 0.05;
+  double search_ring_growth_m_s = 0.05;
   double search_ring_step_m = 10.0;
   /// The ring's radius by time alone, `t_since_first_plan_s` after the first plan; 0 = no ring.
   [[nodiscard]] double SearchRingRadius(double t_since_first_plan_s) const;
