@@ -2,8 +2,9 @@ airhunt_test(NAME ros_conversions SOURCES conversions_test.cpp DEPS airhunt::ros
 airhunt_test(NAME ros_odometry_history SOURCES odometry_history_test.cpp DEPS airhunt::ros)
 airhunt_test(NAME ros_static_transforms SOURCES static_transforms_test.cpp DEPS airhunt::ros)
 # End to end over ROS topics: its own ROS master on a free port, the bridge and the node on a
-# quick-suite episode (neighborhood-01, 87 s of flight), and bad messages on the node's topics
-# (scripts/ros-demo --test).
+# quick-suite episode (neighborhood-01, 300 s limit), and bad messages on the node's topics
+# (scripts/ros-demo --test). The episode's success is reported, not required (2 of 4 ROS runs
+# succeed; docs/mission.md "Over ROS").
 add_test(NAME ros_end_to_end COMMAND ${CMAKE_SOURCE_DIR}/scripts/ros-demo --test --build-dir ${CMAKE_BINARY_DIR})
 set_tests_properties(ros_end_to_end PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL ON)
 # GCC 12 at -O3 reports a false stringop-overflow inside std::vector's construction of the
