@@ -26,6 +26,7 @@
 #include "airhunt/harness/ground_truth_detector.hpp"
 #include "airhunt/harness/simulated_lidar.hpp"
 #include "airhunt/ros/conversions.hpp"
+#include "airhunt/ros/static_transforms.hpp"
 #include "airhunt/sim/camera.hpp"
 #include "airhunt/sim/collision.hpp"
 #include "airhunt/sim/detector.hpp"
@@ -47,19 +48,9 @@ std::optional<mission::Ending> EndingFromName(const std::string& name) {
 }
 
 msg::TransformStamped Transform(const std::string& parent, const std::string& child, const Iso3d& X,
-                                          const ::ros::Time& stamp) {
-  msg::TransformStamped t;
+                                const ::ros::Time& stamp) {
+  msg::TransformStamped t = TransformFromIsometry(parent, child, X);
   t.header.stamp = stamp;
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  t.transform.translation.x = X.translation().x();
-  t.transform.translation.y = X.translation().y();
-  t.transform.translation.z = X.translation().z();
-  const Eigen::Quaterniond q(X.linear());
-  t.transform.rotation.x = q.x();
-  t.transform.rotation.y = q.y();
-  t.transform.rotation.z = q.z();
-  t.transform.rotation.w = q.w();
   return t;
 }
 

@@ -11,18 +11,7 @@ namespace {
 using ::testing::HasSubstr;
 
 msg::TransformStamped Stamped(const std::string& parent, const std::string& child, const Iso3d& X) {
-  msg::TransformStamped t;
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  t.transform.translation.x = X.translation().x();
-  t.transform.translation.y = X.translation().y();
-  t.transform.translation.z = X.translation().z();
-  const Eigen::Quaterniond q(X.linear());
-  t.transform.rotation.x = q.x();
-  t.transform.rotation.y = q.y();
-  t.transform.rotation.z = q.z();
-  t.transform.rotation.w = q.w();
-  return t;
+  return TransformFromIsometry(parent, child, X);
 }
 
 // What the simulator bridge latches on /tf_static: base_link -> {front,left,right}_optical.
@@ -33,6 +22,18 @@ msg::TFMessage BridgeRig() {
         Stamped(kBaseFrame, std::string(name) + "_optical", CameraPoseFromBody(PoseYaw{Vec3d::Zero(), 0.0}, yaw, Vec3d::Zero())));
   }
   return m;
+}
+
+TEST(StaticTransformsTest, AnIsometryRoundTripsThroughATransformMessage) {
+  Iso3d X = Iso3d::Identity();
+  X.linear() = (Eigen::AngleAxisd(0.7, Vec3d::UnitZ()) * Eigen::AngleAxisd(-0.3, Vec3d::UnitY())).toRotationMatrix();
+  X.translation() = Vec3d(0.2, -0.1, 0.05);
+  const msg::TransformStamped t = TransformFromIsometry("base_link", "front_optical", X);
+  EXPECT_EQ(t.header.frame_id, "base_link");
+  EXPECT_EQ(t.child_frame_id, "front_optical");
+  Result<Iso3d> back = IsometryFromTransform(t.transform);
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_TRUE(back->isApprox(X, 1e-12));
 }
 
 TEST(StaticTransformsTest, BridgeRigGivesTheFixedMountsCameraPoses) {

@@ -22,6 +22,21 @@ Result<Iso3d> IsometryFromTransform(const msg::Transform& t) {
   return X;
 }
 
+msg::TransformStamped TransformFromIsometry(const std::string& parent, const std::string& child, const Iso3d& X_PC) {
+  msg::TransformStamped t;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  t.transform.translation.x = X_PC.translation().x();
+  t.transform.translation.y = X_PC.translation().y();
+  t.transform.translation.z = X_PC.translation().z();
+  const Eigen::Quaterniond q(X_PC.linear());
+  t.transform.rotation.x = q.x();
+  t.transform.rotation.y = q.y();
+  t.transform.rotation.z = q.z();
+  t.transform.rotation.w = q.w();
+  return t;
+}
+
 Iso3d CameraPoseFromMount(const PoseYaw& X_WB, const Iso3d& X_BC) {
   Iso3d W_B = Iso3d::Identity();
   W_B.linear() = Eigen::AngleAxisd(X_WB.yaw_rad, Vec3d::UnitZ()).toRotationMatrix();

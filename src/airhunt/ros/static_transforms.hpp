@@ -18,6 +18,10 @@ namespace airhunt::ros1 {
 /// geometry_msgs/Transform -> an isometry; errors name the field (not finite, not a unit
 /// quaternion within 1e-2).
 [[nodiscard]] Result<Iso3d> IsometryFromTransform(const msg::Transform& transform);
+/// The isometry X_PC as the transform parent -> child of a TF message (IsometryFromTransform's
+/// inverse); the header's stamp is left for the caller.
+[[nodiscard]] msg::TransformStamped TransformFromIsometry(const std::string& parent, const std::string& child,
+                                                          const Iso3d& X_PC);
 
 /// Pose of a camera's optical frame in W for a body pose (level: yaw only, as the odometry's
 /// heading) and the mount X_BC (optical frame in base_link, from TF).
