@@ -143,6 +143,7 @@ exploration:  # where to search next
   search_ring_start_radius_m: 20  # expanding search: tour only clusters within this distance of the start in x/y at first [m] (0 = no ring)
   search_ring_growth_m_s: 0.05  # expanding search: the ring's radius grows this fast from the first plan on [m/s]
   search_ring_step_m: 10  # expanding search: with no cluster left inside, the ring grows to the nearest one plus this [m]
+  search_ring_admits_distinct_values: false  # expanding search: methods that read values also tour clusters beyond the ring valued more than rho above all inside
 trajectory:  # trajectory planning
   search:  # A* front end
     resolution_m: 0.5  # A* grid resolution [m]

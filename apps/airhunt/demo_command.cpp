@@ -90,8 +90,10 @@ int RunDemo(const DemoFlags& flags) {
   const harness::ValueSignal& v = r.value_signal;
   const auto auroc = [](const std::optional<double>& a) { return a ? fmt::format("{:.3f}", *a) : std::string("n/a"); };
   std::printf("  value signal  AUROC at the target's surroundings %s after the first answer (t = %.1f s), %s at the "
-              "end (0.5 = none); SGCP precedence in %.0f %% of %d plans; cluster values spread %.2f\n",
-              auroc(v.auroc_first).c_str(), v.first_t_s, auroc(v.auroc_end).c_str(), 100.0 * v.precedence_share, v.plans,
+              "end (0.5 = none); toward the target's bearing %s at %.0f s, %s at the end; SGCP precedence in %.0f %% of %d "
+              "plans; cluster values spread %.2f\n",
+              auroc(v.auroc_first).c_str(), v.first_t_s, auroc(v.auroc_end).c_str(), auroc(v.bearing_auroc_init).c_str(),
+              harness::ValueSignal::kInitTimeS, auroc(v.bearing_auroc_end).c_str(), 100.0 * v.precedence_share, v.plans,
               v.value_spread_median);
   std::printf("  speed         %.1fx real time (%.2f s of wall time, replay recording included)\n", r.sim_speed,
               r.wall_time_s);

@@ -31,6 +31,7 @@ RunRecord Row(const std::string& method, const std::string& family, int run, Fai
   r.timings_ms = {{"global", 20.0 + run}};
   r.value_signal = {{"precedence_share", 0.5 + 0.25 * run}};
   if (r.metrics.success) r.value_signal["auroc_end"] = 0.9;  // undefined in the others
+  r.value_signal["bearing_auroc_init"] = 0.25 + 0.5 * run;
   return r;
 }
 
@@ -153,7 +154,7 @@ TEST(ReportTest, PairedSuccessAndValueSignalAreSummarised) {
   EXPECT_EQ(j.at("methods").at("airhunt").at("value_signal").at("auroc_end").at("n").get<int>(), 3);
   const std::string md = ReportMarkdown(dut);
   EXPECT_NE(md.find("| airhunt | geometric | 2 | 2 | 0 | 0.5 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| airhunt | — | 0.900 (3) | 0.625 (4) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| airhunt | — | 0.900 (3) | 0.500 (4) | — | 0.625 (4) |"), std::string::npos) << md;
 }
 
 TEST(ReportTest, FailureChartBarsAreSplitByReasonInProportion) {

@@ -89,6 +89,15 @@ TEST_F(EpisodeRunnerTest, AirHuntFindsTheTargetOnASmallWorld) {
   EXPECT_LE(v.precedence_share, 1.0);
   EXPECT_GE(v.value_spread_median, v.value_std_median);
   EXPECT_TRUE(j.at("value_signal").contains("auroc_first"));
+  // The bearing AUROCs: at the end the map holds voxels toward the target and away from it; the
+  // 30 s one is taken only by an episode that lasts that long.
+  ASSERT_TRUE(v.bearing_auroc_end.has_value()) << j.dump(1);
+  EXPECT_GE(*v.bearing_auroc_end, 0.0);
+  EXPECT_LE(*v.bearing_auroc_end, 1.0);
+  EXPECT_TRUE(j.at("value_signal").contains("bearing_auroc_init"));
+  if (r->flight_time_s < ValueSignal::kInitTimeS) {
+    EXPECT_FALSE(v.bearing_auroc_init.has_value());
+  }
 }
 
 TEST_F(EpisodeRunnerTest, SameSeedGivesTheSameResult) {

@@ -272,6 +272,20 @@ TEST(ValueMap, RankRegionIsTheAurocOfTheRegionsValues) {
   const ValueRanking low = RankRegion(dut, Aabb(Vec3d(3, -1, -1), Vec3d(4, 1, 1)), 0.5);
   ASSERT_TRUE(low.auroc.has_value());
   EXPECT_LT(*low.auroc, 0.45);  // ties with the other 0.2 voxels count half: ~0.5 * 2600 / 3400
+
+  // RankWhere takes any region: the same box as a predicate gives the same ranking.
+  const ValueRanking same = RankWhere(dut, [&](const Vec3d& c) {
+    const Vec3d q = c.cwiseMax(region.min).cwiseMin(region.max);
+    return (c - q).norm() <= 1.0;
+  });
+  ASSERT_TRUE(same.auroc.has_value());
+  EXPECT_DOUBLE_EQ(*same.auroc, *r.auroc);
+  EXPECT_EQ(same.inside, r.inside);
+  // Everything beyond x = 16 m was seen only by the 0.9 camera: it outranks the rest.
+  const ValueRanking ahead = RankWhere(dut, [](const Vec3d& c) { return c.x() > 16.0; });
+  ASSERT_TRUE(ahead.auroc.has_value());
+  EXPECT_GT(*ahead.auroc, 0.9);
+  EXPECT_FALSE(RankWhere(dut, [](const Vec3d&) { return true; }).auroc.has_value());  // nothing outside
 }
 
 }  // namespace

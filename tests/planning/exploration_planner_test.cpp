@@ -283,6 +283,56 @@ TEST(ExplorationPlanner, TheSearchRingKeepsTheTourNearItsCentreUntilNothingIsLef
   EXPECT_THROW(sgcp.set_search_ring(SearchRing{Vec2d(0, 0), 5.0, 0.0}), std::invalid_argument);
 }
 
+TEST(ExplorationPlanner, TheSearchRingAdmitsWhatTheValuesSetDistinctlyAboveEverythingInside) {
+  Scene s = FarHighValueScene();  // pockets at x = 8, 16 (low value) and x = -24 (high value)
+  const PoseYaw start = Pose(0, 0, 3.5);
+  ExplorationPlanner sgcp(OptionsFor(s, TourStrategy::kSgcp));
+  (void)sgcp.Update(*s.occupancy, *s.frontiers, *s.values);
+  ASSERT_EQ(sgcp.clusters().size(), 3u);
+  const std::uint64_t west = IdNear(sgcp, Vec3d(-24, 0, 3.5));
+  const std::uint64_t near_east = IdNear(sgcp, Vec3d(8, 0, 3.5));
+  const std::uint64_t far_east = IdNear(sgcp, Vec3d(16, 0, 3.5));
+  ASSERT_TRUE(west != 0 && near_east != 0 && far_east != 0);
+  double west_value = 0.0;
+  double east_value = 0.0;
+  for (const FrontierCluster& c : sgcp.clusters()) (c.id == west ? west_value : east_value) = c.mean_value;
+  ASSERT_GT(west_value - east_value, ExplorationOptions{}.tour.rho);  // the scene's premise
+
+  // The 12 m ring holds the near east pocket; the west pocket is valued more than rho above it,
+  // so it is toured (first, by its precedence) while the low far east pocket stays out.
+  SearchRing ring{Vec2d(0, 0), 12.0};
+  ring.admit_distinct_values = true;
+  sgcp.set_search_ring(ring);
+  ExplorationPlan plan = sgcp.Plan(start, *s.occupancy);
+  ASSERT_EQ(plan.status, ExplorationStatus::kOk) << plan.message;
+  EXPECT_EQ(plan.clusters_admitted_by_value, 1);
+  EXPECT_EQ(plan.clusters_beyond_ring, 1);
+  EXPECT_THAT(plan.cluster_order, ::testing::ElementsAre(west, near_east));
+
+  // A rho above the gap: the values no longer tell the regions apart and the ring holds.
+  ExplorationOptions wide = OptionsFor(s, TourStrategy::kSgcp);
+  wide.tour.rho = west_value - east_value + 0.05;
+  ExplorationPlanner blunt(wide);
+  (void)blunt.Update(*s.occupancy, *s.frontiers, *s.values);
+  blunt.set_search_ring(ring);
+  plan = blunt.Plan(start, *s.occupancy);
+  EXPECT_EQ(plan.clusters_admitted_by_value, 0);
+  EXPECT_THAT(plan.cluster_order, ::testing::ElementsAre(IdNear(blunt, Vec3d(8, 0, 3.5))));
+
+  // Geometric reads no values: the ring holds for it.
+  ExplorationPlanner geometric(OptionsFor(s, TourStrategy::kGeometric));
+  (void)geometric.Update(*s.occupancy, *s.frontiers, *s.values);
+  geometric.set_search_ring(ring);
+  plan = geometric.Plan(start, *s.occupancy);
+  EXPECT_EQ(plan.clusters_admitted_by_value, 0);
+  EXPECT_THAT(plan.cluster_order, ::testing::ElementsAre(IdNear(geometric, Vec3d(8, 0, 3.5))));
+
+  // Off (the default of SearchRing): the ring alone.
+  ring.admit_distinct_values = false;
+  sgcp.set_search_ring(ring);
+  EXPECT_THAT(sgcp.Plan(start, *s.occupancy).cluster_order, ::testing::ElementsAre(near_east));
+}
+
 TEST(ExplorationPlanner, EqualValuesGiveTheDistanceTour) {
   Scene s = MakeSlab(Vec3d(-32, -8, 0), Vec3d(24, 8, 7));
   s.AddPocket(Vec3d(8, 0, 3.5), 2.0);

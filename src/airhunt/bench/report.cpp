@@ -301,18 +301,22 @@ std::string ReportMarkdown(const BenchSummary& s) {
 
   md += "\n## Value signal (means over the runs that define each figure, n in brackets)\n\n"
         "AUROC of the value map at the target's surroundings (voxels within 10 m of its box) against every "
-        "other observed voxel: after the first Task-1 answer and at the end (0.5 = no signal). Precedence: "
+        "other observed voxel: after the first Task-1 answer and at the end (0.5 = no signal). Bearing: the "
+        "same AUROC for the voxels within 30 degrees of the start-to-target bearing, 30 s in (does the map "
+        "point the right way before the target's surroundings are seen?) and at the end. Precedence: "
         "share of plans whose cluster values differ by more than rho (SGCP then orders by value). Spread: "
         "median over plans of max - min cluster value.\n\n"
-        "| method | AUROC first | AUROC end | precedence share | value spread | value std |\n"
-        "|---|---:|---:|---:|---:|---:|\n";
+        "| method | AUROC first | AUROC end | bearing AUROC 30 s | bearing AUROC end | precedence share | "
+        "value spread | value std |\n"
+        "|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const GroupSummary& g : s.methods) {
     const auto cell = [&](const char* key) {
       const auto it = g.value_signal.find(key);
       return it == g.value_signal.end() ? std::string("—") : fmt::format("{:.3f} ({})", it->second.mean, it->second.n);
     };
-    md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", g.method, cell("auroc_first"), cell("auroc_end"),
-                      cell("precedence_share"), cell("value_spread_median"), cell("value_std_median"));
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", g.method, cell("auroc_first"), cell("auroc_end"),
+                      cell("bearing_auroc_init"), cell("bearing_auroc_end"), cell("precedence_share"),
+                      cell("value_spread_median"), cell("value_std_median"));
   }
 
   md += "\n## Computation time (mean ms per update / planning iteration)\n\n";

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <numeric>
 #include <sstream>
 #include <unordered_map>
@@ -40,6 +41,8 @@ nlohmann::json ToJson(const ValueSignal& v) {
   return {{"auroc_first", opt(v.auroc_first)},
           {"auroc_end", opt(v.auroc_end)},
           {"first_t_s", v.first_t_s},
+          {"bearing_auroc_init", opt(v.bearing_auroc_init)},
+          {"bearing_auroc_end", opt(v.bearing_auroc_end)},
           {"target_voxels_first", v.target_voxels_first},
           {"target_voxels_end", v.target_voxels_end},
           {"target_radius_m", ValueSignal::kTargetRadiusM},
@@ -337,6 +340,17 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const EpisodeConfig& c
   const auto rank_target = [&] {
     return map::RankRegion(m.values(), target->Bounds(), ValueSignal::kTargetRadiusM);
   };
+  const auto rank_bearing = [&] {
+    const Vec3d to_target = target->Center() - start.p_W;
+    const double target_bearing = std::atan2(to_target.y(), to_target.x());
+    const double half_angle = ValueSignal::kBearingHalfAngleDeg * std::numbers::pi / 180.0;
+    return map::RankWhere(m.values(), [&](const Vec3d& c) {
+      const double d = std::remainder(std::atan2(c.y() - start.p_W.y(), c.x() - start.p_W.x()) - target_bearing,
+                                      2.0 * std::numbers::pi);
+      return std::abs(d) <= half_angle;
+    }).auroc;
+  };
+  bool bearing_init_taken = false;
   std::vector<Vec3d> flown_W{start.p_W};  // every physics step, for sim::ComputeMetrics
 
   // Physics (100 Hz): the mission's setpoint, integrate, report the state, check collision.
@@ -408,6 +422,10 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const EpisodeConfig& c
       signal.auroc_first = first.auroc;
       signal.target_voxels_first = first.inside;
     }
+    if (!bearing_init_taken && now >= ValueSignal::kInitTimeS) {
+      bearing_init_taken = true;
+      signal.bearing_auroc_init = rank_bearing();
+    }
   });
 
   const double wall_start = wall.NowSeconds();
@@ -441,6 +459,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const EpisodeConfig& c
   const map::ValueRanking end_rank = rank_target();
   signal.auroc_end = end_rank.auroc;
   signal.target_voxels_end = end_rank.inside;
+  signal.bearing_auroc_end = rank_bearing();
   signal.plans = static_cast<int>(plan_spreads.size());
   signal.precedence_share =
       plan_spreads.empty() ? 0.0 : plans_with_precedence / static_cast<double>(plan_spreads.size());

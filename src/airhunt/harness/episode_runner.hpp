@@ -79,6 +79,16 @@ struct ValueSignal {
   /// keyframes told) and at the end; nullopt when no voxel of the surroundings was observed.
   std::optional<double> auroc_first;
   std::optional<double> auroc_end;
+  /// The direction the map points to: the AUROC of the voxels whose bearing from the start (in
+  /// x/y) lies within kBearingHalfAngleDeg of the target's bearing against all others, at
+  /// kInitTimeS (the initial rotation's answers fused: does the map point the right way before
+  /// the search has seen the target's surroundings?) and at the end. The target's own
+  /// surroundings are far from the start in the paper suite and rarely observed that early, so
+  /// auroc_first often cannot be taken; this can.
+  static constexpr double kInitTimeS = 30.0;
+  static constexpr double kBearingHalfAngleDeg = 30.0;
+  std::optional<double> bearing_auroc_init;
+  std::optional<double> bearing_auroc_end;
   double first_t_s = -1.0;        ///< when auroc_first was taken (-1: never)
   std::int64_t target_voxels_first = 0;
   std::int64_t target_voxels_end = 0;

@@ -191,15 +191,20 @@ ValueUpdateResult ValueMap::Update(const ValueObservation& obs, const OccupancyM
 }
 
 ValueRanking RankRegion(const ValueMap& map, const Aabb& region, double radius_m) {
+  const double r2 = radius_m * radius_m;
+  return RankWhere(map, [&](const Vec3d& c) {
+    const Vec3d q = c.cwiseMax(region.min).cwiseMin(region.max);
+    return (c - q).squaredNorm() <= r2;
+  });
+}
+
+ValueRanking RankWhere(const ValueMap& map, const std::function<bool(const Vec3d&)>& inside) {
   constexpr int kBins = 1024;
   std::array<std::int64_t, kBins> in{}, out{};
   const VoxelGeometry& g = map.storage_geometry();
-  const double r2 = radius_m * radius_m;
   map.ForEachObserved([&](const VoxelKey& k, const ValueVoxel& v) {
-    const Vec3d c = g.Center(k);
-    const Vec3d q = c.cwiseMax(region.min).cwiseMin(region.max);
     const int bin = std::clamp(static_cast<int>(static_cast<double>(v.value) * kBins), 0, kBins - 1);
-    ++((c - q).squaredNorm() <= r2 ? in : out)[static_cast<std::size_t>(bin)];
+    ++(inside(g.Center(k)) ? in : out)[static_cast<std::size_t>(bin)];
   });
   ValueRanking r;
   for (int b = 0; b < kBins; ++b) {

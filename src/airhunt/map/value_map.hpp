@@ -30,6 +30,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -190,5 +191,8 @@ struct ValueRanking {
   std::int64_t outside = 0;
 };
 [[nodiscard]] ValueRanking RankRegion(const ValueMap& map, const Aabb& region, double radius_m);
+/// The same AUROC for any region: the observed voxels whose centres `inside` accepts against
+/// all others (RankRegion is RankWhere with "within radius_m of the box").
+[[nodiscard]] ValueRanking RankWhere(const ValueMap& map, const std::function<bool(const Vec3d&)>& inside);
 
 }  // namespace airhunt::map

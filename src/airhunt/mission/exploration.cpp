@@ -47,6 +47,8 @@ void VisitFields(FieldVisitor& v, ExplorationSettings& o) {
           "expanding search: the ring's radius grows this fast from the first plan on [m/s]");
   v.Field("search_ring_step_m", &o.search_ring_step_m,
           "expanding search: with no cluster left inside, the ring grows to the nearest one plus this [m]");
+  v.Field("search_ring_admits_distinct_values", &o.search_ring_admits_distinct_values,
+          "expanding search: methods that read values also tour clusters beyond the ring valued more than rho above all inside");
 }
 
 Aabb ExplorationVolume(const Aabb& scene_volume, const planning::ViewpointOptions& viewpoints,

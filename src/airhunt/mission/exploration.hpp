@@ -55,6 +55,10 @@ struct ExplorationSettings {
   double search_ring_start_radius_m = 20.0;
   double search_ring_growth_m_s = 0.05;
   double search_ring_step_m = 10.0;
+  /// A method that reads values also tours the clusters beyond the ring whose value exceeds the
+  /// best inside by more than the tour's rho (planning::SearchRing::admit_distinct_values): the
+  /// ring holds the search only where the values do not tell the regions apart.
+  bool search_ring_admits_distinct_values = false;
   /// The ring's radius by time alone, `t_since_first_plan_s` after the first plan; 0 = no ring.
   [[nodiscard]] double SearchRingRadius(double t_since_first_plan_s) const;
   [[nodiscard]] std::string Validate() const;

@@ -384,7 +384,7 @@ bool Mission::SelectExplorationGoal(double now, bool* goal_changed) {
     const double grown = p.planner.search_ring() ? p.planner.search_ring()->radius_m : 0.0;
     p.planner.set_search_ring(planning::SearchRing{
         start_xy_W_, std::max(grown, config_.exploration.SearchRingRadius(now - *first_plan_s_)),
-        config_.exploration.search_ring_step_m});
+        config_.exploration.search_ring_step_m, config_.exploration.search_ring_admits_distinct_values});
   }
   const planning::ExplorationPlan plan =
       p.planner.Plan(vehicle_.Pose(), p.world_model.occupancy(), realtime_ ? &wall_ : nullptr, vehicle_.v_W, &wall_);

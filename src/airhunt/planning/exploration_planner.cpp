@@ -185,9 +185,20 @@ ExplorationPlan ExplorationPlanner::Plan(const PoseYaw& current_W, const map::Oc
     for (int i : active) nearest = std::min(nearest, distance(i));
     // Nothing left inside: the ring grows just past the nearest cluster.
     if (nearest > ring_->radius_m) ring_->radius_m = nearest + ring_->step_m;
+    double best_inside = -std::numeric_limits<double>::infinity();
+    for (int i : active) {
+      if (distance(i) <= ring_->radius_m) best_inside = std::max(best_inside, clusters[i].mean_value);
+    }
+    // Beyond the ring, what the values set distinctly above everything inside (SGCP's rho).
+    const bool admit = ring_->admit_distinct_values && options_.strategy != TourStrategy::kGeometric;
     std::vector<int> inside;
     for (int i : active) {
-      if (distance(i) <= ring_->radius_m) inside.push_back(i);
+      if (distance(i) <= ring_->radius_m) {
+        inside.push_back(i);
+      } else if (admit && clusters[i].mean_value - best_inside > options_.tour.rho) {
+        inside.push_back(i);
+        ++plan.clusters_admitted_by_value;
+      }
     }
     plan.clusters_beyond_ring = static_cast<int>(active.size() - inside.size());
     active = std::move(inside);

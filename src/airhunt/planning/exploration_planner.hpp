@@ -68,10 +68,17 @@ void VisitFields(FieldVisitor& v, ExplorationOptions& o);
 /// search around the start. Plan() orders only the active clusters whose centroid lies within
 /// radius_m of center_W in x/y. When none does, the ring grows to the nearest active cluster's
 /// distance plus step_m (so the search never stalls), and the grown radius is kept.
+///
+/// With `admit_distinct_values`, a strategy that reads values (every one but geometric) also
+/// orders a cluster beyond the ring whose value exceeds the best value inside it by more than the
+/// tour's rho: SGCP's own test for "distinctly more promising" (the value-gap precedence). The
+/// ring then bounds the search only where the values do not tell the regions apart, as SGCP
+/// falls back to proximity where they do not.
 struct SearchRing {
   Vec2d center_W = Vec2d::Zero();
   double radius_m = 0.0;
   double step_m = 10.0;
+  bool admit_distinct_values = false;
 };
 
 struct ExplorationTimings {
@@ -108,6 +115,9 @@ struct ExplorationPlan {
   int clusters_beyond_horizon = 0;
   /// Active clusters left out because they lie outside the search ring (set_search_ring).
   int clusters_beyond_ring = 0;
+  /// Clusters beyond the ring ordered anyway for their distinctly higher value
+  /// (SearchRing::admit_distinct_values; not counted in clusters_beyond_ring).
+  int clusters_admitted_by_value = 0;
   int costs_computed = 0;       ///< cache misses in this Plan()
   int warm_start_clusters = 0;  ///< clusters of the previous tour the SOP started from
   std::string message;
