@@ -12,6 +12,7 @@
 
 #include <httplib.h>
 
+#include <algorithm>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -35,6 +36,22 @@ namespace rt = reasoning::testing;
 using reasoning::VlmErrorKind;
 
 constexpr double kEpisodeS = 8.0;  // wall (= simulated) seconds per episode
+
+// How many of the real-time episodes run at once. Under ThreadSanitizer an episode costs several
+// times its Release CPU, and ten at once on two cores left no time to plan a tour (0 plans,
+// measured): the real-time executor then only skips ticks, and the test's "the search goes on"
+// checks cannot hold. Two at a time keep each episode real time there.
+#if defined(__SANITIZE_THREAD__)
+constexpr std::size_t kEpisodesAtOnce = 2;
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+constexpr std::size_t kEpisodesAtOnce = 2;
+#else
+constexpr std::size_t kEpisodesAtOnce = 100;
+#endif
+#else
+constexpr std::size_t kEpisodesAtOnce = 100;
+#endif
 constexpr int kMaxAttempts = 2;
 
 reasoning::OpenAiClientOptions FastClient(const std::string& base_url) {
@@ -175,8 +192,8 @@ TEST_F(HostileEpisodeTest, EveryFaultEndsTheEpisodeCleanlyWithBoundedQueries) {
        }, VlmErrorKind::kTimeout},
   };
 
-  // Every case at once, each with its own server: the episodes are real time, so this keeps the
-  // test at about one episode's length.
+  // Every case at once (kEpisodesAtOnce under TSan), each with its own server: the episodes are
+  // real time, so this keeps the test at about one episode's length.
   Gate gate;
   std::vector<std::unique_ptr<rt::FakeVlmServer>> servers(cases.size());
   std::vector<std::unique_ptr<rt::DroppingServer>> droppers(cases.size());
@@ -193,9 +210,9 @@ TEST_F(HostileEpisodeTest, EveryFaultEndsTheEpisodeCleanlyWithBoundedQueries) {
     }
   }
   std::vector<Outcome> outcomes(cases.size());
-  {
+  for (std::size_t first = 0; first < cases.size(); first += kEpisodesAtOnce) {
     std::vector<std::thread> episodes;
-    for (std::size_t i = 0; i < cases.size(); ++i) {
+    for (std::size_t i = first; i < std::min(cases.size(), first + kEpisodesAtOnce); ++i) {
       episodes.emplace_back([&, i] { outcomes[i] = RunAgainst(urls[i]); });
     }
     for (std::thread& t : episodes) t.join();
