@@ -279,6 +279,7 @@ vlm:  # vision-language model
     target_in_view_value: 0.9  # Task 1: least value of an image showing the target category
     min_object_pixels: 4  # instances with fewer pixels go unnoticed
     no_evidence_value: 0.2  # Task 1: value of an image without labels or ground
+    named_surface_presence_share: 0  # Task 1: a named surface covering this share of the ground pixels counts as fully present (0 = off)
     comparative_weight: 0.5  # Task 1: weight of the image's rank in its query (0 = each image scored on its own)
     comparative_low: 0.1  # Task 1: rank score of the least promising image of a query
     comparative_high: 0.9  # Task 1: rank score of the most promising image of a query

@@ -211,6 +211,35 @@ TEST(SimulatedVlmCalibrationTest, NoiseHasTheConfiguredSpread) {
   EXPECT_NEAR(*dut.ExpectedValue("the tent on the beach", half), 0.49, 1e-9);
 }
 
+TEST(SimulatedVlmCalibrationTest, ASmallShareOfANamedSurfaceIsNoticedWhenPresenceIsOn) {
+  SimulatedVlmOptions options;
+  options.value_noise_stddev = 0.0;
+  // A road view with a strip of sand: 2 of the kW = 20 columns, a tenth of the ground.
+  reasoning::Image strip = Blank(SurfaceClass::kRoad);
+  Paint(strip, 0, 0, 2, kH, world::LabelOf(SurfaceClass::kBeach));
+  const double share = 2.0 / kW;
+  const double road = 0.6 * 0.05;
+  {
+    SimulatedVlm off(options, 7, {}, LoadTable());  // the default: the pixel-share average
+    EXPECT_NEAR(*off.ExpectedValue("the tent on the beach", strip), share * 0.95 + (1.0 - share) * road, 1e-9);
+  }
+  options.named_surface_presence_share = 0.25;  // 2.5 times the strip's share: 40 % present
+  {
+    SimulatedVlm half(options, 7, {}, LoadTable());
+    EXPECT_NEAR(*half.ExpectedValue("the tent on the beach", strip), 0.95 * share / 0.25, 1e-9);
+    // Only a surface the instruction names counts: without "on the beach" the average decides.
+    // (the affinity table: tent on beach 0.9, on road the default 0.05).
+    EXPECT_NEAR(*half.ExpectedValue("a tent", strip), share * 0.9 + (1.0 - share) * 0.05, 1e-9);
+    // No sand at all: unchanged.
+    EXPECT_NEAR(*half.ExpectedValue("the tent on the beach", Blank(SurfaceClass::kRoad)), road, 1e-9);
+  }
+  options.named_surface_presence_share = 0.05;  // below the strip's share: fully present
+  SimulatedVlm full(options, 7, {}, LoadTable());
+  EXPECT_NEAR(*full.ExpectedValue("the tent on the beach", strip), 0.95, 1e-9);
+  options.named_surface_presence_share = 1.5;
+  EXPECT_THAT(options.Validate(), ::testing::HasSubstr("named_surface_presence_share = 1.5"));
+}
+
 TEST(SimulatedVlmCalibrationTest, WithoutNamedSurroundingsTheAffinityTableDecides) {
   SimulatedVlmOptions options;
   options.value_noise_stddev = 0.0;

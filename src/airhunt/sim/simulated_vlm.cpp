@@ -268,6 +268,9 @@ std::string SimulatedVlmOptions::Validate() const {
                        small_apparent_px, large_apparent_px);
   }
   if (min_object_pixels < 1) return fmt::format("min_object_pixels = {}: must be >= 1", min_object_pixels);
+  if (!(named_surface_presence_share >= 0.0 && named_surface_presence_share <= 1.0)) {
+    return fmt::format("named_surface_presence_share = {}: must be in [0, 1] (0 = off)", named_surface_presence_share);
+  }
   return "";
 }
 
@@ -283,6 +286,8 @@ void VisitFields(FieldVisitor& v, SimulatedVlmOptions& o) {
   v.Field("target_in_view_value", &o.target_in_view_value, "Task 1: least value of an image showing the target category");
   v.Field("min_object_pixels", &o.min_object_pixels, "instances with fewer pixels go unnoticed");
   v.Field("no_evidence_value", &o.no_evidence_value, "Task 1: value of an image without labels or ground");
+  v.Field("named_surface_presence_share", &o.named_surface_presence_share,
+          "Task 1: a named surface covering this share of the ground pixels counts as fully present (0 = off)");
   v.Field("comparative_weight", &o.comparative_weight,
           "Task 1: weight of the image's rank in its query (0 = each image scored on its own)");
   v.Field("comparative_low", &o.comparative_low, "Task 1: rank score of the least promising image of a query");
@@ -378,16 +383,24 @@ Result<double> SimulatedVlm::ExpectedValue(const std::string& instruction, const
   double value = options_.no_evidence_value;
   if (counts.surface_total > 0) {
     value = 0.0;
+    double presence = 0.0;
     for (int s = 1; s < world::kSurfaceClassCount; ++s) {
       if (counts.surface[static_cast<std::size_t>(s)] == 0) continue;
       const auto cls = static_cast<world::SurfaceClass>(s);
       double a = affinity_.SurfaceAffinity(target, cls);
+      const bool named = std::find(parsed->surroundings.begin(), parsed->surroundings.end(), cls) != parsed->surroundings.end();
       if (!parsed->surroundings.empty()) {
-        const bool named = std::find(parsed->surroundings.begin(), parsed->surroundings.end(), cls) != parsed->surroundings.end();
         a = named ? std::max(a, options_.named_surface_affinity) : a * options_.unnamed_surface_factor;
       }
-      value += a * static_cast<double>(counts.surface[static_cast<std::size_t>(s)]) / static_cast<double>(counts.surface_total);
+      const double share =
+          static_cast<double>(counts.surface[static_cast<std::size_t>(s)]) / static_cast<double>(counts.surface_total);
+      value += a * share;
+      if (named && options_.named_surface_presence_share > 0.0) {
+        presence = std::max(presence, options_.named_surface_affinity *
+                                          std::min(1.0, share / options_.named_surface_presence_share));
+      }
     }
+    value = std::max(value, presence);
   }
   // Objects in view: related categories add evidence, the target category itself is strong evidence.
   double bonus = 0.0;

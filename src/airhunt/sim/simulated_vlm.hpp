@@ -16,7 +16,8 @@
 ///    (SimulatedVlmOptions::comparative_weight):
 ///    the surface term is the affinity of the target category with each surface class weighted by
 ///    that class's share of the labelled non-sky pixels (surfaces the instruction names count at
-///    `named_surface_affinity`, the others are scaled by `unnamed_surface_factor`); the object
+///    `named_surface_affinity`, the others are scaled by `unnamed_surface_factor`; with
+///    `named_surface_presence_share` a small share of a named surface is noticed); the object
 ///    term adds `related_object_bonus` x affinity for related objects in view, and an instance
 ///    of the target category in view lifts v to at least `target_in_view_value`.
 ///  - Task 2: every candidate is judged by what its box shows (the instance with the most pixels
@@ -103,6 +104,12 @@ struct SimulatedVlmOptions {
   int min_object_pixels = 4;
   /// Value of an image without labels or with only sky (nothing to judge).
   double no_evidence_value = 0.2;
+  /// A model notices a surface the instruction names even where it covers a small part of the
+  /// image (a beach in the distance, a lawn behind a fence): with a named surface covering a share
+  /// f of the labelled ground pixels, the image's surface term is at least
+  /// named_surface_affinity * min(1, f / named_surface_presence_share). 0 = off (the surface
+  /// term is the pixel-share average alone, which what is near the camera dominates).
+  double named_surface_presence_share = 0.0;
   /// Task 1 is asked for all images of a query at once, comparatively, with distinct scores
   /// (data/prompts/task1.txt; the authors' release asks for "SCORES: [0.35, 0.72, 0.18]"). A model
   /// asked so ranks the images and spreads its answers: the answer for the image of rank r
