@@ -293,6 +293,8 @@ vlm:  # vision-language model
     p_fooled_small: 0.5  # Task 2: per query, a confusable candidate seen small fools it
     p_fooled_large: 0.03  # Task 2: per query, a confusable candidate seen large fools it
     p_false_positive: 0.02  # Task 2: naming an unrelated candidate when nothing matches
+    assumed_hfov_deg: 90  # Task 2 with a distance limit (rec-task2): the camera width the model assumes to judge distance [deg]
+    distance_log_sigma: 0.35  # Task 2 with a distance limit (rec-task2): log-normal error of the model's distance judgement
   affinity_file: ""  # simulated VLM affinity table; empty = data/affinity/affinity.yaml
   openai:  # OpenAI-compatible server (backend: openai)
     base_url: https://dashscope.aliyuncs.com/compatible-mode/v1  # OpenAI-compatible API root, without /chat/completions

@@ -139,6 +139,30 @@ TEST(RenderUserPromptTest, EachTaskGetsItsValues) {
   EXPECT_THAT(p2, Not(HasSubstr("{candidates}")));
 }
 
+// rec-task2 asks for a target within the success distance; the shipped task2.txt places the rule,
+// a prompt file without {distance_rule} gets it appended, and a request at any distance has none.
+TEST_F(PromptDirTest, TheDistanceRuleIsStatedOnlyWhenAsked) {
+  Result<PromptSet> shipped = LoadPromptSet(testing::PromptDir());
+  ASSERT_TRUE(shipped.ok()) << shipped.status().ToString();
+  reasoning::Task2Request request = testing::MakeTask2();
+  const std::string any = RenderUserPrompt(*shipped, request);
+  EXPECT_THAT(any, Not(HasSubstr("within")));
+  EXPECT_THAT(any, Not(HasSubstr("{distance_rule}")));
+  request.within_m = 5.0;
+  const std::string near = RenderUserPrompt(*shipped, request);
+  EXPECT_THAT(near, HasSubstr("Answer found only if the target is within 5 m of the camera"));
+  EXPECT_LT(near.find("within 5 m"), near.find("Reply with exactly one"));  // where task2.txt puts it
+
+  std::ofstream(dir_ / "task2.txt") << "Instruction: {instruction}\n{candidates}\n";
+  Result<PromptSet> custom = LoadPromptSet(dir_.string());
+  ASSERT_TRUE(custom.ok()) << custom.status().ToString();
+  const std::string appended = RenderUserPrompt(*custom, request);
+  EXPECT_THAT(appended, HasSubstr("within 5 m of the camera"));
+  EXPECT_GT(appended.find("within 5 m"), appended.find("Image 1"));
+  request.within_m = 0.0;
+  EXPECT_THAT(RenderUserPrompt(*custom, request), Not(HasSubstr("within")));
+}
+
 TEST(FormatCandidatesTest, ListsEveryCandidateGroupedByImage) {
   Task2Request r = testing::MakeTask2();
   r.keyframes[1].candidates[0].box.x_min = 0.5;

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "test_requests.hpp"
 
 namespace airhunt::reasoning {
@@ -63,6 +65,16 @@ TEST(ValidateRequestTest, Task1NeedsKeyframesWithConsistentImages) {
   Task1Request bad = MakeTask1(3);
   bad.keyframes[2].image.width = 9;
   EXPECT_THAT(ValidateRequest(bad).message(), HasSubstr("keyframes[2].image"));
+}
+
+TEST(ValidateRequestTest, Task2DistanceLimitMustBeFiniteAndNotNegative) {
+  Task2Request r = MakeTask2();
+  r.within_m = 5.0;
+  EXPECT_TRUE(ValidateRequest(r).ok());
+  r.within_m = -1.0;
+  EXPECT_THAT(ValidateRequest(r).message(), HasSubstr("task2 request: within_m: -1"));
+  r.within_m = std::numeric_limits<double>::infinity();
+  EXPECT_THAT(ValidateRequest(r).message(), HasSubstr("within_m: inf"));
 }
 
 TEST(ValidateRequestTest, Task2CandidateChecksNameTheField) {

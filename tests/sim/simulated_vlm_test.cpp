@@ -615,6 +615,39 @@ TEST(SimulatedVlmTask2Test, NamedSurroundingsDecideWhichTentMatches) {
   EXPECT_DOUBLE_EQ(anywhere[11], 1.0);
 }
 
+TEST(SimulatedVlmTask2Test, ADistanceLimitIsJudgedFromTheApparentSize) {
+  SimulatedVlmOptions options;
+  options.p_correct = 1.0;
+  options.p_confusable_near_miss = 0.0;
+  options.p_confusable_lookalike = 0.0;
+  options.distance_log_sigma = 0.0;
+  SimulatedVlm dut(options, 9, Appearances(), LoadTable());
+  // The orange tent's box is 4 px high in a 20 px wide 90-degree image (focal length 10 px); a
+  // tent is 1.6 m high: about 4 m away.
+  reasoning::Task2Request request = Task2("the orange tent on the beach", {Candidate(11, 0)});
+  request.within_m = 5.0;
+  EXPECT_DOUBLE_EQ(PickRates(dut, request, 20)[11], 1.0);
+  request.within_m = 3.0;
+  EXPECT_DOUBLE_EQ(PickRates(dut, request, 20)[0], 1.0);
+  const reasoning::BackendReply reply = dut.Answer(request, 0.0, {});
+  EXPECT_THAT(reply.raw_text, HasSubstr("about 4 m away, farther than 3 m")) << reply.raw_text;
+  request.within_m = 0.0;  // any distance
+  EXPECT_DOUBLE_EQ(PickRates(dut, request, 20)[11], 1.0);
+
+  // With the default error the judgement spreads around the apparent size's 4 m: within 4 m
+  // about half the time.
+  options.distance_log_sigma = SimulatedVlmOptions{}.distance_log_sigma;
+  SimulatedVlm noisy(options, 9, Appearances(), LoadTable());
+  request.within_m = 4.0;
+  EXPECT_NEAR(PickRates(noisy, request, 2000)[11], 0.5, 0.05);
+
+  options.distance_log_sigma = -1.0;
+  EXPECT_THAT(options.Validate(), HasSubstr("distance_log_sigma = -1"));
+  options = SimulatedVlmOptions{};
+  options.assumed_hfov_deg = 180.0;
+  EXPECT_THAT(options.Validate(), HasSubstr("assumed_hfov_deg = 180"));
+}
+
 // Determinism, errors, dispatcher ---------------------------------------------------------------
 
 TEST(SimulatedVlmTest, SameSeedSameAnswers) {

@@ -307,7 +307,7 @@ void Mission::OnCameraFrames(double now, std::span<const perception::CameraFrame
   if (profile_->task2_on_raw_frames) {
     if (frames.empty()) return;
     if (observer && now >= next_raw_frame_s_) observer->OnCameraImage(now, frames[0]);
-    if (now >= next_raw_frame_s_ && reasoning.SubmitRawFrame(frames[0], now)) {
+    if (now >= next_raw_frame_s_ && reasoning.SubmitRawFrame(frames[0], now, config_.mission.success_radius_m)) {
       next_raw_frame_s_ = now + config_.mission.rec_task2_period_s;
     }
     show_objects();

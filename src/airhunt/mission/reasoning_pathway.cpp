@@ -317,7 +317,8 @@ void ReasoningPathway::OfferConfirmationFrame(std::uint64_t id, const perception
   }
 }
 
-void ReasoningPathway::SubmitTask2(std::vector<perception::TaskKeyframe> batch, double now_s, bool skip_judged) {
+void ReasoningPathway::SubmitTask2(std::vector<perception::TaskKeyframe> batch, double now_s, bool skip_judged,
+                                   double within_m) {
   DropRejected(&batch);
   if (batch.empty() || dispatcher_->queries_remaining() <= 0 || verified_) return;
   const auto shows_primary = [&](const std::vector<perception::TaskKeyframe>& b) {
@@ -338,7 +339,9 @@ void ReasoningPathway::SubmitTask2(std::vector<perception::TaskKeyframe> batch, 
   if (batch.empty()) return;
   last_task2_s_ = now_s;
   waiting_task2_.clear();
-  const reasoning::Ticket t = dispatcher_->Submit(perception::MakeTask2Request(instruction_, batch), now_s);
+  reasoning::Task2Request request = perception::MakeTask2Request(instruction_, batch);
+  request.within_m = within_m;
+  const reasoning::Ticket t = dispatcher_->Submit(std::move(request), now_s);
   task2_in_flight_[t.id] = std::move(batch);
 }
 
@@ -416,7 +419,7 @@ void ReasoningPathway::OnFrame(const perception::CameraFrame& frame_in, double n
   }
 }
 
-bool ReasoningPathway::SubmitRawFrame(const perception::CameraFrame& frame_in, double now_s) {
+bool ReasoningPathway::SubmitRawFrame(const perception::CameraFrame& frame_in, double now_s, double within_m) {
   if (!task0_done_) {
     Start(now_s);
     return false;
@@ -437,7 +440,7 @@ bool ReasoningPathway::SubmitRawFrame(const perception::CameraFrame& frame_in, d
   k.object_ids = ir.object_ids;
   std::vector<perception::TaskKeyframe> batch;
   batch.push_back(std::move(k));
-  SubmitTask2(std::move(batch), now_s, /*skip_judged=*/false);
+  SubmitTask2(std::move(batch), now_s, /*skip_judged=*/false, within_m);
   return true;
 }
 

@@ -151,9 +151,10 @@ class ReasoningPathway {
   void Start(double now_s);
   /// A new camera frame (called at the camera rate).
   void OnFrame(const perception::CameraFrame& frame, double now_s);
-  /// rec-task2: one raw frame and its detections to Task 2 ("is the target visible here?").
-  /// Returns false when nothing was sent (no detection, a query in flight, no budget).
-  bool SubmitRawFrame(const perception::CameraFrame& frame, double now_s);
+  /// rec-task2: one raw frame and its detections to Task 2 ("is the target visible here, within
+  /// `within_m` of the camera?"; 0 = at any distance). Returns false when nothing was sent (no
+  /// detection, a query in flight, no budget).
+  bool SubmitRawFrame(const perception::CameraFrame& frame, double now_s, double within_m = 0.0);
   /// Delivers the answers due by now_s; applies Task 1 to the value map (occlusion from
   /// `occupancy`; `wall` times it) and Task 2 to the verified target. Returns the answers.
   std::vector<reasoning::VlmAnswer> Poll(double now_s, const map::OccupancyMap& occupancy, const Clock* wall);
@@ -197,7 +198,8 @@ class ReasoningPathway {
   void SubmitTask1(std::vector<perception::CoverageKeyframe> batch, double now_s);
   /// `skip_judged`: leave out what was already asked about (DropJudged); rec-task2's raw frames
   /// are sent as they are.
-  void SubmitTask2(std::vector<perception::TaskKeyframe> batch, double now_s, bool skip_judged = true);
+  void SubmitTask2(std::vector<perception::TaskKeyframe> batch, double now_s, bool skip_judged = true,
+                   double within_m = 0.0);
   [[nodiscard]] bool IsRejected(std::int64_t object_id) const;
   /// Drops detections of rejected objects (and keyframes left without any).
   void DropRejected(std::vector<perception::TaskKeyframe>* batch) const;

@@ -124,7 +124,7 @@ Result<PromptSet> LoadPromptSet(const std::string& directory) {
       {"system.txt", &set.system, {}, {}},
       {"task0.txt", &set.task0, {"instruction", "k"}, {"instruction", "k"}},
       {"task1.txt", &set.task1, {"instruction", "num_images"}, {"instruction"}},
-      {"task2.txt", &set.task2, {"instruction", "num_images", "candidates"}, {"instruction", "candidates"}},
+      {"task2.txt", &set.task2, {"instruction", "num_images", "candidates", "distance_rule"}, {"instruction", "candidates"}},
   };
   for (const Spec& spec : specs) {
     Result<PromptTemplate> t = PromptTemplate::LoadFile(dir + spec.file, spec.allowed, spec.required);
@@ -132,6 +132,15 @@ Result<PromptSet> LoadPromptSet(const std::string& directory) {
     *spec.target = std::move(t).value();
   }
   return set;
+}
+
+std::string DistanceRule(const Task2Request& request) {
+  if (request.within_m <= 0.0) return "";
+  std::ostringstream s;
+  s << "Answer found only if the target is within " << request.within_m
+    << " m of the camera; judge its distance from how large it appears. If it is visible but farther away, answer "
+       "that none matches.";
+  return s.str();
 }
 
 std::string FormatCandidates(const Task2Request& request) {
@@ -165,9 +174,15 @@ std::string RenderUserPrompt(const PromptSet& prompts, const VlmRequest& request
         {{"instruction", r1->instruction}, {"num_images", std::to_string(r1->keyframes.size())}});
   }
   const auto& r2 = std::get<Task2Request>(request);
-  return prompts.task2.Render({{"instruction", r2.instruction},
-                               {"num_images", std::to_string(r2.keyframes.size())},
-                               {"candidates", FormatCandidates(r2)}});
+  const std::string rule = DistanceRule(r2);
+  std::string text = prompts.task2.Render({{"instruction", r2.instruction},
+                                           {"num_images", std::to_string(r2.keyframes.size())},
+                                           {"candidates", FormatCandidates(r2)},
+                                           {"distance_rule", rule}});
+  // A prompt file without {distance_rule} still states it: the question is not the same without it.
+  const std::vector<std::string> used = prompts.task2.Placeholders();
+  if (!rule.empty() && std::find(used.begin(), used.end(), "distance_rule") == used.end()) text += "\n" + rule + "\n";
+  return text;
 }
 
 }  // namespace airhunt::reasoning

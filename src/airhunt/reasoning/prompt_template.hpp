@@ -49,7 +49,7 @@ struct PromptSet {
   PromptTemplate system;  ///< system.txt: the role and the answer rules; no placeholders
   PromptTemplate task0;   ///< task0.txt: {instruction} {k}
   PromptTemplate task1;   ///< task1.txt: {instruction} and optionally {num_images}
-  PromptTemplate task2;   ///< task2.txt: {instruction} {candidates} and optionally {num_images}
+  PromptTemplate task2;   ///< task2.txt: {instruction} {candidates}, optionally {num_images} {distance_rule}
 };
 
 /// Loads system.txt, task0.txt, task1.txt and task2.txt from `directory` (e.g. data/prompts).
@@ -63,5 +63,9 @@ Result<PromptSet> LoadPromptSet(const std::string& directory);
 /// Task 2's {candidates} block: one line per candidate, grouped by image, e.g.
 /// `Image 1: object 17 "bench" score 0.62 box [x_min=10, y_min=20, x_max=80, y_max=96]`.
 [[nodiscard]] std::string FormatCandidates(const Task2Request& request);
+
+/// Task 2's {distance_rule}: "" for a request at any distance, else the sentence that asks for a
+/// target within Task2Request::within_m (appended to the prompt when task2.txt does not place it).
+[[nodiscard]] std::string DistanceRule(const Task2Request& request);
 
 }  // namespace airhunt::reasoning

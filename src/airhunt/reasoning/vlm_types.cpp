@@ -112,6 +112,9 @@ Status ValidateRequest(const VlmRequest& request) {
     std::size_t candidates = 0;
     for (const TaskKeyframe& tk : r2->keyframes) candidates += tk.candidates.size();
     if (status.ok() && candidates == 0) status = InvalidArgument("keyframes: no candidate objects in any keyframe");
+    if (status.ok() && !(r2->within_m >= 0.0 && std::isfinite(r2->within_m))) {
+      status = InvalidArgument("within_m: " + std::to_string(r2->within_m) + " must be finite and >= 0 (0 = any distance)");
+    }
   }
   return status.ok() ? status : status.WithContext(task + " request");
 }

@@ -84,6 +84,9 @@ struct Task1Request {
 struct Task2Request {
   std::string instruction;
   std::vector<TaskKeyframe> keyframes;
+  /// > 0: "found" only for a target within this distance of the camera (the paper's RecTask2
+  /// asks whether the target is visible and within the success distance) [m]; 0 = any distance.
+  double within_m = 0.0;
 };
 
 using VlmRequest = std::variant<Task0Request, Task1Request, Task2Request>;

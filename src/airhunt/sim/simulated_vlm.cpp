@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -268,6 +269,12 @@ std::string SimulatedVlmOptions::Validate() const {
                        small_apparent_px, large_apparent_px);
   }
   if (min_object_pixels < 1) return fmt::format("min_object_pixels = {}: must be >= 1", min_object_pixels);
+  if (!(assumed_hfov_deg > 1.0 && assumed_hfov_deg < 179.0)) {
+    return fmt::format("assumed_hfov_deg = {}: must be in (1, 179)", assumed_hfov_deg);
+  }
+  if (!(distance_log_sigma >= 0.0 && distance_log_sigma <= 3.0)) {
+    return fmt::format("distance_log_sigma = {}: must be in [0, 3]", distance_log_sigma);
+  }
   if (!(named_surface_presence_share >= 0.0 && named_surface_presence_share <= 1.0)) {
     return fmt::format("named_surface_presence_share = {}: must be in [0, 1] (0 = off)", named_surface_presence_share);
   }
@@ -305,6 +312,10 @@ void VisitFields(FieldVisitor& v, SimulatedVlmOptions& o) {
   v.Field("p_fooled_small", &o.p_fooled_small, "Task 2: per query, a confusable candidate seen small fools it");
   v.Field("p_fooled_large", &o.p_fooled_large, "Task 2: per query, a confusable candidate seen large fools it");
   v.Field("p_false_positive", &o.p_false_positive, "Task 2: naming an unrelated candidate when nothing matches");
+  v.Field("assumed_hfov_deg", &o.assumed_hfov_deg,
+          "Task 2 with a distance limit (rec-task2): the camera width the model assumes to judge distance [deg]");
+  v.Field("distance_log_sigma", &o.distance_log_sigma,
+          "Task 2 with a distance limit (rec-task2): log-normal error of the model's distance judgement");
 }
 
 SimulatedVlm::SimulatedVlm(SimulatedVlmOptions options, std::uint64_t seed, AppearanceTable appearance,
@@ -341,6 +352,8 @@ struct Judged {
   std::int64_t id = 0;
   double score = 0.0;
   double quality = 0.0;       // view quality of what the box shows
+  double box_height_px = 0.0;
+  int image_width_px = 0;
   std::uint64_t key = 0;      // confusability key: the instance id, or the candidate id for surfaces
   std::string shows;  // what the box shows, for the reason text
 };
@@ -483,6 +496,8 @@ reasoning::BackendReply SimulatedVlm::Answer(const reasoning::VlmRequest& reques
         j.id = c.id;
         j.score = c.score;
         j.shows = "nothing recognisable";
+        j.box_height_px = c.box.y_max - c.box.y_min;
+        j.image_width_px = image.width;
         if (image.labels && image.width > 0) {
           const auto clampi = [](double x, int hi) { return static_cast<std::size_t>(std::clamp(x, 0.0, static_cast<double>(hi))); };
           const CategoryCounts counts =
@@ -577,9 +592,24 @@ reasoning::BackendReply SimulatedVlm::Answer(const reasoning::VlmRequest& reques
         why = "it may be the " + parsed->category_name;
       }
     }
+    if (pick != nullptr && r2.within_m > 0.0) {
+      // Judged from apparent size: the target's nominal height over the box's, with a focal length
+      // of the assumed camera, and the error of a judgement from one image.
+      const double height_m = world::CategoryInfoOf(target).size_m[2];
+      const double focal_px = 0.5 * std::max(1, pick->image_width_px) /
+                              std::tan(0.5 * options_.assumed_hfov_deg * std::numbers::pi / 180.0);
+      const double judged_m = height_m * focal_px / std::max(1.0, pick->box_height_px) *
+                              std::exp(options_.distance_log_sigma * rng.Normal());
+      if (judged_m > r2.within_m) {
+        answer = {{"found", false},
+                  {"reason", fmt::format("a {} about {:.0f} m away, farther than {:g} m", parsed->category_name,
+                                         judged_m, r2.within_m)}};
+        pick = nullptr;
+      }
+    }
     if (pick != nullptr) {
       answer = {{"found", true}, {"image", pick->keyframe + 1}, {"object_id", pick->id}, {"reason", why}};
-    } else {
+    } else if (answer.is_null()) {
       answer = {{"found", false}, {"reason", "no candidate matches '" + r2.instruction + "'"}};
     }
   }

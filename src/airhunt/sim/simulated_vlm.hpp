@@ -27,7 +27,8 @@
 ///    A present match is picked with a probability rising with its apparent size; a near-miss or
 ///    look-alike fools it only if that instance is confusable (drawn once per episode per
 ///    instance), and then less often the better it is seen; otherwise the answer is "none", with
-///    a small false-positive rate.
+///    a small false-positive rate. A request with a distance limit (within_m) is answered "found"
+///    only for a pick the model judges that close from its apparent size.
 
 #include <cstdint>
 #include <map>
@@ -152,6 +153,15 @@ struct SimulatedVlmOptions {
   double p_fooled_large = 0.03;
   /// Probability of naming an unrelated candidate when nothing matches.
   double p_false_positive = 0.02;
+  /// A Task 2 asked for a target within a distance (reasoning::Task2Request::within_m, the
+  /// paper's RecTask2) is answered "found" only when the model judges the object that close. It
+  /// judges from apparent size, as a person does from one image: the target category's nominal
+  /// height over the box's height in pixels, with the focal length of a camera
+  /// `assumed_hfov_deg` wide (the paper's 90 degree cameras), times a log-normal error of
+  /// `distance_log_sigma` (ours: the paper finds the VLM "cannot reliably estimate the distance
+  /// to the target object from raw image").
+  double assumed_hfov_deg = 90.0;
+  double distance_log_sigma = 0.35;
 
   /// View quality q in [0, 1] of `pixels` instance pixels in an image `image_width_px` wide.
   [[nodiscard]] double ViewQuality(double pixels, int image_width_px) const;
