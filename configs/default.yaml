@@ -321,6 +321,7 @@ mission:  # the mission itself
   executor: sim  # sim: simulated time, as fast as possible; realtime: wall-clock time (real VLMs); one of: sim, realtime
   planning_rate_hz: 10  # planning pathway tick rate [Hz]
   initial_rotation_rad: 6.283185307179586  # initialisation: rotate this much in place [rad]
+  initial_climb_to_m: 0  # initialisation: climb straight up to this altitude before rotating [m] (0 = rotate where it starts)
   stop_speed_m_s: 0.1  # slower than this counts as stopped [m/s]
   goal_standoff_m: 2.5  # navigation goal distance from the target centre [m]
   approach_min_altitude_m: 1.5  # the navigation goal beside the verified object may be this low (known free space) [m]

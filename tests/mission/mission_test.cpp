@@ -126,6 +126,30 @@ TEST_F(MissionTest, TurnsInPlaceUntilTheInitialRotationThenSearches) {
   EXPECT_NE(std::find(kinds_.begin(), kinds_.end(), "state"), kinds_.end());
 }
 
+TEST_F(MissionTest, WithAnInitialClimbItClimbsStraightUpFirstThenTurns) {
+  config_.mission.initial_climb_to_m = 9.0;
+  Result<std::unique_ptr<Mission>> made = Make(Setup());  // starts at (0, 0, 3), yaw 0
+  ASSERT_TRUE(made.ok()) << made.status().ToString();
+  Mission& dut = **made;
+  dut.Tick(0.0);
+  // Below the altitude: straight up, yaw held.
+  FlightSetpoint s = dut.Setpoint(0.01, 0.01);
+  EXPECT_NEAR((s.p_W - Vec3d(0, 0, 9)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(s.yaw_rad, 0.0, 1e-12);
+  dut.OnVehicleState({1.0, Vec3d(0, 0, 6), Vec3d(0, 0, 1), Vec3d::Zero(), 0.0});
+  EXPECT_NEAR(dut.Setpoint(1.0, 0.01).yaw_rad, 0.0, 1e-12);
+  // There: the turn, still at that altitude; the rotation counts only from here.
+  dut.OnVehicleState({3.0, Vec3d(0, 0, 8.8), Vec3d::Zero(), Vec3d::Zero(), 0.0});
+  s = dut.Setpoint(3.0, 0.01);
+  EXPECT_NEAR(s.p_W.z(), 9.0, 1e-12);
+  EXPECT_NEAR(s.yaw_rad, 1.0, 1e-12);
+  dut.Tick(3.0);
+  EXPECT_EQ(dut.phase(), Phase::kInitialise);
+  // Off (the default) it turns where it starts: TurnsInPlaceUntilTheInitialRotationThenSearches.
+  config_.mission.initial_climb_to_m = -1.0;
+  EXPECT_THAT(config_.mission.Validate(), HasSubstr("initial_climb_to_m = -1"));
+}
+
 TEST_F(MissionTest, AReportedCollisionEndsTheMission) {
   Result<std::unique_ptr<Mission>> made = Make(Setup());
   ASSERT_TRUE(made.ok()) << made.status().ToString();

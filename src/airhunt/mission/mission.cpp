@@ -266,7 +266,15 @@ FlightSetpoint Mission::Setpoint(double now, double dt) {
     follower.Pause(dt);  // the flown trajectory waits with the drone
     return hold;
   }
-  if (phase_ == Phase::kInitialise) return FlightSetpoint::Hold({follower.hold().p_W, WrapAngle(vehicle_.yaw_rad + 1.0)});
+  if (phase_ == Phase::kInitialise) {
+    // Climb first (mission.initial_climb_to_m), then turn: the whole look-around at that height.
+    // A vehicle that cannot get there turns anyway after kMaxClimbS.
+    constexpr double kMaxClimbS = 20.0;
+    Vec3d p_W = follower.hold().p_W;
+    p_W.z() = std::max(p_W.z(), config_.mission.initial_climb_to_m);
+    const bool climbing = vehicle_.p_W.z() < p_W.z() - 0.5 && now < kMaxClimbS;
+    return FlightSetpoint::Hold({p_W, climbing ? vehicle_.yaw_rad : WrapAngle(vehicle_.yaw_rad + 1.0)});
+  }
   return follower.Track(now, vehicle_.yaw_rad);
 }
 

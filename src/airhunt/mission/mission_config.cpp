@@ -14,6 +14,8 @@ std::string MissionOptions::Validate() const {
   else if (!(planning_rate_hz > 0.0 && planning_rate_hz <= 1000.0))
     s << "planning_rate_hz = " << planning_rate_hz << ": must be in (0, 1000]";
   else if (!(initial_rotation_rad >= 0.0)) s << "initial_rotation_rad = " << initial_rotation_rad << ": must be >= 0";
+  else if (!(initial_climb_to_m >= 0.0 && initial_climb_to_m <= 1000.0))
+    s << "initial_climb_to_m = " << initial_climb_to_m << ": must be in [0, 1000] (0 = no climb)";
   else if (!(stop_speed_m_s > 0.0)) s << "stop_speed_m_s = " << stop_speed_m_s << ": must be > 0";
   else if (!(goal_standoff_m >= 0.0 && goal_standoff_m < success_radius_m))
     s << "goal_standoff_m = " << goal_standoff_m << ": must be in [0, success_radius_m)";
@@ -40,6 +42,8 @@ void VisitFields(FieldVisitor& v, MissionOptions& o) {
          "sim: simulated time, as fast as possible; realtime: wall-clock time (real VLMs)");
   v.Field("planning_rate_hz", &o.planning_rate_hz, "planning pathway tick rate [Hz]");
   v.Field("initial_rotation_rad", &o.initial_rotation_rad, "initialisation: rotate this much in place [rad]");
+  v.Field("initial_climb_to_m", &o.initial_climb_to_m,
+          "initialisation: climb straight up to this altitude before rotating [m] (0 = rotate where it starts)");
   v.Field("stop_speed_m_s", &o.stop_speed_m_s, "slower than this counts as stopped [m/s]");
   v.Field("goal_standoff_m", &o.goal_standoff_m, "navigation goal distance from the target centre [m]");
   v.Field("approach_min_altitude_m", &o.approach_min_altitude_m,

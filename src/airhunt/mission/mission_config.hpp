@@ -48,6 +48,10 @@ struct MissionOptions {
   double planning_rate_hz = 10.0;   ///< planning pathway tick (DESIGN.md §4)
   /// Initialisation: rotate this much in place before searching (paper §III-B: 360°).
   double initial_rotation_rad = 6.283185307179586;
+  /// Initialisation: climb straight up to this altitude before the rotation, so the first look
+  /// around sees over what hides the ground from the start's height [m]; 0 = rotate where it
+  /// starts (the default). Ours (session 14): not in the paper.
+  double initial_climb_to_m = 0.0;
   /// The drone has "stopped" when slower than this [m/s] (success is tested on a stop).
   double stop_speed_m_s = 0.1;
   /// Navigation goal: a viewpoint this far from the verified object's centre [m], well inside
