@@ -37,21 +37,26 @@ using reasoning::VlmErrorKind;
 
 constexpr double kEpisodeS = 8.0;  // wall (= simulated) seconds per episode
 
-// How many of the real-time episodes run at once. Under ThreadSanitizer an episode costs several
-// times its Release CPU, and ten at once on two cores left no time to plan a tour (0 plans,
-// measured): the real-time executor then only skips ticks, and the test's "the search goes on"
-// checks cannot hold. Two at a time keep each episode real time there.
 #if defined(__SANITIZE_THREAD__)
-constexpr std::size_t kEpisodesAtOnce = 2;
+constexpr bool kUnderThreadSanitizer = true;
 #elif defined(__has_feature)
 #if __has_feature(thread_sanitizer)
-constexpr std::size_t kEpisodesAtOnce = 2;
+constexpr bool kUnderThreadSanitizer = true;
 #else
-constexpr std::size_t kEpisodesAtOnce = 100;
+constexpr bool kUnderThreadSanitizer = false;
 #endif
 #else
-constexpr std::size_t kEpisodesAtOnce = 100;
+constexpr bool kUnderThreadSanitizer = false;
 #endif
+
+// Under ThreadSanitizer an episode costs several times its Release CPU: ten real-time episodes at
+// once on two cores left no time to plan a tour (0 plans, measured), and even two at a time fall
+// behind on a loaded machine (measured: 0.03-0.95 m flown in 8 s with a fuzzer on the other core).
+// So there the episodes run two at a time, and what TSan is for is checked: no race, a clean
+// ending, bounded queries and errors of their kind, JSON events. The real-time checks (the search
+// went on, the drone kept flying) are the Release run's (label integration).
+constexpr std::size_t kEpisodesAtOnce = kUnderThreadSanitizer ? 2 : 100;
+constexpr bool kCheckRealTimeProgress = !kUnderThreadSanitizer;
 constexpr int kMaxAttempts = 2;
 
 reasoning::OpenAiClientOptions FastClient(const std::string& base_url) {
@@ -255,6 +260,7 @@ TEST_F(HostileEpisodeTest, EveryFaultEndsTheEpisodeCleanlyWithBoundedQueries) {
     // The planning pathway kept its rate: tours were planned while the queries failed, and the
     // physics (trajectory samples every 0.5 s) ran to the end.
     ASSERT_TRUE(o.first_failure_s.has_value());
+    if (!kCheckRealTimeProgress) continue;
     EXPECT_GE(o.plans_after_first_failure, 2) << o.plans << " plans in all";
     // The mission's fallback: after three failed Task-0 answers the instruction's words are the
     // detector's categories (measured 1.4 s in; the slow faults take 1-1.5 s per query and may
