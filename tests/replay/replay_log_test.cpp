@@ -243,6 +243,20 @@ TEST_F(ReplayLogTest, ACrcErrorIsReportedAsACrcError) {
   EXPECT_THAT(prefix->truncation, HasSubstr("CRC"));
 }
 
+// Found by fuzzing (issue 23, fuzz/corpus/replay/type_not_a_string.jsonl): a record whose "type"
+// is not a string threw nlohmann::json::type_error out of the reader; now a ParseError.
+TEST_F(ReplayLogTest, ATypeThatIsNotAStringIsAnError) {
+  const std::string header = R"({"type":"header","format_version":1,"airhunt_version":"x","world":{"family":"","seed":1,"size_m":0},"instruction":"i","method":"m","target":{"instance_id":0,"description":"","box":null},"start":[0,0,0,0],"config_hash":"","value_resolution_m":0.4})";
+  auto first = ParseReplayText(R"({"type":7,"format_version":1})" "\n", "t.jsonl");
+  ASSERT_FALSE(first.ok());
+  EXPECT_EQ(first.status().code(), StatusCode::kParseError);
+  EXPECT_THAT(first.status().message(), HasSubstr("the first record must be the header"));
+  auto second = ParseReplayText(header + "\n" + R"({"type":["pose"],"t":0})" "\n", "t.jsonl");
+  ASSERT_FALSE(second.ok());
+  EXPECT_EQ(second.status().code(), StatusCode::kParseError);
+  EXPECT_THAT(second.status().message(), HasSubstr("t.jsonl' record 2"));
+}
+
 // Regression (issue 23): a 306 KB file holding one 300 MB line took 1.25 GB to read.
 TEST_F(ReplayLogTest, AnOverlongRecordIsRefusedNamingTheLine) {
   const std::string header = R"({"type":"header","format_version":1,"airhunt_version":"x","world":{"family":"","seed":1,"size_m":0},"instruction":"i","method":"m","target":{"instance_id":0,"description":"","box":null},"start":[0,0,0,0],"config_hash":"","value_resolution_m":0.4})";

@@ -163,6 +163,14 @@ TEST(WorldRecordFormat, MalformedWorldRecordsNameTheProblem) {
               ::testing::HasSubstr("kind 7"));
   EXPECT_THAT(parse(R"({"type":"world","size":[2,2],"ground":{"cell_m":1,"nx":2,"ny":2,"min_xy":[0,0],"rle":[3,4]},"palette":[],"prims":[[0,1]]})").message(),
               ::testing::HasSubstr("primitive 0"));
+  // Found by fuzzing (issue 23, fuzz/corpus/replay/primitive_label_out_of_range.jsonl): a label,
+  // colour or instance id beyond its integer type was cast (undefined behaviour); now an error.
+  const std::string raster = R"({"type":"world","size":[2,2],"ground":{"cell_m":1,"nx":2,"ny":2,"min_xy":[0,0],"rle":[3,4]},"palette":[],"prims":)";
+  EXPECT_THAT(parse(raster + R"([[0,0,0,0,1,1,1,0,0,0,72531900,0]]})").message(),
+              ::testing::HasSubstr("primitive 0: rgb 0, top rgb 0, label 72531900 or instance 0 out of range"));
+  EXPECT_THAT(parse(raster + R"([[0,0,0,0,1,1,1,0,-1,0,0,0]]})").message(), ::testing::HasSubstr("out of range"));
+  EXPECT_THAT(parse(raster + R"([[0,0,0,0,1,1,1,0,0,0,0,1e300]]})").message(), ::testing::HasSubstr("out of range"));
+  EXPECT_TRUE(parse(raster + R"([[0,0,0,0,1,1,1,0,16777215,0,65535,4294967295]]})").ok());
   const Status two = ParseReplayText(header + "\n" +
                                          R"({"type":"world","size":[2,2],"ground":{"cell_m":1,"nx":2,"ny":2,"min_xy":[0,0],"rle":[3,4]},"palette":[],"prims":[]})"
                                          "\n"

@@ -119,6 +119,17 @@ TEST_F(ObjImportTest, OverlongLineIsRefusedNamingFileAndLine) {
   EXPECT_EQ(edge->mesh.triangles.size(), 1u);
 }
 
+// nlohmann::json throws out_of_range, not parse_error, for a number beyond a double: still a
+// ParseError naming the label file (the scene.json fuzz finding, same reader pattern).
+TEST_F(ObjImportTest, LabelNumberBeyondADoubleIsMalformedJson) {
+  Write("overflow.json", R"({"default": "grass", "groups": {}, "x": 1e400})");
+  const auto s = ImportObjScene(P("scene.obj"), P("overflow.json"));
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.status().code(), StatusCode::kParseError);
+  EXPECT_NE(s.status().message().find("overflow.json"), std::string::npos) << s.status().message();
+  EXPECT_NE(s.status().message().find("malformed JSON"), std::string::npos) << s.status().message();
+}
+
 TEST_F(ObjImportTest, MissingFilesAreNotFound) {
   EXPECT_EQ(ImportObjScene(P("none.obj"), P("labels.json")).status().code(), StatusCode::kNotFound);
   EXPECT_EQ(ImportObjScene(P("scene.obj"), P("none.json")).status().code(), StatusCode::kNotFound);
@@ -249,6 +260,73 @@ TEST_F(ObjImportTest, PlyMagicWithGarbageOrInUpperCaseIsChecked) {
   const auto s = ImportMeshScene(P("garbled.ply"), P("labels.json"));
   EXPECT_FALSE(s.ok());
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+}
+
+// Found by fuzzing (issue 23, fuzz/corpus/ply_import/leading_newline_magic.ply): Assimp skips
+// a first line that starts with a line end and reads the magic from the second, so "\nply" is
+// PLY to it; the header check took the empty first line as "not PLY" and Assimp then hung on an
+// element without a count (timeout after 10 s under the fuzzer).
+TEST_F(ObjImportTest, PlyMagicAfterALeadingLineEndIsChecked) {
+  Write("newline.ply", std::string("\nply\nformat ascii 2.0\nelement vertex"));
+  EXPECT_THAT(CheckPlyHeader(P("newline.ply")).message(),
+              ::testing::HasSubstr("newline.ply': no 'end_header' line"));
+  Write("cr.ply", std::string("\r\nPLY\nformat ascii 1.0\nelement vertex 1000000000000000\nproperty float x\nend_header\n"));
+  EXPECT_THAT(CheckPlyHeader(P("cr.ply")).message(),
+              ::testing::HasSubstr("element 'vertex' declares 1000000000000000 entries"));
+  Write("nul.ply", std::string("\0garbage\nply junk\nformat ascii 1.0\nend_header\n", 46));
+  EXPECT_THAT(CheckPlyHeader(P("nul.ply")).message(), ::testing::HasSubstr("line 2: the first line must be 'ply'"));
+  // fuzz/corpus/ply_import/vertical_tab_after_end_header.ply: Assimp reads "end_header\v0 0 0"
+  // as no end of the header and hung in the body; a control character in a header line is refused.
+  Write("vtab.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\v0\n1\n");
+  EXPECT_THAT(CheckPlyHeader(P("vtab.ply")).message(),
+              ::testing::HasSubstr("vtab.ply' line 5: control character 0x0b in a header line"));
+  Write("cr_inside.ply", "ply\nformat ascii 1.0\relement vertex 1000000000000000\nproperty float x\nend_header\n");
+  EXPECT_THAT(CheckPlyHeader(P("cr_inside.ply")).message(), ::testing::HasSubstr("control character 0x0d"));
+  Write("crlf.ply", "ply\r\nformat ascii 1.0\r\nelement vertex 1\r\nproperty\tfloat x\r\nend_header\r\n1\r\n");
+  EXPECT_TRUE(CheckPlyHeader(P("crlf.ply")).ok());
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_FALSE(ImportMeshScene(P("newline.ply"), P("labels.json")).ok());
+  EXPECT_FALSE(ImportMeshScene(P("vtab.ply"), P("labels.json")).ok());
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+}
+
+// Found by fuzzing (issue 23, fuzz/corpus/ply_import/face_index_out_of_range.ply): Assimp's
+// PLY reader keeps a face index past the vertex count, and its JoinIdenticalVertices step then
+// read out of bounds (SEGV under ASan). The indices are checked before that step runs.
+TEST_F(ObjImportTest, PlyFaceIndexOutOfRangeIsAnError) {
+  Write("index.ply",
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+        "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
+  const auto s = ImportMeshScene(P("index.ply"), P("labels.json"));
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.status().code(), StatusCode::kParseError);
+  EXPECT_THAT(s.status().message(), ::testing::HasSubstr("index.ply' mesh 0 face 0: vertex index 7 out of range (3 vertices)"));
+}
+
+// Found by fuzzing (issue 23, fuzz/corpus/ply_import/ascii_body_heap_corruption.ply): Assimp's
+// ASCII PLY reader trusts the body, and a list shorter than its count, a word that is not a
+// number or a control character inside an entry corrupted its heap (ASan: a CHECK failure in
+// libassimp). The header check reads an ASCII body entry by entry first.
+TEST_F(ObjImportTest, PlyAsciiBodyIsCheckedEntryByEntry) {
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  Write("good.ply", header + "0 0 0\n1 0 0\n0 1.5e0 -0\n3 0 1 2\n");
+  EXPECT_TRUE(CheckPlyHeader(P("good.ply")).ok()) << CheckPlyHeader(P("good.ply")).message();
+  Write("short_list.ply", header + "0 0 0\n1 0 0\n0 1 0\n  5 1 2\n");
+  EXPECT_THAT(CheckPlyHeader(P("short_list.ply")).message(),
+              ::testing::HasSubstr("short_list.ply' line 13: element 'face' entry 1: fewer numbers than its properties"));
+  Write("word.ply", header + "5 0\xe2 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_THAT(CheckPlyHeader(P("word.ply")).message(), ::testing::HasSubstr("line 10: element 'vertex' entry 1: '0"));
+  Write("ctrl.ply", header + "0 0 0\n1 1 0\x04" "0 1 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_THAT(CheckPlyHeader(P("ctrl.ply")).message(), ::testing::HasSubstr("control character 0x04 in element 'vertex' entry 2"));
+  Write("long.ply", header + "0 0 0\n1 0 0\n0 1 0 7\n3 0 1 2\n");
+  EXPECT_THAT(CheckPlyHeader(P("long.ply")).message(), ::testing::HasSubstr("entry 3: more numbers than its properties"));
+  Write("cut.ply", header + "0.00000 0.00000 0.00000\n1.00000 0.00000 0.00000\n0.00000 1.00000 0.00000\n");
+  EXPECT_THAT(CheckPlyHeader(P("cut.ply")).message(), ::testing::HasSubstr("the body ends before element 'face' entry 1 of 1"));
+  Write("float_index.ply", header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2.5\n");
+  EXPECT_THAT(CheckPlyHeader(P("float_index.ply")).message(), ::testing::HasSubstr("'2.5' is not an integer"));
 }
 
 TEST_F(ObjImportTest, DirectoryGivenAsAFileIsNamedAsADirectory) {

@@ -76,6 +76,19 @@ TEST_F(SceneIoTest, MalformedJsonNamesTheFile) {
   EXPECT_NE(r.status().message().find("malformed JSON"), std::string::npos);
 }
 
+// A number beyond a double makes nlohmann::json throw out_of_range, not parse_error (a fuzz
+// finding, fuzz/corpus/scene/number_overflow.json): still a ParseError naming the file.
+TEST_F(SceneIoTest, NumberBeyondADoubleIsMalformedJson) {
+  WriteJson("{\n \"ily\": 1e6780ahs");
+  const auto r = LoadScene(dir_.string());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kParseError);
+  EXPECT_NE(r.status().message().find("scene.json"), std::string::npos) << r.status().message();
+  EXPECT_NE(r.status().message().find("malformed JSON"), std::string::npos) << r.status().message();
+  WriteJson("{\"format\": \"airhunt-scene\", \"version\": 1e400}");
+  EXPECT_EQ(LoadScene(dir_.string()).status().code(), StatusCode::kParseError);
+}
+
 TEST_F(SceneIoTest, MissingKeyIsNamed) {
   std::string text = ReadJson();
   const auto pos = text.find("\"size_x_m\"");

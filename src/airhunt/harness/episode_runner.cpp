@@ -8,6 +8,8 @@
 #include <sstream>
 #include <unordered_map>
 
+#include <fmt/format.h>
+
 #include "airhunt/core/data_path.hpp"
 #include "airhunt/harness/episode_observer.hpp"
 #include "airhunt/harness/ground_truth_detector.hpp"

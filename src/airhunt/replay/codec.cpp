@@ -4,9 +4,21 @@
 
 #include <cmath>
 #include <iterator>
+#include <limits>
 
 namespace airhunt::replay::internal {
 namespace {
+
+// A JSON number into an integer field: false for a value outside T's range (or NaN), which a
+// cast would make undefined behaviour (found by fuzzing, issue 23: a primitive's label 7.3e7).
+template <class T>
+bool ToInteger(double v, T* out) {
+  if (!(v >= static_cast<double>(std::numeric_limits<T>::min()) && v <= static_cast<double>(std::numeric_limits<T>::max()))) {
+    return false;
+  }
+  *out = static_cast<T>(v);
+  return true;
+}
 
 using nlohmann::json;
 
@@ -368,10 +380,14 @@ Status DecodeInto(const json& j, bool skip_frame_bytes, ReplayLog* log) {
       p.base_W = Vec3d(a[1], a[2], a[3]);
       p.size_m = Vec3d(a[4], a[5], a[6]);
       p.yaw_rad = a[7];
-      p.rgb = UnpackRgb(static_cast<std::uint32_t>(a[8]));
-      p.top_rgb = UnpackRgb(static_cast<std::uint32_t>(a[9]));
-      p.label = static_cast<std::uint16_t>(a[10]);
-      p.instance_id = static_cast<std::uint32_t>(a[11]);
+      std::uint32_t rgb = 0, top_rgb = 0;
+      if (!ToInteger(a[8], &rgb) || !ToInteger(a[9], &top_rgb) || !ToInteger(a[10], &p.label) ||
+          !ToInteger(a[11], &p.instance_id)) {
+        return ParseError(fmt::format("primitive {}: rgb {}, top rgb {}, label {} or instance {} out of range", i, a[8],
+                                      a[9], a[10], a[11]));
+      }
+      p.rgb = UnpackRgb(rgb);
+      p.top_rgb = UnpackRgb(top_rgb);
       w.primitives.push_back(p);
     }
     log->world = std::move(w);
@@ -394,7 +410,11 @@ Status DecodeInto(const json& j, bool skip_frame_bytes, ReplayLog* log) {
       for (const json& w : *wp) r.waypoints.push_back(f.Pose4(w, "wp"));
     }
     if (const json* cs = f.Get("clusters"); cs != nullptr) {
-      for (double c : f.Numbers(*cs, "clusters", 0)) r.cluster_ids.push_back(static_cast<int>(c));
+      for (double c : f.Numbers(*cs, "clusters", 0)) {
+        int id = 0;
+        if (!ToInteger(c, &id)) return ParseError(fmt::format("field 'clusters': {} is not a cluster id", c));
+        r.cluster_ids.push_back(id);
+      }
     }
     r.cost_s = f.Number("cost_s");
     r.strategy = f.String("strategy");
@@ -472,7 +492,9 @@ Status DecodeInto(const json& j, bool skip_frame_bytes, ReplayLog* log) {
     r.p_W = f.Vec3("p");
     if (const json* b = f.Get("box"); b != nullptr) {
       const auto a = f.Numbers(*b, "box", 4);
-      for (int k = 0; k < 4; ++k) r.box_px[static_cast<std::size_t>(k)] = static_cast<int>(a[static_cast<std::size_t>(k)]);
+      for (std::size_t k = 0; k < 4; ++k) {
+        if (!ToInteger(a[k], &r.box_px[k])) return ParseError(fmt::format("field 'box': {} is not a pixel", a[k]));
+      }
     }
     r.instance_id = static_cast<std::uint32_t>(f.Unsigned("instance"));
     AIRHUNT_RETURN_IF_ERROR(f.status());

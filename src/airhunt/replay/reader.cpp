@@ -29,7 +29,9 @@ class RecordParser {
       }
       return ParseError(fmt::format("{}: not a JSON object: \"{}{}\"", Where(offset), head, line.size() > 40 ? "..." : ""));
     }
-    const bool is_header = j.is_object() && j.value("type", "") == "header";
+    // Compared as JSON: j.value("type", "") threw type_error when "type" was not a string (found
+    // by fuzzing, issue 23); DecodeInto names that case.
+    const bool is_header = j.is_object() && j.contains("type") && j["type"] == "header";
     if (line_no_ == 1 && !is_header) {
       return ParseError(fmt::format("{}: the first record must be the header (type \"header\"); is this a replay file?",
                                     Where(offset)));

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -103,6 +104,8 @@ Result<LabelTable> ReadLabels(const std::string& path) {
     j = json::parse(in);
   } catch (const json::parse_error& e) {
     return ParseError(fmt::format("label file '{}': malformed JSON at byte {}: {}", path, e.byte, e.what()));
+  } catch (const json::exception& e) {  // out_of_range: a number beyond a double (1e400)
+    return ParseError(fmt::format("label file '{}': malformed JSON: {}", path, e.what()));
   }
   if (!j.is_object() || !j.contains("groups") || !j["groups"].is_object()) {
     return ParseError(fmt::format("label file '{}': needs an object 'groups'", path));
@@ -282,6 +285,25 @@ Status AddAssimpNode(const aiScene& ai, const aiNode& node, const aiMatrix4x4& p
   return Status::Ok();
 }
 
+// Every face index names a vertex of its mesh. Checked before any post-processing: Assimp's PLY
+// reader keeps an index past the vertex count (a negative "2-3" too), and JoinIdenticalVertices
+// then read out of bounds (SEGV, found by fuzzing, issue 23).
+Status CheckFaceIndices(const aiScene& ai, const std::string& source) {
+  for (unsigned m = 0; m < ai.mNumMeshes; ++m) {
+    const aiMesh& mesh = *ai.mMeshes[m];
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
+        if (face.mIndices[k] >= mesh.mNumVertices) {
+          return ParseError(fmt::format("mesh file '{}' mesh {} face {}: vertex index {} out of range ({} vertices)",
+                                        source, m, f, face.mIndices[k], mesh.mNumVertices));
+        }
+      }
+    }
+  }
+  return Status::Ok();
+}
+
 // The fewest bytes a PLY scalar or list-count of `type` takes in a binary body; 0 for an unknown type.
 std::uint64_t PlyTypeBytes(std::string_view type) {
   if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
@@ -320,6 +342,12 @@ Status CheckPlyHeader(const std::string& path) {
     ++line_no;
     return c == '\n';
   };
+  // Assimp's line reader (IOStreamBuffer::getNextLine) skips the rest of a line that starts with
+  // a line end (\r, \n, \0 or \f) and takes the magic from the next line, so "\nply" is PLY to it
+  // (found by fuzzing, issue 23: "\nply\nformat ascii 2.0\nelement vertex" passed here as "not
+  // PLY", and Assimp hung on the element without a count). The magic is looked for where Assimp
+  // looks.
+  if (const int first = in.peek(); first == '\r' || first == '\n' || first == '\0' || first == '\f') next_line();
   next_line();
   const auto error = [&](const std::string& what) {
     return ParseError(fmt::format("PLY file '{}' line {}: {}", path, line_no, what));
@@ -338,11 +366,16 @@ Status CheckPlyHeader(const std::string& path) {
   if (lower(magic) != "ply") {
     return error(fmt::format("the first line must be 'ply', not '{}'", RepairUtf8(magic.substr(0, 40))));
   }
+  struct Property {
+    bool list = false;
+    bool integer = false;  // the values' type (a list's count is always an integer)
+  };
   struct Element {
     std::string name;
     std::uint64_t count = 0;
     std::uint64_t min_bytes = 0;  // per entry
     int line = 0;
+    std::vector<Property> properties;
   };
   std::vector<Element> elements;
   bool ascii = false;
@@ -351,6 +384,15 @@ Status CheckPlyHeader(const std::string& path) {
     if (!next_line()) {
       return ParseError(fmt::format("PLY file '{}': no 'end_header' line in its first {} bytes", path,
                                     std::min<std::uint64_t>(header_bytes, kMaxHeaderBytes)));
+    }
+    // Assimp splits header lines at \r, \n, \0 and \f and words at spaces and tabs only, this
+    // check at \n and at any whitespace: a control character inside a line made the two read
+    // different headers (found by fuzzing, issue 23: "end_header\v0 0 0" ended the header here but
+    // not for Assimp, which then hung in the body). No PLY header has one.
+    for (const char c : line) {
+      if (static_cast<unsigned char>(c) < 0x20 && c != '\t') {
+        return error(fmt::format("control character 0x{:02x} in a header line", static_cast<unsigned char>(c)));
+      }
     }
     std::istringstream ls(line);
     std::string word;
@@ -373,9 +415,17 @@ Status CheckPlyHeader(const std::string& path) {
       if (elements.empty()) return error("a property before any element");
       std::string type;
       ls >> type;
-      if (type == "list") ls >> type;  // the count's type: an empty list still stores its count
+      Property prop;
+      std::string value_type = type;
+      if (type == "list") {
+        prop.list = true;
+        ls >> type >> value_type;  // the count's type: an empty list still stores its count
+        if (PlyTypeBytes(value_type) == 0) return error(fmt::format("unknown property type '{}'", value_type));
+      }
       const std::uint64_t bytes = PlyTypeBytes(type);
       if (bytes == 0) return error(fmt::format("unknown property type '{}'", type));
+      prop.integer = value_type.find("float") == std::string::npos && value_type != "double";
+      elements.back().properties.push_back(prop);
       // ASCII: at least one digit and one separator per value.
       elements.back().min_bytes += ascii ? 2 : bytes;
     } else if (word == "end_header") {
@@ -399,6 +449,73 @@ Status CheckPlyHeader(const std::string& path) {
                                     path, e.line, e.name, e.count, per, body));
     }
     needed += e.count * per;
+  }
+  if (!ascii) return Status::Ok();
+  // An ASCII body: one entry per line, one number per property (a list: its count, then that
+  // many numbers), nothing else. Assimp's reader trusts the body: a list shorter than its count,
+  // words that are not numbers and control characters inside entries corrupted its heap (found
+  // by fuzzing, issue 23: ASan reported the damage inside libassimp).
+  std::string entry;
+  std::vector<std::string_view> words;
+  for (const Element& e : elements) {
+    for (std::uint64_t n = 0; n < e.count; ++n) {
+      if (!std::getline(in, entry)) {
+        return ParseError(fmt::format("PLY file '{}': the body ends before element '{}' entry {} of {}", path, e.name,
+                                      n + 1, e.count));
+      }
+      ++line_no;
+      if (!entry.empty() && entry.back() == '\r') entry.pop_back();
+      words.clear();
+      for (std::size_t i = 0; i < entry.size();) {
+        const char c = entry[i];
+        if (c == ' ' || c == '\t') {
+          ++i;
+          continue;
+        }
+        if (static_cast<unsigned char>(c) < 0x20) {
+          return error(fmt::format("control character 0x{:02x} in element '{}' entry {}", static_cast<unsigned char>(c),
+                                   e.name, n + 1));
+        }
+        std::size_t end = i;
+        while (end < entry.size() && static_cast<unsigned char>(entry[end]) > 0x20) ++end;
+        words.push_back(std::string_view(entry).substr(i, end - i));
+        i = end;
+      }
+      std::size_t w = 0;
+      const auto bad = [&](std::string_view what) {
+        return error(fmt::format("element '{}' entry {}: {}", e.name, n + 1, what));
+      };
+      for (const Property& prop : e.properties) {
+        std::uint64_t values = 1;
+        if (prop.list) {
+          if (w >= words.size()) return bad("fewer numbers than its properties");
+          const std::string_view word = words[w++];
+          const auto [ptr, err] = std::from_chars(word.data(), word.data() + word.size(), values);
+          if (err != std::errc() || ptr != word.data() + word.size()) {
+            return bad(fmt::format("list count '{}' is not a non-negative integer", RepairUtf8(std::string(word.substr(0, 40)))));
+          }
+        }
+        for (std::uint64_t k = 0; k < values; ++k) {
+          if (w >= words.size()) return bad("fewer numbers than its properties");
+          const std::string_view word = words[w++];
+          bool number = false;
+          if (prop.integer) {
+            std::int64_t v = 0;
+            const auto [ptr, err] = std::from_chars(word.data(), word.data() + word.size(), v);
+            number = err == std::errc() && ptr == word.data() + word.size();
+          } else {
+            double v = 0.0;
+            const auto [ptr, err] = std::from_chars(word.data(), word.data() + word.size(), v);
+            number = err == std::errc() && ptr == word.data() + word.size() && std::isfinite(v);
+          }
+          if (!number) {
+            return bad(fmt::format("'{}' is not {}", RepairUtf8(std::string(word.substr(0, 40))),
+                                   prop.integer ? "an integer" : "a finite number"));
+          }
+        }
+      }
+      if (w != words.size()) return bad("more numbers than its properties");
+    }
   }
   return Status::Ok();
 }
@@ -490,8 +607,13 @@ Result<Scene> ImportMeshScene(const std::string& mesh_path, const std::string& l
   Assimp::Importer importer;
   // Join identical vertices; no other post-processing, so the geometry stays as authored.
   // Polygons are split by SceneAssembler::AddFace as OBJ faces are: Assimp's own triangulation
-  // aborted in an assertion on a malformed face list (found by fuzzing, issue 23).
-  const aiScene* ai = importer.ReadFile(mesh_path, aiProcess_JoinIdenticalVertices);
+  // aborted in an assertion on a malformed face list (found by fuzzing, issue 23). The join runs
+  // only after the face indices are checked (CheckFaceIndices).
+  const aiScene* ai = importer.ReadFile(mesh_path, 0);
+  if (ai != nullptr && ai->mRootNode != nullptr && (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE) == 0) {
+    AIRHUNT_RETURN_IF_ERROR(CheckFaceIndices(*ai, mesh_path));
+    ai = importer.ApplyPostProcessing(aiProcess_JoinIdenticalVertices);
+  }
   if (ai == nullptr || ai->mRootNode == nullptr || (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
     return ParseError(fmt::format("mesh file '{}' could not be read: {}", mesh_path, importer.GetErrorString()));
   }

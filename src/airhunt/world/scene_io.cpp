@@ -231,6 +231,8 @@ Result<Scene> LoadScene(const std::string& dir) {
     j = json::parse(in);
   } catch (const json::parse_error& e) {
     return ParseError(fmt::format("scene file '{}': malformed JSON at byte {}: {}", json_path, e.byte, e.what()));
+  } catch (const json::exception& e) {  // out_of_range: a number beyond a double (1e400)
+    return ParseError(fmt::format("scene file '{}': malformed JSON: {}", json_path, e.what()));
   }
   Reader r(json_path);
   if (!j.is_object()) return ParseError(fmt::format("scene file '{}': top level must be an object", json_path));
