@@ -48,6 +48,14 @@ Scene FarHighValueScene() {
   return s;
 }
 
+// FarHighValueScene's three clusters, by where they are, as a planner made them.
+struct FarHighValueIds {
+  std::uint64_t west = 0, near_east = 0, far_east = 0;
+};
+FarHighValueIds IdsOf(const ExplorationPlanner& planner) {
+  return {IdNear(planner, Vec3d(-24, 0, 3.5)), IdNear(planner, Vec3d(8, 0, 3.5)), IdNear(planner, Vec3d(16, 0, 3.5))};
+}
+
 TEST(ExplorationOptions, ValidateNamesTheSection) {
   EXPECT_EQ(ExplorationOptions{}.Validate(), "");
   ExplorationOptions o;
@@ -237,9 +245,7 @@ TEST(ExplorationPlanner, TheSearchRingKeepsTheTourNearItsCentreUntilNothingIsLef
   ExplorationPlanner sgcp(OptionsFor(s, TourStrategy::kSgcp));
   (void)sgcp.Update(*s.occupancy, *s.frontiers, *s.values);
   ASSERT_EQ(sgcp.clusters().size(), 3u);
-  const std::uint64_t west = IdNear(sgcp, Vec3d(-24, 0, 3.5));
-  const std::uint64_t near_east = IdNear(sgcp, Vec3d(8, 0, 3.5));
-  const std::uint64_t far_east = IdNear(sgcp, Vec3d(16, 0, 3.5));
+  const auto [west, near_east, far_east] = IdsOf(sgcp);
   ASSERT_TRUE(west != 0 && near_east != 0 && far_east != 0);
 
   // A 12 m ring around the start holds only the near east pocket: the valuable west one waits.
@@ -289,9 +295,7 @@ TEST(ExplorationPlanner, TheSearchRingAdmitsWhatTheValuesSetDistinctlyAboveEvery
   ExplorationPlanner sgcp(OptionsFor(s, TourStrategy::kSgcp));
   (void)sgcp.Update(*s.occupancy, *s.frontiers, *s.values);
   ASSERT_EQ(sgcp.clusters().size(), 3u);
-  const std::uint64_t west = IdNear(sgcp, Vec3d(-24, 0, 3.5));
-  const std::uint64_t near_east = IdNear(sgcp, Vec3d(8, 0, 3.5));
-  const std::uint64_t far_east = IdNear(sgcp, Vec3d(16, 0, 3.5));
+  const auto [west, near_east, far_east] = IdsOf(sgcp);
   ASSERT_TRUE(west != 0 && near_east != 0 && far_east != 0);
   double west_value = 0.0;
   double east_value = 0.0;

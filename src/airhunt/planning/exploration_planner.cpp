@@ -180,20 +180,24 @@ ExplorationPlan ExplorationPlanner::Plan(const PoseYaw& current_W, const map::Oc
   // Every active cluster keeps its cached costs, also one beyond this tour's horizon or ring.
   cost_cache_.Prune(live_ids);
   if (ring_) {
-    const auto distance = [&](int i) { return (clusters[i].centroid_W.head<2>() - ring_->center_W).norm(); };
+    std::vector<double> distance(active.size());  // of each active cluster's centroid from the centre, in x/y
     double nearest = std::numeric_limits<double>::infinity();
-    for (int i : active) nearest = std::min(nearest, distance(i));
+    for (std::size_t k = 0; k < active.size(); ++k) {
+      distance[k] = (clusters[active[k]].centroid_W.head<2>() - ring_->center_W).norm();
+      nearest = std::min(nearest, distance[k]);
+    }
     // Nothing left inside: the ring grows just past the nearest cluster.
     if (nearest > ring_->radius_m) ring_->radius_m = nearest + ring_->step_m;
     double best_inside = -std::numeric_limits<double>::infinity();
-    for (int i : active) {
-      if (distance(i) <= ring_->radius_m) best_inside = std::max(best_inside, clusters[i].mean_value);
+    for (std::size_t k = 0; k < active.size(); ++k) {
+      if (distance[k] <= ring_->radius_m) best_inside = std::max(best_inside, clusters[active[k]].mean_value);
     }
     // Beyond the ring, what the values set distinctly above everything inside (SGCP's rho).
     const bool admit = ring_->admit_distinct_values && options_.strategy != TourStrategy::kGeometric;
     std::vector<int> inside;
-    for (int i : active) {
-      if (distance(i) <= ring_->radius_m) {
+    for (std::size_t k = 0; k < active.size(); ++k) {
+      const int i = active[k];
+      if (distance[k] <= ring_->radius_m) {
         inside.push_back(i);
       } else if (admit && clusters[i].mean_value - best_inside > options_.tour.rho) {
         inside.push_back(i);
