@@ -332,3 +332,8 @@ mission:  # the mission itself
   confirm_view_max_time_s: 30  # seek the confirmation viewpoint at most this long, then confirm from the final goal [s]
   nav_lookahead_m: 10  # toward a verified object in unknown surroundings: waypoints this far along an optimistic path [m]
   trajectory_sample_s: 0.5  # result trajectory sample period [s]
+diagnostics:  # ground-truth instruments for diagnosing the search; off in every method comparison
+  oracle_value: false  # GROUND TRUTH, a diagnostic, never a method: Task 1 scored by how squarely each keyframe's camera faces the target (the value map of a perfect VLM; harness/oracle_value_vlm.hpp)
+  oracle_value_exponent: 2  # oracle score = floor + (ceiling - floor) * ((1 + cos a) / 2)^exponent, a = camera axis to target bearing
+  oracle_value_floor: 0.05  # oracle score of a camera facing away from the target
+  oracle_value_ceiling: 0.95  # oracle score of a camera facing the target

@@ -3,6 +3,7 @@ airhunt_test(NAME harness_episode_runner SOURCES episode_runner_test.cpp DEPS ai
 # Real time with a fake VLM that takes 5 s per answer (about 6 s of wall time).
 airhunt_test(NAME harness_realtime SOURCES realtime_executor_test.cpp DEPS airhunt::harness LABELS concurrency)
 airhunt_test(NAME harness_episode_config SOURCES episode_config_test.cpp DEPS airhunt::harness)
+airhunt_test(NAME harness_oracle_value_vlm SOURCES oracle_value_vlm_test.cpp DEPS airhunt::harness)
 airhunt_test(NAME harness_ground_truth_detector SOURCES ground_truth_detector_test.cpp DEPS airhunt::harness)
 # Whole real-time episodes against hostile loopback endpoints (issue 23), about one 8 s episode of
 # wall time (five under ThreadSanitizer, which runs them two at a time and checks races, endings and

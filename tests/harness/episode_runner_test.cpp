@@ -232,6 +232,32 @@ TEST(Methods, NamesRoundTripAndUnknownNamesListTheValidOnes) {
   EXPECT_STREQ(FailureReasonName(FailureReason::kWrongObject), "wrong_object");
 }
 
+// diagnostics.oracle_value: every Task 1 answer comes from the target's bearing, so 30 s in the
+// value map ranks the voxels toward the target far above the rest, higher than the simulated
+// VLM's map does on this episode; the rest of the VLM traffic is the simulated VLM's.
+TEST_F(EpisodeRunnerTest, OracleValueAnswersTask1AndPointsTheValueMapAtTheTarget) {
+  EpisodeConfig config = *config_;
+  config.diagnostics.oracle_value = true;
+  RunHooks hooks;
+  hooks.cached_scene = scene_.get();
+  hooks.cached_caster = caster_.get();
+  Result<EpisodeResult> oracle = RunEpisode(Spec(Method::kAirHunt), config, hooks);
+  ASSERT_TRUE(oracle.ok()) << oracle.status().ToString();
+  const ValueSignal& v = oracle->value_signal;
+  EXPECT_GT(v.oracle_value_answers, 0);
+  // Every keyframe was found among the recorded frames (a miss is an error); a query still in
+  // flight when the episode ends is counted as unanswered.
+  EXPECT_EQ(oracle->vlm_errors.total(), oracle->vlm_errors[reasoning::VlmErrorKind::kUnanswered]);
+  Result<EpisodeResult> plain = Run(Method::kAirHunt);
+  ASSERT_TRUE(plain.ok());
+  EXPECT_EQ(plain->value_signal.oracle_value_answers, 0);
+  ASSERT_TRUE(v.bearing_auroc_init.has_value() && plain->value_signal.bearing_auroc_init.has_value());
+  EXPECT_GT(*v.bearing_auroc_init, 0.9);
+  EXPECT_GT(*v.bearing_auroc_init, *plain->value_signal.bearing_auroc_init);
+  ASSERT_TRUE(v.auroc_first.has_value() && plain->value_signal.auroc_first.has_value());
+  EXPECT_GT(*v.auroc_first, *plain->value_signal.auroc_first);
+}
+
 // A back end whose every reply is a server error: the episode still ends, and result.json says
 // why the VLM gave nothing (issue 23: errors by kind).
 class FailingVlm final : public reasoning::VlmBackend {

@@ -5,6 +5,7 @@ airhunt_module(NAME harness
     episode_config.cpp
     episode_runner.cpp
     ground_truth_detector.cpp
+    oracle_value_vlm.cpp
     simulated_lidar.cpp
   DEPS airhunt::core airhunt::world airhunt::sim airhunt::map airhunt::perception airhunt::planning
        airhunt::reasoning airhunt::mission nlohmann_json::nlohmann_json

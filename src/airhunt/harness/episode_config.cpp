@@ -47,6 +47,7 @@ std::string EpisodeConfig::Validate() const {
   if (std::string w = detector.Validate(); !w.empty()) return "perception.detector." + w;
   if (std::string w = simulated_vlm.Validate(); !w.empty()) return "vlm.simulated." + w;
   if (std::string w = mission::MissionCoreConfig::Validate(); !w.empty()) return w;
+  if (std::string w = diagnostics.Validate(); !w.empty()) return "diagnostics." + w;
   return "";
 }
 
@@ -108,6 +109,7 @@ void VisitFields(FieldVisitor& v, EpisodeConfig& o) {
   v.Section("perception", &perception, "keyframes and detection");
   v.Section("vlm", &vlm, "vision-language model");
   v.Section("mission", &o.mission, "the mission itself");
+  v.Section("diagnostics", &o.diagnostics, "ground-truth instruments for diagnosing the search; off in every method comparison");
 }
 
 Result<EpisodeConfig> LoadEpisodeConfig(const std::string& path) {

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "airhunt/core/options.hpp"
+#include "airhunt/harness/oracle_value_vlm.hpp"
 #include "airhunt/mission/mission.hpp"
 #include "airhunt/mission/mission_config.hpp"
 #include "airhunt/sim/camera.hpp"
@@ -46,6 +47,8 @@ struct EpisodeConfig : mission::MissionCoreConfig {
   /// Affinity table of the simulated VLM (YAML: vlm.affinity_file); "" = the project's
   /// data/affinity/affinity.yaml.
   std::string affinity_file;
+  /// Ground-truth instruments for diagnosing the search (YAML: diagnostics); off by default.
+  DiagnosticsOptions diagnostics;
 
   /// The episode defaults (mission/mission_config.hpp's file comment); differs from a
   /// value-initialised config.

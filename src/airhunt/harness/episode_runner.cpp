@@ -13,6 +13,7 @@
 #include "airhunt/core/data_path.hpp"
 #include "airhunt/harness/episode_observer.hpp"
 #include "airhunt/harness/ground_truth_detector.hpp"
+#include "airhunt/harness/oracle_value_vlm.hpp"
 #include "airhunt/harness/simulated_lidar.hpp"
 #include "airhunt/mission/executor.hpp"
 #include "airhunt/mission/exploration.hpp"
@@ -51,7 +52,8 @@ nlohmann::json ToJson(const ValueSignal& v) {
           {"plans", v.plans},
           {"precedence_share", v.precedence_share},
           {"value_spread_median", v.value_spread_median},
-          {"value_std_median", v.value_std_median}};
+          {"value_std_median", v.value_std_median},
+          {"oracle_value_answers", v.oracle_value_answers}};
 }
 
 nlohmann::json ToJson(const EpisodeResult& r) {
@@ -287,6 +289,13 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const EpisodeConfig& c
     backend = std::make_unique<sim::SimulatedVlm>(config.simulated_vlm, streams.Stream("vlm").Next(),
                                                   sim::BuildAppearanceTable(*scene), std::move(*affinity));
   }
+  // diagnostics.oracle_value: Task 1 from ground truth (a diagnostic; the cameras task records poses).
+  OracleValueVlm* oracle_vlm = nullptr;
+  if (config.diagnostics.oracle_value) {
+    auto wrapped = std::make_unique<OracleValueVlm>(std::move(backend), config.diagnostics, target->Center());
+    oracle_vlm = wrapped.get();
+    backend = std::move(wrapped);
+  }
   if (observer) backend = std::make_unique<mission::ObservedVlmBackend>(std::move(backend), observer);
   sim::SimulatedDetector detector(*scene, config.detector, streams.Stream("detector").Next());
   GroundTruthDetector truth_detector(&detector, observer);
@@ -404,6 +413,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const EpisodeConfig& c
       const mission::ScopedWallTimer timer = timings.Time(wall, "cameras");
       for (const sim::CameraImage& image : sim::RenderRig(*caster, drone.Pose(), rig, now)) {
         frames.push_back(sim::ToCameraFrame(image));
+        if (oracle_vlm != nullptr) oracle_vlm->RecordFrame(now, frames.back().rgb, frames.back().X_WC);
       }
     }
     m.OnCameraFrames(now, frames);
@@ -467,6 +477,7 @@ Result<EpisodeResult> RunEpisode(const EpisodeSpec& spec, const EpisodeConfig& c
       plan_spreads.empty() ? 0.0 : plans_with_precedence / static_cast<double>(plan_spreads.size());
   signal.value_spread_median = mission::Median(plan_spreads);
   signal.value_std_median = mission::Median(plan_stds);
+  if (oracle_vlm != nullptr) signal.oracle_value_answers = oracle_vlm->answered();
   std::ostringstream msg;
   msg << "ended by " << EndingName(ending) << " at t = " << result.sim_time_s << " s in phase "
       << mission::PhaseName(m.phase()) << "; " << FailureReasonName(result.failure) << "; target at ("

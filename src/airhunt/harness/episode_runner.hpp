@@ -98,6 +98,8 @@ struct ValueSignal {
   double precedence_share = 0.0;
   double value_spread_median = 0.0;  ///< median over plans of max - min of the clusters' values
   double value_std_median = 0.0;     ///< median over plans of their standard deviation
+  /// Task 1 answers that came from ground truth (diagnostics.oracle_value); 0 in every real run.
+  int oracle_value_answers = 0;
 };
 [[nodiscard]] nlohmann::json ToJson(const ValueSignal& signal);
 
