@@ -125,6 +125,19 @@ TEST(ReportTest, MarkdownHasEveryTableAndThePaperNumbers) {
   EXPECT_NE(md.find("| geometric | 0 | 0 | 2 | 0 | 0 |"), std::string::npos);
 }
 
+// Runs flown with diagnostics.oracle_value carry oracle_value_answers > 0; the report says so
+// before any table, naming the method, and says nothing of the kind for real runs.
+TEST(ReportTest, OracleValueRunsAreFlaggedAsGroundTruth) {
+  EXPECT_EQ(ReportMarkdown(Summarize(kId, TinyRows())).find("GROUND TRUTH"), std::string::npos);
+  std::vector<RunRecord> rows = TinyRows();
+  for (RunRecord& r : rows) r.value_signal["oracle_value_answers"] = r.key.method == "airhunt" ? 7.0 : 0.0;
+  const std::string md = ReportMarkdown(Summarize(kId, rows));
+  const std::size_t flag = md.find("**GROUND TRUTH: `airhunt` ran with `diagnostics.oracle_value`**");
+  ASSERT_NE(flag, std::string::npos) << md;
+  EXPECT_LT(flag, md.find("## Overall"));
+  EXPECT_EQ(md.find("GROUND TRUTH: `geometric`"), std::string::npos);
+}
+
 TEST(ReportTest, McNemarExactPMatchesTheBinomialTail) {
   EXPECT_DOUBLE_EQ(McNemarExactP(0, 0), 1.0);
   EXPECT_DOUBLE_EQ(McNemarExactP(4, 4), 1.0);

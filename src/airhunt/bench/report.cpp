@@ -269,6 +269,14 @@ std::string ReportMarkdown(const BenchSummary& s) {
                                "Means with 95 % confidence intervals [lo, hi] over runs: Wilson score for SR and OSR, Student t "
                                "clipped to the metric's range for SPL, DTG and FT. SR, OSR and SPL in %.\n\n",
                                s.identity.suite, s.identity.suite_seed, s.identity.suite_hash, s.identity.config_hash);
+  // diagnostics.oracle_value (harness/oracle_value_vlm.hpp): Task 1 from ground truth. Say so first.
+  for (const GroupSummary& g : s.methods) {
+    if (const auto it = g.value_signal.find("oracle_value_answers"); it != g.value_signal.end() && it->second.mean > 0.0) {
+      md += fmt::format("**GROUND TRUTH: `{}` ran with `diagnostics.oracle_value`** — its Task 1 answers came from the "
+                        "target's true bearing (a diagnostic upper bound on the value signal, not a method result).\n\n",
+                        g.method);
+    }
+  }
   md += "## Overall\n\n";
   md += kMetricsHeader;
   for (const GroupSummary& g : s.methods) md += MetricsRow(g, g.method);
