@@ -2,22 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string_view>
 #include <variant>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "airhunt/core/rng.hpp"
+
 namespace airhunt::harness {
 namespace {
 
-// FNV-1a over the image bytes: frames of one stamp (the three cameras) differ in content.
-std::uint64_t HashBytes(const std::vector<std::uint8_t>& bytes) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (const std::uint8_t b : bytes) {
-    h ^= b;
-    h *= 1099511628211ULL;
-  }
-  return h;
+// The frames of one stamp (the three cameras) differ in content: FNV-1a over the image bytes.
+std::uint64_t HashImage(const std::vector<std::uint8_t>& rgb) {
+  return HashName(std::string_view(reinterpret_cast<const char*>(rgb.data()), rgb.size()));
 }
 
 }  // namespace
@@ -62,7 +60,7 @@ OracleValueVlm::OracleValueVlm(std::unique_ptr<reasoning::VlmBackend> inner, Dia
 
 void OracleValueVlm::RecordFrame(double stamp_s, const std::vector<std::uint8_t>& rgb, const Iso3d& X_WC) {
   const std::scoped_lock lock(mutex_);
-  frames_.emplace(stamp_s, Recorded{HashBytes(rgb), X_WC});
+  frames_.emplace(stamp_s, Recorded{HashImage(rgb), X_WC});
 }
 
 int OracleValueVlm::answered() const {
@@ -72,6 +70,8 @@ int OracleValueVlm::answered() const {
 
 reasoning::BackendReply OracleValueVlm::Answer(const reasoning::VlmRequest& request, double send_time_s,
                                                std::stop_token stop) {
+  // The inner back end answers every request, Task 1 too, so its latencies and random draws are
+  // those of a run without the oracle; only the Task 1 text is replaced.
   reasoning::BackendReply reply = inner_->Answer(request, send_time_s, stop);
   const auto* task1 = std::get_if<reasoning::Task1Request>(&request);
   if (task1 == nullptr || !reply.status.ok()) return reply;
@@ -79,9 +79,9 @@ reasoning::BackendReply OracleValueVlm::Answer(const reasoning::VlmRequest& requ
   const std::scoped_lock lock(mutex_);
   for (std::size_t i = 0; i < task1->keyframes.size(); ++i) {
     const reasoning::Keyframe& k = task1->keyframes[i];
-    const std::uint64_t hash = HashBytes(k.image.rgb);
+    const std::uint64_t hash = HashImage(k.image.rgb);
     const Recorded* found = nullptr;
-    for (auto [it, end] = frames_.equal_range(k.stamp_s); it != end; ++it) {
+    for (auto [it, end] = frames_.equal_range(k.stamp_s); it != end && found == nullptr; ++it) {
       if (it->second.rgb_hash == hash) found = &it->second;
     }
     if (found == nullptr) {

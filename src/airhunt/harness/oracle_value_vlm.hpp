@@ -7,8 +7,9 @@
 /// target sooner than a geometric tour if its values pointed the right way? Everything else (Task 0,
 /// Task 2, latencies, the budget, failures) is the wrapped back end's, so only the values change.
 ///
-/// Config `diagnostics.oracle_value` (off). Results flown with it are labelled by their config
-/// hash; never compare them with methods as if they were one.
+/// Config `diagnostics.oracle_value` (off). Runs flown with it count their oracle answers in
+/// value_signal.oracle_value_answers, and the bench report flags them GROUND TRUTH; never compare
+/// them with methods as if they were one.
 
 #include <cstdint>
 #include <map>
@@ -28,7 +29,7 @@ struct DiagnosticsOptions {
   /// Task 1 scores from the target's true bearing (OracleValueVlm), an upper bound on the value
   /// signal. Ground truth: never on in a method comparison.
   bool oracle_value = false;
-  /// Oracle score of a keyframe: floor + (1 - floor - (1 - ceiling)) * ((1 + cos a) / 2)^exponent,
+  /// Oracle score of a keyframe: floor + (ceiling - floor) * ((1 + cos a) / 2)^exponent,
   /// a = the horizontal angle between the camera's optical axis and its bearing to the target.
   double oracle_value_exponent = 2.0;
   double oracle_value_floor = 0.05;
