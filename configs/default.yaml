@@ -136,6 +136,7 @@ exploration:  # where to search next
     max_tour_clusters: 60  # receding horizon: clusters per tour, first those the strategy may visit first (sgcp: value within tour.rho of the best), then the nearest (0 = all)
   replan_period_s: 2  # re-plan the tour at least this often while searching [s]
   reached_distance_m: 1.5  # a goal this close is reached [m]
+  pass_through_max_distance_m: 0  # fly through the goal without stopping when the route's next viewpoint is this close to it, ending there [m] (0 = off)
   min_goal_altitude_m: 3  # mission-made goals: lowest altitude [m]
   max_goal_altitude_m: 8  # mission-made goals: highest altitude [m]
   nothing_to_explore_after_s: 5  # end the search when no viewpoint was left to visit for this long of planning ticks [s]

@@ -113,6 +113,40 @@ TEST(SearchBehaviour, ResumeAfterARejectionSelectsAtOnceAndKeepsTheBans) {
   EXPECT_EQ(dut.goal()->p_W, route[1].pose_W.p_W);
 }
 
+TEST(SearchBehaviour, TheOnwardViewpointIsTheNextFreeOneWithinThePassThroughDistance) {
+  const std::vector<planning::Viewpoint> route{At(10, 0), At(14, 0, 1.0), At(30, 0)};
+  {
+    SearchBehaviour off({});  // pass_through_max_distance_m = 0: stop at every goal
+    (void)off.SelectionDue(0.0, kFar, false);
+    ASSERT_EQ(off.Select(0.0, route), SelectionStatus::kNewGoal);
+    EXPECT_FALSE(off.onward().has_value());
+  }
+  SearchOptions o;
+  o.pass_through_max_distance_m = 5.0;
+  SearchBehaviour dut(o);
+  (void)dut.SelectionDue(0.0, kFar, false);
+  ASSERT_EQ(dut.Select(0.0, route), SelectionStatus::kNewGoal);
+  ASSERT_TRUE(dut.onward().has_value());
+  EXPECT_EQ(dut.onward()->p_W, route[1].pose_W.p_W);
+  EXPECT_EQ(dut.onward()->yaw_rad, 1.0);
+  // The goal flown through is banned once the trajectory through it ends; the next viewpoint
+  // (16 m from the one after it) has no onward.
+  dut.OnPassedThrough();
+  EXPECT_FALSE(dut.goal().has_value());
+  EXPECT_FALSE(dut.onward().has_value());
+  ASSERT_TRUE(dut.SelectionDue(0.1, kFar, false));
+  ASSERT_EQ(dut.Select(0.1, route), SelectionStatus::kNewGoal);
+  EXPECT_EQ(dut.goal()->p_W, route[1].pose_W.p_W);
+  EXPECT_FALSE(dut.onward().has_value());
+  // A banned viewpoint is never the onward one: the next free one after the goal is.
+  const std::vector<planning::Viewpoint> again{At(13, 4), At(10, 0), At(16, 2)};
+  (void)dut.SelectionDue(3.0, kFar, false);
+  ASSERT_EQ(dut.Select(3.0, again), SelectionStatus::kNewGoal);
+  EXPECT_EQ(dut.goal()->p_W, again[0].pose_W.p_W);
+  ASSERT_TRUE(dut.onward().has_value());
+  EXPECT_EQ(dut.onward()->p_W, again[2].pose_W.p_W);
+}
+
 TEST(SearchOptions, ValidateNamesTheBadField) {
   SearchOptions o;
   o.nothing_to_explore_after_s = 0.0;
@@ -121,6 +155,9 @@ TEST(SearchOptions, ValidateNamesTheBadField) {
   EXPECT_NE(o.Validate().find("shorter than one planning tick"), std::string::npos) << o.Validate();
   EXPECT_THROW(SearchBehaviour{o}, std::invalid_argument);
   EXPECT_EQ(SearchOptions{}.NothingToExploreTicks(), 50);  // the old constant at 10 Hz
+  SearchOptions through;
+  through.pass_through_max_distance_m = -1.0;
+  EXPECT_NE(through.Validate().find("pass_through_max_distance_m = -1"), std::string::npos) << through.Validate();
 }
 
 ValuedKeyframe Keyframe(const Vec3d& from, double yaw_rad, double value) {

@@ -41,6 +41,47 @@ struct FakePlanner {
 
 const PoseYaw kGoal{Vec3d(20.0, 0.0, 5.0), 0.0};
 
+TEST(TrajectoryFollower, AnOnwardViewpointIsPlannedThroughTheGoalAndFallsBackToTheGoal) {
+  const PoseYaw onward{Vec3d(25.0, 3.0, 5.0), 1.2};
+  const KinematicState drone{Vec3d(0, 0, 5), Vec3d::Zero(), Vec3d::Zero()};
+  FakePlanner planner;
+  TrajectoryFollower dut({}, planner.Fn(), PoseYaw{Vec3d(0, 0, 5), 0.0});
+  ASSERT_TRUE(dut.PlanTo(0.0, drone, 0.0, kGoal, false, onward).ok);
+  ASSERT_EQ(planner.requests.size(), 1u);
+  EXPECT_EQ(planner.requests[0].goal_W, onward.p_W);
+  EXPECT_EQ(planner.requests[0].goal_yaw_rad, onward.yaw_rad);
+  ASSERT_EQ(planner.requests[0].via_W.size(), 1u);
+  EXPECT_EQ(planner.requests[0].via_W[0], kGoal.p_W);
+  EXPECT_TRUE(dut.passes_through());
+  // A plan without an onward viewpoint stops at the goal.
+  ASSERT_TRUE(dut.PlanTo(1.0, drone, 0.0, kGoal, false).ok);
+  EXPECT_EQ(planner.requests.back().goal_W, kGoal.p_W);
+  EXPECT_TRUE(planner.requests.back().via_W.empty());
+  EXPECT_FALSE(dut.passes_through());
+  // Navigation (goal-directed) never passes through.
+  ASSERT_TRUE(dut.PlanTo(2.0, drone, 0.0, kGoal, true, onward).ok);
+  EXPECT_EQ(planner.requests.back().goal_W, kGoal.p_W);
+  EXPECT_TRUE(planner.requests.back().via_W.empty());
+  EXPECT_FALSE(dut.passes_through());
+
+  // When the plan through the goal fails, the goal itself is planned in the same call.
+  std::vector<TrajectoryRequest> seen;
+  TrajectoryFollower fallback(
+      {},
+      [&seen](const TrajectoryRequest& r) {
+        seen.push_back(r);
+        return r.via_W.empty() ? Straight(r.start.p_W) : Failed();
+      },
+      PoseYaw{Vec3d(0, 0, 5), 0.0});
+  const PlanOutcome out = fallback.PlanTo(0.0, drone, 0.0, kGoal, false, onward);
+  EXPECT_TRUE(out.ok);
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[1].goal_W, kGoal.p_W);
+  EXPECT_TRUE(seen[1].via_W.empty());
+  EXPECT_FALSE(fallback.passes_through());
+  EXPECT_EQ(fallback.monitor().consecutive_failures, 0);
+}
+
 TEST(TrajectoryFollower, HoldsWithoutATrajectoryAndFollowsOneAfterAPlan) {
   FakePlanner planner;
   TrajectoryFollower dut({}, planner.Fn(), PoseYaw{Vec3d(1, 2, 3), 0.5});

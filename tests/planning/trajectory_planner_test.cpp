@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "airhunt/planning/analytic_field.hpp"
 #include "airhunt/planning/replan_monitor.hpp"
 
@@ -102,6 +105,66 @@ TEST(TrajectoryPlannerTest, NoPathIsAStatusNotACrash) {
   const PlannedTrajectory dut = PlanTrajectory(request, map, field, TrajectoryPlannerOptions(), clock);
   EXPECT_EQ(dut.status, PlanStatus::kNoPath);
   EXPECT_NE(dut.message.find("no_path"), std::string::npos) << dut.message;
+}
+
+// A wall between start and goal with a gap at y = 4: the legs through a via point beside the gap.
+TEST(TrajectoryPlannerTest, ViaPointsArePassedWithoutStopping) {
+  AnalyticDistanceField field;
+  field.AddBox(Aabb(Vec3d(5, -10, -1), Vec3d(6, 2, 10)));
+  const VoxelGridOccupancy map(field, Aabb(Vec3d(-2, -6, 0), Vec3d(14, 8, 5)), 0.25, 0.5);
+  SimClock clock;
+  TrajectoryRequest request;
+  request.start.p_W = Vec3d(0, 0, 2);
+  request.via_W = {Vec3d(5.5, 4, 2)};
+  request.goal_W = Vec3d(11, 0, 2);
+  const PlannedTrajectory dut = PlanTrajectory(request, map, field, TrajectoryPlannerOptions(), clock);
+  ASSERT_TRUE(dut.ok()) << dut.message;
+  // The joined front-end path starts at the start, visits the via point once and ends at the goal.
+  ASSERT_GE(dut.search.path_W.size(), 3u);
+  EXPECT_LT((dut.search.path_W.front() - request.start.p_W).norm(), 1e-9);
+  EXPECT_LT((dut.search.path_W.back() - request.goal_W).norm(), 1e-9);
+  EXPECT_EQ(std::count_if(dut.search.path_W.begin(), dut.search.path_W.end(),
+                          [&](const Vec3d& p) { return (p - request.via_W[0]).norm() < 1e-9; }),
+            1);
+  // The curve comes near the via point and is moving there (no stop), and rests at the goal.
+  double closest = 1e9, speed_there = 0.0;
+  for (double t = 0; t <= dut.position.Duration(); t += 0.01) {
+    const double d = (dut.position.Position(t) - request.via_W[0]).norm();
+    if (d < closest) {
+      closest = d;
+      speed_there = dut.position.Velocity(t).norm();
+    }
+  }
+  EXPECT_LT(closest, 1.0);
+  EXPECT_GT(speed_there, 0.5);
+  const double end = dut.position.Duration();
+  EXPECT_LT((dut.position.Position(end) - request.goal_W).norm(), 1e-6);
+  EXPECT_LT(dut.position.Velocity(end).norm(), 1e-6);
+}
+
+TEST(TrajectoryPlannerTest, ABlockedViaPointNamesItsLegAndBadViaPointsAreInvalid) {
+  AnalyticDistanceField field;
+  field.AddBox(Aabb(Vec3d(4, -1, -1), Vec3d(6, 1, 10)));
+  const VoxelGridOccupancy map(field, Aabb(Vec3d(-2, -6, 0), Vec3d(14, 8, 5)), 0.25, 0.5);
+  SimClock clock;
+  TrajectoryRequest request;
+  request.start.p_W = Vec3d(0, 0, 2);
+  request.via_W = {Vec3d(5, 0, 2)};  // inside the box
+  request.goal_W = Vec3d(11, 0, 2);
+  PlannedTrajectory dut = PlanTrajectory(request, map, field, TrajectoryPlannerOptions(), clock);
+  EXPECT_EQ(dut.status, PlanStatus::kNoPath);
+  EXPECT_NE(dut.message.find("leg 1 of 2"), std::string::npos) << dut.message;
+
+  request.via_W = {Vec3d(5, std::nan(""), 2)};
+  dut = PlanTrajectory(request, map, field, TrajectoryPlannerOptions(), clock);
+  EXPECT_EQ(dut.status, PlanStatus::kInvalidInput);
+  EXPECT_NE(dut.message.find("via point 0"), std::string::npos) << dut.message;
+
+  request.via_W = {Vec3d(3, 4, 2)};
+  request.goal_directed = true;
+  dut = PlanTrajectory(request, map, field, TrajectoryPlannerOptions(), clock);
+  EXPECT_EQ(dut.status, PlanStatus::kInvalidInput);
+  EXPECT_NE(dut.message.find("via"), std::string::npos) << dut.message;
 }
 
 TEST(TrajectoryPlannerOptionsTest, NestedSectionsLoadFromYaml) {

@@ -10,6 +10,8 @@ std::string ExplorationSettings::Validate() const {
   std::ostringstream s;
   if (!(replan_period_s > 0.0)) s << "replan_period_s = " << replan_period_s << ": must be > 0";
   else if (!(reached_distance_m > 0.0)) s << "reached_distance_m = " << reached_distance_m << ": must be > 0";
+  else if (!(pass_through_max_distance_m >= 0.0 && pass_through_max_distance_m <= 1e3))
+    s << "pass_through_max_distance_m = " << pass_through_max_distance_m << ": must be in [0, 1e3] (0 = off)";
   else if (!(min_goal_altitude_m > 0.0 && max_goal_altitude_m >= min_goal_altitude_m))
     s << "min/max_goal_altitude_m = " << min_goal_altitude_m << ", " << max_goal_altitude_m
       << ": need 0 < min <= max";
@@ -35,6 +37,8 @@ void VisitFields(FieldVisitor& v, ExplorationSettings& o) {
   v.Section("planner", &o.planner, "SGCP exploration planner (strategy set by the method)");
   v.Field("replan_period_s", &o.replan_period_s, "re-plan the tour at least this often while searching [s]");
   v.Field("reached_distance_m", &o.reached_distance_m, "a goal this close is reached [m]");
+  v.Field("pass_through_max_distance_m", &o.pass_through_max_distance_m,
+          "fly through the goal without stopping when the route's next viewpoint is this close to it, ending there [m] (0 = off)");
   v.Field("min_goal_altitude_m", &o.min_goal_altitude_m, "mission-made goals: lowest altitude [m]");
   v.Field("max_goal_altitude_m", &o.max_goal_altitude_m, "mission-made goals: highest altitude [m]");
   v.Field("nothing_to_explore_after_s", &o.nothing_to_explore_after_s,

@@ -30,6 +30,13 @@ struct ExplorationSettings {
   double replan_period_s = 2.0;
   /// A goal closer than this is reached [m].
   double reached_distance_m = 1.5;
+  /// Flying through viewpoints: when the route's next free viewpoint after the goal lies within
+  /// this distance of it, the trajectory passes the goal without stopping and ends at rest at
+  /// that next viewpoint (the goal stays the goal: reaching it selects the next). Each
+  /// trajectory otherwise ends at rest at a viewpoint a few metres away (median 4.8 m on paper
+  /// cabinlake-00) and is replaced within 2 s, so the drone flies stop-and-go at about half its
+  /// speed limit (docs/bench.md, session 16) [m]; 0 = off (stop at every viewpoint).
+  double pass_through_max_distance_m = 0.0;
   /// Altitude band of mission-made goals [m above z = 0]. The paper gives none; 3-8 m keeps the
   /// 10 m LiDAR on the ground and the cameras above cars and fences.
   double min_goal_altitude_m = 3.0;

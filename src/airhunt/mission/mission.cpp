@@ -34,6 +34,7 @@ SearchOptions SearchOptionsOf(const MissionCoreConfig& c) {
   o.replan_period_s = c.exploration.replan_period_s;
   o.reached_distance_m = c.exploration.reached_distance_m;
   o.nothing_to_explore_after_s = c.exploration.nothing_to_explore_after_s;
+  o.pass_through_max_distance_m = c.exploration.pass_through_max_distance_m;
   o.planning_rate_hz = c.mission.planning_rate_hz;
   return o;
 }
@@ -243,9 +244,9 @@ Vec3d Mission::VerifiedPosition() const {
 }
 
 // A trajectory from the vehicle's state to `pose`; a failure is an event (the follower brakes).
-PlanOutcome Mission::PlanTo(double now, const PoseYaw& pose, bool goal_directed) {
-  const PlanOutcome outcome =
-      parts_->follower.PlanTo(now, {vehicle_.p_W, vehicle_.v_W, vehicle_.a_W}, vehicle_.yaw_rad, pose, goal_directed);
+PlanOutcome Mission::PlanTo(double now, const PoseYaw& pose, bool goal_directed, const std::optional<PoseYaw>& onward) {
+  const PlanOutcome outcome = parts_->follower.PlanTo(now, {vehicle_.p_W, vehicle_.v_W, vehicle_.a_W}, vehicle_.yaw_rad,
+                                                      pose, goal_directed, onward);
   if (!outcome.ok) events_->Emit(now, "plan_failed", {{"goal", Xyz(pose.p_W)}, {"message", outcome.message}});
   new_trajectory_ = true;  // a failure flies the braking trajectory
   return outcome;
@@ -526,6 +527,8 @@ void Mission::StepTick(double now) {
     target_pose = *p.naive_search.goal();
   } else {
     const bool gave_up = follower.gave_up();
+    // A trajectory through the goal that has been flown to its end passed the goal.
+    if (follower.passes_through() && follower.TrajectoryFinished(now) && !gave_up) p.search.OnPassedThrough();
     if (p.search.SelectionDue(now, vehicle_.p_W, gave_up)) {
       if (gave_up) follower.ResetReplanMonitor();
       if (!SelectExplorationGoal(now, &goal_changed)) return;
@@ -537,7 +540,10 @@ void Mission::StepTick(double now) {
 
   if (follower.ShouldReplan(now, vehicle_.p_W, target_pose.p_W, goal_changed, phase_ == Phase::kNavigate,
                             &p.distance_field)) {
-    const PlanOutcome outcome = PlanTo(now, target_pose, goal_directed);
+    // Exploring with an onward viewpoint: through the goal without stopping, to rest there.
+    const bool exploring = phase_ == Phase::kSearch && profile_->search != SearchMode::kNaiveAsync;
+    const PlanOutcome outcome =
+        PlanTo(now, target_pose, goal_directed, exploring ? p.search.onward() : std::nullopt);
     if (!outcome.ok && phase_ == Phase::kSearch && follower.gave_up()) {
       // The goal is unreachable: another one next tick (a viewpoint is not chosen again).
       const bool had_goal = profile_->search == SearchMode::kNaiveAsync ? p.naive_search.goal().has_value()

@@ -178,7 +178,8 @@ class Mission {
   Mission(const MissionCoreConfig& config, const MissionSetup& setup, const Clock& wall, EventSink* events,
           PlanHook on_plan);
   bool SelectExplorationGoal(double now_s, bool* goal_changed);
-  PlanOutcome PlanTo(double now_s, const PoseYaw& pose, bool goal_directed);
+  PlanOutcome PlanTo(double now_s, const PoseYaw& pose, bool goal_directed,
+                     const std::optional<PoseYaw>& onward = std::nullopt);
   Vec3d VerifiedPosition() const;
   void StepTick(double now_s);
 

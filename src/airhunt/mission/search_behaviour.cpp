@@ -14,6 +14,8 @@ std::string SearchOptions::Validate() const {
   else if (!(value_change_min_interval_s >= 0.0))
     s << "value_change_min_interval_s = " << value_change_min_interval_s << ": must be >= 0";
   else if (!(goal_change_distance_m >= 0.0)) s << "goal_change_distance_m = " << goal_change_distance_m << ": must be >= 0";
+  else if (!(pass_through_max_distance_m >= 0.0))
+    s << "pass_through_max_distance_m = " << pass_through_max_distance_m << ": must be >= 0";
   else if (!(goal_change_yaw_rad >= 0.0)) s << "goal_change_yaw_rad = " << goal_change_yaw_rad << ": must be >= 0";
   else if (!(planning_rate_hz > 0.0 && std::isfinite(planning_rate_hz)))
     s << "planning_rate_hz = " << planning_rate_hz << ": must be > 0";
@@ -55,20 +57,25 @@ bool SearchBehaviour::SelectionDue(double now_s, const Vec3d& drone_p_W, bool ga
 SelectionStatus SearchBehaviour::Select(double now_s, std::span<const planning::Viewpoint> route) {
   last_selection_s_ = now_s;
   value_changed_ = false;
-  const planning::Viewpoint* next = nullptr;
-  for (const planning::Viewpoint& vp : route) {
-    const bool is_banned = std::any_of(banned_.begin(), banned_.end(), [&](const Vec3d& b) {
+  const auto is_banned = [&](const planning::Viewpoint& vp) {
+    return std::any_of(banned_.begin(), banned_.end(), [&](const Vec3d& b) {
       return (b - vp.pose_W.p_W).norm() <= options_.reached_distance_m;
     });
-    if (!is_banned) {
-      next = &vp;
-      break;
-    }
-  }
-  if (next == nullptr) {
+  };
+  const auto free = std::find_if_not(route.begin(), route.end(), is_banned);
+  onward_.reset();
+  if (free == route.end()) {
     ++failed_selections_;
     goal_.reset();
     return SelectionStatus::kNoViewpoint;
+  }
+  const planning::Viewpoint* next = &*free;
+  if (options_.pass_through_max_distance_m > 0.0) {
+    const auto after = std::find_if_not(std::next(free), route.end(), is_banned);
+    if (after != route.end() &&
+        (after->pose_W.p_W - next->pose_W.p_W).norm() <= options_.pass_through_max_distance_m) {
+      onward_ = after->pose_W;
+    }
   }
   failed_selections_ = 0;
   const bool changed = !goal_ || (goal_->p_W - next->pose_W.p_W).norm() > options_.goal_change_distance_m ||
@@ -81,10 +88,18 @@ SelectionStatus SearchBehaviour::Select(double now_s, std::span<const planning::
 void SearchBehaviour::OnGoalUnreachable() {
   if (goal_) banned_.push_back(goal_->p_W);
   goal_.reset();
+  onward_.reset();
+}
+
+void SearchBehaviour::OnPassedThrough() {
+  if (goal_) banned_.push_back(goal_->p_W);
+  goal_.reset();
+  onward_.reset();
 }
 
 void SearchBehaviour::Resume() {
   goal_.reset();
+  onward_.reset();
   last_selection_s_ = -1e9;
 }
 

@@ -36,6 +36,9 @@ struct SearchOptions {
   /// more than goal_change_yaw_rad: a goal that only jitters keeps the trajectory being flown.
   double goal_change_distance_m = 0.5;
   double goal_change_yaw_rad = 0.3;
+  /// The onward viewpoint (onward()) is the route's next free viewpoint after the goal when it
+  /// lies within this distance of the goal (exploration.pass_through_max_distance_m) [m]; 0 = none.
+  double pass_through_max_distance_m = 0.0;
   /// Failed selections in a row for this long of planning ticks end the search (not a momentary
   /// gap between clusters) (exploration.nothing_to_explore_after_s) [s].
   double nothing_to_explore_after_s = 5.0;
@@ -70,10 +73,17 @@ class SearchBehaviour {
   void OnValuesChanged() { value_changed_ = true; }
   /// The trajectory planner gave up on the goal: banned, and a new one selected next tick.
   void OnGoalUnreachable();
+  /// A trajectory through the goal to onward() has been flown to its end: the goal counts as
+  /// reached (banned) even where the rounded curve passed it farther than reached_distance_m,
+  /// and a new one is selected next tick.
+  void OnPassedThrough();
   /// Back to searching after a rejected target: no goal, a selection at once (bans are kept).
   void Resume();
 
   [[nodiscard]] const std::optional<PoseYaw>& goal() const { return goal_; }
+  /// Where a trajectory through the goal ends (pass_through_max_distance_m): the route's next
+  /// free viewpoint after the goal, from the last selection; empty = stop at the goal.
+  [[nodiscard]] const std::optional<PoseYaw>& onward() const { return onward_; }
   [[nodiscard]] const std::vector<Vec3d>& banned() const { return banned_; }
   [[nodiscard]] std::int64_t failed_selections() const { return failed_selections_; }
   /// Failed selections in a row have lasted nothing_to_explore_after_s.
@@ -82,6 +92,7 @@ class SearchBehaviour {
  private:
   SearchOptions options_;
   std::optional<PoseYaw> goal_;
+  std::optional<PoseYaw> onward_;
   std::vector<Vec3d> banned_;
   double last_selection_s_ = -1e9;
   bool value_changed_ = false;

@@ -70,7 +70,8 @@ bool TrajectoryFollower::ShouldReplan(double now_s, const Vec3d& drone_p_W, cons
 }
 
 PlanOutcome TrajectoryFollower::PlanTo(double now_s, const planning::KinematicState& drone, double drone_yaw_rad,
-                                       const PoseYaw& goal, bool goal_directed) {
+                                       const PoseYaw& goal, bool goal_directed,
+                                       const std::optional<PoseYaw>& onward) {
   planning::TrajectoryRequest req;
   req.start = drone;
   if (have_trajectory_ && !trajectory_.position.empty()) {
@@ -90,7 +91,17 @@ PlanOutcome TrajectoryFollower::PlanTo(double now_s, const planning::KinematicSt
   req.goal_W = goal.p_W;
   req.goal_yaw_rad = goal.yaw_rad;
   req.goal_directed = goal_directed;
-  planning::PlannedTrajectory planned = plan_(req);
+  passes_through_ = false;
+  planning::PlannedTrajectory planned;
+  if (onward && !goal_directed) {
+    planning::TrajectoryRequest through = req;
+    through.goal_W = onward->p_W;
+    through.goal_yaw_rad = onward->yaw_rad;
+    through.via_W = {goal.p_W};
+    planned = plan_(through);
+    passes_through_ = planned.ok();
+  }
+  if (!passes_through_) planned = plan_(req);
   PlanOutcome out;
   if (planned.ok()) {
     trajectory_ = std::move(planned);

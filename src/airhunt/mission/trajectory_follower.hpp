@@ -12,6 +12,7 @@
 /// The planner itself is injected (PlanFn), so the policy is tested without maps.
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "airhunt/core/geometry.hpp"
@@ -84,10 +85,14 @@ class TrajectoryFollower {
   /// trigger) rather than exploring. `field` (may be null) is the latest distance field.
   [[nodiscard]] bool ShouldReplan(double now_s, const Vec3d& drone_p_W, const Vec3d& goal_W, bool goal_changed,
                                   bool navigating, const planning::DistanceField* field);
-  /// Plans from `drone` (yaw `drone_yaw_rad`) to `goal`. On failure the drone brakes and holds
-  /// where it is.
+  /// Plans from `drone` (yaw `drone_yaw_rad`) to `goal`. With `onward`, first through `goal`
+  /// without stopping to rest at `onward` (planning::TrajectoryRequest::via_W), and when that
+  /// fails to `goal` as without it. On failure the drone brakes and holds where it is.
+  /// `passes_through()` says which of the two is flown.
   PlanOutcome PlanTo(double now_s, const planning::KinematicState& drone, double drone_yaw_rad, const PoseYaw& goal,
-                     bool goal_directed);
+                     bool goal_directed, const std::optional<PoseYaw>& onward = std::nullopt);
+  /// The flown trajectory passes the goal of the last PlanTo() on its way to its `onward`.
+  [[nodiscard]] bool passes_through() const { return passes_through_; }
 
   [[nodiscard]] bool has_trajectory() const { return have_trajectory_; }
   /// Time on the flown trajectory at `now_s`.
@@ -104,6 +109,7 @@ class TrajectoryFollower {
   TrajectoryFollowerOptions options_;
   PlanFn plan_;
   planning::PlannedTrajectory trajectory_;
+  bool passes_through_ = false;
   bool have_trajectory_ = false;
   double trajectory_start_s_ = 0.0;
   PoseYaw hold_;

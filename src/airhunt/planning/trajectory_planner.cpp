@@ -1,5 +1,7 @@
 #include "airhunt/planning/trajectory_planner.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 namespace airhunt::planning {
@@ -28,6 +30,42 @@ const char* PlanStatusName(PlanStatus s) {
   return "unknown";
 }
 
+// A* leg by leg through the via points; one result with the legs' paths joined (each leg's
+// first point is the previous leg's last) and their counts summed. A failed leg is the result,
+// its message naming the leg.
+PathSearchResult SearchPathThrough(const OccupancyQuery& occupancy, const Vec3d& start_W,
+                                   const std::vector<Vec3d>& via_W, const Vec3d& goal_W,
+                                   const PathSearchOptions& options, const Clock& clock) {
+  if (via_W.empty()) return SearchPath(occupancy, start_W, goal_W, options, clock);
+  PathSearchResult all;
+  Vec3d from = start_W;
+  for (std::size_t leg = 0; leg <= via_W.size(); ++leg) {
+    const Vec3d& to = leg < via_W.size() ? via_W[leg] : goal_W;
+    PathSearchResult r = SearchPath(occupancy, from, to, options, clock);
+    all.expansions += r.expansions;
+    all.search_time_s += r.search_time_s;
+    all.total_time_s += r.total_time_s;
+    if (!r.ok()) {
+      r.message = fmt::format("leg {} of {}: {}", leg + 1, via_W.size() + 1, r.message);
+      r.expansions = all.expansions;
+      r.search_time_s = all.search_time_s;
+      r.total_time_s = all.total_time_s;
+      return r;
+    }
+    const std::size_t skip = all.path_W.empty() ? 0 : 1;
+    all.path_W.insert(all.path_W.end(), r.path_W.begin() + static_cast<std::ptrdiff_t>(std::min(skip, r.path_W.size())),
+                      r.path_W.end());
+    const std::size_t raw_skip = all.raw_path_W.empty() ? 0 : 1;
+    all.raw_path_W.insert(all.raw_path_W.end(),
+                          r.raw_path_W.begin() + static_cast<std::ptrdiff_t>(std::min(raw_skip, r.raw_path_W.size())),
+                          r.raw_path_W.end());
+    all.length_m += r.length_m;
+    all.status = r.status;
+    from = to;
+  }
+  return all;
+}
+
 PlannedTrajectory PlanTrajectory(const TrajectoryRequest& request, const OccupancyQuery& occupancy,
                                  const DistanceField& field, const TrajectoryPlannerOptions& options,
                                  const Clock& clock) {
@@ -37,6 +75,18 @@ PlannedTrajectory PlanTrajectory(const TrajectoryRequest& request, const Occupan
     out.message = "trajectory planner options: " + why;
     out.total_time_s = total.ElapsedSeconds();
     return out;
+  }
+  if (request.goal_directed && !request.via_W.empty()) {
+    out.message = "a goal-directed request takes no via points";
+    out.total_time_s = total.ElapsedSeconds();
+    return out;
+  }
+  for (std::size_t i = 0; i < request.via_W.size(); ++i) {
+    if (!request.via_W[i].allFinite()) {
+      out.message = fmt::format("via point {} is not finite", i);
+      out.total_time_s = total.ElapsedSeconds();
+      return out;
+    }
   }
   TrajectoryProblem problem;
   problem.start = request.start;
@@ -52,7 +102,8 @@ PlannedTrajectory PlanTrajectory(const TrajectoryRequest& request, const Occupan
   if (!have) {
     out.search = request.goal_directed
                      ? SearchPathGoalDirected(occupancy, request.start.p_W, request.goal_W, options.search, clock)
-                     : SearchPath(occupancy, request.start.p_W, request.goal_W, options.search, clock);
+                     : SearchPathThrough(occupancy, request.start.p_W, request.via_W, request.goal_W, options.search,
+                                         clock);
     if (!out.search.ok()) {
       out.status = out.search.status == PathSearchStatus::kInvalidOptions ? PlanStatus::kInvalidInput : PlanStatus::kNoPath;
       out.message = fmt::format("front end: {}: {}", PathSearchStatusName(out.search.status), out.search.message);

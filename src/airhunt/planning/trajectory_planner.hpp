@@ -5,6 +5,7 @@
 /// warm-started from the trajectory being flown when the goal is unchanged) and yaw.
 
 #include <string>
+#include <vector>
 
 #include "airhunt/core/clock.hpp"
 #include "airhunt/core/options.hpp"
@@ -31,6 +32,10 @@ struct TrajectoryRequest {
   double start_yaw_rad = 0.0;
   Vec3d goal_W = Vec3d::Zero();
   double goal_yaw_rad = 0.0;
+  /// Points the trajectory passes, in order, on its way to the goal without stopping (the front
+  /// end searches start -> via[0] -> ... -> goal; the optimised curve passes near them, the
+  /// smoothness cost rounds the corners). Empty = straight to the goal. Not with goal_directed.
+  std::vector<Vec3d> via_W;
   /// Goal-directed navigation to a verified target: fly straight when in line of sight.
   bool goal_directed = false;
   const UniformBspline* previous = nullptr;  ///< trajectory being flown (optional)
@@ -55,6 +60,11 @@ struct PlannedTrajectory {
   double total_time_s = 0.0;
   [[nodiscard]] bool ok() const { return status == PlanStatus::kOk; }
 };
+
+/// A* from start through each via point to the goal (SearchPath per leg), the legs joined.
+[[nodiscard]] PathSearchResult SearchPathThrough(const OccupancyQuery& occupancy, const Vec3d& start_W,
+                                                 const std::vector<Vec3d>& via_W, const Vec3d& goal_W,
+                                                 const PathSearchOptions& options, const Clock& clock);
 
 [[nodiscard]] PlannedTrajectory PlanTrajectory(const TrajectoryRequest& request, const OccupancyQuery& occupancy,
                                                const DistanceField& field, const TrajectoryPlannerOptions& options,
