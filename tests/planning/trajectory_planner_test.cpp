@@ -108,16 +108,32 @@ TEST(TrajectoryPlannerTest, NoPathIsAStatusNotACrash) {
 }
 
 // A wall between start and goal with a gap at y = 4: the legs through a via point beside the gap.
-TEST(TrajectoryPlannerTest, ViaPointsArePassedWithoutStopping) {
+// A box in the way of (0, 0, 2) -> (11, 0, 2), and a request through `via`.
+struct ViaWorld {
   AnalyticDistanceField field;
-  field.AddBox(Aabb(Vec3d(5, -10, -1), Vec3d(6, 2, 10)));
-  const VoxelGridOccupancy map(field, Aabb(Vec3d(-2, -6, 0), Vec3d(14, 8, 5)), 0.25, 0.5);
-  SimClock clock;
+  VoxelGridOccupancy map;
   TrajectoryRequest request;
-  request.start.p_W = Vec3d(0, 0, 2);
-  request.via_W = {Vec3d(5.5, 4, 2)};
-  request.goal_W = Vec3d(11, 0, 2);
-  const PlannedTrajectory dut = PlanTrajectory(request, map, field, TrajectoryPlannerOptions(), clock);
+  ViaWorld(const Aabb& box, const Vec3d& via)
+      : field([&] {
+          AnalyticDistanceField f;
+          f.AddBox(box);
+          return f;
+        }()),
+        map(field, Aabb(Vec3d(-2, -6, 0), Vec3d(14, 8, 5)), 0.25, 0.5) {
+    request.start.p_W = Vec3d(0, 0, 2);
+    request.via_W = {via};
+    request.goal_W = Vec3d(11, 0, 2);
+  }
+  PlannedTrajectory Plan() const {
+    SimClock clock;
+    return PlanTrajectory(request, map, field, TrajectoryPlannerOptions(), clock);
+  }
+};
+
+TEST(TrajectoryPlannerTest, ViaPointsArePassedWithoutStopping) {
+  const ViaWorld w(Aabb(Vec3d(5, -10, -1), Vec3d(6, 2, 10)), Vec3d(5.5, 4, 2));
+  const TrajectoryRequest& request = w.request;
+  const PlannedTrajectory dut = w.Plan();
   ASSERT_TRUE(dut.ok()) << dut.message;
   // The joined front-end path starts at the start, visits the via point once and ends at the goal.
   ASSERT_GE(dut.search.path_W.size(), 3u);
@@ -143,26 +159,19 @@ TEST(TrajectoryPlannerTest, ViaPointsArePassedWithoutStopping) {
 }
 
 TEST(TrajectoryPlannerTest, ABlockedViaPointNamesItsLegAndBadViaPointsAreInvalid) {
-  AnalyticDistanceField field;
-  field.AddBox(Aabb(Vec3d(4, -1, -1), Vec3d(6, 1, 10)));
-  const VoxelGridOccupancy map(field, Aabb(Vec3d(-2, -6, 0), Vec3d(14, 8, 5)), 0.25, 0.5);
-  SimClock clock;
-  TrajectoryRequest request;
-  request.start.p_W = Vec3d(0, 0, 2);
-  request.via_W = {Vec3d(5, 0, 2)};  // inside the box
-  request.goal_W = Vec3d(11, 0, 2);
-  PlannedTrajectory dut = PlanTrajectory(request, map, field, TrajectoryPlannerOptions(), clock);
+  ViaWorld w(Aabb(Vec3d(4, -1, -1), Vec3d(6, 1, 10)), Vec3d(5, 0, 2));  // the via point inside the box
+  PlannedTrajectory dut = w.Plan();
   EXPECT_EQ(dut.status, PlanStatus::kNoPath);
   EXPECT_NE(dut.message.find("leg 1 of 2"), std::string::npos) << dut.message;
 
-  request.via_W = {Vec3d(5, std::nan(""), 2)};
-  dut = PlanTrajectory(request, map, field, TrajectoryPlannerOptions(), clock);
+  w.request.via_W = {Vec3d(5, std::nan(""), 2)};
+  dut = w.Plan();
   EXPECT_EQ(dut.status, PlanStatus::kInvalidInput);
   EXPECT_NE(dut.message.find("via point 0"), std::string::npos) << dut.message;
 
-  request.via_W = {Vec3d(3, 4, 2)};
-  request.goal_directed = true;
-  dut = PlanTrajectory(request, map, field, TrajectoryPlannerOptions(), clock);
+  w.request.via_W = {Vec3d(3, 4, 2)};
+  w.request.goal_directed = true;
+  dut = w.Plan();
   EXPECT_EQ(dut.status, PlanStatus::kInvalidInput);
   EXPECT_NE(dut.message.find("via"), std::string::npos) << dut.message;
 }
