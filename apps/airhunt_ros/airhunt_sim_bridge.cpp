@@ -12,6 +12,7 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -26,6 +27,7 @@
 #include "airhunt/harness/ground_truth_detector.hpp"
 #include "airhunt/harness/simulated_lidar.hpp"
 #include "airhunt/ros/conversions.hpp"
+#include "airhunt/ros/seed_param.hpp"
 #include "airhunt/ros/static_transforms.hpp"
 #include "airhunt/sim/camera.hpp"
 #include "airhunt/sim/collision.hpp"
@@ -56,10 +58,22 @@ msg::TransformStamped Transform(const std::string& parent, const std::string& ch
 
 int Run() {
   ::ros::NodeHandle nh, pnh("~");
-  std::string suite_name, episode_id, method_name, config_file, result_file;
+  std::string suite_name, suite_seed_text, episode_id, method_name, config_file, result_file;
   int run = 0;
   double rate = 1.0;
   pnh.param<std::string>("suite", suite_name, "quick");
+  // ~suite_seed: "" = the suite's own seed, else another draw of the suite (as `airhunt run
+  // --suite-seed`); a decimal string, as seeds are 64-bit (an int of a launch file without
+  // type="str" is taken as its digits, anything else is an error below, never ignored).
+  if (XmlRpc::XmlRpcValue value; pnh.getParam("suite_seed", value)) {
+    if (value.getType() == XmlRpc::XmlRpcValue::TypeString) {
+      suite_seed_text = static_cast<std::string>(value);
+    } else if (value.getType() == XmlRpc::XmlRpcValue::TypeInt) {
+      suite_seed_text = std::to_string(static_cast<int>(value));
+    } else {
+      suite_seed_text = value.toXml();
+    }
+  }
   pnh.param<std::string>("episode", episode_id, "neighborhood-01");
   pnh.param<std::string>("method", method_name, "airhunt");
   pnh.param<std::string>("config", config_file, "");
@@ -82,7 +96,12 @@ int Run() {
     return 2;
   }
   spec.method = *method;
-  if (Status s = bench::SpecFromSuite(suite_name, std::nullopt, episode_id, method_name, run, &spec, &config); !s.ok()) {
+  Result<std::optional<std::uint64_t>> suite_seed = ParseSeedParam("~suite_seed", suite_seed_text);
+  if (!suite_seed.ok()) {
+    ROS_FATAL("airhunt_sim_bridge: %s", suite_seed.status().ToString().c_str());
+    return 2;
+  }
+  if (Status s = bench::SpecFromSuite(suite_name, *suite_seed, episode_id, method_name, run, &spec, &config); !s.ok()) {
     ROS_FATAL("airhunt_sim_bridge: %s", s.ToString().c_str());
     return 2;
   }
@@ -183,7 +202,9 @@ int Run() {
   msg::String instruction;
   instruction.data = ep.instruction;
   pub_instruction.publish(instruction);
-  ROS_INFO("airhunt_sim_bridge: %s %s: '%s', start (%.1f, %.1f, %.1f), rate %.1fx", suite_name.c_str(),
+  const std::string suite_label =
+      suite_name + (suite_seed->has_value() ? " (suite seed " + std::to_string(**suite_seed) + ")" : "");
+  ROS_INFO("airhunt_sim_bridge: %s %s: '%s', start (%.1f, %.1f, %.1f), rate %.1fx", suite_label.c_str(),
            episode_id.c_str(), ep.instruction.c_str(), ep.start_W.p_W.x(), ep.start_W.p_W.y(), ep.start_W.p_W.z(), rate);
 
   sim::SimulatedDetector sim_detector(*ep.scene, config.detector, RngStreams(spec.run_seed).Stream("detector").Next());

@@ -2,6 +2,7 @@
      simulated time (/clock) and flies the simulated drone from the node's setpoints. -->
 <launch>
   <arg name="suite" default="quick"/>
+  <arg name="suite_seed" default=""/>  <!-- "": the suite's own seed; else another draw of the suite -->
   <arg name="episode" default="neighborhood-01"/>
   <arg name="method" default="airhunt"/>
   <arg name="rate" default="2.0"/>
@@ -11,6 +12,7 @@
   <param name="/use_sim_time" value="true"/>
   <node pkg="airhunt_ros" type="airhunt_sim_bridge" name="airhunt_sim_bridge" output="screen" required="true">
     <param name="suite" value="$(arg suite)"/>
+    <param name="suite_seed" type="str" value="$(arg suite_seed)"/>
     <param name="episode" value="$(arg episode)"/>
     <param name="method" value="$(arg method)"/>
     <param name="rate" value="$(arg rate)"/>

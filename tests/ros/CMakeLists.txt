@@ -1,6 +1,7 @@
 airhunt_test(NAME ros_conversions SOURCES conversions_test.cpp DEPS airhunt::ros)
 airhunt_test(NAME ros_odometry_history SOURCES odometry_history_test.cpp DEPS airhunt::ros)
 airhunt_test(NAME ros_static_transforms SOURCES static_transforms_test.cpp DEPS airhunt::ros)
+airhunt_test(NAME ros_seed_param SOURCES seed_param_test.cpp DEPS airhunt::ros)
 # End to end over ROS topics: its own ROS master on a free port, the bridge and the node on a
 # quick-suite episode (neighborhood-01, 300 s limit), and bad messages on the node's topics
 # (scripts/ros-demo --test). The episode's success is reported, not required: no episode measured

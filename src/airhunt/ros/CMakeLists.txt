@@ -4,6 +4,7 @@ airhunt_module(NAME ros
   SOURCES
     conversions.cpp
     odometry_history.cpp
+    seed_param.cpp
     static_transforms.cpp
     topic_detector.cpp
   DEPS airhunt::core airhunt::map airhunt::perception airhunt::planning airhunt::mission
