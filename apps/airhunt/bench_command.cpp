@@ -78,6 +78,7 @@ int RunBench(const BenchArgs& a) {
     auto loaded = harness::LoadEpisodeConfig(a.config);
     if (!loaded.ok()) return ReportError(loaded.status());
     config = std::move(loaded).value();
+    if (Status s = bench::CheckSuiteOwnedKeys(config, a.config); !s.ok()) return ReportError(s);
   }
   // The effective config's hash keys the results directory (comments and key order don't count).
   const std::string config_hash = world::HashToHex(HashOptions(config));

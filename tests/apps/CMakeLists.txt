@@ -145,6 +145,13 @@ if(TARGET airhunt::bench)
   airhunt_cli_test(NAME bench_bad_config RC 2
     ARGS bench --suite ci --methods oracle --config ${CLI_DATA}/mission_unknown_key.yaml --out ${CLI_TMP}/b0
     STDERR "unknown key")
+  # A suite fixes world size, start, time limit and query budget: a config setting them is refused.
+  airhunt_cli_test(NAME bench_config_key_the_suite_owns RC 2
+    ARGS bench --suite ci --methods oracle --config ${CLI_DATA}/mission_small.yaml --out ${CLI_TMP}/b0
+    STDERR "mission_small\\.yaml: 'world\\.size_m' = 150 has no effect on a suite episode")
+  airhunt_cli_test(NAME run_suite_config_key_the_suite_owns RC 2
+    ARGS run --suite ci --episode neighborhood-00 --config ${CLI_DATA}/mission_small.yaml
+    STDERR "'world\\.size_m' = 150 has no effect on a suite episode")
   # A fresh results directory each time (a rebuilt binary may hash its config differently).
   add_test(NAME cli.bench_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${CLI_TMP}/bench_ci ${CLI_TMP}/bench_ci_merged)
   set_tests_properties(cli.bench_clean PROPERTIES LABELS integration FIXTURES_SETUP bench_results)

@@ -24,6 +24,32 @@ TEST(MissionEpisodeTest, UnknownMethodIsRejectedAndOracleIsRouted) {
   EXPECT_TRUE(oracle->metrics.success);
 }
 
+TEST(MissionEpisodeTest, AConfigSettingAKeyTheSuiteOwnsIsAnErrorNamingIt) {
+  EXPECT_TRUE(CheckSuiteOwnedKeys(harness::EpisodeConfig{}, "c.yaml").ok());
+  const auto message = [](const auto& change) {
+    harness::EpisodeConfig config;
+    change(&config);
+    const Status s = CheckSuiteOwnedKeys(config, "c.yaml");
+    EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+    return s.message();
+  };
+  EXPECT_NE(message([](harness::EpisodeConfig* c) { c->mission.sim_time_limit_s = 60.0; })
+                .find("c.yaml: 'mission.sim_time_limit_s' = 60 has no effect on a suite episode"),
+            std::string::npos);
+  EXPECT_NE(message([](harness::EpisodeConfig* c) { c->mission.max_vlm_queries = 10; }).find("mission.max_vlm_queries"),
+            std::string::npos);
+  EXPECT_NE(message([](harness::EpisodeConfig* c) { c->world.size_m = 150.0; }).find("world.size_m"), std::string::npos);
+  EXPECT_NE(message([](harness::EpisodeConfig* c) { c->sim.spawn.min_distance_to_target_m = 5.0; }).find("sim.spawn"),
+            std::string::npos);
+  // airhunt run --suite goes through SpecFromSuite, which refuses it before flying anything.
+  harness::EpisodeSpec spec;
+  harness::EpisodeConfig config;
+  config.mission.sim_time_limit_s = 60.0;
+  const Status s = SpecFromSuite("ci", std::nullopt, "neighborhood-00", "airhunt", 0, &spec, &config);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("mission.sim_time_limit_s"), std::string::npos) << s.message();
+}
+
 TEST(MissionEpisodeTest, ShortAirHuntEpisodeRunsOnTheSuitesWorldWithItsLimits) {
   auto suite = BuildSuite("ci", std::nullopt);
   ASSERT_TRUE(suite.ok());

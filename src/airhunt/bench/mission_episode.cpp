@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "airhunt/core/options.hpp"
 #include "airhunt/harness/episode_runner.hpp"
 #include "airhunt/sim/episode.hpp"
 
@@ -96,11 +97,36 @@ EpisodeFunction MakeMissionEpisodeFunction(WorldCache* cache, const harness::Epi
   };
 }
 
+Status CheckSuiteOwnedKeys(const harness::EpisodeConfig& config, const std::string& config_name) {
+  const harness::EpisodeConfig defaults;
+  const auto owned = [&](const std::string& key, const std::string& value, const char* instead) {
+    return InvalidArgument(fmt::format("{}: '{}' = {} has no effect on a suite episode: {}; leave it out (it applies to "
+                                       "`airhunt run --world/--seed`)",
+                                       config_name, key, value, instead));
+  };
+  if (config.world.size_m != defaults.world.size_m) {
+    return owned("world.size_m", fmt::format("{}", config.world.size_m), "the suite's worlds have their own size");
+  }
+  if (HashOptions(config.sim.spawn) != HashOptions(defaults.sim.spawn)) {
+    return owned("sim.spawn", "(changed)", "the suite fixes each episode's start");
+  }
+  if (config.mission.sim_time_limit_s != defaults.mission.sim_time_limit_s) {
+    return owned("mission.sim_time_limit_s", fmt::format("{}", config.mission.sim_time_limit_s),
+                 "the suite sets the limit (the ROS bridge's ~time_limit_s overrides it)");
+  }
+  if (config.mission.max_vlm_queries != defaults.mission.max_vlm_queries) {
+    return owned("mission.max_vlm_queries", fmt::format("{}", config.mission.max_vlm_queries),
+                 "the suite sets the query budget (the paper's 50)");
+  }
+  return Status::Ok();
+}
+
 Status SpecFromSuite(const std::string& suite_name, std::optional<std::uint64_t> suite_seed,
                      const std::string& episode_id, const std::string& method_name, int run,
                      harness::EpisodeSpec* spec, harness::EpisodeConfig* config) {
   if (episode_id.empty()) return InvalidArgument("--suite needs --episode ID (see `airhunt bench suite`)");
   if (run < 0) return InvalidArgument("--run " + std::to_string(run) + ": must be >= 0");
+  if (Status s = CheckSuiteOwnedKeys(*config, "config"); !s.ok()) return s;
   Result<Suite> suite = BuildSuite(suite_name, suite_seed);
   if (!suite.ok()) return suite.status().WithContext("--suite");
   const auto it = std::find_if(suite->episodes.begin(), suite->episodes.end(),

@@ -29,10 +29,18 @@ void ToMission(const EpisodeSpec& e, mission::Method method, std::uint64_t run_s
 /// Episode `episode_id` of suite `suite_name` (BuildSuite with `suite_seed`) as `airhunt run
 /// --suite` flies it: world, target, start, instruction, run seed (RunSeed of the method name and
 /// run index), and the suite's world size, sim-time limit and query budget into `config`.
-/// kInvalidArgument for an unknown suite or episode, or a negative run.
+/// kInvalidArgument for an unknown suite or episode, a negative run, or a `config` that sets a key
+/// the suite owns (CheckSuiteOwnedKeys).
 [[nodiscard]] Status SpecFromSuite(const std::string& suite_name, std::optional<std::uint64_t> suite_seed,
                                    const std::string& episode_id, const std::string& method_name, int run,
                                    harness::EpisodeSpec* spec, harness::EpisodeConfig* config);
+
+/// A suite episode fixes its world's size, its start (hence no spawn), its sim-time limit and its
+/// query budget, so a config that sets world.size_m, sim.spawn.*, mission.sim_time_limit_s or
+/// mission.max_vlm_queries away from their defaults would be silently overridden (or, for the
+/// size, fly another world than the suite's start and target belong to). kInvalidArgument naming
+/// the first such key, `config_name` (the file) and what the suite does instead; Ok otherwise.
+[[nodiscard]] Status CheckSuiteOwnedKeys(const harness::EpisodeConfig& config, const std::string& config_name);
 
 /// `cache` and `wall_clock` (may be null) must outlive the function. Methods are parsed with
 /// mission::ParseMethod (kInvalidArgument for unknown names); "oracle" is routed to the oracle.
