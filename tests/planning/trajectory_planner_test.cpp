@@ -158,6 +158,20 @@ TEST(TrajectoryPlannerTest, ViaPointsArePassedWithoutStopping) {
   EXPECT_LT(dut.position.Velocity(end).norm(), 1e-6);
 }
 
+TEST(TrajectoryPlannerTest, AViaRequestIsNotWarmStartedFromATrajectoryThatSkipsTheViaPoint) {
+  ViaWorld w(Aabb(Vec3d(5, -10, -1), Vec3d(6, 2, 10)), Vec3d(5.5, 4, 2));
+  w.request.via_W.clear();
+  const PlannedTrajectory direct = w.Plan();  // to the same goal, around the wall, no via point
+  ASSERT_TRUE(direct.ok()) << direct.message;
+  w.request.via_W = {Vec3d(5.5, 5.5, 2)};
+  w.request.previous = &direct.position;
+  w.request.previous_time_s = 0.0;
+  const PlannedTrajectory dut = w.Plan();
+  ASSERT_TRUE(dut.ok()) << dut.message;
+  EXPECT_FALSE(dut.optimization.warm_started);
+  EXPECT_TRUE(dut.search.ok());
+}
+
 TEST(TrajectoryPlannerTest, ABlockedViaPointNamesItsLegAndBadViaPointsAreInvalid) {
   ViaWorld w(Aabb(Vec3d(4, -1, -1), Vec3d(6, 1, 10)), Vec3d(5, 0, 2));  // the via point inside the box
   PlannedTrajectory dut = w.Plan();

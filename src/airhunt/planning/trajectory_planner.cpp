@@ -92,7 +92,8 @@ PlannedTrajectory PlanTrajectory(const TrajectoryRequest& request, const Occupan
   problem.start = request.start;
   problem.goal_W = request.goal_W;
   bool have = false;
-  if (options.warm_start && request.previous != nullptr && !request.previous->empty()) {
+  // No warm start through via points: the flown trajectory need not pass them.
+  if (options.warm_start && request.via_W.empty() && request.previous != nullptr && !request.previous->empty()) {
     problem.warm_start = request.previous;
     problem.warm_start_time_s = request.previous_time_s;
     out.optimization = OptimizeTrajectory(problem, field, options.optimizer, clock);
